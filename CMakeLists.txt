@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(sightline VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SIGHTLINE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SIGHTLINE_BUILD_RENDER "Build the OSMesa renderer" ON)
+
+include(cmake/SightlineWarnings.cmake)
+
+if(SIGHTLINE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(assimp REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Version string baked into outputs (plan.json "version").
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sightline_version.hpp @ONLY)
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(tools)
+add_subdirectory(benchmarks)
+
+if(SIGHTLINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian packages Sightline needs (only the missing ones), then configures and
+# builds into ./build (Release). Usage: scripts/setup.sh [extra cmake -D options]
+# Environment: BUILD_DIR (default build), SIGHTLINE_SKIP_APT=1 to skip package installation.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libembree-dev libassimp-dev libtbb-dev libeigen3-dev libosmesa6-dev
+  libnanoflann-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libtomlplusplus-dev
+  libpng-dev libstb-dev catch2 assimp-testmodels
+)
+
+if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then
+  missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "setup: installing ${missing[*]}" >&2
+    SUDO=""
+    [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+fi
+
+BUILD_DIR=${BUILD_DIR:-build}
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
+cmake --build "$BUILD_DIR" --parallel "$(nproc)"

@@ -1,0 +1,12 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+file(GLOB SIGHTLINE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(sightline_tests ${SIGHTLINE_TEST_SOURCES})
+target_link_libraries(sightline_tests PRIVATE sightline_core sightline_io sightline_render
+  Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(sightline_tests PRIVATE
+  SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SIGHTLINE_CLI="$<TARGET_FILE:sightline>")
+add_dependencies(sightline_tests sightline)
+sightline_target_warnings(sightline_tests)
+catch_discover_tests(sightline_tests PROPERTIES TIMEOUT 300)

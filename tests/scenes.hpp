@@ -1,0 +1,51 @@
+#pragma once
+// Analytic test scenes built in code, so expected answers can be derived by hand.
+#include "core/mesh.hpp"
+
+namespace sightline::test {
+
+// Axis-aligned box [lo, hi], 12 outward-facing triangles.
+inline RawMesh box_raw(const Vec3& lo, const Vec3& hi, std::uint32_t object = 0) {
+  RawMesh raw;
+  for (int i = 0; i < 8; ++i) {
+    raw.vertices.push_back({(i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(),
+                            (i & 4) ? hi.z() : lo.z()});
+  }
+  raw.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  raw.object_ids.assign(raw.triangles.size(), object);
+  raw.object_names = {"box"};
+  return raw;
+}
+
+// Appends `b` to `a` (object ids of b shifted past a's objects).
+inline void append(RawMesh& a, const RawMesh& b) {
+  const auto base = static_cast<std::uint32_t>(a.vertices.size());
+  const auto obj_base = static_cast<std::uint32_t>(a.object_names.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (std::size_t i = 0; i < b.triangles.size(); ++i) {
+    const auto& t = b.triangles[i];
+    a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    a.object_ids.push_back(obj_base + (b.object_ids.empty() ? 0 : b.object_ids[i]));
+  }
+  for (const auto& n : b.object_names) a.object_names.push_back(n);
+}
+
+// A square in the plane z = z0 spanning [-h, h]^2, facing +z, split into n x n quads.
+inline RawMesh plane_raw(double h, double z0 = 0.0, int n = 1) {
+  RawMesh raw;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      raw.vertices.push_back({-h + 2 * h * i / n, -h + 2 * h * j / n, z0});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const auto a = static_cast<std::uint32_t>(j * (n + 1) + i);
+      const auto b = a + 1, c = a + static_cast<std::uint32_t>(n + 1), d = c + 1;
+      raw.triangles.push_back({a, b, d});
+      raw.triangles.push_back({a, d, c});
+    }
+  raw.object_names = {"plane"};
+  return raw;
+}
+
+}  // namespace sightline::test

@@ -1,0 +1,19 @@
+#pragma once
+// Each `sightline` sub-command lives in its own file and registers itself here.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace sightline::cli {
+
+// Exit codes shared by every command.
+constexpr int kExitOk = 0;
+constexpr int kExitInputFailure = 1;
+constexpr int kExitUsage = 2;
+
+// A registered command: `run` is called after parsing when its sub-command was chosen and
+// returns the process exit code.
+using CommandRunner = std::function<int()>;
+
+// (commands are declared here, one line each)
+
+}  // namespace sightline::cli
