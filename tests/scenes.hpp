@@ -48,4 +48,33 @@ inline RawMesh plane_raw(double h, double z0 = 0.0, int n = 1) {
   return raw;
 }
 
+// A closed latitude-longitude sphere (outward-facing), `rings` x `segments` quads.
+inline RawMesh sphere_raw(const Vec3& c, double r, int rings = 24, int segments = 48) {
+  RawMesh raw;
+  raw.vertices.push_back(c + Vec3(0, 0, r));
+  for (int i = 1; i < rings; ++i) {
+    const double th = kPi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double ph = 2 * kPi * j / segments;
+      raw.vertices.push_back(c + r * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                                          std::cos(th)));
+    }
+  }
+  raw.vertices.push_back(c + Vec3(0, 0, -r));
+  const auto south = static_cast<std::uint32_t>(raw.vertices.size() - 1);
+  auto at = [&](int ring, int seg) {
+    return static_cast<std::uint32_t>(1 + (ring - 1) * segments + (seg % segments));
+  };
+  for (int j = 0; j < segments; ++j) raw.triangles.push_back({0, at(1, j), at(1, j + 1)});
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      raw.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      raw.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  for (int j = 0; j < segments; ++j)
+    raw.triangles.push_back({at(rings - 1, j), south, at(rings - 1, j + 1)});
+  raw.object_names = {"sphere"};
+  return raw;
+}
+
 }  // namespace sightline::test

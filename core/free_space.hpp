@@ -1,0 +1,45 @@
+#pragma once
+// Free-space validity (OMPL's "state validity checker"): where the robot may be and which
+// straight moves it may make. A point is free when it lies inside the workspace box, outside
+// every closed solid and at least `clearance` from the surface. For open meshes all space off
+// the surface is free.
+#include <cstddef>
+
+#include "core/geometry.hpp"
+#include "core/ray_caster.hpp"
+
+namespace sightline {
+
+class FreeSpace {
+ public:
+  // `solid_interior`: the mesh is closed, so space inside it is not free (tested by the facing of
+  // the first surface met along a few rays). The caster must outlive this object.
+  // Throws ParameterError("--clearance") for a negative or non-finite clearance and
+  // ParameterError("--workspace") for an empty box.
+  FreeSpace(const RayCaster& caster, const Aabb& workspace, double clearance, bool solid_interior);
+
+  bool in_workspace(const Vec3& p) const { return workspace_.contains(p); }
+  // Inside a closed solid (always false for open meshes).
+  bool inside_solid(const Vec3& p) const;
+  bool is_free(const Vec3& p) const;
+
+  // The straight move a -> b stays in the workspace, crosses no surface and keeps `clearance`
+  // everywhere along it. Exact up to `tolerance` (default: the caster's epsilon): the distance
+  // field is 1-Lipschitz, so a sub-segment is proven clear once the distance at its midpoint
+  // exceeds clearance + half its length; otherwise it is bisected. Endpoints must be free.
+  bool segment_free(const Vec3& a, const Vec3& b) const;
+
+  const Aabb& workspace() const { return workspace_; }
+  double clearance() const { return clearance_; }
+  const RayCaster& caster() const { return caster_; }
+
+ private:
+  bool segment_clear(const Vec3& a, const Vec3& b, double da, double db, int depth) const;
+
+  const RayCaster& caster_;
+  Aabb workspace_;
+  double clearance_;
+  bool solid_interior_;
+};
+
+}  // namespace sightline

@@ -1,0 +1,265 @@
+#include "core/guard_selection.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/view_region.hpp"
+
+namespace sightline {
+
+const char* to_string(CoverageStatus status) {
+  switch (status) {
+    case CoverageStatus::Complete: return "complete";
+    case CoverageStatus::Partial: return "partial";
+    case CoverageStatus::TimeLimit: return "time_limit";
+    case CoverageStatus::MaxGuards: return "max_guards";
+  }
+  return "unknown";
+}
+
+void GuardOptions::validate() const {
+  if (!(coverage_target > 0.0) || coverage_target > 1.0) {
+    throw ParameterError("--coverage", "must be in (0, 1]");
+  }
+  if (candidates == 0) throw ParameterError("--candidates", "must be at least 1");
+  if (draws_per_candidate == 0) throw ParameterError("draws_per_candidate", "must be at least 1");
+  if (max_guards == 0) throw ParameterError("--max-guards", "must be at least 1");
+  if (std::isnan(time_limit_s) || !(time_limit_s > 0.0)) {
+    throw ParameterError("--time-limit", "must be a positive number of seconds");
+  }
+}
+
+namespace {
+
+// Purposes for Rng::for_item, so streams never collide.
+enum Purpose : std::uint64_t { kPickPatch = 1, kCandidate = 2 };
+
+// Distance from p along unit d to the workspace box's boundary (p inside the box).
+double exit_distance(const Aabb& box, const Vec3& p, const Vec3& d) {
+  double t = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0) t = std::min(t, (box.max[i] - p[i]) / d[i]);
+    if (d[i] < 0) t = std::min(t, (box.min[i] - p[i]) / d[i]);
+  }
+  return std::max(0.0, t);
+}
+
+// Unguarded, not-unreachable patch ids with O(1) removal (swap with last), in a deterministic
+// order that depends only on the sequence of removals.
+class OpenPatches {
+ public:
+  explicit OpenPatches(std::size_t n) : ids_(n), pos_(n) {
+    for (std::size_t i = 0; i < n; ++i) ids_[i] = pos_[i] = static_cast<std::uint32_t>(i);
+  }
+  bool empty() const { return ids_.empty(); }
+  std::size_t size() const { return ids_.size(); }
+  std::uint32_t at(std::size_t i) const { return ids_[i]; }
+  void remove(std::uint32_t id) {
+    const std::uint32_t p = pos_[id];
+    if (p == kGone) return;
+    const std::uint32_t last = ids_.back();
+    ids_[p] = last;
+    pos_[last] = p;
+    ids_.pop_back();
+    pos_[id] = kGone;
+  }
+
+ private:
+  static constexpr std::uint32_t kGone = UINT32_MAX;
+  std::vector<std::uint32_t> ids_;
+  std::vector<std::uint32_t> pos_;
+};
+
+}  // namespace
+
+bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
+                    std::uint32_t patch_id, CandidateSampling sampling, Rng& rng, Vec3& out) {
+  const Patch& patch = kernel.patches().patches[patch_id];
+  const Aabb& box = space.workspace();
+  const double range_cap = box.diagonal();
+  const ViewRegion region = view_region(patch, kernel.constraints(), range_cap);
+  if (sampling == CandidateSampling::Rejection) {
+    const Vec3 c = sample_view_point(region, rng);
+    if (!space.is_free(c) || !kernel.sees(c, patch_id)) return false;
+    out = c;
+    return true;
+  }
+  const Vec3 d = sample_view_direction(region, rng);
+  const double eps = kernel.caster().surface_epsilon();
+  const Vec3 origin = patch.centre + (d.dot(patch.normal) >= 0 ? eps : -eps) * patch.normal;
+  if (!box.contains(origin)) return false;
+  double t_end = std::min(region.r_max, exit_distance(box, origin, d));
+  const Hit hit = kernel.caster().first_hit({origin, d, 0.0, t_end});
+  if (hit.hit()) t_end = std::min(t_end, hit.distance - space.clearance() - eps);
+  const double t_start = std::max(region.r_min, space.clearance() + eps);
+  if (!(t_end > t_start)) return false;
+  const Vec3 c = origin + sample_volume_radius(t_start, t_end, rng) * d;
+  if (!space.is_free(c) || !kernel.within_constraints(patch_id, c)) return false;
+  out = c;
+  return true;
+}
+
+void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result) {
+  const auto& patches = kernel.patches().patches;
+  const std::size_t n = patches.size();
+  parallel_for(result.guards.size(),
+               [&](std::size_t g) { kernel.visible_from(result.guards[g].position, result.guards[g].seen); });
+  std::vector<std::uint32_t> count(n, 0);
+  for (const auto& g : result.guards)
+    for (auto id : g.seen) ++count[id];
+
+  if (prune && result.guards.size() > 1) {
+    // Try the guards that add least first; a guard goes when everything it sees stays seen.
+    std::vector<std::size_t> order(result.guards.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return result.guards[a].new_area < result.guards[b].new_area;
+    });
+    std::vector<std::uint8_t> keep(result.guards.size(), 1);
+    for (std::size_t g : order) {
+      const auto& seen = result.guards[g].seen;
+      const bool redundant =
+          std::all_of(seen.begin(), seen.end(), [&](std::uint32_t id) { return count[id] >= 2; });
+      if (!redundant) continue;
+      keep[g] = 0;
+      for (auto id : seen) --count[id];
+      ++result.pruned;
+    }
+    std::vector<Guard> kept;
+    for (std::size_t g = 0; g < result.guards.size(); ++g) {
+      if (keep[g]) kept.push_back(std::move(result.guards[g]));
+    }
+    result.guards = std::move(kept);
+  }
+
+  result.covered.assign(n, 0);
+  result.covered_area = 0.0;
+  for (auto& g : result.guards) {
+    g.new_area = 0.0;
+    g.seen_area = 0.0;
+    for (auto id : g.seen) {
+      g.seen_area += patches[id].area;
+      if (!result.covered[id]) {
+        result.covered[id] = 1;
+        g.new_area += patches[id].area;
+      }
+    }
+    result.covered_area += g.new_area;
+  }
+  result.unreachable.resize(n, 0);
+  result.unreachable_area = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (result.covered[i]) result.unreachable[i] = 0;
+    if (result.unreachable[i]) result.unreachable_area += patches[i].area;
+  }
+  result.total_area = kernel.patches().total_area;
+}
+
+GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
+                          const GuardOptions& options, const GuardProgressCallback& progress) {
+  options.validate();
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const auto& patches = kernel.patches().patches;
+  const std::size_t n = patches.size();
+  GuardResult result;
+  result.total_area = kernel.patches().total_area;
+  result.unreachable.assign(n, 0);
+  std::vector<std::uint8_t> guarded(n, 0);
+  OpenPatches open(n);
+  double covered = 0.0, unreachable = 0.0;
+
+  const std::size_t k = options.candidates;
+  const std::size_t max_draws = k * options.draws_per_candidate;
+  std::vector<Vec3> cands(max_draws);
+  std::vector<std::uint8_t> valid(max_draws);
+  std::vector<std::vector<std::uint32_t>> seen(k);
+  std::vector<double> score(k);
+
+  result.status = CoverageStatus::Complete;
+  for (std::uint64_t round = 0;; ++round) {
+    const double reachable = result.total_area - unreachable;
+    if (covered >= options.coverage_target * reachable * (1.0 - 1e-12) || open.empty()) break;
+    if (result.guards.size() >= options.max_guards) {
+      result.status = CoverageStatus::MaxGuards;
+      break;
+    }
+    if (elapsed() > options.time_limit_s) {
+      result.status = CoverageStatus::TimeLimit;
+      break;
+    }
+    ++result.rounds;
+    Rng pick = Rng::for_item(options.seed, kPickPatch, round);
+    const std::uint32_t p = open.at(pick.below(open.size()));
+
+    // Draw in parallel, k at a time until k are valid: draw i uses its own stream, so the
+    // accepted set (the first k valid draws by index) does not depend on the thread count.
+    std::vector<Vec3> chosen;
+    for (std::size_t b = 0; b < max_draws && chosen.size() < k; b += k) {
+      const std::size_t m = std::min(k, max_draws - b);
+      parallel_for(m, [&](std::size_t j) {
+        Rng rng = Rng::for_item(options.seed, hash_combine(kCandidate, round), b + j);
+        valid[b + j] = draw_candidate(kernel, space, p, options.sampling, rng, cands[b + j]);
+      });
+      result.draws += m;
+      for (std::size_t j = 0; j < m && chosen.size() < k; ++j)
+        if (valid[b + j]) chosen.push_back(cands[b + j]);
+    }
+
+    if (chosen.empty()) {
+      result.unreachable[p] = 1;
+      unreachable += patches[p].area;
+      open.remove(p);
+      continue;
+    }
+    std::vector<std::size_t> rays(chosen.size(), 0);
+    parallel_for(chosen.size(), [&](std::size_t c) {
+      kernel.visible_from(chosen[c], seen[c], guarded, &rays[c]);
+      double a = 0.0;
+      bool sees_p = false;
+      for (auto id : seen[c]) {
+        a += patches[id].area;
+        sees_p |= id == p;
+      }
+      score[c] = sees_p ? a : -1.0;  // a candidate that misses p (round-off) cannot win
+    });
+    result.candidates_scored += chosen.size();
+    for (auto r : rays) result.rays += r;
+    std::size_t best = 0;
+    for (std::size_t c = 1; c < chosen.size(); ++c)
+      if (score[c] > score[best]) best = c;
+    if (score[best] < 0.0) {
+      result.unreachable[p] = 1;
+      unreachable += patches[p].area;
+      open.remove(p);
+      continue;
+    }
+    Guard g;
+    g.position = chosen[best];
+    g.new_area = score[best];
+    for (auto id : seen[best]) {
+      guarded[id] = 1;
+      covered += patches[id].area;
+      if (result.unreachable[id]) {  // seen after all: it was reachable
+        result.unreachable[id] = 0;
+        unreachable -= patches[id].area;
+      }
+      open.remove(id);
+    }
+    result.guards.push_back(std::move(g));
+    if (progress) progress({result.guards.size(), covered, result.total_area - unreachable, elapsed()});
+  }
+
+  const CoverageStatus stop = result.status;
+  finish_guards(kernel, options.prune, result);
+  if (stop == CoverageStatus::Complete && result.fraction() < options.coverage_target * (1 - 1e-12)) {
+    result.status = CoverageStatus::Partial;
+  }
+  return result;
+}
+
+}  // namespace sightline

@@ -1,0 +1,62 @@
+#pragma once
+// The visibility kernel: which patches a viewpoint sees under the sensor's constraints.
+// Range and incidence are culled first (touching only patches within range through the
+// patch index), then one occlusion ray per surviving patch, cast in batches.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/patch_index.hpp"
+#include "core/patches.hpp"
+#include "core/ray_caster.hpp"
+#include "core/sensor.hpp"
+
+namespace sightline {
+
+class VisibilityKernel {
+ public:
+  // The caster, patches and constraints must outlive the kernel. Validates the constraints.
+  VisibilityKernel(const RayCaster& caster, const PatchSet& patches,
+                   const SensorConstraints& constraints);
+  ~VisibilityKernel();
+
+  // Replaces `seen` with the ids (ascending) of the patches seen from v. Patches with
+  // skip[id] != 0 are neither tested nor returned (no rays are cast for them).
+  // `rays`, if given, is increased by the number of occlusion rays cast.
+  void visible_from(const Vec3& v, std::vector<std::uint32_t>& seen,
+                    std::span<const std::uint8_t> skip = {}, std::size_t* rays = nullptr) const;
+
+  // Area of the patches seen from v that are not skipped.
+  double visible_area(const Vec3& v, std::span<const std::uint8_t> skip = {}) const;
+
+  // Every viewpoint's visible set, computed in parallel (results independent of threads).
+  std::vector<std::vector<std::uint32_t>> visible_from_each(
+      std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip = {}) const;
+
+  // Range and incidence only (no occlusion): could v see patch id if nothing were in the way?
+  bool within_constraints(std::uint32_t id, const Vec3& v) const;
+  // The full test for one patch, occlusion included.
+  bool sees(const Vec3& v, std::uint32_t id) const;
+  // The occlusion segment for patch id and viewpoint v: from just off the patch (on v's side)
+  // to v. Precondition: within_constraints(id, v).
+  Segment sight_line(std::uint32_t id, const Vec3& v) const;
+
+  const PatchSet& patches() const { return patches_; }
+  const SensorConstraints& constraints() const { return constraints_; }
+  const RayCaster& caster() const { return caster_; }
+
+ private:
+  // Appends to `out` the ids passing range and incidence (and not skipped), ascending.
+  void cull(const Vec3& v, std::span<const std::uint8_t> skip,
+            std::vector<std::uint32_t>& out) const;
+
+  const RayCaster& caster_;
+  const PatchSet& patches_;
+  SensorConstraints constraints_;
+  double cos_limit_;
+  bool range_limited_;
+  std::unique_ptr<PatchIndex> index_;  // only when the range limit prunes anything
+};
+
+}  // namespace sightline
