@@ -4,10 +4,14 @@
 
 namespace sightline {
 
-FreeSpace::FreeSpace(const RayCaster& caster, const Aabb& workspace, double clearance,
-                     bool solid_interior)
-    : caster_(caster), workspace_(workspace), clearance_(clearance),
-      solid_interior_(solid_interior) {
+FreeSpace::FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& workspace,
+                     double clearance)
+    : caster_(caster), workspace_(workspace), clearance_(clearance) {
+  closed_triangle_.resize(mesh.triangle_count());
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const std::uint32_t o = mesh.object_ids[t];
+    closed_triangle_[t] = o < mesh.object_closed.size() && mesh.object_closed[o];
+  }
   if (!std::isfinite(clearance) || clearance < 0.0) {
     throw ParameterError("--clearance", "must be a finite number >= 0");
   }
@@ -17,7 +21,6 @@ FreeSpace::FreeSpace(const RayCaster& caster, const Aabb& workspace, double clea
 }
 
 bool FreeSpace::inside_solid(const Vec3& p) const {
-  if (!solid_interior_) return false;
   // Outward-facing closed mesh: the first surface met from inside is seen from behind. Three
   // skewed directions vote, so a ray grazing an edge cannot flip the answer on its own.
   static const Vec3 dirs[3] = {Vec3(0.5773, 0.5774, 0.5775).normalized(),
@@ -26,7 +29,7 @@ bool FreeSpace::inside_solid(const Vec3& p) const {
   int inside = 0;
   for (const Vec3& d : dirs) {
     const Hit h = caster_.first_hit({p, d, 0.0, kInf});
-    if (h.hit() && h.back_face) ++inside;
+    if (h.hit() && h.back_face && closed_triangle_[h.triangle]) ++inside;
   }
   return inside >= 2;
 }

@@ -4,6 +4,9 @@
 // every closed solid and at least `clearance` from the surface. For open meshes all space off
 // the surface is free.
 #include <cstddef>
+#include <vector>
+
+#include "core/mesh.hpp"
 
 #include "core/geometry.hpp"
 #include "core/ray_caster.hpp"
@@ -12,11 +15,11 @@ namespace sightline {
 
 class FreeSpace {
  public:
-  // `solid_interior`: the mesh is closed, so space inside it is not free (tested by the facing of
-  // the first surface met along a few rays). The caster must outlive this object.
-  // Throws ParameterError("--clearance") for a negative or non-finite clearance and
-  // ParameterError("--workspace") for an empty box.
-  FreeSpace(const RayCaster& caster, const Aabb& workspace, double clearance, bool solid_interior);
+  // Space inside a closed object of `mesh` is not free: it is detected by the first surface met
+  // along a few rays being a closed object's triangle seen from behind. The caster (built on
+  // the same mesh) must outlive this object. Throws ParameterError("--clearance") for a
+  // negative or non-finite clearance and ParameterError("--workspace") for an empty box.
+  FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& workspace, double clearance);
 
   bool in_workspace(const Vec3& p) const { return workspace_.contains(p); }
   // Inside a closed solid (always false for open meshes).
@@ -39,7 +42,7 @@ class FreeSpace {
   const RayCaster& caster_;
   Aabb workspace_;
   double clearance_;
-  bool solid_interior_;
+  std::vector<std::uint8_t> closed_triangle_;  // per triangle: belongs to a closed object
 };
 
 }  // namespace sightline

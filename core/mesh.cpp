@@ -83,6 +83,11 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
   }
   if (raw.object_names.empty()) raw.object_names.push_back("mesh");
   if (raw.object_ids.empty()) raw.object_ids.assign(raw.triangles.size(), 0);
+  if (raw.object_ids.size() != raw.triangles.size()) {
+    throw GeometryError("object ids (" + std::to_string(raw.object_ids.size()) +
+                        ") do not match the triangles (" + std::to_string(raw.triangles.size()) +
+                        ")");
+  }
 
   Mesh mesh;
   mesh.object_names = std::move(raw.object_names);
@@ -142,7 +147,24 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
   for (const auto& t : mesh.triangles) {
     for (auto v : t) mesh.bbox.add(mesh.vertices[v]);
   }
-  mesh.closed = is_closed(mesh.triangles);
+  // Closedness per object: objects may touch or share welded vertices without being one solid.
+  std::vector<std::vector<Triangle>> by_object(mesh.object_names.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const std::uint32_t o = mesh.object_ids[t];
+    if (o >= by_object.size()) by_object.resize(o + 1);
+    by_object[o].push_back(mesh.triangles[t]);
+  }
+  while (mesh.object_names.size() < by_object.size()) {
+    mesh.object_names.push_back("object " + std::to_string(mesh.object_names.size()));
+  }
+  mesh.object_closed.assign(by_object.size(), 0);
+  mesh.closed = true;
+  for (std::size_t o = 0; o < by_object.size(); ++o) {
+    if (by_object[o].empty()) continue;  // an object whose triangles were all degenerate
+    mesh.object_closed[o] = is_closed(by_object[o]);
+    mesh.closed = mesh.closed && mesh.object_closed[o];
+  }
+  // Whole-mesh flip only: flipping objects one by one would turn cavity walls inside out.
   if (mesh.closed && options.orient_closed_outwards && signed_volume(mesh) < 0.0) {
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
     for (auto& n : mesh.normals) n = -n;

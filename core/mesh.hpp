@@ -22,8 +22,10 @@ struct Mesh {
   std::vector<std::string> object_names;   // indexed by object id
   Aabb bbox;
   double surface_area = 0.0;
-  // Every edge is shared by exactly two triangles with opposite orientations.
+  // Every edge is shared by exactly two triangles with opposite orientations, within every
+  // object (so each object bounds a solid).
   bool closed = false;
+  std::vector<std::uint8_t> object_closed;  // per object: that object alone is closed
   // A closed mesh whose triangles faced inwards was flipped to face outwards.
   bool orientation_flipped = false;
   std::size_t degenerate_dropped = 0;  // zero-area or repeated-vertex triangles removed

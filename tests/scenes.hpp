@@ -20,6 +20,8 @@ inline RawMesh box_raw(const Vec3& lo, const Vec3& hi, std::uint32_t object = 0)
 
 // Appends `b` to `a` (object ids of b shifted past a's objects).
 inline void append(RawMesh& a, const RawMesh& b) {
+  if (a.object_ids.empty()) a.object_ids.assign(a.triangles.size(), 0);
+  if (a.object_names.empty()) a.object_names.push_back("mesh");
   const auto base = static_cast<std::uint32_t>(a.vertices.size());
   const auto obj_base = static_cast<std::uint32_t>(a.object_names.size());
   a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());

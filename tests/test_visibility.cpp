@@ -211,7 +211,7 @@ TEST_CASE("view region samples satisfy range and incidence and fill the volume",
 TEST_CASE("free space excludes solids, clearance and the outside of the workspace", "[free]") {
   const Mesh cube = build_mesh(test::box_raw({-1, -1, -1}, {1, 1, 1}));
   RayCaster rc(cube);
-  FreeSpace fs(rc, cube.bbox.grown(3.0), 0.5, cube.closed);
+  FreeSpace fs(rc, cube, cube.bbox.grown(3.0), 0.5);
   CHECK_FALSE(fs.is_free({0, 0, 0}));        // inside the solid
   CHECK_FALSE(fs.is_free({0, 0, 1.3}));      // closer than the clearance
   CHECK(fs.is_free({0, 0, 1.6}));
@@ -221,5 +221,5 @@ TEST_CASE("free space excludes solids, clearance and the outside of the workspac
   CHECK_FALSE(fs.segment_free({-2, 0, 0}, {2, 0, 0}));      // crosses the cube
   // Passing the edge diagonally: distance to the edge (1,1,z) is |(x,y) - (1,1)|.
   CHECK(fs.segment_free({3, -0.5, 0}, {-0.5, 3, 0}) == (std::sqrt(2.0) * 1.25 - std::sqrt(2.0) >= 0.5));
-  CHECK_THROWS_AS(FreeSpace(rc, cube.bbox, -1.0, true), ParameterError);
+  CHECK_THROWS_AS(FreeSpace(rc, cube, cube.bbox, -1.0), ParameterError);
 }

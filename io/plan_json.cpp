@@ -1,0 +1,87 @@
+#include "io/plan_json.hpp"
+
+#include <cstdio>
+
+#include "sightline_version.hpp"
+
+namespace sightline::io {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const PlanOptions& options,
+                            const PlanSource& source) {
+  const GuardResult& g = plan.guards;
+  json j;
+  j["schema"] = "sightline.plan/1";
+  j["version"] = SIGHTLINE_VERSION;
+  j["input"] = {{"mesh", source.mesh_path},
+                {"scale", source.scale},
+                {"triangles", mesh.triangle_count()},
+                {"surface_area", mesh.surface_area},
+                {"closed", mesh.closed}};
+  j["constraints"] = {{"max_range", finite_or_null(options.sensor.max_range)},
+                      {"min_range", options.sensor.min_range},
+                      {"max_incidence_deg", options.sensor.max_incidence_deg},
+                      {"two_sided", options.sensor.two_sided},
+                      {"clearance", options.clearance}};
+  j["workspace"] = {{"min", vec(plan.workspace.min)}, {"max", vec(plan.workspace.max)},
+                    {"margin", options.workspace ? json(nullptr) : json(plan.margin)}};
+  j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};
+  j["method"] = options.method == GuardMethod::Greedy ? "greedy" : "randomized";
+  json guards = json::array();
+  for (std::size_t i = 0; i < g.guards.size(); ++i) {
+    guards.push_back({{"id", i},
+                      {"position", vec(g.guards[i].position)},
+                      {"new_area", g.guards[i].new_area},
+                      {"seen_area", g.guards[i].seen_area}});
+  }
+  j["guards"] = std::move(guards);
+  std::size_t unreachable_patches = 0;
+  for (auto u : g.unreachable) unreachable_patches += u;
+  j["coverage"] = {{"target", options.guards.coverage_target},
+                   {"fraction", g.fraction()},
+                   {"covered_area", g.covered_area},
+                   {"total_area", g.total_area},
+                   {"unreachable_area", g.unreachable_area},
+                   {"fraction_of_reachable", g.fraction_of_reachable()},
+                   {"unreachable_patches", unreachable_patches}};
+  j["status"] = to_string(g.status);
+  j["tour"] = json::array();
+  j["path"] = json::array();
+  j["path_length"] = 0.0;
+  j["seed"] = options.guards.seed;
+  j["guard_stats"] = {{"rounds", g.rounds},
+                      {"candidates_scored", g.candidates_scored},
+                      {"draws", g.draws},
+                      {"rays", g.rays},
+                      {"pruned", g.pruned}};
+  j["timings_ms"] = {{"load", source.load_ms},
+                     {"bvh", plan.timings.bvh_ms},
+                     {"patches", plan.timings.patches_ms},
+                     {"guards", plan.timings.guards_ms},
+                     {"total", source.load_ms + plan.timings.total_ms}};
+  return j;
+}
+
+std::string guards_to_csv(const Plan& plan) {
+  std::string out = "id,x,y,z,new_area,seen_area\n";
+  char line[256];
+  for (std::size_t i = 0; i < plan.guards.guards.size(); ++i) {
+    const Guard& g = plan.guards.guards[i];
+    std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, g.position.x(),
+                  g.position.y(), g.position.z(), g.new_area, g.seen_area);
+    out += line;
+  }
+  return out;
+}
+
+std::string json_text(const nlohmann::ordered_json& j) { return j.dump(2) + "\n"; }
+
+}  // namespace sightline::io
