@@ -1,0 +1,173 @@
+#include "io/format_precheck.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace sightline::io {
+namespace {
+
+// Headers are small; 64 KiB covers any sane OFF or PLY header (long PLY comments included).
+constexpr std::size_t kHeaderBytes = 64 * 1024;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// Parses a non-negative decimal count; false if `tok` is not one. Saturates instead of wrapping.
+bool parse_count(const std::string& tok, double& out) {
+  if (tok.empty()) return false;
+  double v = 0.0;
+  for (char c : tok) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10.0 + (c - '0');
+  }
+  out = v;
+  return true;
+}
+
+[[noreturn]] void implausible(const std::filesystem::path& path, const std::string& what,
+                              double needed, std::uintmax_t size) {
+  std::ostringstream msg;
+  msg.precision(15);
+  msg << "the header declares " << what << ", which needs at least " << needed
+      << " bytes, but the file has only " << size << " (corrupt header?)";
+  throw InputError(path.string(), msg.str());
+}
+
+// OFF: [ST][C][N][4][n]OFF [dim] nVertices nFaces nEdges, '#' comments allowed before.
+void check_off(const std::filesystem::path& path, const std::string& head, std::uintmax_t size) {
+  std::vector<std::string> tokens;
+  std::istringstream in(head);
+  std::string line;
+  while (tokens.size() < 6 && std::getline(in, line)) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    std::string w;
+    while (tokens.size() < 6 && words >> w) tokens.push_back(w);
+  }
+  std::size_t i = 0;
+  if (i < tokens.size() && tokens[i].size() >= 3 &&
+      tokens[i].compare(tokens[i].size() - 3, 3, "OFF") == 0) {
+    const bool has_dimension = tokens[i].find('n') != std::string::npos;
+    ++i;
+    if (has_dimension) ++i;
+  }
+  double vertices = 0.0, faces = 0.0;
+  if (i + 1 >= tokens.size() || !parse_count(tokens[i], vertices) ||
+      !parse_count(tokens[i + 1], faces)) {
+    return;  // not a header we understand; assimp will say what is wrong
+  }
+  if (vertices + faces > static_cast<double>(size)) {
+    std::ostringstream what;
+    what.precision(15);
+    what << vertices << " vertices and " << faces << " faces";
+    implausible(path, what.str(), vertices + faces, size);
+  }
+}
+
+std::size_t ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+      t == "float32")
+    return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 1;  // unknown type: assume the least, so the check never refuses a valid file
+}
+
+// PLY: every element needs, per instance, one byte per property (ASCII: one character) or its
+// binary size (a list at least its count field).
+void check_ply(const std::filesystem::path& path, const std::string& head, std::uintmax_t size) {
+  std::istringstream in(head);
+  std::string line;
+  bool binary = false;
+  struct Element {
+    std::string name;
+    double count = 0.0;
+    double min_bytes = 0.0;  // per instance
+  };
+  std::vector<Element> elements;
+  bool ended = false;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "format") {
+      std::string fmt;
+      words >> fmt;
+      binary = fmt.rfind("binary", 0) == 0;
+    } else if (key == "element") {
+      Element e;
+      std::string count;
+      words >> e.name >> count;
+      if (!parse_count(count, e.count)) return;
+      elements.push_back(e);
+    } else if (key == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      if (type == "list") words >> type;  // the count type is the minimum a list occupies
+      elements.back().min_bytes += binary ? static_cast<double>(ply_type_size(type)) : 1.0;
+    } else if (key == "end_header") {
+      ended = true;
+      break;
+    }
+  }
+  if (!ended) return;
+  double needed = 0.0;
+  std::ostringstream what;
+  what.precision(15);
+  for (const auto& e : elements) {
+    needed += e.count * e.min_bytes;
+    if (e.count > 0) what << (what.tellp() > 0 ? ", " : "") << e.count << " " << e.name;
+  }
+  if (needed > static_cast<double>(size)) implausible(path, what.str(), needed, size);
+}
+
+// OBJ: one pass over the lines, looking only at `f` statements. Continuation lines ('\\' at the
+// end) are rare in faces and would only hide an empty face, never invent one.
+void check_obj(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    std::size_t i = line.find_first_not_of(" \t");
+    if (i == std::string::npos || line[i] != 'f') continue;
+    ++i;
+    if (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') continue;
+    const auto rest = line.find_first_not_of(" \t\r", i);
+    if (rest == std::string::npos || line[rest] == '#') {
+      throw InputError(path.string(),
+                       "line " + std::to_string(number) + ": face statement with no vertices");
+    }
+  }
+}
+
+}  // namespace
+
+void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return;
+  std::string head(kHeaderBytes, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.gcount()));
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".obj") {
+    check_obj(path);
+  } else if (ext == ".off") {
+    check_off(path, head, file_size);
+  } else if (head.rfind("ply", 0) == 0) {
+    check_ply(path, head, file_size);
+  }
+}
+
+}  // namespace sightline::io

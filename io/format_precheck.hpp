@@ -1,0 +1,20 @@
+#pragma once
+// Cheap structural checks run before assimp sees a file, for corruptions assimp would either
+// choke on or silently paper over.
+// 1. Element counts declared in OFF and PLY headers. Some assimp loaders allocate whatever a header declares (OFF: `3535352353 6 0` makes
+// it zero-fill tens of gigabytes until the machine runs out of memory), so a corrupt header must
+// be refused while it is still cheap: every declared element needs at least one byte of file.
+// 2. OBJ face statements without any vertex, which assimp skips with only a log message; they
+// mean a truncated or corrupt file, so we refuse it rather than plan on a partial surface.
+#include <cstdint>
+#include <filesystem>
+
+namespace sightline::io {
+
+// Throws InputError(file, reason) when an OFF or PLY header declares more vertices, faces or
+// other elements than `file_size` bytes can hold, or an OBJ has an empty `f` statement (the
+// reason gives its line number). Other formats, and headers it cannot parse, pass unchanged
+// (assimp reports those itself).
+void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size);
+
+}  // namespace sightline::io

@@ -1,0 +1,270 @@
+#include "io/mesh_loader.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <new>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/error.hpp"
+#include "io/assimp_log_capture.hpp"
+#include "io/format_precheck.hpp"
+
+namespace sightline::io {
+namespace fs = std::filesystem;
+
+double units_to_metres(std::string_view unit) {
+  if (unit == "mm") return 0.001;
+  if (unit == "cm") return 0.01;
+  if (unit == "m") return 1.0;
+  if (unit == "in") return 0.0254;
+  if (unit == "ft") return 0.3048;
+  throw ParameterError("--units",
+                       "unknown unit '" + std::string(unit) + "' (expected mm, cm, m, in or ft)");
+}
+
+namespace {
+
+// One mesh placed in the world by one node.
+struct Instance {
+  const aiNode* node;
+  Eigen::Matrix4d world;
+};
+
+Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
+  Eigen::Matrix4d e;
+  e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
+      m.d4;
+  return e;
+}
+
+// Filesystem checks first, so the common mistakes get a precise message instead of whatever
+// assimp would say about them.
+void check_file(const fs::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    throw InputError(file, "cannot access the file: " + ec.message());
+  }
+  if (!fs::exists(st)) throw InputError(file, "no such file");
+  if (fs::is_directory(st)) throw InputError(file, "is a directory, not a mesh file");
+  if (!fs::is_regular_file(st)) throw InputError(file, "is not a regular file");
+  if (::access(path.c_str(), R_OK) != 0) {
+    throw InputError(file, "cannot be read (permission denied)");
+  }
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) throw InputError(file, "cannot be opened for reading");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size == 0) throw InputError(file, "the file is empty");
+  if (!ec) precheck_format(path, size);
+}
+
+// Walks the node hierarchy depth-first, composing transforms. Iterative with a visited set, so
+// a corrupt scene with a very deep or cyclic hierarchy cannot overflow the stack or loop.
+std::vector<Instance> collect_instances(const aiScene& scene) {
+  std::vector<Instance> out;
+  if (scene.mRootNode == nullptr) return out;
+  std::vector<Instance> stack{{scene.mRootNode, to_eigen(scene.mRootNode->mTransformation)}};
+  std::unordered_set<const aiNode*> seen;
+  while (!stack.empty()) {
+    Instance cur = stack.back();
+    stack.pop_back();
+    if (!seen.insert(cur.node).second) continue;
+    if (cur.node->mNumMeshes > 0) out.push_back(cur);
+    // Children pushed in reverse so they are visited in file order.
+    for (unsigned i = cur.node->mNumChildren; i-- > 0;) {
+      const aiNode* child = cur.node->mChildren[i];
+      if (child != nullptr) stack.push_back({child, cur.world * to_eigen(child->mTransformation)});
+    }
+  }
+  return out;
+}
+
+struct Counts {
+  std::size_t triangles = 0;
+  std::size_t vertices = 0;
+  std::size_t points_lines = 0;
+};
+
+// Triangle and vertex totals over all instances, computed before anything big is allocated.
+Counts count(const aiScene& scene, const std::vector<Instance>& instances) {
+  Counts c;
+  for (const auto& inst : instances) {
+    for (unsigned k = 0; k < inst.node->mNumMeshes; ++k) {
+      const unsigned mi = inst.node->mMeshes[k];
+      if (mi >= scene.mNumMeshes || scene.mMeshes[mi] == nullptr) continue;
+      const aiMesh& m = *scene.mMeshes[mi];
+      std::size_t tris = 0;
+      for (unsigned f = 0; f < m.mNumFaces; ++f) {
+        if (m.mFaces[f].mNumIndices == 3) {
+          ++tris;
+        } else if (m.mFaces[f].mNumIndices < 3) {
+          ++c.points_lines;
+        }
+      }
+      c.triangles += tris;
+      if (tris > 0) c.vertices += m.mNumVertices;
+    }
+  }
+  return c;
+}
+
+std::string object_name(const aiNode& node, const aiScene& scene,
+                        std::unordered_map<std::string, int>& used) {
+  std::string name = node.mName.C_Str();
+  if (name.empty() && node.mNumMeshes > 0 && node.mMeshes[0] < scene.mNumMeshes) {
+    name = scene.mMeshes[node.mMeshes[0]]->mName.C_Str();
+  }
+  if (name.empty()) name = "object";
+  // Instances usually share a name; suffix repeats so each object stays identifiable.
+  const int n = ++used[name];
+  return n == 1 ? name : name + "#" + std::to_string(n);
+}
+
+RawMesh flatten(const aiScene& scene, const std::vector<Instance>& instances, const Counts& c,
+                double scale, const std::string& file) {
+  RawMesh raw;
+  raw.vertices.reserve(c.vertices);
+  raw.triangles.reserve(c.triangles);
+  raw.object_ids.reserve(c.triangles);
+  std::unordered_map<std::string, int> used_names;
+  std::size_t source_triangle = 0;  // index in the order the user would count them
+  for (const auto& inst : instances) {
+    const auto object = static_cast<std::uint32_t>(raw.object_names.size());
+    bool has_triangles = false;
+    const Eigen::Matrix4d world = inst.world;
+    for (unsigned k = 0; k < inst.node->mNumMeshes; ++k) {
+      const unsigned mi = inst.node->mMeshes[k];
+      if (mi >= scene.mNumMeshes || scene.mMeshes[mi] == nullptr) continue;
+      const aiMesh& m = *scene.mMeshes[mi];
+      if (m.mVertices == nullptr) continue;
+      const std::size_t base = raw.vertices.size();
+      bool mesh_used = false;
+      for (unsigned f = 0; f < m.mNumFaces; ++f) {
+        const aiFace& face = m.mFaces[f];
+        if (face.mNumIndices != 3) continue;
+        if (!mesh_used) {
+          // Copy this instance's vertices once, on its first triangle.
+          for (unsigned v = 0; v < m.mNumVertices; ++v) {
+            const aiVector3D& p = m.mVertices[v];
+            const Eigen::Vector4d w = world * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
+            // Projective rows are not expected; divide only when they are there.
+            const double h = w.w() == 1.0 || w.w() == 0.0 ? 1.0 : w.w();
+            raw.vertices.push_back(Vec3(w.x(), w.y(), w.z()) * (scale / h));
+          }
+          mesh_used = true;
+        }
+        Triangle t;
+        for (int j = 0; j < 3; ++j) {
+          if (face.mIndices[j] >= m.mNumVertices) {
+            throw InputError(file, "triangle " + std::to_string(source_triangle) +
+                                       " refers to vertex " + std::to_string(face.mIndices[j]) +
+                                       " but its mesh has only " +
+                                       std::to_string(m.mNumVertices));
+          }
+          t[j] = static_cast<std::uint32_t>(base + face.mIndices[j]);
+        }
+        raw.triangles.push_back(t);
+        raw.object_ids.push_back(object);
+        has_triangles = true;
+        ++source_triangle;
+      }
+    }
+    if (has_triangles) raw.object_names.push_back(object_name(*inst.node, scene, used_names));
+  }
+  return raw;
+}
+
+// Assimp's logger is global; one import at a time keeps the captured messages per load.
+std::mutex& import_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
+  if (!std::isfinite(options.scale) || !(options.scale > 0.0)) {
+    throw ParameterError("--scale", "must be a finite number > 0, got " +
+                                        std::to_string(options.scale));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::string file = path.string();
+  check_file(path);
+
+  LoadedMesh out;
+  RawMesh raw;
+  {
+    std::lock_guard lock(import_mutex());
+    AssimpLogCapture log;
+    Assimp::Importer importer;
+    // Bone-visualisation meshes that some formats (BVH, MD5, SMD) invent are not real surface.
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    // Without PreTransformVertices: we flatten the hierarchy ourselves to keep instances apart.
+    const unsigned flags =
+        aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+    const aiScene* scene = nullptr;
+    try {
+      scene = importer.ReadFile(file, flags);
+    } catch (const std::bad_alloc&) {
+      throw InputError(file, "out of memory while reading (is the file corrupt?)");
+    } catch (const std::exception& e) {
+      throw InputError(file, std::string("cannot be read: ") + e.what());
+    }
+    if (scene == nullptr) {
+      std::string why = importer.GetErrorString();
+      // Assimp catches allocation failures itself and reports only the exception's name.
+      if (why == "std::bad_alloc") why = "out of memory while reading (corrupt element counts?)";
+      throw InputError(file, why.empty() ? "the format is not recognised or the file is malformed"
+                                         : why);
+    }
+    const std::vector<Instance> instances = collect_instances(*scene);
+    const Counts counts = count(*scene, instances);
+    if (counts.triangles == 0) {
+      throw InputError(file, counts.points_lines > 0
+                                 ? "no triangles (only " + std::to_string(counts.points_lines) +
+                                       " points or lines)"
+                                 : "no triangles");
+    }
+    if (counts.triangles > options.max_triangles) {
+      throw InputError(file, "the model has " + std::to_string(counts.triangles) +
+                                 " triangles, more than the allowed " +
+                                 std::to_string(options.max_triangles) +
+                                 "; raise the limit with --max-triangles to load it");
+    }
+    if (counts.vertices >= std::numeric_limits<std::uint32_t>::max()) {
+      throw InputError(file, "too many vertices (" + std::to_string(counts.vertices) +
+                                 ") for 32-bit indices");
+    }
+    raw = flatten(*scene, instances, counts, options.scale, file);
+    out.points_lines_dropped = counts.points_lines;
+    out.warnings = log.messages();
+  }
+  if (out.points_lines_dropped > 0) {
+    out.warnings.push_back("dropped " + std::to_string(out.points_lines_dropped) +
+                           " point and line primitives; only triangles are inspected");
+  }
+  MeshBuildOptions build;
+  build.max_triangles = options.max_triangles;
+  try {
+    out.mesh = build_mesh(std::move(raw), build);
+  } catch (const GeometryError& e) {
+    throw InputError(file, e.what());  // what() keeps "(triangle N)"
+  }
+  out.load_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace sightline::io
