@@ -15,5 +15,6 @@ constexpr int kExitUsage = 2;
 using CommandRunner = std::function<int()>;
 
 // (commands are declared here, one line each)
+void register_info(CLI::App& app, CommandRunner& runner);  // tools/cmd_info.cpp
 
 }  // namespace sightline::cli

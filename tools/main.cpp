@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("sightline ") + SIGHTLINE_VERSION_STRING);
   CommandRunner runner;
+  register_info(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
