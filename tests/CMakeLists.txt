@@ -3,7 +3,7 @@ include(Catch)
 file(GLOB SIGHTLINE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sightline_tests ${SIGHTLINE_TEST_SOURCES})
 target_link_libraries(sightline_tests PRIVATE sightline_core sightline_io sightline_render
-  Catch2::Catch2 nlohmann_json::nlohmann_json)
+  Catch2::Catch2 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 target_compile_definitions(sightline_tests PRIVATE
   SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SIGHTLINE_CLI="$<TARGET_FILE:sightline>")
