@@ -5,11 +5,13 @@
 #include <xmmintrin.h>
 
 #include <algorithm>
+#include <chrono>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace sightline {
 namespace {
@@ -137,7 +139,6 @@ RayCaster::RayCaster(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
 RayCaster::~RayCaster() = default;
 
 std::size_t RayCaster::triangle_count() const { return impl_->triangles; }
-void* RayCaster::native_scene() const { return impl_->scene; }
 
 namespace {
 
@@ -337,6 +338,61 @@ double RayCaster::distance_to_surface(const Vec3& p, double max_distance) const 
   rtcInitPointQueryContext(&ctx);
   rtcPointQuery(impl_->scene, &query, &ctx, nearest_callback, &q);
   return q.best <= max_distance ? q.best : kInf;
+}
+
+}  // namespace sightline
+
+namespace sightline {
+
+double RayCaster::time_bare_occlusion(std::span<const Segment> segments, OcclusionBatchMode mode,
+                                      std::span<std::uint8_t> blocked) const {
+  const std::size_t n = segments.size();
+  constexpr std::size_t kChunk = 4096;  // rays per parallel task
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<RTCRay> rays;
+  std::vector<RTCRay16> packets;
+  if (mode == OcclusionBatchMode::Packet16) {
+    packets.resize((n + 15) / 16);
+    for (std::size_t i = 0; i < packets.size() * 16; ++i) {
+      RTCRay r;
+      fill_segment_ray(r, segments[std::min(i, n - 1)].from, segments[std::min(i, n - 1)].to,
+                       offset_);
+      RTCRay16& p = packets[i / 16];
+      const std::size_t l = i % 16;
+      p.org_x[l] = r.org_x, p.org_y[l] = r.org_y, p.org_z[l] = r.org_z, p.tnear[l] = r.tnear;
+      p.dir_x[l] = r.dir_x, p.dir_y[l] = r.dir_y, p.dir_z[l] = r.dir_z, p.time[l] = 0.0f;
+      p.tfar[l] = r.tfar, p.mask[l] = r.mask, p.id[l] = 0, p.flags[l] = 0;
+    }
+  } else {
+    rays.resize(n);
+    for (std::size_t i = 0; i < n; ++i) fill_segment_ray(rays[i], segments[i].from, segments[i].to, offset_);
+  }
+  RTCScene scene = impl_->scene;
+  const auto start = std::chrono::steady_clock::now();
+  parallel_for(chunks, [&](std::size_t c) {
+    prepare_thread();
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+    if (mode == OcclusionBatchMode::Single) {
+      for (std::size_t i = b; i < e; ++i) rtcOccluded1(scene, &ctx, &rays[i]);
+    } else if (mode == OcclusionBatchMode::Stream) {
+      rtcOccluded1M(scene, &ctx, rays.data() + b, static_cast<unsigned>(e - b), sizeof(RTCRay));
+    } else {
+      alignas(64) int valid[16];
+      for (std::size_t p = b / 16; p < (e + 15) / 16; ++p) {
+        for (std::size_t l = 0; l < 16; ++l) valid[l] = p * 16 + l < n ? -1 : 0;
+        rtcOccluded16(valid, scene, &ctx, &packets[p]);
+      }
+    }
+  });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::size_t i = 0; i < n; ++i) {
+    blocked[i] = mode == OcclusionBatchMode::Packet16 ? packets[i / 16].tfar[i % 16] < 0.0f
+                                                      : rays[i].tfar < 0.0f;
+  }
+  return seconds;
 }
 
 }  // namespace sightline

@@ -71,8 +71,11 @@ class RayCaster {
   // Every query calls it (once per thread); exposed for benchmarks that call Embree directly.
   static void prepare_thread();
 
-  // Opaque access for the raw-Embree benchmark (tools/): the RTCScene handle as void*.
-  void* native_scene() const;
+  // Baseline for benchmarks: the same segments through bare Embree calls in `mode`, in
+  // parallel chunks, with rays converted to Embree's layout before the clock starts. Returns
+  // the seconds spent in Embree; blocked[i] receives the answers (to check against ours).
+  double time_bare_occlusion(std::span<const Segment> segments, OcclusionBatchMode mode,
+                             std::span<std::uint8_t> blocked) const;
   // Recentring offset: Embree coordinates are (p - origin_offset()).
   const Vec3& origin_offset() const { return offset_; }
 

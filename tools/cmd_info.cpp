@@ -1,5 +1,6 @@
 // `sightline info MESH`: loads a mesh and reports what the planner will see (sizes, area, box,
 // closedness, what cleaning changed, how long loading took).
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -7,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "core/ray_caster.hpp"
 #include "io/mesh_loader.hpp"
 #include "tools/commands.hpp"
 
@@ -32,8 +34,10 @@ int run_info(const InfoOptions& opt) {
   for (const auto& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
   const Mesh& m = loaded.mesh;
 
-  // TODO(lead): time RayCaster construction (core/ray_caster.hpp) and report it here.
-  const std::optional<double> bvh_ms;
+  const auto bvh_start = std::chrono::steady_clock::now();
+  { const RayCaster caster(m); }
+  const std::optional<double> bvh_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - bvh_start).count();
 
   if (opt.json) {
     nlohmann::json j;
