@@ -1,0 +1,159 @@
+#include "core/tour_bound.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace sightline {
+
+namespace {
+
+class OneTree {
+ public:
+  OneTree(const DistanceMatrix& d, bool closed, std::size_t start)
+      : d_(d), n_(d.size()), closed_(closed), start_(start), key_(n_), parent_(n_), rest_(n_) {}
+
+  // Cheapest (constrained) 1-tree under penalties pi, minus 2*sum(pi); fills degree.
+  double evaluate(const std::vector<double>& pi, std::vector<int>& degree) {
+    std::fill(degree.begin(), degree.end(), 0);
+    // Prim on the real nodes (all of them for an open path, all but node 0 for a closed tour),
+    // keeping the not-yet-attached nodes in a compact list so each step scans only those.
+    const std::size_t first = closed_ ? 1 : 0;
+    std::size_t remaining = 0;
+    for (std::size_t v = first; v < n_; ++v) {
+      rest_[remaining++] = v;
+      key_[v] = std::numeric_limits<double>::infinity();
+    }
+    double tree = 0.0;
+    std::size_t u = rest_[0];
+    rest_[0] = rest_[--remaining];
+    while (remaining > 0) {
+      const double* du = d_.row(u);
+      const double pu = pi[u];
+      std::size_t best = 0;
+      double best_key = std::numeric_limits<double>::infinity();
+      for (std::size_t q = 0; q < remaining; ++q) {
+        const std::size_t v = rest_[q];
+        const double c = du[v] + pu + pi[v];
+        if (c < key_[v]) {
+          key_[v] = c;
+          parent_[v] = u;
+        }
+        if (key_[v] < best_key) {
+          best_key = key_[v];
+          best = q;
+        }
+      }
+      u = rest_[best];
+      rest_[best] = rest_[--remaining];
+      tree += best_key;
+      ++degree[u];
+      ++degree[parent_[u]];
+    }
+    double extra = 0.0;
+    if (closed_) {
+      // The two cheapest edges at the special node 0.
+      double c1 = std::numeric_limits<double>::infinity(), c2 = c1;
+      std::size_t v1 = 1, v2 = 1;
+      for (std::size_t v = 1; v < n_; ++v) {
+        const double c = d_.d(0, v) + pi[0] + pi[v];
+        if (c < c1) {
+          c2 = c1;
+          v2 = v1;
+          c1 = c;
+          v1 = v;
+        } else if (c < c2) {
+          c2 = c;
+          v2 = v;
+        }
+      }
+      extra = c1 + c2;
+      degree[0] += 2;
+      ++degree[v1];
+      ++degree[v2];
+    } else {
+      // Dummy edges: the frozen one to the start, and the cheapest to any other node.
+      std::size_t v_min = start_ == 0 ? 1 : 0;
+      for (std::size_t v = 0; v < n_; ++v) {
+        if (v != start_ && pi[v] < pi[v_min]) v_min = v;
+      }
+      extra = pi[start_] + pi[v_min];
+      ++degree[start_];
+      ++degree[v_min];
+    }
+    double sum_pi = 0.0;
+    for (const double p : pi) sum_pi += p;
+    return tree + extra - 2.0 * sum_pi;
+  }
+
+ private:
+  const DistanceMatrix& d_;
+  std::size_t n_;
+  bool closed_;
+  std::size_t start_;
+  std::vector<double> key_;
+  std::vector<std::size_t> parent_;
+  std::vector<std::size_t> rest_;
+};
+
+}  // namespace
+
+double held_karp_bound(const DistanceMatrix& d, const BoundOptions& options) {
+  const std::size_t n = d.size();
+  if (!options.closed && n > 0 && options.start >= n) {
+    throw ParameterError("start", "node " + std::to_string(options.start) +
+                                      " out of range for " + std::to_string(n) + " nodes");
+  }
+  if (n <= 1) return 0.0;
+  if (options.closed && n == 2) return 2.0 * d.d(0, 1);
+  if (options.closed && n == 3) return d.d(0, 1) + d.d(1, 2) + d.d(2, 0);
+  if (!options.closed && n == 2) return d.d(0, 1);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  OneTree one_tree(d, options.closed, options.start);
+  std::vector<double> pi(n, 0.0);
+  std::vector<int> degree(n, 0);
+  std::vector<double> direction(n, 0.0);
+  double best = -std::numeric_limits<double>::infinity();
+  // Step size lambda * (UB - w) / |g|^2, lambda halved whenever the bound has not improved for
+  // `period` iterations: the classic schedule, which converges without tuning to the instance.
+  double lambda = 2.0;
+  const std::size_t period = std::clamp<std::size_t>(n / 4, 10, 100);
+  std::size_t stall = 0;
+  for (std::size_t it = 0; it < options.max_iterations; ++it) {
+    const double w = one_tree.evaluate(pi, degree);
+    if (w > best) {
+      if (w > best + 1e-9 * std::abs(w)) stall = 0;
+      best = w;
+    } else if (++stall >= period) {
+      lambda *= 0.5;
+      stall = 0;
+    }
+    double norm = 0.0;
+    for (std::size_t v = 0; v < n; ++v) {
+      // Blend in the previous direction to damp zig-zagging between iterates.
+      const double g = static_cast<double>(degree[v] - 2);
+      direction[v] = 0.7 * g + 0.3 * direction[v];
+      norm += direction[v] * direction[v];
+    }
+    if (norm == 0.0) break;  // all degrees 2: the 1-tree is an optimal tour
+    // Without an upper bound, aim a little above the current bound.
+    const double target =
+        std::isfinite(options.upper_bound) ? options.upper_bound : std::abs(w) * 1.05 + 1e-12;
+    const double gap = target - w;
+    if (gap <= 0.0 || lambda < 1e-5) break;
+    const double t = lambda * gap / norm;
+    for (std::size_t v = 0; v < n; ++v) pi[v] += t * direction[v];
+    if (std::isfinite(options.time_limit_s)) {
+      const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+      if (dt.count() > options.time_limit_s) break;
+    }
+  }
+  return best;
+}
+
+}  // namespace sightline
