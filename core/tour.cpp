@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/tour_bound.hpp"
 #include "core/tour_construction.hpp"
 #include "core/tour_improvement.hpp"
@@ -42,11 +43,32 @@ TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
     return result;
   }
 
-  ImprovementOptions improve;
-  improve.seed = options.seed;
-  // Half the budget for perturbation, the rest (whatever is left) for the bound.
-  improve.time_limit_s = options.time_limit_s * 0.5;
-  std::vector<std::size_t> improved = improve_tour(d, result.order, options.closed, improve);
+  // First descent alone: its length is a good enough upper bound for the bound's step sizes,
+  // so the perturbation rounds and the bound can then run side by side (two independent tasks,
+  // same results for any thread count).
+  ImprovementOptions descent;
+  descent.kicks = 0;
+  const std::vector<std::size_t> local = improve_tour(d, result.order, options.closed, descent);
+  const double local_length = tour_length(d, local, options.closed);
+
+  const double remaining = std::max(0.0, options.time_limit_s - elapsed());
+  std::vector<std::size_t> improved;
+  double bound = 0.0;
+  parallel_for(2, [&](std::size_t task) {
+    if (task == 0) {
+      ImprovementOptions improve;
+      improve.seed = options.seed;
+      improve.time_limit_s = remaining;
+      improved = improve_tour(d, local, options.closed, improve);
+    } else {
+      BoundOptions b;
+      b.closed = options.closed;
+      b.start = options.start;
+      b.upper_bound = std::min(local_length, result.mst_preorder_length);
+      b.time_limit_s = remaining;
+      bound = held_karp_bound(d, b);
+    }
+  });
   const double improved_length = tour_length(d, improved, options.closed);
   if (improved_length <= result.mst_preorder_length) {
     result.order = std::move(improved);
@@ -54,14 +76,8 @@ TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
   } else {
     result.improved_length = result.mst_preorder_length;  // rounding guard; not expected
   }
-
-  BoundOptions bound;
-  bound.closed = options.closed;
-  bound.start = options.start;
-  bound.upper_bound = result.improved_length;
-  bound.time_limit_s = std::max(0.0, options.time_limit_s - elapsed());
   // The bound may equal the optimum, and then rounding could put it a hair above our tour.
-  result.lower_bound = std::min(held_karp_bound(d, bound), result.improved_length);
+  result.lower_bound = std::min(bound, result.improved_length);
   return result;
 }
 

@@ -15,41 +15,43 @@ namespace {
 class OneTree {
  public:
   OneTree(const DistanceMatrix& d, bool closed, std::size_t start)
-      : d_(d), n_(d.size()), closed_(closed), start_(start), key_(n_), parent_(n_), rest_(n_) {}
+      : d_(d), n_(d.size()), closed_(closed), start_(start), key_(n_), parent_(n_, 0), free_pi_(n_) {}
 
   // Cheapest (constrained) 1-tree under penalties pi, minus 2*sum(pi); fills degree.
   double evaluate(const std::vector<double>& pi, std::vector<int>& degree) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
     std::fill(degree.begin(), degree.end(), 0);
-    // Prim on the real nodes (all of them for an open path, all but node 0 for a closed tour),
-    // keeping the not-yet-attached nodes in a compact list so each step scans only those.
-    const std::size_t first = closed_ ? 1 : 0;
-    std::size_t remaining = 0;
-    for (std::size_t v = first; v < n_; ++v) {
-      rest_[remaining++] = v;
-      key_[v] = std::numeric_limits<double>::infinity();
-    }
+    // Prim on the real nodes (all of them for an open path, all but node 0 for a closed tour).
+    // Attached nodes get an infinite penalty and key, so both inner loops run branch-free over
+    // contiguous arrays (this is the hot loop of the whole tour step).
+    std::copy(pi.begin(), pi.end(), free_pi_.begin());
+    std::fill(key_.begin(), key_.end(), inf);
+    std::size_t u = closed_ ? 1 : 0;
+    if (closed_) free_pi_[0] = inf;
+    free_pi_[u] = inf;
+    const std::size_t tree_nodes = closed_ ? n_ - 1 : n_;
     double tree = 0.0;
-    std::size_t u = rest_[0];
-    rest_[0] = rest_[--remaining];
-    while (remaining > 0) {
+    for (std::size_t added = 1; added < tree_nodes; ++added) {
       const double* du = d_.row(u);
       const double pu = pi[u];
+      double* key = key_.data();
+      std::size_t* parent = parent_.data();
+      const double* fp = free_pi_.data();
       std::size_t best = 0;
-      double best_key = std::numeric_limits<double>::infinity();
-      for (std::size_t q = 0; q < remaining; ++q) {
-        const std::size_t v = rest_[q];
-        const double c = du[v] + pu + pi[v];
-        if (c < key_[v]) {
-          key_[v] = c;
-          parent_[v] = u;
-        }
-        if (key_[v] < best_key) {
-          best_key = key_[v];
-          best = q;
-        }
+      double best_key = inf;
+      for (std::size_t v = 0; v < n_; ++v) {
+        const double c = du[v] + pu + fp[v];
+        const bool better = c < key[v];
+        const double k = better ? c : key[v];
+        key[v] = k;
+        parent[v] = better ? u : parent[v];
+        const bool lowest = k < best_key;
+        best_key = lowest ? k : best_key;
+        best = lowest ? v : best;
       }
-      u = rest_[best];
-      rest_[best] = rest_[--remaining];
+      u = best;
+      free_pi_[u] = inf;
+      key_[u] = inf;
       tree += best_key;
       ++degree[u];
       ++degree[parent_[u]];
@@ -97,7 +99,7 @@ class OneTree {
   std::size_t start_;
   std::vector<double> key_;
   std::vector<std::size_t> parent_;
-  std::vector<std::size_t> rest_;
+  std::vector<double> free_pi_;
 };
 
 }  // namespace
@@ -119,20 +121,21 @@ double held_karp_bound(const DistanceMatrix& d, const BoundOptions& options) {
   std::vector<int> degree(n, 0);
   std::vector<double> direction(n, 0.0);
   double best = -std::numeric_limits<double>::infinity();
-  // Step size lambda * (UB - w) / |g|^2, lambda halved whenever the bound has not improved for
-  // `period` iterations: the classic schedule, which converges without tuning to the instance.
-  double lambda = 2.0;
-  const std::size_t period = std::clamp<std::size_t>(n / 4, 10, 100);
+  // Step size lambda * (UB - best) / |g|^2 (Polyak's rule), lambda halved whenever the bound has
+  // not improved for `period` iterations; stop once lambda is tiny. On random Euclidean
+  // instances this reaches the plateau in a few hundred iterations for n = 1000.
+  double lambda = 1.0;
+  const std::size_t period = 10;
   std::size_t stall = 0;
   for (std::size_t it = 0; it < options.max_iterations; ++it) {
     const double w = one_tree.evaluate(pi, degree);
-    if (w > best) {
-      if (w > best + 1e-9 * std::abs(w)) stall = 0;
-      best = w;
+    if (w > best + 1e-9 * std::abs(w)) {
+      stall = 0;
     } else if (++stall >= period) {
       lambda *= 0.5;
       stall = 0;
     }
+    best = std::max(best, w);
     double norm = 0.0;
     for (std::size_t v = 0; v < n; ++v) {
       // Blend in the previous direction to damp zig-zagging between iterates.
@@ -143,9 +146,10 @@ double held_karp_bound(const DistanceMatrix& d, const BoundOptions& options) {
     if (norm == 0.0) break;  // all degrees 2: the 1-tree is an optimal tour
     // Without an upper bound, aim a little above the current bound.
     const double target =
-        std::isfinite(options.upper_bound) ? options.upper_bound : std::abs(w) * 1.05 + 1e-12;
-    const double gap = target - w;
-    if (gap <= 0.0 || lambda < 1e-5) break;
+        std::isfinite(options.upper_bound) ? options.upper_bound : std::abs(best) * 1.05 + 1e-12;
+    // Measured from the best bound so far: a bad iterate must not enlarge the next step.
+    const double gap = target - best;
+    if (gap <= 0.0 || lambda < 1e-3) break;
     const double t = lambda * gap / norm;
     for (std::size_t v = 0; v < n; ++v) pi[v] += t * direction[v];
     if (std::isfinite(options.time_limit_s)) {
