@@ -3,10 +3,10 @@
 // CPU time (all threads).
 // Usage: bench_tour [n ...] (default 200 1000)
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <vector>
 
 #include "core/distance_matrix.hpp"

@@ -26,8 +26,8 @@ void check_entry(std::size_t i, std::size_t j, double value) {
 DistanceMatrix::DistanceMatrix(std::size_t n, std::vector<double> row_major)
     : n_(n), data_(std::move(row_major)) {
   if (data_.size() != n * n) {
-    throw ParameterError("distance matrix", "expected " + std::to_string(n * n) +
-                                                " entries, got " + std::to_string(data_.size()));
+    throw ParameterError("distance matrix", "expected " + std::to_string(n * n) + " entries, got " +
+                                                std::to_string(data_.size()));
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i; j < n; ++j) {

@@ -19,8 +19,8 @@ TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
     throw ParameterError("time limit", "must be a non-negative number of seconds");
   }
   if (n > 0 && options.start >= n) {
-    throw ParameterError("start", "node " + std::to_string(options.start) +
-                                      " out of range for " + std::to_string(n) + " nodes");
+    throw ParameterError("start", "node " + std::to_string(options.start) + " out of range for " +
+                                      std::to_string(n) + " nodes");
   }
   TourResult result;
   if (n == 0) return result;

@@ -3,7 +3,9 @@
 // Works on a symmetric distance matrix only (shortest collision-free path lengths, typically).
 // Pipeline: MST pre-order walk (2-approximation) -> 2-opt/Or-opt local search with seeded
 // perturbation -> Held-Karp lower bound, so callers can report how far from optimal the tour
-// can at most be.
+// can at most be. After the first descent, the perturbation rounds and the bound run as two
+// parallel tasks (the bound's step sizes use the first descent's length), so results do not
+// depend on the thread count.
 #include <cstddef>
 #include <cstdint>
 #include <limits>

@@ -15,7 +15,13 @@ namespace {
 class OneTree {
  public:
   OneTree(const DistanceMatrix& d, bool closed, std::size_t start)
-      : d_(d), n_(d.size()), closed_(closed), start_(start), key_(n_), parent_(n_, 0), free_pi_(n_) {}
+      : d_(d),
+        n_(d.size()),
+        closed_(closed),
+        start_(start),
+        key_(n_),
+        parent_(n_, 0),
+        free_pi_(n_) {}
 
   // Cheapest (constrained) 1-tree under penalties pi, minus 2*sum(pi); fills degree.
   double evaluate(const std::vector<double>& pi, std::vector<int>& degree) {
@@ -107,8 +113,8 @@ class OneTree {
 double held_karp_bound(const DistanceMatrix& d, const BoundOptions& options) {
   const std::size_t n = d.size();
   if (!options.closed && n > 0 && options.start >= n) {
-    throw ParameterError("start", "node " + std::to_string(options.start) +
-                                      " out of range for " + std::to_string(n) + " nodes");
+    throw ParameterError("start", "node " + std::to_string(options.start) + " out of range for " +
+                                      std::to_string(n) + " nodes");
   }
   if (n <= 1) return 0.0;
   if (options.closed && n == 2) return 2.0 * d.d(0, 1);

@@ -123,8 +123,8 @@ class LocalSearch {
             const double db = d_.d(i, b);
             return da < db || (da == db && a < b);
           };
-          std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(k),
-                            cand.end(), closer);
+          std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(k), cand.end(),
+                            closer);
           std::size_t* out = &neighbours_[i * stride_];
           if (extra) *out++ = dummy();
           std::copy(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(k), out);
@@ -320,8 +320,8 @@ class LocalSearch {
 
 void check_permutation(std::size_t n, const std::vector<std::size_t>& order) {
   if (order.size() != n) {
-    throw ParameterError("tour", "has " + std::to_string(order.size()) + " nodes, expected " +
-                                     std::to_string(n));
+    throw ParameterError(
+        "tour", "has " + std::to_string(order.size()) + " nodes, expected " + std::to_string(n));
   }
   std::vector<char> seen(n, 0);
   for (const std::size_t v : order) {
@@ -347,9 +347,9 @@ std::vector<std::size_t> improve_tour(const DistanceMatrix& d, std::vector<std::
   const std::size_t k = options.neighbours == 0 ? 1 : options.neighbours;
   LocalSearch search(d, order, closed, k);
   search.optimise_all();
-  const std::size_t rounds =
-      options.kicks == ImprovementOptions::kAuto ? std::max<std::size_t>(200, 20 * n)
-                                                 : options.kicks;
+  const std::size_t rounds = options.kicks == ImprovementOptions::kAuto
+                                 ? std::max<std::size_t>(200, 20 * n)
+                                 : options.kicks;
   search.perturb(rounds, options.seed, options.time_limit_s);
   return search.result();
 }

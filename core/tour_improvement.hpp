@@ -10,6 +10,10 @@
 // closed tour with one extra "dummy" node at distance 0 from everyone whose edge to the start is
 // frozen: every closed tour through that edge, cut at the dummy, is a path from the start with a
 // free end, and both have the same length.
+//
+// Cost: O(n^2 log K) for the neighbour lists, O(n) per applied move in the worst case (one to
+// three reversals), O(n) per rejected kick (restoring the best tour). Default kicks = 20 n
+// (at least 200): about 0.15 s of CPU for n = 1000.
 #include <cstddef>
 #include <cstdint>
 #include <limits>

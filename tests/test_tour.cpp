@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <vector>
 
@@ -163,7 +164,8 @@ TEST_CASE("improved tours match brute force on small random instances", "[tour]"
       const std::size_t instances = n <= 8 ? 12 : 4;
       for (std::size_t inst = 0; inst < instances; ++inst) {
         Rng rng = Rng::for_item(1234, n, inst * 7 + static_cast<std::uint64_t>(kind.dims));
-        const DistanceMatrix d = kind.dims > 0 ? euclidean(n, kind.dims, rng) : graph_metric(n, rng);
+        const DistanceMatrix d =
+            kind.dims > 0 ? euclidean(n, kind.dims, rng) : graph_metric(n, rng);
         for (const bool closed : {false, true}) {
           TourOptions o;
           o.closed = closed;
@@ -218,15 +220,17 @@ TEST_CASE("points on a circle give the circle polygon", "[tour]") {
     std::swap(label[i], label[static_cast<std::size_t>(rng.below(i + 1))]);
   }
   std::vector<double> angle(n);
-  for (std::size_t k = 0; k < n; ++k) angle[label[k]] = 2.0 * M_PI * static_cast<double>(k) / n;
+  for (std::size_t k = 0; k < n; ++k)
+    angle[label[k]] = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
   DistanceMatrix d(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      d.set(i, j, std::hypot(std::cos(angle[i]) - std::cos(angle[j]),
-                             std::sin(angle[i]) - std::sin(angle[j])));
+      d.set(i, j,
+            std::hypot(std::cos(angle[i]) - std::cos(angle[j]),
+                       std::sin(angle[i]) - std::sin(angle[j])));
     }
   }
-  const double side = 2.0 * std::sin(M_PI / n);
+  const double side = 2.0 * std::sin(std::numbers::pi / static_cast<double>(n));
   for (const bool closed : {true, false}) {
     TourOptions o;
     o.closed = closed;
