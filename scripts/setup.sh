@@ -9,7 +9,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libembree-dev libassimp-dev libtbb-dev libeigen3-dev libosmesa6-dev
   libnanoflann-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libtomlplusplus-dev
-  libpng-dev libstb-dev catch2 assimp-testmodels
+  libpng-dev libstb-dev catch2 assimp-testmodels chromium
 )
 
 if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then
