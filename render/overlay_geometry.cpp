@@ -43,21 +43,37 @@ void add_thick_polyline(OverlayTriangles& out, const std::vector<ScreenPoint>& p
   // Joins are discs a little coarser than markers: at line widths of a few pixels 12 segments
   // are indistinguishable from a circle.
   const int join_segments = h > 6 ? 20 : 12;
+  // Direction of the last drawn segment, to decide where a join is needed.
+  double prev_dx = 0, prev_dy = 0;
+  bool have_prev = false;
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
     const ScreenPoint& p = points[i];
     const ScreenPoint& q = points[i + 1];
     const double dx = q.x - p.x, dy = q.y - p.y;
     const double len = std::hypot(dx, dy);
     if (!(len > 1e-9)) continue;
-    const double nx = -dy / len * h, ny = dx / len * h;
+    const double ux = dx / len, uy = dy / len;
+    // A round join only where the line turns visibly: on a gentle bend the wedge left open
+    // between two quads is narrower than h * angle, well under a pixel below ~0.15 rad at the
+    // widths used. Dense smooth paths then cost one quad per point instead of a disc each.
+    if (!have_prev) {
+      add_disc(out, p.x, p.y, p.depth, h, colours[i], join_segments);  // start cap
+    } else if (prev_dx * ux + prev_dy * uy < std::cos(std::min(0.15, 0.5 / h))) {
+      add_disc(out, p.x, p.y, p.depth, h, colours[i], join_segments);
+    }
+    prev_dx = ux;
+    prev_dy = uy;
+    have_prev = true;
+    const double nx = -uy * h, ny = ux * h;
     const OverlayVertex a = overlay_vertex(p.x + nx, p.y + ny, p.depth, colours[i]);
     const OverlayVertex b = overlay_vertex(p.x - nx, p.y - ny, p.depth, colours[i]);
     const OverlayVertex c = overlay_vertex(q.x - nx, q.y - ny, q.depth, colours[i + 1]);
     const OverlayVertex d = overlay_vertex(q.x + nx, q.y + ny, q.depth, colours[i + 1]);
     out.insert(out.end(), {a, b, c, a, c, d});
   }
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    add_disc(out, points[i].x, points[i].y, points[i].depth, h, colours[i], join_segments);
+  if (have_prev) {
+    const ScreenPoint& e = points.back();
+    add_disc(out, e.x, e.y, e.depth, h, colours.back(), join_segments);  // end cap
   }
 }
 

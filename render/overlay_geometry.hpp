@@ -25,7 +25,8 @@ using OverlayTriangles = std::vector<OverlayVertex>;  // every 3 vertices are on
 OverlayVertex overlay_vertex(double x, double y, double z, const Rgb& colour);
 
 // A polyline `width` pixels wide: one quad per segment, coloured from the colour of its first
-// point to that of its second, plus round joins and caps so corners have no gaps. `colours` has
+// point to that of its second, plus round caps and round joins wherever the line turns by more
+// than a sub-pixel amount, so corners have no gaps. `colours` has
 // one entry per point. Depth is interpolated from the points. Zero-length segments are skipped.
 void add_thick_polyline(OverlayTriangles& out, const std::vector<ScreenPoint>& points,
                         const std::vector<Rgb>& colours, double width);

@@ -192,6 +192,7 @@ TEST_CASE("the same input renders identical bytes", "[render]") {
   opt.width = 480;
   opt.height = 360;
   const Image a = renderer().render(scene, opt).image;
+  if (const char* dump = std::getenv("SIGHTLINE_TEST_DUMP")) write_png(fs::path(dump) / "box_iso.png", a);
   const Image b = renderer().render(scene, opt).image;
   OffscreenRenderer other;
   const Image c = other.render(scene, opt).image;
