@@ -299,3 +299,22 @@ TEST_CASE("headless Chromium shows the report with its picture", "[render][html]
   CHECK(plane_pixels > 20000);
   fs::remove_all(dir);
 }
+
+TEST_CASE("a path stretch hidden inside a box is drawn faded, not dropped", "[render]") {
+  const Mesh box = build_mesh(test::box_raw({-0.5, -0.5, 0}, {0.5, 0.5, 1}));
+  RenderScene scene;
+  scene.mesh = &box;
+  scene.path = {{-1.0, 0.0, 0.5}, {1.0, 0.0, 0.5}};  // passes through the box's interior
+  const RenderResult r = renderer().render(scene, RenderOptions{640, 480, View::Top, 4});
+  const ScreenPoint mid = r.camera.project(Vec3(0.0, 0.0, 0.5));
+  const Rgb full = path_colour(0.5);
+  Rgb faded{};
+  for (int i = 0; i < 3; ++i) faded[i] = std::uint8_t(std::lround(0.45 * full[i] + 0.55 * kBackground[i]));
+  const Rgb px = r.image.at(int(mid.x), int(mid.y));
+  INFO("hidden midpoint " << int(px[0]) << "," << int(px[1]) << "," << int(px[2]));
+  CHECK(near(px, faded, 6));
+  // Outside the box the same path is visible at full strength.
+  const ScreenPoint out = r.camera.project(Vec3(-0.8, 0.0, 0.5));
+  CHECK(r.image.at(int(out.x), int(out.y))[2] >= 200);
+  CHECK(near(r.image.at(int(out.x), int(out.y)), path_colour(0.1), 10));
+}
