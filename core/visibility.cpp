@@ -10,26 +10,37 @@ VisibilityKernel::VisibilityKernel(const RayCaster& caster, const PatchSet& patc
                                    const SensorConstraints& constraints)
     : caster_(caster), patches_(patches), constraints_(constraints) {
   constraints_.validate();
-  cos_limit_ = constraints_.cos_max_incidence();
-  // A k-d tree only pays when the range is small against the model.
-  range_limited_ = std::isfinite(constraints_.max_range) &&
-                   constraints_.max_range < caster.bounds().diagonal();
-  if (range_limited_) index_ = std::make_unique<PatchIndex>(patches);
+  max_range2_ = constraints_.max_range * constraints_.max_range;
+  min_range2_ = constraints_.min_range * constraints_.min_range;
+  const double c = constraints_.cos_max_incidence();
+  cos_limit2_ = c * c;
+  const std::size_t n = patches.count();
+  for (auto* a : {&cx_, &cy_, &cz_, &nx_, &ny_, &nz_}) a->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Patch& p = patches.patches[i];
+    cx_[i] = p.centre.x(), cy_[i] = p.centre.y(), cz_[i] = p.centre.z();
+    nx_[i] = p.normal.x(), ny_[i] = p.normal.y(), nz_[i] = p.normal.z();
+  }
+  // A k-d tree pays only when the range sphere holds a small part of the model.
+  if (std::isfinite(constraints_.max_range) &&
+      constraints_.max_range < 0.25 * caster.bounds().diagonal()) {
+    index_ = std::make_unique<PatchIndex>(patches);
+  }
 }
 
 VisibilityKernel::~VisibilityKernel() = default;
 
-bool VisibilityKernel::within_constraints(std::uint32_t id, const Vec3& v) const {
-  const Patch& p = patches_.patches[id];
-  const Vec3 d = v - p.centre;
-  const double dist2 = d.squaredNorm();
-  if (dist2 > constraints_.max_range * constraints_.max_range) return false;
-  if (dist2 < constraints_.min_range * constraints_.min_range) return false;
-  if (!(dist2 > 0.0)) return false;
-  double c = p.normal.dot(d);
+inline bool VisibilityKernel::passes(std::size_t id, double vx, double vy, double vz) const {
+  const double dx = vx - cx_[id], dy = vy - cy_[id], dz = vz - cz_[id];
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  double c = nx_[id] * dx + ny_[id] * dy + nz_[id] * dz;
   if (constraints_.two_sided) c = std::abs(c);
-  // c / |d| >= cos_limit, written without the square root; c > 0 rejects grazing views.
-  return c > 0.0 && c * c >= cos_limit_ * cos_limit_ * dist2;
+  // c / |d| >= cos(limit) without the square root; c > 0 rejects grazing and back views.
+  return (d2 <= max_range2_) & (d2 >= min_range2_) & (c > 0.0) & (c * c >= cos_limit2_ * d2);
+}
+
+bool VisibilityKernel::within_constraints(std::uint32_t id, const Vec3& v) const {
+  return passes(id, v.x(), v.y(), v.z());
 }
 
 Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
@@ -40,18 +51,28 @@ Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
 
 void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
                             std::vector<std::uint32_t>& out) const {
-  auto consider = [&](std::uint32_t id) {
-    if (!skip.empty() && skip[id]) return;
-    if (within_constraints(id, v)) out.push_back(id);
-  };
+  const double vx = v.x(), vy = v.y(), vz = v.z();
   if (index_) {
     thread_local std::vector<std::uint32_t> near;
     index_->within(v, constraints_.max_range, near);
     std::sort(near.begin(), near.end());
-    for (auto id : near) consider(id);
-  } else {
-    const auto n = static_cast<std::uint32_t>(patches_.count());
-    for (std::uint32_t id = 0; id < n; ++id) consider(id);
+    for (auto id : near) {
+      if ((skip.empty() || !skip[id]) && passes(id, vx, vy, vz)) out.push_back(id);
+    }
+    return;
+  }
+  // Blocks of 64: a branch-free pass computes the verdicts, a second compacts them.
+  const std::size_t n = patches_.count();
+  std::uint8_t ok[64];
+  for (std::size_t b = 0; b < n; b += 64) {
+    const std::size_t m = std::min<std::size_t>(64, n - b);
+    for (std::size_t i = 0; i < m; ++i) ok[i] = passes(b + i, vx, vy, vz);
+    if (!skip.empty()) {
+      for (std::size_t i = 0; i < m; ++i) ok[i] &= !skip[b + i];
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      if (ok[i]) out.push_back(static_cast<std::uint32_t>(b + i));
+    }
   }
 }
 

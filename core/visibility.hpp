@@ -51,12 +51,16 @@ class VisibilityKernel {
   void cull(const Vec3& v, std::span<const std::uint8_t> skip,
             std::vector<std::uint32_t>& out) const;
 
+  // Range and incidence for one patch, the arithmetic shared by the scalar and block paths.
+  bool passes(std::size_t id, double vx, double vy, double vz) const;
+
   const RayCaster& caster_;
   const PatchSet& patches_;
   SensorConstraints constraints_;
-  double cos_limit_;
-  bool range_limited_;
-  std::unique_ptr<PatchIndex> index_;  // only when the range limit prunes anything
+  double max_range2_, min_range2_, cos_limit2_;
+  // Patch centres and normals as separate arrays, so the culling loop vectorises.
+  std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_;
+  std::unique_ptr<PatchIndex> index_;  // only when the range sphere is small against the model
 };
 
 }  // namespace sightline

@@ -15,6 +15,9 @@ constexpr int kExitUsage = 2;
 using CommandRunner = std::function<int()>;
 
 // (commands are declared here, one line each)
-void register_info(CLI::App& app, CommandRunner& runner);  // tools/cmd_info.cpp
+void register_info(CLI::App& app, CommandRunner& runner);        // tools/cmd_info.cpp
+void register_visibility(CLI::App& app, CommandRunner& runner);  // tools/cmd_visibility.cpp
+void register_bench(CLI::App& app, CommandRunner& runner);       // tools/cmd_bench.cpp
+void register_plan(CLI::App& app, CommandRunner& runner);        // tools/cmd_plan.cpp
 
 }  // namespace sightline::cli

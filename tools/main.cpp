@@ -1,8 +1,31 @@
 // The `sightline` command line: parses, dispatches to one command, maps errors to exit codes.
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "core/error.hpp"
+#include "io/config_file.hpp"
 #include "tools/commands.hpp"
+
+namespace {
+
+// `--config FILE` anywhere after the sub-command: the file's flags are inserted right after the
+// sub-command's name, so flags on the command line (parsed later) override them.
+std::vector<std::string> with_config_flags(int argc, char** argv) {
+  std::vector<std::string> args(argv, argv + argc);
+  for (std::size_t i = 2; i < args.size(); ++i) {
+    std::string file;
+    if (args[i] == "--config" && i + 1 < args.size()) file = args[i + 1];
+    else if (args[i].rfind("--config=", 0) == 0) file = args[i].substr(9);
+    if (file.empty()) continue;
+    const auto extra = sightline::io::config_to_arguments(file);
+    args.insert(args.begin() + 2, extra.begin(), extra.end());
+    break;
+  }
+  return args;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace sightline::cli;
@@ -11,8 +34,20 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("sightline ") + SIGHTLINE_VERSION_STRING);
   CommandRunner runner;
   register_info(app, runner);
+  register_visibility(app, runner);
+  register_bench(app, runner);
+  register_plan(app, runner);
+  std::vector<std::string> args;
   try {
-    app.parse(argc, argv);
+    args = with_config_flags(argc, argv);
+  } catch (const sightline::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  std::vector<char*> argv_expanded;
+  for (auto& a : args) argv_expanded.push_back(a.data());
+  try {
+    app.parse(static_cast<int>(argv_expanded.size()), argv_expanded.data());
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;

@@ -1,0 +1,145 @@
+// `sightline bench visibility MESH`: the visibility kernel's ray throughput against bare Embree
+// on the same segments, side by side in one run.
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "core/free_space.hpp"
+#include "core/parallel.hpp"
+#include "core/patches.hpp"
+#include "core/random.hpp"
+#include "core/ray_caster.hpp"
+#include "core/visibility.hpp"
+#include "tools/cli_util.hpp"
+#include "tools/commands.hpp"
+#include "tools/sensor_flags.hpp"
+
+namespace sightline::cli {
+namespace {
+
+struct BenchOptions {
+  std::string mesh;
+  std::size_t threads = 2;
+  std::size_t viewpoints = 64;
+  std::size_t repeats = 3;
+  bool json = false;
+  MeshFlags mesh_flags;
+  SensorFlags sensor;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+int run_bench_visibility(const BenchOptions& opt) {
+  const SensorFlags& sf = opt.sensor;
+  const SensorConstraints sensor = sf.constraints();
+  const io::LoadedMesh loaded = io::load_mesh(opt.mesh, opt.mesh_flags.load_options());
+  const Mesh& mesh = loaded.mesh;
+  ThreadLimit limit(opt.threads);
+  const RayCaster caster(mesh);
+  const double size = sf.patch_size ? *sf.patch_size : default_patch_size(mesh, sensor.max_range);
+  const PatchSet patches = make_patches(mesh, size);
+  const VisibilityKernel kernel(caster, patches, sensor);
+  const FreeSpace space(caster, mesh, mesh.bbox.grown(0.2 * mesh.bbox.diagonal()), 0.0);
+
+  // Free viewpoints around and inside the model, from a fixed seed.
+  std::vector<Vec3> views;
+  const Aabb box = space.workspace();
+  for (std::uint64_t i = 0; views.size() < opt.viewpoints && i < 100 * opt.viewpoints; ++i) {
+    Rng rng = Rng::for_item(1234, 0, i);
+    const Vec3 p(rng.uniform(box.min.x(), box.max.x()), rng.uniform(box.min.y(), box.max.y()),
+                 rng.uniform(box.min.z(), box.max.z()));
+    if (space.is_free(p)) views.push_back(p);
+  }
+
+  // The kernel: culling, segment set-up and batched occlusion, parallel over viewpoints.
+  std::vector<std::size_t> rays(views.size());
+  std::vector<std::vector<std::uint32_t>> seen(views.size());
+  double kernel_s = kInf;
+  for (std::size_t r = 0; r < opt.repeats; ++r) {
+    const auto t = std::chrono::steady_clock::now();
+    parallel_for(views.size(), [&](std::size_t v) {
+      rays[v] = 0;
+      kernel.visible_from(views[v], seen[v], {}, &rays[v]);
+    });
+    kernel_s = std::min(kernel_s, seconds_since(t));
+  }
+  std::size_t total_rays = 0;
+  for (auto n : rays) total_rays += n;
+
+  // The same segments through bare Embree, in each batching mode.
+  std::vector<Segment> segments;
+  segments.reserve(total_rays);
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    for (std::uint32_t id = 0; id < patches.count(); ++id)
+      if (kernel.within_constraints(id, views[v])) segments.push_back(kernel.sight_line(id, views[v]));
+  }
+  std::vector<std::uint8_t> blocked(segments.size());
+  nlohmann::ordered_json modes;
+  double best_embree = 0.0;
+  std::string best_mode;
+  std::size_t bare_seen = 0;
+  const std::pair<OcclusionBatchMode, const char*> all[] = {
+      {OcclusionBatchMode::Single, "rtcOccluded1"},
+      {OcclusionBatchMode::Stream, "rtcOccluded1M"},
+      {OcclusionBatchMode::Packet16, "rtcOccluded16"}};
+  for (const auto& [mode, name] : all) {
+    double s = kInf;
+    for (std::size_t r = 0; r < opt.repeats; ++r)
+      s = std::min(s, caster.time_bare_occlusion(segments, mode, blocked));
+    const double rate = static_cast<double>(segments.size()) / s;
+    modes[name] = rate;
+    if (rate > best_embree) best_embree = rate, best_mode = name;
+    if (mode == OcclusionBatchMode::Stream) {
+      bare_seen = 0;
+      for (auto b : blocked) bare_seen += !b;
+    }
+  }
+  std::size_t kernel_seen = 0;
+  for (const auto& s : seen) kernel_seen += s.size();
+  const double kernel_rate = static_cast<double>(total_rays) / kernel_s;
+
+  nlohmann::ordered_json j;
+  j["mesh"] = opt.mesh;
+  j["triangles"] = mesh.triangle_count();
+  j["patches"] = patches.count();
+  j["viewpoints"] = views.size();
+  j["rays"] = total_rays;
+  j["kernel_rays_per_s"] = kernel_rate;
+  j["embree_rays_per_s"] = best_embree;
+  j["embree_best_mode"] = best_mode;
+  j["embree_modes_rays_per_s"] = modes;
+  j["ratio"] = kernel_rate / best_embree;
+  j["answers_agree"] = kernel_seen == bare_seen;
+  j["machine"] = {{"cpu", cpu_model()},
+                  {"threads", opt.threads == 0 ? hardware_threads() : opt.threads},
+                  {"hardware_threads", hardware_threads()}};
+  if (opt.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    for (auto it = j.begin(); it != j.end(); ++it) std::cout << it.key() << ": " << it.value().dump() << "\n";
+  }
+  return kernel_seen == bare_seen ? kExitOk : kExitInputFailure;
+}
+
+}  // namespace
+
+void register_bench(CLI::App& app, CommandRunner& runner) {
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
+  bench->require_subcommand(1);
+  CLI::App* sub = bench->add_subcommand(
+      "visibility", "Visibility kernel rays/s against bare Embree on the same segments");
+  sub->add_option("mesh", opt->mesh, "Mesh file")->required();
+  sub->add_option("--threads", opt->threads, "Worker threads (0 = all)");
+  sub->add_option("--viewpoints", opt->viewpoints, "Number of viewpoints")->check(CLI::PositiveNumber);
+  sub->add_option("--repeats", opt->repeats, "Best of N timings")->check(CLI::PositiveNumber);
+  sub->add_flag("--json", opt->json, "Print JSON");
+  opt->sensor.add_to(*sub);
+  opt->mesh_flags.add_to(*sub);
+  sub->callback([&runner, opt] { runner = [opt] { return run_bench_visibility(*opt); }; });
+}
+
+}  // namespace sightline::cli

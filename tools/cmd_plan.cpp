@@ -1,0 +1,163 @@
+// `sightline plan MESH -o OUTDIR`: the main job. Loads, plans guards, writes plan.json,
+// guards.csv and the effective configuration into OUTDIR (each file atomically).
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/planner.hpp"
+#include "io/atomic_file.hpp"
+#include "io/plan_json.hpp"
+#include "tools/cli_util.hpp"
+#include "tools/commands.hpp"
+#include "tools/sensor_flags.hpp"
+
+namespace sightline::cli {
+namespace {
+
+struct PlanFlags {
+  std::string mesh;
+  std::string outdir;
+  std::string config;
+  SensorFlags sensor;
+  MeshFlags mesh_flags;
+  double coverage = 0.99;
+  std::size_t candidates = GuardOptions{}.candidates;
+  std::optional<std::string> workspace;
+  std::optional<double> margin;
+  double clearance = 0.0;
+  std::uint64_t seed = 1;
+  std::size_t threads = 0;
+  std::optional<std::size_t> max_guards;
+  std::optional<double> time_limit;
+  std::string guards = "randomized";
+  std::string sampling = "rays";
+  std::size_t pool = 20'000;
+  bool no_prune = false;
+  bool no_render = false;
+};
+
+PlanOptions to_plan_options(const PlanFlags& f) {
+  PlanOptions o;
+  o.sensor = f.sensor.constraints();
+  o.guards.coverage_target = f.coverage;
+  o.guards.candidates = f.candidates;
+  o.guards.seed = f.seed;
+  if (f.max_guards) o.guards.max_guards = *f.max_guards;
+  if (f.time_limit) o.guards.time_limit_s = *f.time_limit;
+  o.guards.sampling =
+      f.sampling == "rejection" ? CandidateSampling::Rejection : CandidateSampling::RayShooting;
+  o.guards.prune = !f.no_prune;
+  o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
+  o.greedy_pool = f.pool;
+  o.patch_size = f.sensor.patch_size.value_or(0.0);
+  if (f.workspace) o.workspace = parse_box(*f.workspace, "--workspace");
+  o.margin = f.margin.value_or(-1.0);
+  o.clearance = f.clearance;
+  o.threads = f.threads;
+  o.validate();
+  return o;
+}
+
+// The configuration actually used, as TOML that `--config` reads back.
+std::string effective_config(const PlanFlags& f, const PlanOptions& o, const Plan& plan,
+                             double scale) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "# Effective configuration of this plan; `sightline plan MESH --config THIS` repeats it.\n";
+  if (std::isfinite(o.sensor.max_range)) s << "max_range = " << o.sensor.max_range << "\n";
+  s << "min_range = " << o.sensor.min_range << "\n"
+    << "max_incidence = " << o.sensor.max_incidence_deg << "\n"
+    << "two_sided = " << (o.sensor.two_sided ? "true" : "false") << "\n"
+    << "patch_size = " << plan.patches.patch_size << "\n"
+    << "coverage = " << o.guards.coverage_target << "\n"
+    << "candidates = " << o.guards.candidates << "\n"
+    << "workspace = [" << plan.workspace.min.x() << ", " << plan.workspace.min.y() << ", "
+    << plan.workspace.min.z() << ", " << plan.workspace.max.x() << ", " << plan.workspace.max.y()
+    << ", " << plan.workspace.max.z() << "]\n"
+    << "clearance = " << o.clearance << "\n"
+    << "seed = " << o.guards.seed << "\n"
+    << "scale = " << scale << "\n"
+    << "guards = \"" << f.guards << "\"\n"
+    << "sampling = \"" << f.sampling << "\"\n";
+  if (f.max_guards) s << "max_guards = " << *f.max_guards << "\n";
+  if (f.time_limit) s << "time_limit = " << *f.time_limit << "\n";
+  if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
+  if (f.no_prune) s << "no_prune = true\n";
+  return s.str();
+}
+
+int run_plan(const PlanFlags& f) {
+  const PlanOptions options = to_plan_options(f);
+  const io::LoadOptions load = f.mesh_flags.load_options();
+  const io::LoadedMesh loaded = io::load_mesh(f.mesh, load);
+  for (const auto& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
+
+  const bool show_progress = stderr_is_terminal();
+  GuardProgressCallback progress;
+  if (show_progress) {
+    progress = [](const GuardProgress& p) {
+      std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
+                   p.reachable_area > 0 ? 100.0 * p.covered_area / p.reachable_area : 0.0,
+                   p.elapsed_s);
+    };
+  }
+  const Plan plan = plan_inspection(loaded.mesh, options, progress);
+  if (show_progress) std::fprintf(stderr, "\n");
+
+  std::error_code ec;
+  std::filesystem::create_directories(f.outdir, ec);
+  if (ec) throw InputError(f.outdir, "cannot create the output folder: " + ec.message());
+  const std::filesystem::path out(f.outdir);
+  const auto j = io::plan_to_json(loaded.mesh, plan, options, {f.mesh, load.scale, loaded.load_ms});
+  io::write_file_atomically(out / "guards.csv", io::guards_to_csv(plan));
+  io::write_file_atomically(out / "config.toml", effective_config(f, options, plan, load.scale));
+  io::write_file_atomically(out / "plan.json", io::json_text(j));  // last: its presence = done
+
+  const GuardResult& g = plan.guards;
+  std::cout << "status: " << to_string(g.status) << "\n"
+            << "guards: " << g.guards.size() << "\n"
+            << "coverage: " << g.fraction() << " of the surface, " << g.fraction_of_reachable()
+            << " of the reachable surface\n"
+            << "plan: " << (out / "plan.json").string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_plan(CLI::App& app, CommandRunner& runner) {
+  auto f = std::make_shared<PlanFlags>();
+  CLI::App* sub = app.add_subcommand("plan", "Plan guards (and the inspection path) for a mesh");
+  // A flag given twice (config file, then command line) keeps its last value.
+  sub->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  sub->add_option("mesh", f->mesh, "Mesh file (any format assimp reads)")->required();
+  sub->add_option("-o,--output", f->outdir, "Output folder")->required();
+  sub->add_option("--config", f->config,
+                  "TOML file of flag values (keys: flag names, '_' for '-'); flags given on the "
+                  "command line win");
+  f->sensor.add_to(*sub);
+  f->mesh_flags.add_to(*sub);
+  sub->add_option("--coverage", f->coverage, "Coverage target, fraction of reachable area");
+  sub->add_option("--candidates", f->candidates, "Candidates scored per round (k)");
+  auto* ws = sub->add_option("--workspace", f->workspace, "xmin,ymin,zmin,xmax,ymax,zmax");
+  auto* margin = sub->add_option(
+      "--margin", f->margin,
+      "Workspace = bounding box grown by M metres (default: min(20% of diagonal, range))");
+  ws->excludes(margin);
+  sub->add_option("--clearance", f->clearance, "Distance kept from every surface, metres");
+  sub->add_option("--seed", f->seed, "Random seed");
+  sub->add_option("--threads", f->threads, "Worker threads (0 = all)");
+  sub->add_option("--max-guards", f->max_guards, "Stop after this many guards");
+  sub->add_option("--time-limit", f->time_limit, "Stop guard selection after S seconds");
+  sub->add_option("--guards", f->guards, "Guard method: randomized (default) or greedy")
+      ->check(CLI::IsMember({"randomized", "greedy"}));
+  sub->add_option("--sampling", f->sampling, "Candidate draws: rays (default) or rejection")
+      ->check(CLI::IsMember({"rays", "rejection"}));
+  sub->add_option("--pool", f->pool, "Greedy: approximate grid pool size");
+  sub->add_flag("--no-prune", f->no_prune, "Keep redundant guards");
+  sub->add_flag("--no-render", f->no_render, "Skip the PNG snapshots and report");
+  sub->callback([&runner, f] { runner = [f] { return run_plan(*f); }; });
+}
+
+}  // namespace sightline::cli
