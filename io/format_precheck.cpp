@@ -42,8 +42,20 @@ bool parse_count(const std::string& tok, double& out) {
   throw InputError(path.string(), msg.str());
 }
 
+// Faces are at least one triangle each, so this many faces already exceed the limit.
+void check_face_limit(const std::filesystem::path& path, double faces, std::size_t max_triangles) {
+  if (faces > static_cast<double>(max_triangles)) {
+    std::ostringstream msg;
+    msg.precision(15);
+    msg << "the header declares " << faces << " faces, more than the allowed " << max_triangles
+        << " triangles; raise the limit with --max-triangles to load it";
+    throw InputError(path.string(), msg.str());
+  }
+}
+
 // OFF: [ST][C][N][4][n]OFF [dim] nVertices nFaces nEdges, '#' comments allowed before.
-void check_off(const std::filesystem::path& path, const std::string& head, std::uintmax_t size) {
+void check_off(const std::filesystem::path& path, const std::string& head, std::uintmax_t size,
+               std::size_t max_triangles) {
   std::vector<std::string> tokens;
   std::istringstream in(head);
   std::string line;
@@ -72,6 +84,7 @@ void check_off(const std::filesystem::path& path, const std::string& head, std::
     what << vertices << " vertices and " << faces << " faces";
     implausible(path, what.str(), vertices + faces, size);
   }
+  check_face_limit(path, faces, max_triangles);
 }
 
 std::size_t ply_type_size(const std::string& t) {
@@ -86,7 +99,8 @@ std::size_t ply_type_size(const std::string& t) {
 
 // PLY: every element needs, per instance, one byte per property (ASCII: one character) or its
 // binary size (a list at least its count field).
-void check_ply(const std::filesystem::path& path, const std::string& head, std::uintmax_t size) {
+void check_ply(const std::filesystem::path& path, const std::string& head, std::uintmax_t size,
+               std::size_t max_triangles) {
   std::istringstream in(head);
   std::string line;
   bool binary = false;
@@ -130,6 +144,21 @@ void check_ply(const std::filesystem::path& path, const std::string& head, std::
     if (e.count > 0) what << (what.tellp() > 0 ? ", " : "") << e.count << " " << e.name;
   }
   if (needed > static_cast<double>(size)) implausible(path, what.str(), needed, size);
+  for (const auto& e : elements) {
+    if (e.name == "face") check_face_limit(path, e.count, max_triangles);
+  }
+}
+
+// Binary STL: 80-byte header, uint32 little-endian count, 50 bytes per triangle. Only a file
+// whose size matches that layout exactly is taken as binary (ASCII STL has no count).
+void check_stl(const std::filesystem::path& path, const std::string& head, std::uintmax_t size,
+               std::size_t max_triangles) {
+  if (head.size() < 84) return;
+  std::uint32_t n = 0;
+  for (int i = 3; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(head[80 + i]);
+  if (size == 84 + 50 * static_cast<std::uintmax_t>(n)) {
+    check_face_limit(path, static_cast<double>(n), max_triangles);
+  }
 }
 
 // OBJ: one pass over the lines, looking only at `f` statements. Continuation lines ('\\' at the
@@ -154,7 +183,8 @@ void check_obj(const std::filesystem::path& path) {
 
 }  // namespace
 
-void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size) {
+void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size,
+                     std::size_t max_triangles) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return;
   std::string head(kHeaderBytes, '\0');
@@ -164,9 +194,11 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
   if (ext == ".obj") {
     check_obj(path);
   } else if (ext == ".off") {
-    check_off(path, head, file_size);
+    check_off(path, head, file_size, max_triangles);
+  } else if (ext == ".stl") {
+    check_stl(path, head, file_size, max_triangles);
   } else if (head.rfind("ply", 0) == 0) {
-    check_ply(path, head, file_size);
+    check_ply(path, head, file_size, max_triangles);
   }
 }
 

@@ -4,17 +4,22 @@
 // 1. Element counts declared in OFF and PLY headers. Some assimp loaders allocate whatever a header declares (OFF: `3535352353 6 0` makes
 // it zero-fill tens of gigabytes until the machine runs out of memory), so a corrupt header must
 // be refused while it is still cheap: every declared element needs at least one byte of file.
-// 2. OBJ face statements without any vertex, which assimp skips with only a log message; they
+// 2. The triangle limit, when a header (OFF, PLY, binary STL) already tells the face count:
+// every face is at least one triangle, so a model over the limit is refused before import.
+// 3. OBJ face statements without any vertex, which assimp skips with only a log message; they
 // mean a truncated or corrupt file, so we refuse it rather than plan on a partial surface.
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 
 namespace sightline::io {
 
 // Throws InputError(file, reason) when an OFF or PLY header declares more vertices, faces or
-// other elements than `file_size` bytes can hold, or an OBJ has an empty `f` statement (the
+// other elements than `file_size` bytes can hold, declares more faces than max_triangles
+// (the reason says how to raise the limit), or an OBJ has an empty `f` statement (the
 // reason gives its line number). Other formats, and headers it cannot parse, pass unchanged
 // (assimp reports those itself).
-void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size);
+void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size,
+                     std::size_t max_triangles);
 
 }  // namespace sightline::io

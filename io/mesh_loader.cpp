@@ -50,7 +50,7 @@ Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
 
 // Filesystem checks first, so the common mistakes get a precise message instead of whatever
 // assimp would say about them.
-void check_file(const fs::path& path) {
+void check_file(const fs::path& path, std::size_t max_triangles) {
   const std::string file = path.string();
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -67,7 +67,7 @@ void check_file(const fs::path& path) {
   if (!probe) throw InputError(file, "cannot be opened for reading");
   const auto size = fs::file_size(path, ec);
   if (!ec && size == 0) throw InputError(file, "the file is empty");
-  if (!ec) precheck_format(path, size);
+  if (!ec) precheck_format(path, size, max_triangles);
 }
 
 // Walks the node hierarchy depth-first, composing transforms. Iterative with a visited set, so
@@ -201,7 +201,7 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
   }
   const auto start = std::chrono::steady_clock::now();
   const std::string file = path.string();
-  check_file(path);
+  check_file(path, options.max_triangles);
 
   LoadedMesh out;
   RawMesh raw;
@@ -226,6 +226,10 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
       std::string why = importer.GetErrorString();
       // Assimp catches allocation failures itself and reports only the exception's name.
       if (why == "std::bad_alloc") why = "out of memory while reading (corrupt element counts?)";
+      // Point clouds fail assimp's validation this way; say what it means for us.
+      if (why.find("contains no faces") != std::string::npos) {
+        why += " (only triangles can be inspected; a point cloud?)";
+      }
       throw InputError(file, why.empty() ? "the format is not recognised or the file is malformed"
                                          : why);
     }

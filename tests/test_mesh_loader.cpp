@@ -225,3 +225,19 @@ TEST_CASE("the triangle limit is checked and says how to raise it", "[io]") {
   small.max_triangles = 24;
   CHECK(load_mesh(kScenes / "two_cubes.obj", small).mesh.triangle_count() == 24);
 }
+
+TEST_CASE("face counts in headers are checked against the limit before import", "[io]") {
+  test::TempDir dir;
+  LoadOptions small;
+  small.max_triangles = 3;
+  const auto stl = dir.write("tetra.stl", tetra_stl_binary());
+  const auto off = dir.write("cube.off", std::string("OFF\n8 6 12\n") + kCubeVertices + kCubeQuads);
+  for (const auto& path : {stl, off}) {
+    INFO(path.filename().string());
+    const std::string why = load_error(path, small);
+    CHECK_THAT(why, Catch::Contains("header declares"));
+    CHECK_THAT(why, Catch::Contains("--max-triangles"));
+  }
+  small.max_triangles = 4;
+  CHECK(load_mesh(stl, small).mesh.triangle_count() == 4);
+}
