@@ -73,12 +73,16 @@ class IntervalShortener {
       const Vec3 move = a + t * ac - p;
       if (move.norm() <= space_.caster().surface_epsilon()) continue;
       if (try_move(a, p, c, move, before, out[k])) continue;
-      // Blocked: step down the length's gradient instead, with the part that would go into
-      // the surface (against the distance field's gradient n) removed.
+      // Blocked: step down the length's gradient instead, after removing the parts that would
+      // push the vertex, or the closest points of its two segments, into the surface.
       Vec3 down = -((p - a).normalized() + (p - c).normalized());
-      const Vec3 n = surface_gradient(p);
-      const double into = down.dot(n);
-      if (into < 0.0) down -= into * n;
+      const Vec3 normals[3] = {surface_gradient(p), closest_gradient(a, p), closest_gradient(p, c)};
+      for (int round = 0; round < 3; ++round) {
+        for (const Vec3& n : normals) {
+          const double into = down.dot(n);
+          if (into < 0.0) down -= into * n;
+        }
+      }
       const double norm = down.norm();
       if (!(norm > 1e-9)) continue;
       const double step = 0.5 * std::min((p - a).norm(), (p - c).norm());
@@ -117,6 +121,23 @@ class IntervalShortener {
     }
     const double norm = g.norm();
     return norm > 0.5 && std::isfinite(norm) ? Vec3(g / norm) : Vec3(Vec3::Zero());
+  }
+
+  // The surface gradient at the point of segment a -> b nearest the surface (of 7 interior
+  // samples), or zero when the segment is well clear of it (not an active constraint).
+  Vec3 closest_gradient(const Vec3& a, const Vec3& b) const {
+    double best = kInf;
+    Vec3 at = a;
+    for (int i = 1; i < 8; ++i) {
+      const Vec3 q = a + (b - a) * (i / 8.0);
+      const double d = space_.caster().distance_to_surface(q);
+      if (d < best) {
+        best = d;
+        at = q;
+      }
+    }
+    if (best > 1.5 * space_.clearance() + (b - a).norm() / 16.0) return Vec3::Zero();
+    return surface_gradient(at);
   }
 
   bool free(const Vec3& a, const Vec3& b) {

@@ -70,14 +70,6 @@ struct Builder {
   double diagonal = 0.0;
   double r_min = 0.0;
 
-  bool all_guards_connected() {
-    for (std::size_t g = 0; g < map.guard_count; ++g) {
-      const auto v = Roadmap::guard_node(g);
-      if (valid[v] && sets.find(v) != 0) return false;
-    }
-    return true;
-  }
-
   std::vector<std::uint32_t> unconnected_guards() {
     std::vector<std::uint32_t> out;
     for (std::size_t g = 0; g < map.guard_count; ++g) {
@@ -268,13 +260,19 @@ Roadmap build_roadmap(const FreeSpace& space, std::span<const Vec3> guards, cons
     b.add_samples(initial, 0);
     b.connect(0);
     std::size_t round = 1;
-    while (!b.all_guards_connected() && map.nodes.size() < options.max_nodes) {
+    std::size_t stalled = 0;
+    std::size_t left = b.unconnected_guards().size();
+    while (left > 0 && map.nodes.size() < options.max_nodes &&
+           (options.max_stalled_rounds == 0 || stalled < options.max_stalled_rounds)) {
       const std::size_t first = map.nodes.size();
       const std::size_t count = std::min(batch, options.max_nodes - first);
       // A round where no draw found a free point means the budget of draws is hopeless.
       if (b.add_samples(count, round) == 0) break;
       b.connect(first);
       ++round;
+      const std::size_t now = b.unconnected_guards().size();
+      stalled = now < left ? 0 : stalled + 1;
+      left = now;
     }
     map.stats.rounds = round - 1;
   }

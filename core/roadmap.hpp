@@ -4,7 +4,8 @@
 //   nodes = start + guards + random free samples
 //   connect every node to its k nearest nodes; keep an edge when FreeSpace::segment_free accepts
 //   it (so clearance holds along the whole edge); track components with union-find
-//   while some guard is outside the start's component and the node budget allows:
+//   while some guard is outside the start's component, the node budget allows and the last
+//   max_stalled_rounds rounds connected some guard:
 //     add a batch of samples and connect the new nodes the same way
 // Guards still outside the start's component when the budget runs out are reported as
 // unreachable in the result; that is an expected outcome, not an error.
@@ -42,6 +43,10 @@ struct RoadmapOptions {
   std::size_t max_nodes = 30'000;    // total node budget, start and guards included
   double near_fraction = 0.5;        // share of samples drawn near unconnected guards, [0, 1]
   std::size_t draws_per_sample = 16;  // attempts to find a free point for one sample; >= 1
+  // Stop growing after this many consecutive rounds that connect no further guard (0 = never):
+  // a guard in a pocket with no way out (or only a passage below the sampling resolution)
+  // would otherwise spend the whole node budget, and every extra node slows the shortest paths.
+  std::size_t max_stalled_rounds = 12;
 
   // Throws ParameterError("roadmap.<field>") for a value out of range.
   void validate() const;
