@@ -93,6 +93,10 @@ int main(int argc, char** argv) {
         map.stats.point_checks, map.unreachable_guards.size(), map.stats.build_ms, sp.compute_ms,
         sp.n, map.stats.build_ms + sp.compute_ms, path_ms, legs, path.path_length,
         path.roadmap_points, path.points.size());
+    for (std::uint32_t g : map.unreachable_guards) {
+      std::printf("             unreachable guard %u: distance to surface %.3f m\n", g,
+                  caster.distance_to_surface(guards[g]));
+    }
   }
   return 0;
 }
