@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   Aabb workspace;
   workspace.add(Vec3::Constant(-10));
   workspace.add(Vec3::Constant(10));
-  const FreeSpace space(caster, workspace, clearance, true);
+  const FreeSpace space(caster, mesh, workspace, clearance);
   std::printf("scene: %zu boxes, %zu triangles, 20 m cube, clearance %.2f m, %zu threads\n",
               boxes, mesh.triangle_count(), clearance, hardware_threads());
 

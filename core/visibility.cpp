@@ -8,23 +8,21 @@ namespace sightline {
 
 VisibilityKernel::VisibilityKernel(const RayCaster& caster, const PatchSet& patches,
                                    const SensorConstraints& constraints)
-    : caster_(caster), patches_(patches), constraints_(constraints) {
-  constraints_.validate();
+    : caster_(caster),
+      patches_(patches),
+      constraints_((constraints.validate(), constraints)),
+      fine_(patches, 0, patches.count(), kFine, constraints, caster.surface_epsilon()),
+      coarse_(patches, 0, patches.count(), kCoarse, constraints, caster.surface_epsilon()) {
   max_range2_ = constraints_.max_range * constraints_.max_range;
   min_range2_ = constraints_.min_range * constraints_.min_range;
-  const double c = constraints_.cos_max_incidence();
-  cos_limit2_ = c * c;
+  const double cos_limit = constraints_.cos_max_incidence();
+  cos_limit2_ = cos_limit * cos_limit;
   const std::size_t n = patches.count();
   for (auto* a : {&cx_, &cy_, &cz_, &nx_, &ny_, &nz_}) a->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Patch& p = patches.patches[i];
     cx_[i] = p.centre.x(), cy_[i] = p.centre.y(), cz_[i] = p.centre.z();
     nx_[i] = p.normal.x(), ny_[i] = p.normal.y(), nz_[i] = p.normal.z();
-  }
-  // A k-d tree pays only when the range sphere holds a small part of the model.
-  if (std::isfinite(constraints_.max_range) &&
-      constraints_.max_range < 0.25 * caster.bounds().diagonal()) {
-    index_ = std::make_unique<PatchIndex>(patches);
   }
 }
 
@@ -52,26 +50,34 @@ Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
 void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
                             std::vector<std::uint32_t>& out) const {
   const double vx = v.x(), vy = v.y(), vz = v.z();
-  if (index_) {
-    thread_local std::vector<std::uint32_t> near;
-    index_->within(v, constraints_.max_range, near);
-    std::sort(near.begin(), near.end());
-    for (auto id : near) {
-      if ((skip.empty() || !skip[id]) && passes(id, vx, vy, vz)) out.push_back(id);
-    }
-    return;
-  }
-  // Blocks of 64: a branch-free pass computes the verdicts, a second compacts them.
   const std::size_t n = patches_.count();
-  std::uint8_t ok[64];
-  for (std::size_t b = 0; b < n; b += 64) {
-    const std::size_t m = std::min<std::size_t>(64, n - b);
-    for (std::size_t i = 0; i < m; ++i) ok[i] = passes(b + i, vx, vy, vz);
+  std::uint8_t ok[kFine];
+  // Appends the passing, unskipped ids of [b, b + m); exact per-patch tests unless `all`.
+  auto emit = [&](std::size_t b, std::size_t m, bool all) {
+    if (all) {
+      for (std::size_t i = 0; i < m; ++i) ok[i] = 1;
+    } else {
+      for (std::size_t i = 0; i < m; ++i) ok[i] = passes(b + i, vx, vy, vz);
+    }
     if (!skip.empty()) {
       for (std::size_t i = 0; i < m; ++i) ok[i] &= !skip[b + i];
     }
-    for (std::size_t i = 0; i < m; ++i) {
-      if (ok[i]) out.push_back(static_cast<std::uint32_t>(b + i));
+    std::size_t pos = out.size();
+    out.resize(pos + m);
+    for (std::size_t i = 0; i < m; ++i) {  // branch-free compaction
+      out[pos] = static_cast<std::uint32_t>(b + i);
+      pos += ok[i];
+    }
+    out.resize(pos);
+  };
+  for (std::size_t c = 0; c < coarse_.size(); ++c) {
+    const BoundVerdict coarse = coarse_.classify(c, v);
+    if (coarse == BoundVerdict::None) continue;
+    const std::size_t end = std::min(n, (c + 1) * kCoarse);
+    for (std::size_t b = c * kCoarse; b < end; b += kFine) {
+      const BoundVerdict fine =
+          coarse == BoundVerdict::All ? BoundVerdict::All : fine_.classify(b / kFine, v);
+      if (fine != BoundVerdict::None) emit(b, std::min(kFine, end - b), fine == BoundVerdict::All);
     }
   }
 }
@@ -103,9 +109,37 @@ double VisibilityKernel::visible_area(const Vec3& v, std::span<const std::uint8_
 }
 
 std::vector<std::vector<std::uint32_t>> VisibilityKernel::visible_from_each(
-    std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip) const {
-  std::vector<std::vector<std::uint32_t>> result(viewpoints.size());
-  parallel_for(viewpoints.size(), [&](std::size_t i) { visible_from(viewpoints[i], result[i], skip); });
+    std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip,
+    std::size_t* rays) const {
+  const std::size_t nv = viewpoints.size();
+  std::vector<std::vector<std::uint32_t>> candidates(nv);
+  parallel_for(nv, [&](std::size_t v) { cull(viewpoints[v], skip, candidates[v]); });
+  std::vector<std::size_t> first(nv + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v) first[v + 1] = first[v] + candidates[v].size();
+  const std::size_t total = first[nv];
+  if (rays) *rays += total;
+
+  // Equal chunks of the flattened (viewpoint, patch) list.
+  constexpr std::size_t kChunk = 2048;
+  std::vector<std::uint8_t> blocked(total);
+  parallel_for((total + kChunk - 1) / kChunk, [&](std::size_t c) {
+    const std::size_t b = c * kChunk, e = std::min(total, b + kChunk);
+    thread_local std::vector<Segment> segments;
+    segments.resize(e - b);
+    std::size_t v = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) -
+                                             first.begin()) - 1;
+    for (std::size_t i = b; i < e; ++i) {
+      while (i >= first[v + 1]) ++v;
+      segments[i - b] = sight_line(candidates[v][i - first[v]], viewpoints[v]);
+    }
+    caster_.occluded(segments, std::span<std::uint8_t>(blocked.data() + b, e - b));
+  });
+
+  std::vector<std::vector<std::uint32_t>> result(nv);
+  parallel_for(nv, [&](std::size_t v) {
+    for (std::size_t i = 0; i < candidates[v].size(); ++i)
+      if (!blocked[first[v] + i]) result[v].push_back(candidates[v][i]);
+  });
   return result;
 }
 

@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "core/patch_index.hpp"
+#include "core/patch_bounds.hpp"
 #include "core/patches.hpp"
 #include "core/ray_caster.hpp"
 #include "core/sensor.hpp"
@@ -30,9 +30,12 @@ class VisibilityKernel {
   // Area of the patches seen from v that are not skipped.
   double visible_area(const Vec3& v, std::span<const std::uint8_t> skip = {}) const;
 
-  // Every viewpoint's visible set, computed in parallel (results independent of threads).
+  // Every viewpoint's visible set, computed in parallel (results independent of threads):
+  // all viewpoints are culled first, then their rays are cast in equal-sized parallel chunks,
+  // so one viewpoint that sees much does not leave the other threads idle.
   std::vector<std::vector<std::uint32_t>> visible_from_each(
-      std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip = {}) const;
+      std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip = {},
+      std::size_t* rays = nullptr) const;
 
   // Range and incidence only (no occlusion): could v see patch id if nothing were in the way?
   bool within_constraints(std::uint32_t id, const Vec3& v) const;
@@ -60,7 +63,12 @@ class VisibilityKernel {
   double max_range2_, min_range2_, cos_limit2_;
   // Patch centres and normals as separate arrays, so the culling loop vectorises.
   std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_;
-  std::unique_ptr<PatchIndex> index_;  // only when the range sphere is small against the model
+  // Two-level bounds: runs of kFine patches, grouped in runs of kCoarse patches, so a query
+  // touches only the runs that can pass (a range-limited query stays local).
+  static constexpr std::size_t kFine = 64;
+  static constexpr std::size_t kCoarse = 64 * kFine;
+  PatchBounds fine_;
+  PatchBounds coarse_;
 };
 
 }  // namespace sightline

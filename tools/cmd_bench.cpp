@@ -22,7 +22,7 @@ struct BenchOptions {
   std::string mesh;
   std::size_t threads = 2;
   std::size_t viewpoints = 64;
-  std::size_t repeats = 3;
+  std::size_t repeats = 5;
   bool json = false;
   MeshFlags mesh_flags;
   SensorFlags sensor;
@@ -54,48 +54,49 @@ int run_bench_visibility(const BenchOptions& opt) {
     if (space.is_free(p)) views.push_back(p);
   }
 
-  // The kernel: culling, segment set-up and batched occlusion, parallel over viewpoints.
-  std::vector<std::size_t> rays(views.size());
-  std::vector<std::vector<std::uint32_t>> seen(views.size());
-  double kernel_s = kInf;
-  for (std::size_t r = 0; r < opt.repeats; ++r) {
-    const auto t = std::chrono::steady_clock::now();
-    parallel_for(views.size(), [&](std::size_t v) {
-      rays[v] = 0;
-      kernel.visible_from(views[v], seen[v], {}, &rays[v]);
-    });
-    kernel_s = std::min(kernel_s, seconds_since(t));
-  }
-  std::size_t total_rays = 0;
-  for (auto n : rays) total_rays += n;
-
-  // The same segments through bare Embree, in each batching mode.
+  // The segments the kernel casts, rebuilt here for the bare-Embree runs.
   std::vector<Segment> segments;
-  segments.reserve(total_rays);
   for (std::size_t v = 0; v < views.size(); ++v) {
     for (std::uint32_t id = 0; id < patches.count(); ++id)
       if (kernel.within_constraints(id, views[v])) segments.push_back(kernel.sight_line(id, views[v]));
   }
+  const std::size_t total_rays = segments.size();
   std::vector<std::uint8_t> blocked(segments.size());
-  nlohmann::ordered_json modes;
-  double best_embree = 0.0;
-  std::string best_mode;
-  std::size_t bare_seen = 0;
   const std::pair<OcclusionBatchMode, const char*> all[] = {
       {OcclusionBatchMode::Single, "rtcOccluded1"},
       {OcclusionBatchMode::Stream, "rtcOccluded1M"},
       {OcclusionBatchMode::Packet16, "rtcOccluded16"}};
-  for (const auto& [mode, name] : all) {
-    double s = kInf;
-    for (std::size_t r = 0; r < opt.repeats; ++r)
-      s = std::min(s, caster.time_bare_occlusion(segments, mode, blocked));
-    const double rate = static_cast<double>(segments.size()) / s;
-    modes[name] = rate;
-    if (rate > best_embree) best_embree = rate, best_mode = name;
-    if (mode == OcclusionBatchMode::Stream) {
-      bare_seen = 0;
-      for (auto b : blocked) bare_seen += !b;
+  double best_s[3] = {kInf, kInf, kInf};
+  std::size_t bare_seen = 0;
+
+  // Interleaved repeats (kernel, then each bare mode), best of each: load changes on the
+  // machine hit all contenders alike.
+  std::vector<std::vector<std::uint32_t>> seen(views.size());
+  std::vector<std::size_t> rays(views.size());
+  double kernel_s = kInf;
+  for (std::size_t r = 0; r < opt.repeats; ++r) {
+    // The kernel: culling, segment set-up and batched occlusion, parallel over viewpoints.
+    const auto t = std::chrono::steady_clock::now();
+    rays.assign(1, 0);
+    seen = kernel.visible_from_each(views, {}, &rays[0]);
+    kernel_s = std::min(kernel_s, seconds_since(t));
+    for (int m = 0; m < 3; ++m) {
+      best_s[m] = std::min(best_s[m], caster.time_bare_occlusion(segments, all[m].first, blocked));
+      if (all[m].first == OcclusionBatchMode::Stream) {
+        bare_seen = 0;
+        for (auto b : blocked) bare_seen += !b;
+      }
     }
+  }
+  std::size_t kernel_rays = 0;
+  for (auto n : rays) kernel_rays += n;
+  nlohmann::ordered_json modes;
+  double best_embree = 0.0;
+  std::string best_mode;
+  for (int m = 0; m < 3; ++m) {
+    const double rate = static_cast<double>(total_rays) / best_s[m];
+    modes[all[m].second] = rate;
+    if (rate > best_embree) best_embree = rate, best_mode = all[m].second;
   }
   std::size_t kernel_seen = 0;
   for (const auto& s : seen) kernel_seen += s.size();
@@ -112,7 +113,7 @@ int run_bench_visibility(const BenchOptions& opt) {
   j["embree_best_mode"] = best_mode;
   j["embree_modes_rays_per_s"] = modes;
   j["ratio"] = kernel_rate / best_embree;
-  j["answers_agree"] = kernel_seen == bare_seen;
+  j["answers_agree"] = kernel_seen == bare_seen && kernel_rays == total_rays;
   j["machine"] = {{"cpu", cpu_model()},
                   {"threads", opt.threads == 0 ? hardware_threads() : opt.threads},
                   {"hardware_threads", hardware_threads()}};
@@ -121,7 +122,7 @@ int run_bench_visibility(const BenchOptions& opt) {
   } else {
     for (auto it = j.begin(); it != j.end(); ++it) std::cout << it.key() << ": " << it.value().dump() << "\n";
   }
-  return kernel_seen == bare_seen ? kExitOk : kExitInputFailure;
+  return kernel_seen == bare_seen && kernel_rays == total_rays ? kExitOk : kExitInputFailure;
 }
 
 }  // namespace
