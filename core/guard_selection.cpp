@@ -101,6 +101,34 @@ bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
   return true;
 }
 
+// Coverage, seen and new areas from the guards' visible sets; unreachable patches that some
+// guard sees are cleared.
+static void recompute_coverage(const PatchSet& set, GuardResult& result) {
+  const auto& patches = set.patches;
+  const std::size_t n = patches.size();
+  result.covered.assign(n, 0);
+  result.covered_area = 0.0;
+  for (auto& g : result.guards) {
+    g.new_area = 0.0;
+    g.seen_area = 0.0;
+    for (auto id : g.seen) {
+      g.seen_area += patches[id].area;
+      if (!result.covered[id]) {
+        result.covered[id] = 1;
+        g.new_area += patches[id].area;
+      }
+    }
+    result.covered_area += g.new_area;
+  }
+  result.unreachable.resize(n, 0);
+  result.unreachable_area = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (result.covered[i]) result.unreachable[i] = 0;
+    if (result.unreachable[i]) result.unreachable_area += patches[i].area;
+  }
+  result.total_area = set.total_area;
+}
+
 void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result) {
   const auto& patches = kernel.patches().patches;
   const std::size_t n = patches.size();
@@ -134,27 +162,31 @@ void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& resu
     result.guards = std::move(kept);
   }
 
-  result.covered.assign(n, 0);
-  result.covered_area = 0.0;
-  for (auto& g : result.guards) {
-    g.new_area = 0.0;
-    g.seen_area = 0.0;
-    for (auto id : g.seen) {
-      g.seen_area += patches[id].area;
-      if (!result.covered[id]) {
-        result.covered[id] = 1;
-        g.new_area += patches[id].area;
-      }
+  recompute_coverage(kernel.patches(), result);
+}
+
+std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uint32_t> indices,
+                               GuardResult& result) {
+  std::vector<Guard> removed, kept;
+  std::size_t next = 0;
+  for (std::size_t g = 0; g < result.guards.size(); ++g) {
+    if (next < indices.size() && indices[next] == g) {
+      removed.push_back(std::move(result.guards[g]));
+      ++next;
+    } else {
+      kept.push_back(std::move(result.guards[g]));
     }
-    result.covered_area += g.new_area;
   }
-  result.unreachable.resize(n, 0);
-  result.unreachable_area = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (result.covered[i]) result.unreachable[i] = 0;
-    if (result.unreachable[i]) result.unreachable_area += patches[i].area;
+  result.guards = std::move(kept);
+  const std::vector<std::uint8_t> was_covered = result.covered;
+  recompute_coverage(patches, result);
+  for (std::size_t i = 0; i < was_covered.size(); ++i) {
+    if (was_covered[i] && !result.covered[i]) {
+      result.unreachable[i] = 1;
+      result.unreachable_area += patches.patches[i].area;
+    }
   }
-  result.total_area = kernel.patches().total_area;
+  return removed;
 }
 
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,

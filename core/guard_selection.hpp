@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "core/free_space.hpp"
@@ -103,5 +104,11 @@ bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
 // Completes a result from its guards' positions: full visible sets, seen areas, coverage,
 // redundancy pruning (if asked) and new areas in guard order. Shared by both selectors.
 void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result);
+
+// Removes the guards with the given indices (ascending; e.g. guards no path can reach). The
+// surface only they saw becomes unreachable, and coverage and new areas are recomputed.
+// Returns the removed guards.
+std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uint32_t> indices,
+                               GuardResult& result);
 
 }  // namespace sightline

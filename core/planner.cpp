@@ -6,6 +6,9 @@
 #include "core/free_space.hpp"
 #include "core/parallel.hpp"
 #include "core/ray_caster.hpp"
+#include "core/inspection_path.hpp"
+#include "core/shortest_paths.hpp"
+#include "core/tour.hpp"
 #include "core/visibility.hpp"
 
 namespace sightline {
@@ -13,6 +16,76 @@ namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// The default start: the guard nearest the bounding box's minimum corner (deterministic, on
+// the model's outside); the box's corner itself when there are no guards.
+Vec3 default_start(const Mesh& mesh, const GuardResult& guards) {
+  Vec3 best = mesh.bbox.min;
+  double best_d = kInf;
+  for (const auto& g : guards.guards) {
+    const double d = (g.position - mesh.bbox.min).squaredNorm();
+    if (d < best_d) best_d = d, best = g.position;
+  }
+  return best;
+}
+
+// Roadmap, shortest-paths graph, tour and the final polyline. Guards the roadmap cannot reach
+// leave the plan (their surface becomes unreachable).
+void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel, const Mesh& mesh,
+                    const PlanOptions& options, Plan& plan) {
+  plan.closed = options.closed;
+  plan.start = options.start ? *options.start : default_start(mesh, plan.guards);
+  if (!space.is_free(plan.start)) {
+    throw ParameterError("--start", "the start is not in free space (outside the workspace, "
+                                    "inside a solid or closer than --clearance to a surface)");
+  }
+  auto t = std::chrono::steady_clock::now();
+  std::vector<Vec3> positions;
+  for (const auto& g : plan.guards.guards) positions.push_back(g.position);
+  RoadmapOptions ro;
+  ro.seed = options.guards.seed;
+  const Roadmap roadmap = build_roadmap(space, positions, plan.start, ro);
+  plan.roadmap = roadmap.stats;
+  // Shortest paths use the roadmap's guard numbering; keep it until the tour is built.
+  const ShortestPaths paths = compute_shortest_paths(roadmap);
+  plan.timings.roadmap_ms = ms_since(t);
+
+  t = std::chrono::steady_clock::now();
+  std::vector<std::size_t> order;
+  if (paths.n > 1) {
+    const DistanceMatrix d(paths.n, paths.distance);
+    TourOptions to;
+    to.closed = options.closed;
+    to.start = 0;
+    to.seed = options.guards.seed;
+    to.time_limit_s = options.tour_time_limit_s;
+    const TourResult tour = solve_tour(d, to);
+    plan.tour_stats = {tour.mst_preorder_length, tour.improved_length, tour.lower_bound};
+    order = tour.order;
+  } else {
+    order = {0};
+  }
+  const InspectionPath path = build_inspection_path(space, roadmap, paths, order, options.closed);
+  plan.timings.tour_ms = ms_since(t);
+
+  // Renumber: guard ids in the plan are positions in the reachable list.
+  std::vector<std::int64_t> new_id(positions.size(), -1);
+  std::int64_t next = 0;
+  for (std::size_t g = 0; g < positions.size(); ++g)
+    if (roadmap.guard_reachable[g]) new_id[g] = next++;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    plan.tour.push_back(static_cast<std::size_t>(new_id[paths.terminal_guard[order[i]]]));
+  }
+  plan.path = path.points;
+  plan.path_guard.reserve(path.guard.size());
+  for (auto g : path.guard) plan.path_guard.push_back(g < 0 ? -1 : new_id[g]);
+  plan.path_length = path.path_length;
+  plan.unreachable_guards = drop_guards(kernel.patches(), roadmap.unreachable_guards, plan.guards);
+  if (plan.guards.status == CoverageStatus::Complete &&
+      plan.guards.fraction() < options.guards.coverage_target * (1 - 1e-12)) {
+    plan.guards.status = CoverageStatus::Partial;
+  }
 }
 
 }  // namespace
@@ -36,6 +109,10 @@ void PlanOptions::validate() const {
     }
   }
   if (greedy_pool == 0) throw ParameterError("--pool", "must be at least 1");
+  if (start && !start->allFinite()) throw ParameterError("--start", "must be finite");
+  if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
+    throw ParameterError("--tour-time-limit", "must be a positive number of seconds");
+  }
 }
 
 double default_margin(const Mesh& mesh, const SensorConstraints& sensor) {
@@ -77,6 +154,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     plan.guards = select_guards(kernel, space, options.guards, progress);
   }
   plan.timings.guards_ms = ms_since(t);
+  if (options.connect) connect_guards(space, kernel, mesh, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

@@ -8,6 +8,7 @@
 
 #include "core/greedy_guards.hpp"
 #include "core/guard_selection.hpp"
+#include "core/roadmap.hpp"
 #include "core/mesh.hpp"
 #include "core/patches.hpp"
 #include "core/sensor.hpp"
@@ -26,6 +27,12 @@ struct PlanOptions {
   double margin = -1.0;         // metres; < 0 = default_margin()
   double clearance = 0.0;       // metres kept from every surface by guards (and the path)
   std::size_t threads = 0;      // 0 = all hardware threads
+  // Path: an open path from `start` (default: the guard nearest the bounding box's minimum
+  // corner) or a closed tour back to it.
+  std::optional<Vec3> start;
+  bool closed = false;
+  bool connect = true;          // false: guards only, no roadmap or tour
+  double tour_time_limit_s = 30.0;
 
   void validate() const;  // throws ParameterError naming the flag
 };
@@ -35,14 +42,31 @@ struct PlanOptions {
 double default_margin(const Mesh& mesh, const SensorConstraints& sensor);
 
 struct PlanTimings {
-  double bvh_ms = 0, patches_ms = 0, guards_ms = 0, total_ms = 0;
+  double bvh_ms = 0, patches_ms = 0, guards_ms = 0, roadmap_ms = 0, tour_ms = 0, total_ms = 0;
+};
+
+struct TourStats {
+  double mst_preorder_length = 0.0;  // the paper's MST pre-order walk, on shortest-path lengths
+  double improved_length = 0.0;      // after 2-opt / Or-opt, same metric
+  double lower_bound = 0.0;          // Held-Karp 1-tree bound on the same metric
 };
 
 struct Plan {
   PatchSet patches;
   Aabb workspace;
   double margin = 0.0;
-  GuardResult guards;
+  GuardResult guards;            // reachable guards only (once connected)
+  std::vector<Guard> unreachable_guards;  // guards no collision-free path reaches
+  // The path (empty when not connected): tour = guard ids in visiting order; path = the
+  // polyline from start to end through every guard; path_guard[i] = guard id at point i or -1.
+  Vec3 start = Vec3::Zero();
+  bool closed = false;
+  std::vector<std::size_t> tour;
+  std::vector<Vec3> path;
+  std::vector<std::int64_t> path_guard;
+  double path_length = 0.0;
+  TourStats tour_stats;
+  RoadmapStats roadmap;
   PlanTimings timings;
 };
 

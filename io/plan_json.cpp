@@ -53,9 +53,24 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                    {"fraction_of_reachable", g.fraction_of_reachable()},
                    {"unreachable_patches", unreachable_patches}};
   j["status"] = to_string(g.status);
-  j["tour"] = json::array();
-  j["path"] = json::array();
-  j["path_length"] = 0.0;
+  j["tour"] = plan.tour;
+  json path = json::array();
+  for (const auto& p : plan.path) path.push_back(vec(p));
+  j["path"] = std::move(path);
+  j["path_length"] = plan.path_length;
+  j["start"] = vec(plan.start);
+  j["closed"] = plan.closed;
+  json unreachable = json::array();
+  for (const auto& u : plan.unreachable_guards) {
+    unreachable.push_back({{"position", vec(u.position)}, {"seen_area", u.seen_area}});
+  }
+  j["unreachable_guards"] = std::move(unreachable);
+  j["roadmap"] = {{"nodes", plan.roadmap.nodes},
+                  {"edges", plan.roadmap.edges},
+                  {"build_ms", plan.roadmap.build_ms}};
+  j["tour_stats"] = {{"mst_preorder_length", plan.tour_stats.mst_preorder_length},
+                     {"improved_length", plan.tour_stats.improved_length},
+                     {"lower_bound", plan.tour_stats.lower_bound}};
   j["seed"] = options.guards.seed;
   j["guard_stats"] = {{"rounds", g.rounds},
                       {"candidates_scored", g.candidates_scored},
@@ -66,6 +81,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"bvh", plan.timings.bvh_ms},
                      {"patches", plan.timings.patches_ms},
                      {"guards", plan.timings.guards_ms},
+                     {"roadmap", plan.timings.roadmap_ms},
+                     {"tour", plan.timings.tour_ms},
                      {"total", source.load_ms + plan.timings.total_ms}};
   return j;
 }

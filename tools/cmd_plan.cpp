@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "io/atomic_file.hpp"
+#include "io/path_export.hpp"
 #include "io/plan_json.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
@@ -36,6 +37,8 @@ struct PlanFlags {
   std::size_t pool = 20'000;
   bool no_prune = false;
   bool no_render = false;
+  std::optional<std::string> start;
+  bool closed = false;
 };
 
 PlanOptions to_plan_options(const PlanFlags& f) {
@@ -56,6 +59,8 @@ PlanOptions to_plan_options(const PlanFlags& f) {
   o.margin = f.margin.value_or(-1.0);
   o.clearance = f.clearance;
   o.threads = f.threads;
+  if (f.start) o.start = parse_vec3(*f.start, "--start");
+  o.closed = f.closed;
   o.validate();
   return o;
 }
@@ -80,7 +85,9 @@ std::string effective_config(const PlanFlags& f, const PlanOptions& o, const Pla
     << "seed = " << o.guards.seed << "\n"
     << "scale = " << scale << "\n"
     << "guards = \"" << f.guards << "\"\n"
-    << "sampling = \"" << f.sampling << "\"\n";
+    << "sampling = \"" << f.sampling << "\"\n"
+    << "start = [" << plan.start.x() << ", " << plan.start.y() << ", " << plan.start.z() << "]\n"
+    << "closed = " << (o.closed ? "true" : "false") << "\n";
   if (f.max_guards) s << "max_guards = " << *f.max_guards << "\n";
   if (f.time_limit) s << "time_limit = " << *f.time_limit << "\n";
   if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
@@ -112,6 +119,9 @@ int run_plan(const PlanFlags& f) {
   const std::filesystem::path out(f.outdir);
   const auto j = io::plan_to_json(loaded.mesh, plan, options, {f.mesh, load.scale, loaded.load_ms});
   io::write_file_atomically(out / "guards.csv", io::guards_to_csv(plan));
+  io::write_file_atomically(out / "path.csv", io::path_to_csv(plan));
+  io::write_file_atomically(out / "path.ply", io::path_to_ply(plan));
+  io::write_file_atomically(out / "path.gltf", io::path_to_gltf(plan));
   io::write_file_atomically(out / "config.toml", effective_config(f, options, plan, load.scale));
   io::write_file_atomically(out / "plan.json", io::json_text(j));  // last: its presence = done
 
@@ -120,6 +130,11 @@ int run_plan(const PlanFlags& f) {
             << "guards: " << g.guards.size() << "\n"
             << "coverage: " << g.fraction() << " of the surface, " << g.fraction_of_reachable()
             << " of the reachable surface\n"
+            << "path length: " << plan.path_length << " m"
+            << (plan.unreachable_guards.empty()
+                    ? std::string()
+                    : ", " + std::to_string(plan.unreachable_guards.size()) + " guards unreachable")
+            << "\n"
             << "plan: " << (out / "plan.json").string() << "\n";
   return kExitOk;
 }
@@ -156,6 +171,9 @@ void register_plan(CLI::App& app, CommandRunner& runner) {
       ->check(CLI::IsMember({"rays", "rejection"}));
   sub->add_option("--pool", f->pool, "Greedy: approximate grid pool size");
   sub->add_flag("--no-prune", f->no_prune, "Keep redundant guards");
+  sub->add_option("--start", f->start,
+                  "Path start X,Y,Z (default: the guard nearest the bounding box's min corner)");
+  sub->add_flag("--closed", f->closed, "Return to the start (closed tour)");
   sub->add_flag("--no-render", f->no_render, "Skip the PNG snapshots and report");
   sub->callback([&runner, f] { runner = [f] { return run_plan(*f); }; });
 }
