@@ -3,15 +3,12 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "core/error.hpp"
 #include "core/planner.hpp"
-#include "io/atomic_file.hpp"
-#include "io/path_export.hpp"
-#include "io/plan_json.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
+#include "tools/plan_job.hpp"
 #include "tools/sensor_flags.hpp"
 
 namespace sightline::cli {
@@ -65,77 +62,23 @@ PlanOptions to_plan_options(const PlanFlags& f) {
   return o;
 }
 
-// The configuration actually used, as TOML that `--config` reads back.
-std::string effective_config(const PlanFlags& f, const PlanOptions& o, const Plan& plan,
-                             double scale) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "# Effective configuration of this plan; `sightline plan MESH --config THIS` repeats it.\n";
-  if (std::isfinite(o.sensor.max_range)) s << "max_range = " << o.sensor.max_range << "\n";
-  s << "min_range = " << o.sensor.min_range << "\n"
-    << "max_incidence = " << o.sensor.max_incidence_deg << "\n"
-    << "two_sided = " << (o.sensor.two_sided ? "true" : "false") << "\n"
-    << "patch_size = " << plan.patches.patch_size << "\n"
-    << "coverage = " << o.guards.coverage_target << "\n"
-    << "candidates = " << o.guards.candidates << "\n"
-    << "workspace = [" << plan.workspace.min.x() << ", " << plan.workspace.min.y() << ", "
-    << plan.workspace.min.z() << ", " << plan.workspace.max.x() << ", " << plan.workspace.max.y()
-    << ", " << plan.workspace.max.z() << "]\n"
-    << "clearance = " << o.clearance << "\n"
-    << "seed = " << o.guards.seed << "\n"
-    << "scale = " << scale << "\n"
-    << "guards = \"" << f.guards << "\"\n"
-    << "sampling = \"" << f.sampling << "\"\n"
-    << "start = [" << plan.start.x() << ", " << plan.start.y() << ", " << plan.start.z() << "]\n"
-    << "closed = " << (o.closed ? "true" : "false") << "\n";
-  if (f.max_guards) s << "max_guards = " << *f.max_guards << "\n";
-  if (f.time_limit) s << "time_limit = " << *f.time_limit << "\n";
-  if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
-  if (f.no_prune) s << "no_prune = true\n";
-  return s.str();
-}
-
 int run_plan(const PlanFlags& f) {
-  const PlanOptions options = to_plan_options(f);
-  const io::LoadOptions load = f.mesh_flags.load_options();
-  const io::LoadedMesh loaded = io::load_mesh(f.mesh, load);
-  for (const auto& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
-
-  const bool show_progress = stderr_is_terminal();
-  GuardProgressCallback progress;
-  if (show_progress) {
-    progress = [](const GuardProgress& p) {
-      std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
-                   p.reachable_area > 0 ? 100.0 * p.covered_area / p.reachable_area : 0.0,
-                   p.elapsed_s);
-    };
-  }
-  const Plan plan = plan_inspection(loaded.mesh, options, progress);
-  if (show_progress) std::fprintf(stderr, "\n");
-
-  std::error_code ec;
-  std::filesystem::create_directories(f.outdir, ec);
-  if (ec) throw InputError(f.outdir, "cannot create the output folder: " + ec.message());
-  const std::filesystem::path out(f.outdir);
-  const auto j = io::plan_to_json(loaded.mesh, plan, options, {f.mesh, load.scale, loaded.load_ms});
-  io::write_file_atomically(out / "guards.csv", io::guards_to_csv(plan));
-  io::write_file_atomically(out / "path.csv", io::path_to_csv(plan));
-  io::write_file_atomically(out / "path.ply", io::path_to_ply(plan));
-  io::write_file_atomically(out / "path.gltf", io::path_to_gltf(plan));
-  io::write_file_atomically(out / "config.toml", effective_config(f, options, plan, load.scale));
-  io::write_file_atomically(out / "plan.json", io::json_text(j));  // last: its presence = done
-
-  const GuardResult& g = plan.guards;
-  std::cout << "status: " << to_string(g.status) << "\n"
-            << "guards: " << g.guards.size() << "\n"
-            << "coverage: " << g.fraction() << " of the surface, " << g.fraction_of_reachable()
+  PlanJob job;
+  job.mesh = f.mesh;
+  job.outdir = f.outdir;
+  job.options = to_plan_options(f);
+  job.load = f.mesh_flags.load_options();
+  job.render = !f.no_render;
+  job.show_progress = stderr_is_terminal();
+  const PlanJobOutcome r = run_plan_job(job);
+  std::cout << "status: " << r.status << "\n"
+            << "guards: " << r.guards << "\n"
+            << "coverage: " << r.coverage << " of the surface, " << r.coverage_of_reachable
             << " of the reachable surface\n"
-            << "path length: " << plan.path_length << " m"
-            << (plan.unreachable_guards.empty()
-                    ? std::string()
-                    : ", " + std::to_string(plan.unreachable_guards.size()) + " guards unreachable")
+            << "path length: " << r.path_length << " m"
+            << (r.unreachable_guards ? ", " + std::to_string(r.unreachable_guards) + " guards unreachable" : "")
             << "\n"
-            << "plan: " << (out / "plan.json").string() << "\n";
+            << "plan: " << (job.outdir / "plan.json").string() << "\n";
   return kExitOk;
 }
 

@@ -1,0 +1,87 @@
+#include "tools/plan_job.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/path_export.hpp"
+#include "io/plan_json.hpp"
+
+namespace sightline::cli {
+
+std::string effective_config(const PlanJob& job, const Plan& plan) {
+  const PlanOptions& o = job.options;
+  std::ostringstream s;
+  s.precision(17);
+  s << "# Effective configuration of this plan; `sightline plan MESH --config THIS` repeats it.\n";
+  if (std::isfinite(o.sensor.max_range)) s << "max_range = " << o.sensor.max_range << "\n";
+  s << "min_range = " << o.sensor.min_range << "\n"
+    << "max_incidence = " << o.sensor.max_incidence_deg << "\n"
+    << "two_sided = " << (o.sensor.two_sided ? "true" : "false") << "\n"
+    << "patch_size = " << plan.patches.patch_size << "\n"
+    << "coverage = " << o.guards.coverage_target << "\n"
+    << "candidates = " << o.guards.candidates << "\n"
+    << "workspace = [" << plan.workspace.min.x() << ", " << plan.workspace.min.y() << ", "
+    << plan.workspace.min.z() << ", " << plan.workspace.max.x() << ", " << plan.workspace.max.y()
+    << ", " << plan.workspace.max.z() << "]\n"
+    << "clearance = " << o.clearance << "\n"
+    << "seed = " << o.guards.seed << "\n"
+    << "scale = " << job.load.scale << "\n"
+    << "guards = \"" << (o.method == GuardMethod::Greedy ? "greedy" : "randomized") << "\"\n"
+    << "sampling = \""
+    << (o.guards.sampling == CandidateSampling::Rejection ? "rejection" : "rays") << "\"\n"
+    << "start = [" << plan.start.x() << ", " << plan.start.y() << ", " << plan.start.z() << "]\n"
+    << "closed = " << (o.closed ? "true" : "false") << "\n";
+  if (o.guards.max_guards != GuardOptions{}.max_guards) s << "max_guards = " << o.guards.max_guards << "\n";
+  if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
+  if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
+  if (!o.guards.prune) s << "no_prune = true\n";
+  if (!job.render) s << "no_render = true\n";
+  return s.str();
+}
+
+PlanJobOutcome run_plan_job(const PlanJob& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  job.options.validate();
+  const io::LoadedMesh loaded = io::load_mesh(job.mesh, job.load);
+  for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
+
+  GuardProgressCallback progress;
+  if (job.show_progress) {
+    progress = [](const GuardProgress& p) {
+      std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
+                   p.reachable_area > 0 ? 100.0 * p.covered_area / p.reachable_area : 0.0,
+                   p.elapsed_s);
+    };
+  }
+  const Plan plan = plan_inspection(loaded.mesh, job.options, progress);
+  if (job.show_progress) std::fprintf(stderr, "\n");
+
+  std::error_code ec;
+  std::filesystem::create_directories(job.outdir, ec);
+  if (ec) throw InputError(job.outdir.string(), "cannot create the output folder: " + ec.message());
+  const auto json =
+      io::plan_to_json(loaded.mesh, plan, job.options, {job.mesh, job.load.scale, loaded.load_ms});
+  io::write_file_atomically(job.outdir / "guards.csv", io::guards_to_csv(plan));
+  io::write_file_atomically(job.outdir / "path.csv", io::path_to_csv(plan));
+  io::write_file_atomically(job.outdir / "path.ply", io::path_to_ply(plan));
+  io::write_file_atomically(job.outdir / "path.gltf", io::path_to_gltf(plan));
+  io::write_file_atomically(job.outdir / "config.toml", effective_config(job, plan));
+  io::write_file_atomically(job.outdir / "plan.json", io::json_text(json));
+
+  PlanJobOutcome out;
+  out.status = to_string(plan.guards.status);
+  out.triangles = loaded.mesh.triangle_count();
+  out.surface_area = loaded.mesh.surface_area;
+  out.coverage = plan.guards.fraction();
+  out.coverage_of_reachable = plan.guards.fraction_of_reachable();
+  out.guards = plan.guards.guards.size();
+  out.unreachable_guards = plan.unreachable_guards.size();
+  out.path_length = plan.path_length;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace sightline::cli

@@ -1,0 +1,43 @@
+#pragma once
+// One planning job: load a mesh, plan, write every output into a folder. Shared by
+// `sightline plan` and `sightline batch`. Each file is written atomically; plan.json is written
+// last, so its presence means the job finished.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/planner.hpp"
+#include "io/mesh_loader.hpp"
+
+namespace sightline::cli {
+
+struct PlanJob {
+  std::string mesh;                 // as the user gave it (recorded in plan.json)
+  std::filesystem::path outdir;
+  io::LoadOptions load;
+  PlanOptions options;
+  bool render = true;               // PNG snapshots and report.html (when the renderer exists)
+  bool show_progress = false;       // progress line on stderr
+};
+
+// What a job produced, for the command's summary and the batch summary row.
+struct PlanJobOutcome {
+  std::string status;  // plan status: complete, partial, time_limit, max_guards
+  std::size_t triangles = 0;
+  double surface_area = 0.0;
+  double coverage = 0.0;               // fraction of the surface
+  double coverage_of_reachable = 0.0;
+  std::size_t guards = 0;
+  std::size_t unreachable_guards = 0;
+  double path_length = 0.0;
+  double seconds = 0.0;
+};
+
+// Throws InputError for bad files, ParameterError for bad options; expected outcomes are in
+// the outcome's status.
+PlanJobOutcome run_plan_job(const PlanJob& job);
+
+// The configuration actually used, as TOML that `--config` reads back.
+std::string effective_config(const PlanJob& job, const Plan& plan);
+
+}  // namespace sightline::cli
