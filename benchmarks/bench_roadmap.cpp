@@ -1,5 +1,6 @@
-// Roadmap + shortest paths on a cluttered scene: random boxes in a 20 m cube, guards at random
-// free points. Prints nodes, edges, build and shortest-path times (the tour solver is separate).
+// Connecting guards on a cluttered scene: random boxes in a 20 m cube, guards at random free
+// points. Prints roadmap, shortest-paths, tour and path times, and the tour's length over the
+// Held-Karp 1-tree lower bound (and the MST pre-order walk's, for comparison).
 //   bench_roadmap [boxes=80] [clearance=0.3] [seed=1]
 #include <chrono>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "core/ray_caster.hpp"
 #include "core/roadmap.hpp"
 #include "core/shortest_paths.hpp"
+#include "core/tour.hpp"
 
 using namespace sightline;
 
@@ -76,18 +78,30 @@ int main(int argc, char** argv) {
     options.seed = seed;
     const Roadmap map = build_roadmap(space, guards, start, options);
     const ShortestPaths sp = compute_shortest_paths(map);
-    std::vector<std::size_t> order(sp.n);
-    for (std::size_t i = 0; i < sp.n; ++i) order[i] = i;
-    const auto t0 = std::chrono::steady_clock::now();
+    auto t0 = std::chrono::steady_clock::now();
+    TourOptions tour_options;
+    tour_options.closed = true;
+    tour_options.seed = seed;
+    const TourResult tour = solve_tour(DistanceMatrix(sp.n, sp.distance), tour_options);
+    const double tour_ms = ms_since(t0);
+    const std::vector<std::size_t>& order = tour.order;
+    t0 = std::chrono::steady_clock::now();
     const InspectionPath path = build_inspection_path(space, map, sp, order, true);
     const double path_ms = ms_since(t0);
     double legs = 0.0;
     for (std::size_t i = 0; i < sp.n; ++i) legs += sp.at(order[i], order[(i + 1) % sp.n]);
     std::printf(
+        "             tour %.1f ms: mst walk %.2f m (%.3f x bound), improved %.2f m (%.4f x "
+        "bound), lower bound %.2f m\n"
+        "             roadmap + shortest paths + tour: %.1f ms\n",
+        tour_ms, tour.mst_preorder_length, tour.mst_preorder_length / tour.lower_bound,
+        tour.improved_length, tour.improved_length / tour.lower_bound, tour.lower_bound,
+        map.stats.build_ms + sp.compute_ms + tour_ms);
+    std::printf(
         "guards %5zu: nodes %6zu  edges %7zu  rounds %zu  edge checks %7zu  point checks %7zu  "
         "unreachable %zu\n"
         "             roadmap %8.1f ms  shortest paths %7.1f ms  (n = %zu)  total %8.1f ms\n"
-        "             inspection path (identity order): %.1f ms, roadmap legs %.1f m -> "
+        "             inspection path (tour order): %.1f ms, roadmap legs %.1f m -> "
         "shortcut %.1f m, %zu -> %zu points\n",
         guards_n, map.stats.nodes, map.stats.edges, map.stats.rounds, map.stats.edge_checks,
         map.stats.point_checks, map.unreachable_guards.size(), map.stats.build_ms, sp.compute_ms,

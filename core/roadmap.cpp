@@ -255,8 +255,6 @@ Roadmap build_roadmap(const FreeSpace& space, std::span<const Vec3> guards, cons
     const std::size_t initial = std::min(
         budget, options.initial_samples ? options.initial_samples
                                         : std::max<std::size_t>(100, guards.size()));
-    const std::size_t batch =
-        options.batch ? options.batch : std::max<std::size_t>(100, guards.size() / 2);
     b.add_samples(initial, 0);
     b.connect(0);
     std::size_t round = 1;
@@ -265,6 +263,10 @@ Roadmap build_roadmap(const FreeSpace& space, std::span<const Vec3> guards, cons
     while (left > 0 && map.nodes.size() < options.max_nodes &&
            (options.max_stalled_rounds == 0 || stalled < options.max_stalled_rounds)) {
       const std::size_t first = map.nodes.size();
+      // Automatic batches scale with the guards still unconnected: a couple of guards in
+      // pockets should not add hundreds of nodes per round (every node slows shortest paths).
+      const std::size_t batch =
+          options.batch ? options.batch : std::max<std::size_t>(100, 8 * left);
       const std::size_t count = std::min(batch, options.max_nodes - first);
       // A round where no draw found a free point means the budget of draws is hopeless.
       if (b.add_samples(count, round) == 0) break;

@@ -39,7 +39,7 @@ struct RoadmapOptions {
   std::size_t initial_samples = 0;   // random nodes before the first connection; 0 = automatic
                                      // (max(100, number of guards))
   std::size_t batch = 0;             // random nodes per growth round; 0 = automatic
-                                     // (max(100, number of guards / 2))
+                                     // (max(100, 8 x guards not yet connected))
   std::size_t max_nodes = 30'000;    // total node budget, start and guards included
   double near_fraction = 0.5;        // share of samples drawn near unconnected guards, [0, 1]
   std::size_t draws_per_sample = 16;  // attempts to find a free point for one sample; >= 1

@@ -3,12 +3,78 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
-#include <queue>
 #include <utility>
 
 #include "core/parallel.hpp"
 
 namespace sightline {
+namespace {
+
+// A binary min-heap of node ids keyed by a distance array, with decrease-key: every node is in
+// the heap at most once, so a run does O(nodes) pops instead of O(edges).
+class NodeHeap {
+ public:
+  NodeHeap(const std::vector<double>& key, std::size_t nodes)
+      : key_(key), pos_(nodes, kAbsent) {}
+  bool empty() const { return heap_.empty(); }
+  void push_or_decrease(std::uint32_t v) {
+    if (pos_[v] == kAbsent) {
+      pos_[v] = static_cast<std::uint32_t>(heap_.size());
+      heap_.push_back(v);
+    }
+    up(pos_[v]);
+  }
+  std::uint32_t pop() {
+    const std::uint32_t top = heap_.front();
+    pos_[top] = kAbsent;
+    heap_.front() = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) {
+      pos_[heap_.front()] = 0;
+      down(0);
+    }
+    return top;
+  }
+
+ private:
+  static constexpr std::uint32_t kAbsent = UINT32_MAX;
+  // Ties broken by node id, so runs are deterministic.
+  bool less(std::uint32_t a, std::uint32_t b) const {
+    return key_[a] < key_[b] || (key_[a] == key_[b] && a < b);
+  }
+  void place(std::size_t i, std::uint32_t v) {
+    heap_[i] = v;
+    pos_[v] = static_cast<std::uint32_t>(i);
+  }
+  void up(std::size_t i) {
+    const std::uint32_t v = heap_[i];
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / 2;
+      if (!less(v, heap_[parent])) break;
+      place(i, heap_[parent]);
+      i = parent;
+    }
+    place(i, v);
+  }
+  void down(std::size_t i) {
+    const std::uint32_t v = heap_[i];
+    const std::size_t n = heap_.size();
+    for (;;) {
+      std::size_t child = 2 * i + 1;
+      if (child >= n) break;
+      if (child + 1 < n && less(heap_[child + 1], heap_[child])) ++child;
+      if (!less(heap_[child], v)) break;
+      place(i, heap_[child]);
+      i = child;
+    }
+    place(i, v);
+  }
+  const std::vector<double>& key_;
+  std::vector<std::uint32_t> pos_;
+  std::vector<std::uint32_t> heap_;
+};
+
+}  // namespace
 
 ShortestPaths compute_shortest_paths(const Roadmap& roadmap) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -36,26 +102,23 @@ ShortestPaths compute_shortest_paths(const Roadmap& roadmap) {
     std::vector<std::uint32_t>& pred = sp.predecessor[i];
     pred.assign(nodes, ShortestPaths::kNoNode);
     std::vector<std::uint8_t> settled(nodes, 0);
-    using Item = std::pair<double, std::uint32_t>;
-    // Ties broken by node id through the pair ordering; runs are sequential anyway.
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+    NodeHeap heap(dist, nodes);
     const std::uint32_t source = sp.terminal_node[i];
     dist[source] = 0.0;
-    heap.emplace(0.0, source);
+    heap.push_or_decrease(source);
     std::size_t remaining = n - 1 - i;  // terminals j > i still to settle
     while (!heap.empty() && remaining > 0) {
-      const auto [d, v] = heap.top();
-      heap.pop();
-      if (settled[v]) continue;
+      const std::uint32_t v = heap.pop();
+      const double d = dist[v];
       settled[v] = 1;
       if (terminal_of[v] < n && terminal_of[v] > i) --remaining;
       for (std::uint32_t e = roadmap.offsets[v]; e < roadmap.offsets[v + 1]; ++e) {
         const std::uint32_t u = roadmap.adjacency[e];
         const double nd = d + roadmap.weights[e];
-        if (nd < dist[u]) {
+        if (!settled[u] && nd < dist[u]) {
           dist[u] = nd;
           pred[u] = v;
-          heap.emplace(nd, u);
+          heap.push_or_decrease(u);
         }
       }
     }
