@@ -210,7 +210,6 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   std::vector<Vec3> cands(max_draws);
   std::vector<std::uint8_t> valid(max_draws);
   std::vector<std::vector<std::uint32_t>> seen(k);
-  std::vector<double> score(k);
 
   result.status = CoverageStatus::Complete;
   for (std::uint64_t round = 0;; ++round) {
@@ -248,23 +247,38 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
       open.remove(p);
       continue;
     }
-    std::vector<std::size_t> rays(chosen.size(), 0);
-    parallel_for(chosen.size(), [&](std::size_t c) {
-      kernel.visible_from(chosen[c], seen[c], guarded, &rays[c]);
+    // Lazy scoring: the unguarded area passing range and incidence bounds a candidate's score
+    // from above, so candidates are scored in decreasing bound order and rays are cast only
+    // while a bound can still beat the best exact score. Same winner as scoring them all:
+    // the highest score, ties to the lowest index.
+    const std::size_t nc = chosen.size();
+    std::vector<std::vector<std::uint32_t>> culled(nc);
+    std::vector<double> bound(nc, 0.0);
+    parallel_for(nc, [&](std::size_t c) {
+      kernel.candidates_from(chosen[c], culled[c], guarded);
       double a = 0.0;
-      bool sees_p = false;
-      for (auto id : seen[c]) {
-        a += patches[id].area;
-        sees_p |= id == p;
-      }
-      score[c] = sees_p ? a : -1.0;  // a candidate that misses p (round-off) cannot win
+      for (auto id : culled[c]) a += patches[id].area;
+      bound[c] = a;
     });
-    result.candidates_scored += chosen.size();
-    for (auto r : rays) result.rays += r;
-    std::size_t best = 0;
-    for (std::size_t c = 1; c < chosen.size(); ++c)
-      if (score[c] > score[best]) best = c;
-    if (score[best] < 0.0) {
+    std::vector<std::size_t> order(nc);
+    for (std::size_t c = 0; c < nc; ++c) order[c] = c;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return bound[a] > bound[b] || (bound[a] == bound[b] && a < b);
+    });
+    std::size_t best = nc;
+    double best_score = -1.0;
+    for (std::size_t c : order) {
+      if (best < nc && (bound[c] < best_score || (bound[c] == best_score && c > best))) continue;
+      if (!std::binary_search(culled[c].begin(), culled[c].end(), p)) continue;
+      kernel.unoccluded_from(chosen[c], culled[c], seen[c]);
+      result.rays += culled[c].size();
+      ++result.candidates_scored;
+      if (!std::binary_search(seen[c].begin(), seen[c].end(), p)) continue;  // round-off
+      double a = 0.0;
+      for (auto id : seen[c]) a += patches[id].area;
+      if (a > best_score || (a == best_score && c < best)) best_score = a, best = c;
+    }
+    if (best == nc) {
       result.unreachable[p] = 1;
       unreachable += patches[p].area;
       open.remove(p);
@@ -272,7 +286,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     }
     Guard g;
     g.position = chosen[best];
-    g.new_area = score[best];
+    g.new_area = best_score;
     for (auto id : seen[best]) {
       guarded[id] = 1;
       covered += patches[id].area;

@@ -143,6 +143,29 @@ std::vector<std::vector<std::uint32_t>> VisibilityKernel::visible_from_each(
   return result;
 }
 
+void VisibilityKernel::candidates_from(const Vec3& v, std::vector<std::uint32_t>& out,
+                                       std::span<const std::uint8_t> skip) const {
+  out.clear();
+  cull(v, skip, out);
+}
+
+void VisibilityKernel::unoccluded_from(const Vec3& v, std::span<const std::uint32_t> candidates,
+                                       std::vector<std::uint32_t>& seen) const {
+  constexpr std::size_t kChunk = 2048;
+  const std::size_t n = candidates.size();
+  std::vector<std::uint8_t> blocked(n);
+  parallel_for((n + kChunk - 1) / kChunk, [&](std::size_t c) {
+    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+    thread_local std::vector<Segment> segments;
+    segments.resize(e - b);
+    for (std::size_t i = b; i < e; ++i) segments[i - b] = sight_line(candidates[i], v);
+    caster_.occluded(segments, std::span<std::uint8_t>(blocked.data() + b, e - b));
+  });
+  seen.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!blocked[i]) seen.push_back(candidates[i]);
+}
+
 bool VisibilityKernel::sees(const Vec3& v, std::uint32_t id) const {
   if (!within_constraints(id, v)) return false;
   const Segment s = sight_line(id, v);

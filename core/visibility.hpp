@@ -37,6 +37,14 @@ class VisibilityKernel {
       std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip = {},
       std::size_t* rays = nullptr) const;
 
+  // The two steps of visible_from, for callers that prune between them (lazy guard scoring):
+  // the ids (ascending) passing range and incidence and not skipped, then those of a given
+  // candidate list that are unoccluded from v (rays cast in parallel chunks).
+  void candidates_from(const Vec3& v, std::vector<std::uint32_t>& out,
+                       std::span<const std::uint8_t> skip = {}) const;
+  void unoccluded_from(const Vec3& v, std::span<const std::uint32_t> candidates,
+                       std::vector<std::uint32_t>& seen) const;
+
   // Range and incidence only (no occlusion): could v see patch id if nothing were in the way?
   bool within_constraints(std::uint32_t id, const Vec3& v) const;
   // The full test for one patch, occlusion included.
