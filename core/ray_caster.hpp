@@ -51,6 +51,11 @@ class RayCaster {
   // Batched occlusion: blocked[i] = occluded(segments[i]). Sizes must match.
   void occluded(std::span<const Segment> segments, std::span<std::uint8_t> blocked) const;
 
+  // Many segments sharing one end: blocked[i] = occluded(origins[i], target). Same answers as
+  // the Segment form, with less data moved (the visibility kernel's hot path).
+  void occluded_to(const Vec3& target, std::span<const Vec3> origins,
+                   std::span<std::uint8_t> blocked) const;
+
   // The first triangle met by the ray within [t_near, t_far].
   Hit first_hit(const Ray& ray) const;
   void first_hits(std::span<const Ray> rays, std::span<Hit> hits) const;

@@ -41,10 +41,22 @@ bool VisibilityKernel::within_constraints(std::uint32_t id, const Vec3& v) const
   return passes(id, v.x(), v.y(), v.z());
 }
 
-Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
+Vec3 VisibilityKernel::sight_origin(std::uint32_t id, const Vec3& v) const {
   const Patch& p = patches_.patches[id];
   const double side = p.normal.dot(v - p.centre) >= 0.0 ? 1.0 : -1.0;
-  return {p.centre + (side * caster_.surface_epsilon()) * p.normal, v};
+  return p.centre + (side * caster_.surface_epsilon()) * p.normal;
+}
+
+Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
+  return {sight_origin(id, v), v};
+}
+
+void VisibilityKernel::cast(const Vec3& v, std::span<const std::uint32_t> ids,
+                            std::span<std::uint8_t> blocked) const {
+  thread_local std::vector<Vec3> origins;
+  origins.resize(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) origins[i] = sight_origin(ids[i], v);
+  caster_.occluded_to(v, origins, blocked);
 }
 
 void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
@@ -85,14 +97,11 @@ void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
 void VisibilityKernel::visible_from(const Vec3& v, std::vector<std::uint32_t>& seen,
                                     std::span<const std::uint8_t> skip, std::size_t* rays) const {
   thread_local std::vector<std::uint32_t> candidates;
-  thread_local std::vector<Segment> segments;
   thread_local std::vector<std::uint8_t> blocked;
   candidates.clear();
   cull(v, skip, candidates);
-  segments.resize(candidates.size());
   blocked.resize(candidates.size());
-  for (std::size_t i = 0; i < candidates.size(); ++i) segments[i] = sight_line(candidates[i], v);
-  caster_.occluded(segments, blocked);
+  cast(v, candidates, blocked);
   seen.clear();
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     if (!blocked[i]) seen.push_back(candidates[i]);
@@ -124,15 +133,18 @@ std::vector<std::vector<std::uint32_t>> VisibilityKernel::visible_from_each(
   std::vector<std::uint8_t> blocked(total);
   parallel_for((total + kChunk - 1) / kChunk, [&](std::size_t c) {
     const std::size_t b = c * kChunk, e = std::min(total, b + kChunk);
-    thread_local std::vector<Segment> segments;
-    segments.resize(e - b);
     std::size_t v = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) -
                                              first.begin()) - 1;
-    for (std::size_t i = b; i < e; ++i) {
-      while (i >= first[v + 1]) ++v;
-      segments[i - b] = sight_line(candidates[v][i - first[v]], viewpoints[v]);
+    // The chunk's rays, one viewpoint's run at a time.
+    for (std::size_t i = b; i < e; v++) {
+      const std::size_t run_end = std::min(e, first[v + 1]);
+      if (run_end > i) {
+        cast(viewpoints[v],
+             std::span<const std::uint32_t>(candidates[v].data() + (i - first[v]), run_end - i),
+             std::span<std::uint8_t>(blocked.data() + i, run_end - i));
+      }
+      i = run_end;
     }
-    caster_.occluded(segments, std::span<std::uint8_t>(blocked.data() + b, e - b));
   });
 
   std::vector<std::vector<std::uint32_t>> result(nv);
@@ -156,10 +168,7 @@ void VisibilityKernel::unoccluded_from(const Vec3& v, std::span<const std::uint3
   std::vector<std::uint8_t> blocked(n);
   parallel_for((n + kChunk - 1) / kChunk, [&](std::size_t c) {
     const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
-    thread_local std::vector<Segment> segments;
-    segments.resize(e - b);
-    for (std::size_t i = b; i < e; ++i) segments[i - b] = sight_line(candidates[i], v);
-    caster_.occluded(segments, std::span<std::uint8_t>(blocked.data() + b, e - b));
+    cast(v, candidates.subspan(b, e - b), std::span<std::uint8_t>(blocked.data() + b, e - b));
   });
   seen.clear();
   for (std::size_t i = 0; i < n; ++i)

@@ -62,6 +62,10 @@ class VisibilityKernel {
   void cull(const Vec3& v, std::span<const std::uint8_t> skip,
             std::vector<std::uint32_t>& out) const;
 
+  // The start of patch id's sight line towards v (sight_line(id, v).from).
+  Vec3 sight_origin(std::uint32_t id, const Vec3& v) const;
+  // blocked[i] for the sight lines of ids[i] towards v.
+  void cast(const Vec3& v, std::span<const std::uint32_t> ids, std::span<std::uint8_t> blocked) const;
   // Range and incidence for one patch, the arithmetic shared by the scalar and block paths.
   bool passes(std::size_t id, double vx, double vy, double vz) const;
 
