@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/planner.hpp"
+#include "io/planar_file.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/plan_job.hpp"
@@ -36,6 +37,7 @@ struct PlanFlags {
   bool no_render = false;
   std::optional<std::string> start;
   bool closed = false;
+  bool exterior = false;
 };
 
 PlanOptions to_plan_options(const PlanFlags& f) {
@@ -69,6 +71,11 @@ int run_plan(const PlanFlags& f) {
   job.options = to_plan_options(f);
   job.load = f.mesh_flags.load_options();
   job.render = !f.no_render;
+  job.exterior = f.exterior;
+  if (f.exterior && !io::is_planar_file(f.mesh)) {
+    throw ParameterError("--exterior", "applies to planar files (GeoJSON, WKT) only; a mesh "
+                                       "is always inspected from outside");
+  }
   job.show_progress = stderr_is_terminal();
   const PlanJobOutcome r = run_plan_job(job);
   std::cout << "status: " << r.status << "\n"
@@ -89,7 +96,9 @@ void register_plan(CLI::App& app, CommandRunner& runner) {
   CLI::App* sub = app.add_subcommand("plan", "Plan guards (and the inspection path) for a mesh");
   // A flag given twice (config file, then command line) keeps its last value.
   sub->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  sub->add_option("mesh", f->mesh, "Mesh file (any format assimp reads)")->required();
+  sub->add_option("mesh", f->mesh,
+                  "Mesh file (any format assimp reads) or floor plan (.geojson, .wkt)")
+      ->required();
   sub->add_option("-o,--output", f->outdir, "Output folder")->required();
   sub->add_option("--config", f->config,
                   "TOML file of flag values (keys: flag names, '_' for '-'); flags given on the "
@@ -117,6 +126,9 @@ void register_plan(CLI::App& app, CommandRunner& runner) {
   sub->add_option("--start", f->start,
                   "Path start X,Y,Z (default: the guard nearest the bounding box's min corner)");
   sub->add_flag("--closed", f->closed, "Return to the start (closed tour)");
+  sub->add_flag("--exterior", f->exterior,
+                "Planar files: inspect the shapes' outside, inside an enclosing rectangle "
+                "--margin metres beyond them (default: a fifth of their diagonal)");
   sub->add_flag("--no-render", f->no_render, "Skip the PNG snapshots and report");
   sub->callback([&runner, f] { runner = [f] { return run_plan(*f); }; });
 }

@@ -8,6 +8,7 @@
 #include "io/atomic_file.hpp"
 #include "io/path_export.hpp"
 #include "io/plan_json.hpp"
+#include "tools/planar_plan_job.hpp"
 
 namespace sightline::cli {
 
@@ -43,6 +44,7 @@ std::string effective_config(const PlanJob& job, const Plan& plan) {
 }
 
 PlanJobOutcome run_plan_job(const PlanJob& job) {
+  if (io::is_planar_file(job.mesh)) return run_planar_plan_job(job);
   const auto t0 = std::chrono::steady_clock::now();
   job.options.validate();
   const io::LoadedMesh loaded = io::load_mesh(job.mesh, job.load);

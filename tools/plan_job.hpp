@@ -18,6 +18,7 @@ struct PlanJob {
   PlanOptions options;
   bool render = true;               // PNG snapshots and report.html (when the renderer exists)
   bool show_progress = false;       // progress line on stderr
+  bool exterior = false;            // planar files: inspect the shapes from outside
 };
 
 // What a job produced, for the command's summary and the batch summary row.

@@ -1,0 +1,40 @@
+#pragma once
+// plan.json for planar (floor-plan) jobs: the 3D schema "sightline.plan/1" (io/plan_json.hpp)
+// with the same keys and meanings, read in 2D:
+//   - every point is [x, y, 0]; the workspace's z range is [0, 0];
+//   - "input": "triangles" is 0, "edges" is the workspace's wall count (the enclosing
+//     rectangle's 4 included in exterior mode), "surface_area" is the length of the walls that
+//     need inspection, metres; "closed" is true (rings are closed);
+//   - "patches" are the boundary pieces: count and the piece-length bound;
+//   - areas are lengths: guards' new_area / seen_area and coverage's covered_area, total_area
+//     and unreachable_area are metres of wall; "unreachable_patches" counts pieces;
+//   - "guard_stats.rays" counts sight lines walked; "timings_ms.bvh" is the occlusion grid;
+//   - two extra keys after "version": "planar": true and "mode": "interior" | "exterior".
+// The lifted Plan also feeds the unchanged guards.csv / path.csv / path.ply / path.gltf writers.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/planar_planner.hpp"
+#include "core/planner.hpp"
+
+namespace sightline::io {
+
+struct PlanarPlanSource {
+  std::string path;        // as the user gave it
+  double scale = 1.0;      // metres per file unit applied at load
+  bool exterior = false;
+  double margin = 0.0;     // exterior mode: the enclosing rectangle's margin, metres
+  double load_ms = 0.0;    // parse + validation
+  double grid_ms = 0.0;    // occlusion grid build
+};
+
+// The plan at z = 0 in the 3D planner's structure (guards' lengths in the area fields).
+// `patches` is left empty apart from its size bound; use the planar plan's pieces instead.
+Plan lift_planar_plan(const PlanarWorkspace& ws, const PlanarPlan& plan,
+                      const PlanarPlanSource& source);
+
+nlohmann::ordered_json planar_plan_to_json(const PlanarWorkspace& ws, const PlanarPlan& plan,
+                                           const Plan& lifted, const PlanOptions& options,
+                                           const PlanarPlanSource& source);
+
+}  // namespace sightline::io

@@ -1,0 +1,169 @@
+#include "tools/planar_plan_job.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/path_export.hpp"
+#include "io/plan_json.hpp"
+#include "io/planar_file.hpp"
+#include "render/render_error.hpp"
+#include "tools/planar_views.hpp"
+
+namespace sightline::cli {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Polygons in metres: the file's coordinates times --scale / --units.
+std::vector<PlanarPolygon> load_polygons(const PlanJob& job) {
+  std::vector<PlanarPolygon> polys = io::load_planar_polygons(job.mesh);
+  const double s = job.load.scale;
+  if (s != 1.0) {
+    for (auto& p : polys) {
+      for (auto& v : p.outer) v *= s;
+      for (auto& h : p.holes)
+        for (auto& v : h) v *= s;
+    }
+  }
+  return polys;
+}
+
+}  // namespace
+
+PlanarPlanOptions planar_plan_options(const PlanJob& job) {
+  const PlanOptions& o = job.options;
+  if (o.method == GuardMethod::Greedy) {
+    throw ParameterError("--guards", "planar files use the randomized method only");
+  }
+  if (o.guards.sampling == CandidateSampling::Rejection) {
+    throw ParameterError("--sampling", "planar files draw candidates by ray shooting only");
+  }
+  if (o.workspace) {
+    throw ParameterError("--workspace", "not used for planar files (the floor plan bounds the "
+                                        "free region; see --exterior and --margin)");
+  }
+  PlanarPlanOptions p;
+  p.sensor = o.sensor;
+  p.guards.coverage_target = o.guards.coverage_target;
+  p.guards.candidates = o.guards.candidates;
+  p.guards.draws_per_candidate = o.guards.draws_per_candidate;
+  p.guards.max_guards = o.guards.max_guards;
+  p.guards.time_limit_s = o.guards.time_limit_s;
+  p.guards.seed = o.guards.seed;
+  p.guards.prune = o.guards.prune;
+  p.guards.clearance = o.clearance;
+  p.piece_length = o.patch_size;
+  if (o.start) p.start = Vec2(o.start->x(), o.start->y());
+  p.closed = o.closed;
+  p.connect = o.connect;
+  p.tour_time_limit_s = o.tour_time_limit_s;
+  p.threads = o.threads;
+  p.validate();
+  return p;
+}
+
+std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
+                                    const io::PlanarPlanSource& source) {
+  const PlanOptions& o = job.options;
+  std::ostringstream s;
+  s.precision(17);
+  s << "# Effective configuration of this plan; `sightline plan FILE --config THIS` repeats it.\n";
+  if (std::isfinite(o.sensor.max_range)) s << "max_range = " << o.sensor.max_range << "\n";
+  s << "min_range = " << o.sensor.min_range << "\n"
+    << "max_incidence = " << o.sensor.max_incidence_deg << "\n"
+    << "patch_size = " << plan.pieces.piece_length << "\n"
+    << "coverage = " << o.guards.coverage_target << "\n"
+    << "candidates = " << o.guards.candidates << "\n"
+    << "clearance = " << o.clearance << "\n"
+    << "seed = " << o.guards.seed << "\n"
+    << "scale = " << job.load.scale << "\n"
+    << "start = [" << plan.start.x() << ", " << plan.start.y() << ", 0]\n"
+    << "closed = " << (o.closed ? "true" : "false") << "\n"
+    << "exterior = " << (source.exterior ? "true" : "false") << "\n";
+  if (source.exterior) s << "margin = " << source.margin << "\n";
+  if (o.guards.max_guards != GuardOptions{}.max_guards) s << "max_guards = " << o.guards.max_guards << "\n";
+  if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
+  if (!o.guards.prune) s << "no_prune = true\n";
+  if (!job.render) s << "no_render = true\n";
+  return s.str();
+}
+
+PlanJobOutcome run_planar_plan_job(const PlanJob& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  job.options.validate();
+  const PlanarPlanOptions options = planar_plan_options(job);
+
+  io::PlanarPlanSource source;
+  source.path = job.mesh;
+  source.scale = job.load.scale;
+  source.exterior = job.exterior;
+  auto t = std::chrono::steady_clock::now();
+  const std::vector<PlanarPolygon> polys = load_polygons(job);
+  PlanarWorkspace ws = [&] {
+    try {
+      if (!job.exterior) return PlanarWorkspace::interior(polys);
+      source.margin = job.options.margin >= 0 ? job.options.margin
+                                              : PlanarWorkspace::default_margin(polys);
+      return PlanarWorkspace::exterior(polys, source.margin);
+    } catch (const GeometryError& e) {
+      throw InputError(job.mesh, e.what());
+    }
+  }();
+  source.load_ms = ms_since(t);
+  t = std::chrono::steady_clock::now();
+  const PlanarScene scene(std::move(ws));
+  source.grid_ms = ms_since(t);
+
+  PlanarGuardProgressCallback progress;
+  if (job.show_progress) {
+    progress = [](const PlanarGuardProgress& p) {
+      std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
+                   p.reachable_length > 0 ? 100.0 * p.covered_length / p.reachable_length : 0.0,
+                   p.elapsed_s);
+    };
+  }
+  const PlanarPlan plan = plan_planar_inspection(scene, options, progress);
+  if (job.show_progress) std::fprintf(stderr, "\n");
+
+  std::error_code ec;
+  std::filesystem::create_directories(job.outdir, ec);
+  if (ec) throw InputError(job.outdir.string(), "cannot create the output folder: " + ec.message());
+  const Plan lifted = io::lift_planar_plan(scene.workspace(), plan, source);
+  const auto json = io::planar_plan_to_json(scene.workspace(), plan, lifted, job.options, source);
+  io::write_file_atomically(job.outdir / "guards.csv", io::guards_to_csv(lifted));
+  io::write_file_atomically(job.outdir / "path.csv", io::path_to_csv(lifted));
+  io::write_file_atomically(job.outdir / "path.ply", io::path_to_ply(lifted));
+  io::write_file_atomically(job.outdir / "path.gltf", io::path_to_gltf(lifted));
+  io::write_file_atomically(job.outdir / "config.toml", planar_effective_config(job, plan, source));
+  if (job.render) {
+    try {
+      write_planar_views(job.outdir, scene, plan, lifted,
+                         {job.mesh, job.exterior, options.sensor.max_incidence_deg,
+                          options.sensor.max_range});
+    } catch (const render::RenderError& e) {
+      // The plan stands without its pictures (e.g. no OpenGL on this machine).
+      std::fprintf(stderr, "warning: %s: no pictures: %s\n", job.outdir.string().c_str(), e.what());
+    }
+  }
+  io::write_file_atomically(job.outdir / "plan.json", io::json_text(json));
+
+  PlanJobOutcome out;
+  out.status = to_string(plan.guards.status);
+  out.triangles = 0;
+  out.surface_area = plan.pieces.total_length;
+  out.coverage = plan.guards.fraction();
+  out.coverage_of_reachable = plan.guards.fraction_of_reachable();
+  out.guards = plan.guards.guards.size();
+  out.unreachable_guards = plan.unreachable_guards.size();
+  out.path_length = plan.path_length;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace sightline::cli

@@ -1,0 +1,33 @@
+#pragma once
+// The planar branch of a plan job: a GeoJSON or WKT floor plan instead of a mesh. Same options
+// (PlanJob), same output folder layout and the same plan.json schema as the 3D job (read in 2D,
+// see io/planar_plan_json.hpp), plus a top-down picture of the coverage, the guards and the path.
+//
+// Files: guards.csv, path.csv, path.ply, path.gltf (z = 0), config.toml, view_top.png and
+// view_iso.png (the same top view: a floor plan has no better oblique picture, and batch
+// reports link view_iso.png as the thumbnail), plan.json last. Pictures are skipped with
+// PlanJob::render = false, and with a warning when no OpenGL context can be had.
+//
+// 3D-only options are refused with a ParameterError naming the flag: --guards greedy,
+// --sampling rejection, --workspace. --two-sided is ignored (a wall has one free side),
+// --patch-size is the piece length, --margin sizes the exterior rectangle (ignored in interior
+// mode), --scale / --units scale the coordinates, and --start's z is ignored.
+#include <string>
+
+#include "core/planar_planner.hpp"
+#include "io/planar_file.hpp"  // is_planar_file, for run_plan_job's dispatch
+#include "io/planar_plan_json.hpp"
+#include "tools/plan_job.hpp"
+
+namespace sightline::cli {
+
+PlanJobOutcome run_planar_plan_job(const PlanJob& job);
+
+// The planner options a job asks for. Throws ParameterError for the 3D-only options above.
+PlanarPlanOptions planar_plan_options(const PlanJob& job);
+
+// The configuration actually used, as TOML that `--config` reads back.
+std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
+                                    const io::PlanarPlanSource& source);
+
+}  // namespace sightline::cli
