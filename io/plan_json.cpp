@@ -45,13 +45,28 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   j["guards"] = std::move(guards);
   std::size_t unreachable_patches = 0;
   for (auto u : g.unreachable) unreachable_patches += u;
+  // Which patches are unreachable cannot be recomputed from the guards (it records where the
+  // guard loop found no viewpoint), so `sightline render` reads it from here. Patch ids follow
+  // make_patches' Morton order, so unreachable surface forms long runs: [first id, count].
+  json unreachable_runs = json::array();
+  for (std::size_t i = 0; i < g.unreachable.size();) {
+    if (!g.unreachable[i]) {
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < g.unreachable.size() && g.unreachable[end]) ++end;
+    unreachable_runs.push_back(json::array({i, end - i}));
+    i = end;
+  }
   j["coverage"] = {{"target", options.guards.coverage_target},
                    {"fraction", g.fraction()},
                    {"covered_area", g.covered_area},
                    {"total_area", g.total_area},
                    {"unreachable_area", g.unreachable_area},
                    {"fraction_of_reachable", g.fraction_of_reachable()},
-                   {"unreachable_patches", unreachable_patches}};
+                   {"unreachable_patches", unreachable_patches},
+                   {"unreachable_patch_runs", std::move(unreachable_runs)}};
   j["status"] = to_string(g.status);
   j["tour"] = plan.tour;
   json path = json::array();

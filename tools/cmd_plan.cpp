@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/planner.hpp"
+#include "render/plan_views.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/plan_job.hpp"
@@ -34,6 +35,9 @@ struct PlanFlags {
   std::size_t pool = 20'000;
   bool no_prune = false;
   bool no_render = false;
+  std::string views = "iso,top,front,side";
+  std::string size = "1600x1200";
+  std::string colour_by = "coverage";
   std::optional<std::string> start;
   bool closed = false;
 };
@@ -69,6 +73,10 @@ int run_plan(const PlanFlags& f) {
   job.options = to_plan_options(f);
   job.load = f.mesh_flags.load_options();
   job.render = !f.no_render;
+  // Picture flags are checked before planning, so a typo does not cost a whole planning run.
+  job.pictures.views = render::parse_views(f.views);
+  render::parse_size(f.size, job.pictures.width, job.pictures.height);
+  job.pictures.colour_by = render::parse_colour_by(f.colour_by);
   job.show_progress = stderr_is_terminal();
   const PlanJobOutcome r = run_plan_job(job);
   std::cout << "status: " << r.status << "\n"
@@ -79,6 +87,10 @@ int run_plan(const PlanFlags& f) {
             << (r.unreachable_guards ? ", " + std::to_string(r.unreachable_guards) + " guards unreachable" : "")
             << "\n"
             << "plan: " << (job.outdir / "plan.json").string() << "\n";
+  if (job.render) {
+    std::cout << "report: " << (job.outdir / "report.html").string() << " (render " << r.render_ms
+              << " ms)\n";
+  }
   return kExitOk;
 }
 
@@ -118,6 +130,11 @@ void register_plan(CLI::App& app, CommandRunner& runner) {
                   "Path start X,Y,Z (default: the guard nearest the bounding box's min corner)");
   sub->add_flag("--closed", f->closed, "Return to the start (closed tour)");
   sub->add_flag("--no-render", f->no_render, "Skip the PNG snapshots and report");
+  sub->add_option("--views", f->views, "Snapshots to draw, comma-separated: iso,top,front,side");
+  sub->add_option("--size", f->size, "Snapshot size WxH in pixels (default 1600x1200)");
+  sub->add_option("--colour-by", f->colour_by,
+                  "Surface colours: coverage (seen / not seen / unreachable) or count (guards "
+                  "seeing it)");
   sub->callback([&runner, f] { runner = [f] { return run_plan(*f); }; });
 }
 

@@ -19,5 +19,6 @@ void register_info(CLI::App& app, CommandRunner& runner);        // tools/cmd_in
 void register_visibility(CLI::App& app, CommandRunner& runner);  // tools/cmd_visibility.cpp
 void register_bench(CLI::App& app, CommandRunner& runner);       // tools/cmd_bench.cpp
 void register_plan(CLI::App& app, CommandRunner& runner);        // tools/cmd_plan.cpp
+void register_render(CLI::App& app, CommandRunner& runner);      // tools/cmd_render.cpp
 
 }  // namespace sightline::cli

@@ -8,6 +8,7 @@
 #include "io/atomic_file.hpp"
 #include "io/path_export.hpp"
 #include "io/plan_json.hpp"
+#include "tools/run_pictures.hpp"
 
 namespace sightline::cli {
 
@@ -39,6 +40,18 @@ std::string effective_config(const PlanJob& job, const Plan& plan) {
   if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
   if (!o.guards.prune) s << "no_prune = true\n";
   if (!job.render) s << "no_render = true\n";
+  const render::PictureOptions pictures_default;
+  if (job.pictures.views != pictures_default.views) {
+    s << "views = \"";
+    for (std::size_t i = 0; i < job.pictures.views.size(); ++i) {
+      s << (i ? "," : "") << render::view_name(job.pictures.views[i]);
+    }
+    s << "\"\n";
+  }
+  if (job.pictures.width != pictures_default.width || job.pictures.height != pictures_default.height) {
+    s << "size = \"" << job.pictures.width << "x" << job.pictures.height << "\"\n";
+  }
+  if (job.pictures.colour_by == render::ColourBy::Count) s << "colour_by = \"count\"\n";
   return s.str();
 }
 
@@ -62,13 +75,17 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   std::error_code ec;
   std::filesystem::create_directories(job.outdir, ec);
   if (ec) throw InputError(job.outdir.string(), "cannot create the output folder: " + ec.message());
-  const auto json =
+  auto json =
       io::plan_to_json(loaded.mesh, plan, job.options, {job.mesh, job.load.scale, loaded.load_ms});
   io::write_file_atomically(job.outdir / "guards.csv", io::guards_to_csv(plan));
   io::write_file_atomically(job.outdir / "path.csv", io::path_to_csv(plan));
   io::write_file_atomically(job.outdir / "path.ply", io::path_to_ply(plan));
   io::write_file_atomically(job.outdir / "path.gltf", io::path_to_gltf(plan));
   io::write_file_atomically(job.outdir / "config.toml", effective_config(job, plan));
+  // Pictures before plan.json, so plan.json still marks a finished job and records their time.
+  const auto render_ms = job.render ? write_run_pictures(loaded.mesh, plan, json, {job.pictures, "", true},
+                                                         job.outdir)
+                                    : std::nullopt;
   io::write_file_atomically(job.outdir / "plan.json", io::json_text(json));
 
   PlanJobOutcome out;
@@ -80,6 +97,7 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   out.guards = plan.guards.guards.size();
   out.unreachable_guards = plan.unreachable_guards.size();
   out.path_length = plan.path_length;
+  out.render_ms = render_ms.value_or(0.0);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -1,13 +1,15 @@
 #pragma once
 // One planning job: load a mesh, plan, write every output into a folder. Shared by
 // `sightline plan` and `sightline batch`. Each file is written atomically; plan.json is written
-// last, so its presence means the job finished.
+// last (after the view_<name>.png pictures and report.html), so its presence means the job
+// finished.
 #include <filesystem>
 #include <optional>
 #include <string>
 
 #include "core/planner.hpp"
 #include "io/mesh_loader.hpp"
+#include "render/plan_views.hpp"
 
 namespace sightline::cli {
 
@@ -17,6 +19,7 @@ struct PlanJob {
   io::LoadOptions load;
   PlanOptions options;
   bool render = true;               // PNG snapshots and report.html (when the renderer exists)
+  render::PictureOptions pictures;  // views, size, colouring of the snapshots
   bool show_progress = false;       // progress line on stderr
 };
 
@@ -31,6 +34,7 @@ struct PlanJobOutcome {
   std::size_t unreachable_guards = 0;
   double path_length = 0.0;
   double seconds = 0.0;
+  double render_ms = 0.0;  // pictures and report; 0 when not drawn
 };
 
 // Throws InputError for bad files, ParameterError for bad options; expected outcomes are in

@@ -1,0 +1,87 @@
+#include "io/plan_reader.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/error.hpp"
+
+namespace sightline::io {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+Vec3 vec(const json& j) {
+  if (!j.is_array() || j.size() != 3) throw std::invalid_argument("expected [x, y, z]");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+}  // namespace
+
+StoredPlan read_plan(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "cannot open the plan");
+  std::ostringstream text;
+  text << in.rdbuf();
+  StoredPlan p;
+  try {
+    p.json = json::parse(text.str());
+  } catch (const json::exception& e) {
+    throw InputError(path.string(), std::string("not valid JSON: ") + e.what());
+  }
+  const json& j = p.json;
+  if (!j.is_object() || j.value("schema", "") != "sightline.plan/1") {
+    throw InputError(path.string(), "not a sightline plan (schema sightline.plan/1)");
+  }
+  // Field by field, so a damaged plan names what is wrong.
+  std::string field;
+  try {
+    field = "input";
+    p.mesh = j.at("input").at("mesh").get<std::string>();
+    p.scale = j.at("input").at("scale").get<double>();
+    p.triangles = j.at("input").at("triangles").get<std::size_t>();
+    field = "constraints";
+    const json& c = j.at("constraints");
+    p.sensor.max_range = c.at("max_range").is_null() ? kInf : c.at("max_range").get<double>();
+    p.sensor.min_range = c.at("min_range").get<double>();
+    p.sensor.max_incidence_deg = c.at("max_incidence_deg").get<double>();
+    p.sensor.two_sided = c.at("two_sided").get<bool>();
+    field = "patches";
+    p.patch_size = j.at("patches").at("size").get<double>();
+    p.patch_count = j.at("patches").at("count").get<std::size_t>();
+    field = "guards";
+    for (const auto& g : j.at("guards")) p.guards.push_back(vec(g.at("position")));
+    field = "unreachable_guards";
+    for (const auto& g : j.at("unreachable_guards")) p.unreachable_guards.push_back(vec(g.at("position")));
+    field = "coverage.unreachable_patch_runs";
+    // Absent in plans written before it was added: then no surface is drawn as unreachable.
+    if (const auto& cov = j.at("coverage"); cov.contains("unreachable_patch_runs")) {
+      for (const auto& r : cov.at("unreachable_patch_runs")) {
+        p.unreachable_patch_runs.emplace_back(r.at(0).get<std::size_t>(), r.at(1).get<std::size_t>());
+      }
+    }
+    field = "tour";
+    p.tour = j.at("tour").get<std::vector<std::size_t>>();
+    field = "path";
+    for (const auto& q : j.at("path")) p.path.push_back(vec(q));
+    field = "path_length";
+    p.path_length = j.at("path_length").get<double>();
+    field = "start";
+    p.start = vec(j.at("start"));
+    field = "closed";
+    p.closed = j.at("closed").get<bool>();
+  } catch (const std::exception& e) {  // json::exception, or a malformed point from vec()
+    throw InputError(path.string(), "field '" + field + "': " + e.what());
+  }
+  for (auto id : p.tour) {
+    if (id >= p.guards.size()) throw InputError(path.string(), "field 'tour': guard id out of range");
+  }
+  for (const auto& [first, count] : p.unreachable_patch_runs) {
+    if (first > p.patch_count || count > p.patch_count - first) {
+      throw InputError(path.string(), "field 'coverage.unreachable_patch_runs': run out of range");
+    }
+  }
+  return p;
+}
+
+}  // namespace sightline::io

@@ -1,0 +1,115 @@
+#include "tools/plan_report.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace sightline::cli {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// A field by path ("a/b"), or null when absent: a report of an older plan shows gaps, not errors.
+const json& field(const json& j, std::initializer_list<const char*> path) {
+  static const json null;
+  const json* at = &j;
+  for (const char* k : path) {
+    if (!at->is_object() || !at->contains(k)) return null;
+    at = &(*at)[k];
+  }
+  return *at;
+}
+
+std::string number(const json& v, const char* fmt, const char* unit = "") {
+  if (!v.is_number()) return v.is_null() ? "—" : v.dump();
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v.get<double>());
+  return std::string(buf) + unit;
+}
+
+std::string percent(const json& v) {
+  return v.is_number() ? number(json(100.0 * v.get<double>()), "%.2f", " %") : "—";
+}
+
+std::string text(const json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_null()) return "—";
+  return v.dump();
+}
+
+std::string point(const json& v) {
+  if (!v.is_array() || v.size() != 3) return text(v);
+  return "(" + number(v[0], "%.4g") + ", " + number(v[1], "%.4g") + ", " + number(v[2], "%.4g") + ")";
+}
+
+}  // namespace
+
+std::string plan_title(const json& plan) {
+  const json& m = field(plan, {"input", "mesh"});
+  if (!m.is_string()) return "plan";
+  const std::string name = std::filesystem::path(m.get<std::string>()).filename().string();
+  return name.empty() ? m.get<std::string>() : name;
+}
+
+render::Report plan_report(const json& plan, const std::vector<render::View>& views,
+                           const std::vector<std::string>& files, const std::string& outputs_prefix) {
+  render::Report r;
+  r.title = plan_title(plan);
+  for (std::size_t i = 0; i < files.size() && i < views.size(); ++i) {
+    r.images.push_back({files[i], render::view_name(views[i]) + " view"});
+  }
+  const auto cov = [&](const char* k) { return field(plan, {"coverage", k}); };
+  const std::size_t guards = field(plan, {"guards"}).size();
+  const std::size_t unreachable_guards = field(plan, {"unreachable_guards"}).size();
+  r.metrics = {
+      {"status", text(field(plan, {"status"}))},
+      {"coverage of the surface", percent(cov("fraction")) + "  (" +
+                                      number(cov("covered_area"), "%.4g") + " of " +
+                                      number(cov("total_area"), "%.4g", " m²") + ")"},
+      {"coverage of the reachable surface", percent(cov("fraction_of_reachable"))},
+      {"coverage target (of reachable)", percent(cov("target"))},
+      {"unreachable surface", number(cov("unreachable_area"), "%.4g", " m²") + "  (" +
+                                  text(cov("unreachable_patches")) + " patches)"},
+      {"guards", std::to_string(guards)},
+      {"unreachable guards (dropped)", std::to_string(unreachable_guards)},
+      {"path length", number(field(plan, {"path_length"}), "%.3f", " m") +
+                          (field(plan, {"closed"}) == true ? " (closed tour)" : " (open path)")},
+      {"tour length (shortest-path metric)",
+       number(field(plan, {"tour_stats", "improved_length"}), "%.3f", " m")},
+      {"tour lower bound (Held–Karp)",
+       number(field(plan, {"tour_stats", "lower_bound"}), "%.3f", " m")},
+      {"roadmap", text(field(plan, {"roadmap", "nodes"})) + " nodes, " +
+                      text(field(plan, {"roadmap", "edges"})) + " edges"},
+  };
+  const json& timings = field(plan, {"timings_ms"});
+  if (timings.is_object()) {
+    for (const auto& [stage, ms] : timings.items()) {
+      r.metrics.push_back({"time: " + stage, number(ms, "%.1f", " ms")});
+    }
+  }
+  const auto con = [&](const char* k) { return field(plan, {"constraints", k}); };
+  r.parameters = {
+      {"mesh", text(field(plan, {"input", "mesh"}))},
+      {"scale (m per unit)", number(field(plan, {"input", "scale"}), "%.6g")},
+      {"triangles", text(field(plan, {"input", "triangles"}))},
+      {"closed mesh", text(field(plan, {"input", "closed"}))},
+      {"max range", con("max_range").is_null() ? "unlimited" : number(con("max_range"), "%.6g", " m")},
+      {"min range", number(con("min_range"), "%.6g", " m")},
+      {"max incidence", number(con("max_incidence_deg"), "%.6g", "°")},
+      {"two-sided", text(con("two_sided"))},
+      {"clearance", number(con("clearance"), "%.6g", " m")},
+      {"patch size", number(field(plan, {"patches", "size"}), "%.6g", " m") + "  (" +
+                         text(field(plan, {"patches", "count"})) + " patches)"},
+      {"workspace", point(field(plan, {"workspace", "min"})) + " to " +
+                        point(field(plan, {"workspace", "max"}))},
+      {"method", text(field(plan, {"method"}))},
+      {"start", point(field(plan, {"start"}))},
+      {"seed", text(field(plan, {"seed"}))},
+      {"version", text(field(plan, {"version"}))},
+  };
+  for (const char* f : {"plan.json", "guards.csv", "path.csv", "path.ply", "path.gltf", "config.toml"}) {
+    r.links.push_back({f, outputs_prefix + f});
+  }
+  return r;
+}
+
+}  // namespace sightline::cli
