@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <span>
 
 #include "core/error.hpp"
 
@@ -79,25 +80,125 @@ std::string caption_title(const Mesh& mesh, const std::string& title, const std:
   return title + "   (" + view + " view, " + std::to_string(mesh.triangle_count()) + " triangles)";
 }
 
-RenderScene plan_scene(const Mesh& mesh, const Plan& plan, const std::string& title,
-                       ColourBy colour_by, const std::string& view) {
-  RenderScene scene;
-  scene.mesh = &mesh;
+namespace {
+
+// Splits triangle t of `mesh` into the n x n sub-triangles make_patches() cut it into and appends
+// the one of each patch in `ids`, coloured. A patch's place in the lattice is recovered from its
+// centre: in the basis u = (b - a) / n, v = (c - a) / n its coordinates are (i + 1/3, j + 1/3)
+// for an "up" triangle and (i + 2/3, j + 2/3) for a "down" one.
+void append_patches(const Mesh& mesh, std::size_t t, std::size_t n, const std::vector<Patch>& patches,
+                    std::span<const std::uint32_t> ids, const std::vector<Rgb>& colour, Mesh& out,
+                    std::vector<Rgb>& out_colours) {
+  const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
+  const double nd = static_cast<double>(n);
+  const Vec3 u = (b - a) / nd, v = (c - a) / nd;
+  const double uu = u.dot(u), uv = u.dot(v), vv = v.dot(v), det = uu * vv - uv * uv;
+  // Lattice points from integer coordinates by one expression, so neighbouring sub-triangles
+  // share bit-identical corners and rasterise without cracks between them.
+  const auto lattice = [&](long i, long j) -> Vec3 {
+    if (i == 0 && j == 0) return a;
+    if (i == static_cast<long>(n) && j == 0) return b;
+    if (i == 0 && j == static_cast<long>(n)) return c;
+    return a + (b - a) * (static_cast<double>(i) / nd) + (c - a) * (static_cast<double>(j) / nd);
+  };
+  for (const auto id : ids) {
+    const Vec3 d = patches[id].centre - a;
+    const double du = d.dot(u), dv = d.dot(v);
+    const long ks = std::lround(3.0 * (du * vv - dv * uv) / det);
+    const long kr = std::lround(3.0 * (dv * uu - du * uv) / det);
+    const long i = std::max(0L, ks) / 3, j = std::max(0L, kr) / 3;
+    const bool up = ks % 3 != 2;
+    const auto base = static_cast<std::uint32_t>(out.vertices.size());
+    if (up) {
+      out.vertices.push_back(lattice(i, j));
+      out.vertices.push_back(lattice(i + 1, j));
+      out.vertices.push_back(lattice(i, j + 1));
+    } else {
+      out.vertices.push_back(lattice(i + 1, j));
+      out.vertices.push_back(lattice(i + 1, j + 1));
+      out.vertices.push_back(lattice(i, j + 1));
+    }
+    out.triangles.push_back({base, base + 1, base + 2});
+    out.normals.push_back(mesh.normals[t]);
+    out_colours.push_back(colour[id]);
+  }
+}
+
+}  // namespace
+
+PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& title,
+                         ColourBy colour_by, const std::string& view,
+                         std::size_t max_drawn_triangles) {
+  const auto& patches = plan.patches.patches;
+  const auto& covered = plan.guards.covered;
+  const auto& unreachable = plan.guards.unreachable;
+  const std::size_t nt = mesh.triangle_count();
+
+  // Every patch's colour.
+  std::vector<std::size_t> count(patches.size(), 0);
+  for (const auto& g : plan.guards.guards)
+    for (auto id : g.seen) ++count[id];
+  const std::size_t max_count =
+      std::max<std::size_t>(1, count.empty() ? 1 : *std::max_element(count.begin(), count.end()));
+  std::vector<Rgb> colour(patches.size());
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    const bool seen = i < covered.size() && covered[i];
+    const CoverageState state = seen ? CoverageState::Seen
+                                : (i < unreachable.size() && unreachable[i]) ? CoverageState::Unreachable
+                                                                             : CoverageState::NotSeen;
+    // Unreachable surface keeps its own colour in the heat map too: "no guard can see it"
+    // differs from "no chosen guard does".
+    colour[i] = colour_by == ColourBy::Coverage || state == CoverageState::Unreachable
+                    ? coverage_colour(state)
+                    : guard_count_colour(count[i], max_count);
+  }
+
+  // Patch ids grouped by triangle (ascending within each), by counting sort.
+  std::vector<std::uint32_t> first(nt + 1, 0), ids(patches.size());
+  for (const auto& p : patches) ++first[p.triangle + 1];
+  for (std::size_t t = 0; t < nt; ++t) first[t + 1] += first[t];
+  {
+    std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < patches.size(); ++i) ids[next[patches[i].triangle]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Fallback colours for mixed triangles beyond the budget.
   const std::vector<CoverageState> states = triangle_states(mesh, plan);
+  const std::vector<std::size_t> mean_counts =
+      colour_by == ColourBy::Count ? triangle_guard_counts(mesh, plan) : std::vector<std::size_t>{};
+
+  surface_.vertices = mesh.vertices;
+  surface_.bbox = mesh.bbox;
+  surface_.triangles.reserve(nt);
+  surface_.normals.reserve(nt);
+  scene.triangle_colours.reserve(nt);
+  std::size_t budget = max_drawn_triangles > nt ? max_drawn_triangles - nt : 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::span<const std::uint32_t> own(ids.data() + first[t], first[t + 1] - first[t]);
+    const bool uniform = std::all_of(own.begin(), own.end(),
+                                     [&](std::uint32_t id) { return colour[id] == colour[own[0]]; });
+    const auto n = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(own.size()))));
+    if (!own.empty() && !uniform && n * n == own.size() && own.size() - 1 <= budget) {
+      budget -= own.size() - 1;
+      ++split_triangles;
+      append_patches(mesh, t, n, patches, own, colour, surface_, scene.triangle_colours);
+      continue;
+    }
+    surface_.triangles.push_back(mesh.triangles[t]);
+    surface_.normals.push_back(mesh.normals[t]);
+    if (uniform && !own.empty()) {
+      scene.triangle_colours.push_back(colour[own[0]]);
+    } else if (colour_by == ColourBy::Coverage || states[t] == CoverageState::Unreachable) {
+      scene.triangle_colours.push_back(coverage_colour(states[t]));
+    } else {
+      scene.triangle_colours.push_back(guard_count_colour(mean_counts[t], max_count));
+    }
+  }
+  scene.mesh = &surface_;
+
   if (colour_by == ColourBy::Coverage) {
-    scene.triangle_colours = colours_for_coverage(states);
     scene.legend = coverage_legend();
   } else {
-    const std::vector<std::size_t> counts = triangle_guard_counts(mesh, plan);
-    const std::size_t max_count =
-        std::max<std::size_t>(1, counts.empty() ? 1 : *std::max_element(counts.begin(), counts.end()));
-    scene.triangle_colours.resize(counts.size());
-    for (std::size_t t = 0; t < counts.size(); ++t) {
-      // Unreachable surface keeps its own colour: "no guard can see it" differs from "none does".
-      scene.triangle_colours[t] = states[t] == CoverageState::Unreachable
-                                      ? coverage_colour(CoverageState::Unreachable)
-                                      : guard_count_colour(counts[t], max_count);
-    }
     scene.legend.push_back({guard_count_colour(1, max_count), "seen by 1 guard"});
     if (max_count > 2) {
       const std::size_t mid = (1 + max_count) / 2;
@@ -127,7 +228,6 @@ RenderScene plan_scene(const Mesh& mesh, const Plan& plan, const std::string& ti
     line += "   path " + format("%.2f", plan.path_length) + " m" + (plan.closed ? " (closed)" : "");
   }
   scene.caption.push_back(line);
-  return scene;
 }
 
 }  // namespace sightline::render

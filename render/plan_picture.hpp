@@ -4,11 +4,12 @@
 // renderer, so `sightline plan` and `sightline render` draw a plan through the same code and
 // the same plan gives the same bytes.
 //
-// Colouring is per mesh triangle, from its patches: a triangle takes the state most of its area
-// has (its n x n patches are congruent, so this is a count), ties going to the worse state
-// (not seen, then unreachable, then seen) so that a half-seen triangle is never shown green.
-// Drawing the patch sub-triangles instead would split mixed triangles exactly, but multiply the
-// triangles drawn; the metrics in the report are per patch either way.
+// Colouring follows the patches, the units coverage is measured in: every patch gets its state's
+// colour (or its guard count's heat colour). A triangle whose patches all share one colour is
+// drawn as itself; a triangle whose patches differ is drawn as its n x n patch sub-triangles, so
+// a hole in a large CAD face shows where it is instead of being averaged away. Above a budget of
+// drawn triangles, further mixed triangles take the colour of the state most of their area has
+// (ties to the worse state), which keeps huge patch sets drawable.
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,7 +28,7 @@ enum class ColourBy {
 // "coverage" or "count"; anything else is ParameterError("--colour-by").
 ColourBy parse_colour_by(std::string_view name);
 
-// Per mesh triangle: the majority state of its patches (see above).
+// Per mesh triangle: the state most of its area has, ties to the worse (the fallback above).
 std::vector<CoverageState> triangle_states(const Mesh& mesh, const Plan& plan);
 
 // Per mesh triangle: the mean number of guards seeing its patches, rounded to nearest.
@@ -36,9 +37,21 @@ std::vector<std::size_t> triangle_guard_counts(const Mesh& mesh, const Plan& pla
 // The first caption line: "<title>   (<view> view, <n> triangles)".
 std::string caption_title(const Mesh& mesh, const std::string& title, const std::string& view);
 
-// The scene for one picture of `plan` over `mesh` (which must outlive the scene). `title` is
-// the first caption line (normally the mesh's file name); `view` is named in the caption.
-RenderScene plan_scene(const Mesh& mesh, const Plan& plan, const std::string& title,
-                       ColourBy colour_by, const std::string& view);
+// One picture of `plan` over `mesh` (which must outlive it): the scene to render and the surface
+// it draws, which it owns (hence neither copyable nor movable: scene.mesh points into it).
+// `title` is the first caption line (normally the mesh's file name); `view` is named in it.
+class PlanPicture {
+ public:
+  PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& title, ColourBy colour_by,
+              const std::string& view, std::size_t max_drawn_triangles = 4'000'000);
+  PlanPicture(const PlanPicture&) = delete;
+  PlanPicture& operator=(const PlanPicture&) = delete;
+
+  RenderScene scene;
+  std::size_t split_triangles = 0;  // mesh triangles drawn as their patches
+
+ private:
+  Mesh surface_;
+};
 
 }  // namespace sightline::render

@@ -60,8 +60,8 @@ WrittenViews write_plan_views(const Mesh& mesh, const Plan& plan, const std::str
   ro.height = options.height;
   if (options.views.empty()) return out;
   // One scene for all views; only the caption's first line names the view.
-  RenderScene scene =
-      plan_scene(mesh, plan, title, options.colour_by, view_name(options.views.front()));
+  PlanPicture picture(mesh, plan, title, options.colour_by, view_name(options.views.front()));
+  RenderScene& scene = picture.scene;
   for (const View v : options.views) {
     ro.view = v;
     scene.caption.front() = caption_title(mesh, title, view_name(v));
