@@ -197,7 +197,13 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
   scene.mesh = &surface_;
 
   if (colour_by == ColourBy::Coverage) {
-    scene.legend = coverage_legend();
+    // Only the states the surface has: a fully covered model shows no "not seen" swatch, so
+    // any red in its picture would be a real hole.
+    for (const auto& entry : coverage_legend()) {
+      if (std::find(colour.begin(), colour.end(), entry.colour) != colour.end()) {
+        scene.legend.push_back(entry);
+      }
+    }
   } else {
     scene.legend.push_back({guard_count_colour(1, max_count), "seen by 1 guard"});
     if (max_count > 2) {
