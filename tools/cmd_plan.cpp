@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "io/planar_file.hpp"
+#include "render/plan_views.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/plan_job.hpp"
@@ -35,6 +36,9 @@ struct PlanFlags {
   std::size_t pool = 20'000;
   bool no_prune = false;
   bool no_render = false;
+  std::string views = "iso,top,front,side";
+  std::string size = "1600x1200";
+  std::string colour_by = "coverage";
   std::optional<std::string> start;
   bool closed = false;
   bool exterior = false;
@@ -76,6 +80,10 @@ int run_plan(const PlanFlags& f) {
     throw ParameterError("--exterior", "applies to planar files (GeoJSON, WKT) only; a mesh "
                                        "is always inspected from outside");
   }
+  // Picture flags are checked before planning, so a typo does not cost a whole planning run.
+  job.pictures.views = render::parse_views(f.views);
+  render::parse_size(f.size, job.pictures.width, job.pictures.height);
+  job.pictures.colour_by = render::parse_colour_by(f.colour_by);
   job.show_progress = stderr_is_terminal();
   const PlanJobOutcome r = run_plan_job(job);
   std::cout << "status: " << r.status << "\n"
@@ -86,6 +94,10 @@ int run_plan(const PlanFlags& f) {
             << (r.unreachable_guards ? ", " + std::to_string(r.unreachable_guards) + " guards unreachable" : "")
             << "\n"
             << "plan: " << (job.outdir / "plan.json").string() << "\n";
+  if (job.render) {
+    std::cout << "report: " << (job.outdir / "report.html").string() << " (render " << r.render_ms
+              << " ms)\n";
+  }
   return kExitOk;
 }
 
@@ -130,6 +142,11 @@ void register_plan(CLI::App& app, CommandRunner& runner) {
                 "Planar files: inspect the shapes' outside, inside an enclosing rectangle "
                 "--margin metres beyond them (default: a fifth of their diagonal)");
   sub->add_flag("--no-render", f->no_render, "Skip the PNG snapshots and report");
+  sub->add_option("--views", f->views, "Snapshots to draw, comma-separated: iso,top,front,side");
+  sub->add_option("--size", f->size, "Snapshot size WxH in pixels (default 1600x1200)");
+  sub->add_option("--colour-by", f->colour_by,
+                  "Surface colours: coverage (seen / not seen / unreachable) or count (guards "
+                  "seeing it)");
   sub->callback([&runner, f] { runner = [f] { return run_plan(*f); }; });
 }
 
