@@ -1,5 +1,6 @@
-// Generates large test meshes as binary PLY: a "plant" of closed, outward-facing solids
-// (subdivided spheres and boxes on a floor grid) with about the requested triangle count.
+// Generates large test meshes as binary PLY: a "plant" of closed, outward-facing, disjoint
+// solids (subdivided spheres and boxes, one per cell of a floor grid, above a floor slab)
+// with about the requested triangle count.
 //   gen_mesh OUT.ply TRIANGLES [SEED]
 #include <cstdio>
 #include <cstdlib>
@@ -61,11 +62,14 @@ int main(int argc, char** argv) {
   // Objects on a square floor plan; each sphere carries ~2 * rings * segs triangles.
   const int objects = std::max(4, static_cast<int>(std::sqrt(target / 2000.0) * 4));
   const int per = std::max(8, static_cast<int>(std::sqrt(target / (objects * 2.0 / 3.0) / 4.0)));
-  const double side = std::sqrt(static_cast<double>(objects)) * 4.0;
+  const int cells = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(objects))));
+  const double side = cells * 4.0;
   Soup s;
   add_box(s, {-1, -1, -1}, {side + 1, side + 1, 0});  // the floor slab
   for (int k = 0; k < objects; ++k) {
-    const Vec3 c(rng.uniform(1, side - 1), rng.uniform(1, side - 1), 0);
+    // One object per 4 m cell, jittered inside it: solids never touch or overlap.
+    const Vec3 c(4.0 * (k % cells) + 2.0 + rng.uniform(-0.4, 0.4),
+                 4.0 * (k / cells) + 2.0 + rng.uniform(-0.4, 0.4), 0.1);
     if (k % 3 == 0) {
       const double h = rng.uniform(0.5, 3.0);
       add_box(s, c + Vec3(-0.8, -0.8, 0.0), c + Vec3(0.8, 0.8, h));

@@ -132,8 +132,12 @@ static void recompute_coverage(const PatchSet& set, GuardResult& result) {
 void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result) {
   const auto& patches = kernel.patches().patches;
   const std::size_t n = patches.size();
-  parallel_for(result.guards.size(),
-               [&](std::size_t g) { kernel.visible_from(result.guards[g].position, result.guards[g].seen); });
+  {
+    std::vector<Vec3> positions;
+    for (const auto& g : result.guards) positions.push_back(g.position);
+    auto sets = kernel.visible_from_each(positions);
+    for (std::size_t g = 0; g < sets.size(); ++g) result.guards[g].seen = std::move(sets[g]);
+  }
   std::vector<std::uint32_t> count(n, 0);
   for (const auto& g : result.guards)
     for (auto id : g.seen) ++count[id];
@@ -201,7 +205,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   GuardResult result;
   result.total_area = kernel.patches().total_area;
   result.unreachable.assign(n, 0);
-  std::vector<std::uint8_t> guarded(n, 0);
+  PatchMask guarded(n);
   OpenPatches open(n);
   double covered = 0.0, unreachable = 0.0;
 
@@ -255,7 +259,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     std::vector<std::vector<std::uint32_t>> culled(nc);
     std::vector<double> bound(nc, 0.0);
     parallel_for(nc, [&](std::size_t c) {
-      kernel.candidates_from(chosen[c], culled[c], guarded);
+      kernel.candidates_from(chosen[c], culled[c], &guarded);
       double a = 0.0;
       for (auto id : culled[c]) a += patches[id].area;
       bound[c] = a;
@@ -288,7 +292,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     g.position = chosen[best];
     g.new_area = best_score;
     for (auto id : seen[best]) {
-      guarded[id] = 1;
+      guarded.set(id);
       covered += patches[id].area;
       if (result.unreachable[id]) {  // seen after all: it was reachable
         result.unreachable[id] = 0;

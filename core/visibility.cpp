@@ -59,7 +59,7 @@ void VisibilityKernel::cast(const Vec3& v, std::span<const std::uint32_t> ids,
   caster_.occluded_to(v, origins, blocked);
 }
 
-void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
+void VisibilityKernel::cull(const Vec3& v, const PatchMask* skip,
                             std::vector<std::uint32_t>& out) const {
   const double vx = v.x(), vy = v.y(), vz = v.z();
   const std::size_t n = patches_.count();
@@ -71,8 +71,9 @@ void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
     } else {
       for (std::size_t i = 0; i < m; ++i) ok[i] = passes(b + i, vx, vy, vz);
     }
-    if (!skip.empty()) {
-      for (std::size_t i = 0; i < m; ++i) ok[i] &= !skip[b + i];
+    if (skip) {
+      const std::uint8_t* masked = skip->bits().data() + b;
+      for (std::size_t i = 0; i < m; ++i) ok[i] &= !masked[i];
     }
     std::size_t pos = out.size();
     out.resize(pos + m);
@@ -87,6 +88,7 @@ void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
     if (coarse == BoundVerdict::None) continue;
     const std::size_t end = std::min(n, (c + 1) * kCoarse);
     for (std::size_t b = c * kCoarse; b < end; b += kFine) {
+      if (skip && skip->run_full(b / kFine)) continue;
       const BoundVerdict fine =
           coarse == BoundVerdict::All ? BoundVerdict::All : fine_.classify(b / kFine, v);
       if (fine != BoundVerdict::None) emit(b, std::min(kFine, end - b), fine == BoundVerdict::All);
@@ -95,7 +97,7 @@ void VisibilityKernel::cull(const Vec3& v, std::span<const std::uint8_t> skip,
 }
 
 void VisibilityKernel::visible_from(const Vec3& v, std::vector<std::uint32_t>& seen,
-                                    std::span<const std::uint8_t> skip, std::size_t* rays) const {
+                                    const PatchMask* skip, std::size_t* rays) const {
   thread_local std::vector<std::uint32_t> candidates;
   thread_local std::vector<std::uint8_t> blocked;
   candidates.clear();
@@ -109,7 +111,7 @@ void VisibilityKernel::visible_from(const Vec3& v, std::vector<std::uint32_t>& s
   if (rays) *rays += candidates.size();
 }
 
-double VisibilityKernel::visible_area(const Vec3& v, std::span<const std::uint8_t> skip) const {
+double VisibilityKernel::visible_area(const Vec3& v, const PatchMask* skip) const {
   std::vector<std::uint32_t> seen;
   visible_from(v, seen, skip);
   double area = 0.0;
@@ -118,7 +120,7 @@ double VisibilityKernel::visible_area(const Vec3& v, std::span<const std::uint8_
 }
 
 std::vector<std::vector<std::uint32_t>> VisibilityKernel::visible_from_each(
-    std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip,
+    std::span<const Vec3> viewpoints, const PatchMask* skip,
     std::size_t* rays) const {
   const std::size_t nv = viewpoints.size();
   std::vector<std::vector<std::uint32_t>> candidates(nv);
@@ -156,7 +158,7 @@ std::vector<std::vector<std::uint32_t>> VisibilityKernel::visible_from_each(
 }
 
 void VisibilityKernel::candidates_from(const Vec3& v, std::vector<std::uint32_t>& out,
-                                       std::span<const std::uint8_t> skip) const {
+                                       const PatchMask* skip) const {
   out.clear();
   cull(v, skip, out);
 }

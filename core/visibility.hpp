@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/patch_bounds.hpp"
+#include "core/patch_mask.hpp"
 #include "core/patches.hpp"
 #include "core/ray_caster.hpp"
 #include "core/sensor.hpp"
@@ -21,27 +22,27 @@ class VisibilityKernel {
                    const SensorConstraints& constraints);
   ~VisibilityKernel();
 
-  // Replaces `seen` with the ids (ascending) of the patches seen from v. Patches with
-  // skip[id] != 0 are neither tested nor returned (no rays are cast for them).
+  // Replaces `seen` with the ids (ascending) of the patches seen from v. Patches in `skip` are
+  // neither tested nor returned (no rays are cast for them; fully masked runs cost nothing).
   // `rays`, if given, is increased by the number of occlusion rays cast.
   void visible_from(const Vec3& v, std::vector<std::uint32_t>& seen,
-                    std::span<const std::uint8_t> skip = {}, std::size_t* rays = nullptr) const;
+                    const PatchMask* skip = nullptr, std::size_t* rays = nullptr) const;
 
   // Area of the patches seen from v that are not skipped.
-  double visible_area(const Vec3& v, std::span<const std::uint8_t> skip = {}) const;
+  double visible_area(const Vec3& v, const PatchMask* skip = nullptr) const;
 
   // Every viewpoint's visible set, computed in parallel (results independent of threads):
   // all viewpoints are culled first, then their rays are cast in equal-sized parallel chunks,
   // so one viewpoint that sees much does not leave the other threads idle.
   std::vector<std::vector<std::uint32_t>> visible_from_each(
-      std::span<const Vec3> viewpoints, std::span<const std::uint8_t> skip = {},
+      std::span<const Vec3> viewpoints, const PatchMask* skip = nullptr,
       std::size_t* rays = nullptr) const;
 
   // The two steps of visible_from, for callers that prune between them (lazy guard scoring):
   // the ids (ascending) passing range and incidence and not skipped, then those of a given
   // candidate list that are unoccluded from v (rays cast in parallel chunks).
   void candidates_from(const Vec3& v, std::vector<std::uint32_t>& out,
-                       std::span<const std::uint8_t> skip = {}) const;
+                       const PatchMask* skip = nullptr) const;
   void unoccluded_from(const Vec3& v, std::span<const std::uint32_t> candidates,
                        std::vector<std::uint32_t>& seen) const;
 
@@ -59,7 +60,7 @@ class VisibilityKernel {
 
  private:
   // Appends to `out` the ids passing range and incidence (and not skipped), ascending.
-  void cull(const Vec3& v, std::span<const std::uint8_t> skip,
+  void cull(const Vec3& v, const PatchMask* skip,
             std::vector<std::uint32_t>& out) const;
 
   // The start of patch id's sight line towards v (sight_line(id, v).from).
@@ -77,7 +78,7 @@ class VisibilityKernel {
   std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_;
   // Two-level bounds: runs of kFine patches, grouped in runs of kCoarse patches, so a query
   // touches only the runs that can pass (a range-limited query stays local).
-  static constexpr std::size_t kFine = 64;
+  static constexpr std::size_t kFine = PatchMask::kRun;
   static constexpr std::size_t kCoarse = 64 * kFine;
   PatchBounds fine_;
   PatchBounds coarse_;
