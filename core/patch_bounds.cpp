@@ -6,7 +6,8 @@
 namespace sightline {
 namespace {
 
-constexpr double kMargin = 1e-7;  // radians / relative range: far above double round-off
+// Radians / relative range: far above the float round-off of the per-patch test.
+constexpr double kMargin = 1e-5;
 
 }  // namespace
 

@@ -13,32 +13,37 @@ VisibilityKernel::VisibilityKernel(const RayCaster& caster, const PatchSet& patc
       constraints_((constraints.validate(), constraints)),
       fine_(patches, 0, patches.count(), kFine, constraints, caster.surface_epsilon()),
       coarse_(patches, 0, patches.count(), kCoarse, constraints, caster.surface_epsilon()) {
-  max_range2_ = constraints_.max_range * constraints_.max_range;
-  min_range2_ = constraints_.min_range * constraints_.min_range;
+  max_range2_ = static_cast<float>(constraints_.max_range * constraints_.max_range);
+  min_range2_ = static_cast<float>(constraints_.min_range * constraints_.min_range);
   const double cos_limit = constraints_.cos_max_incidence();
-  cos_limit2_ = cos_limit * cos_limit;
+  cos_limit2_ = static_cast<float>(cos_limit * cos_limit);
+  origin_ = caster.origin_offset();
   const std::size_t n = patches.count();
   for (auto* a : {&cx_, &cy_, &cz_, &nx_, &ny_, &nz_}) a->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Patch& p = patches.patches[i];
-    cx_[i] = p.centre.x(), cy_[i] = p.centre.y(), cz_[i] = p.centre.z();
-    nx_[i] = p.normal.x(), ny_[i] = p.normal.y(), nz_[i] = p.normal.z();
+    const Vec3 c = p.centre - origin_;
+    cx_[i] = static_cast<float>(c.x()), cy_[i] = static_cast<float>(c.y());
+    cz_[i] = static_cast<float>(c.z());
+    nx_[i] = static_cast<float>(p.normal.x()), ny_[i] = static_cast<float>(p.normal.y());
+    nz_[i] = static_cast<float>(p.normal.z());
   }
 }
 
 VisibilityKernel::~VisibilityKernel() = default;
 
-inline bool VisibilityKernel::passes(std::size_t id, double vx, double vy, double vz) const {
-  const double dx = vx - cx_[id], dy = vy - cy_[id], dz = vz - cz_[id];
-  const double d2 = dx * dx + dy * dy + dz * dz;
-  double c = nx_[id] * dx + ny_[id] * dy + nz_[id] * dz;
+inline bool VisibilityKernel::passes(std::size_t id, float vx, float vy, float vz) const {
+  const float dx = vx - cx_[id], dy = vy - cy_[id], dz = vz - cz_[id];
+  const float d2 = dx * dx + dy * dy + dz * dz;
+  float c = nx_[id] * dx + ny_[id] * dy + nz_[id] * dz;
   if (constraints_.two_sided) c = std::abs(c);
   // c / |d| >= cos(limit) without the square root; c > 0 rejects grazing and back views.
-  return (d2 <= max_range2_) & (d2 >= min_range2_) & (c > 0.0) & (c * c >= cos_limit2_ * d2);
+  return (d2 <= max_range2_) & (d2 >= min_range2_) & (c > 0.0f) & (c * c >= cos_limit2_ * d2);
 }
 
 bool VisibilityKernel::within_constraints(std::uint32_t id, const Vec3& v) const {
-  return passes(id, v.x(), v.y(), v.z());
+  const Vec3 r = v - origin_;
+  return passes(id, static_cast<float>(r.x()), static_cast<float>(r.y()), static_cast<float>(r.z()));
 }
 
 Vec3 VisibilityKernel::sight_origin(std::uint32_t id, const Vec3& v) const {
@@ -61,7 +66,9 @@ void VisibilityKernel::cast(const Vec3& v, std::span<const std::uint32_t> ids,
 
 void VisibilityKernel::cull(const Vec3& v, const PatchMask* skip,
                             std::vector<std::uint32_t>& out) const {
-  const double vx = v.x(), vy = v.y(), vz = v.z();
+  const Vec3 r = v - origin_;
+  const float vx = static_cast<float>(r.x()), vy = static_cast<float>(r.y()),
+              vz = static_cast<float>(r.z());
   const std::size_t n = patches_.count();
   std::uint8_t ok[kFine];
   // Appends the passing, unskipped ids of [b, b + m); exact per-patch tests unless `all`.

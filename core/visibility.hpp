@@ -68,14 +68,17 @@ class VisibilityKernel {
   // blocked[i] for the sight lines of ids[i] towards v.
   void cast(const Vec3& v, std::span<const std::uint32_t> ids, std::span<std::uint8_t> blocked) const;
   // Range and incidence for one patch, the arithmetic shared by the scalar and block paths.
-  bool passes(std::size_t id, double vx, double vy, double vz) const;
+  // Floats, recentred on the model (as Embree's coordinates): half the bandwidth and twice the
+  // SIMD width of doubles in the culling loop; every path (batched or single) uses this test.
+  bool passes(std::size_t id, float vx, float vy, float vz) const;
 
   const RayCaster& caster_;
   const PatchSet& patches_;
   SensorConstraints constraints_;
-  double max_range2_, min_range2_, cos_limit2_;
+  float max_range2_, min_range2_, cos_limit2_;
+  Vec3 origin_;  // recentring offset of the float copies
   // Patch centres and normals as separate arrays, so the culling loop vectorises.
-  std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_;
+  std::vector<float> cx_, cy_, cz_, nx_, ny_, nz_;
   // Two-level bounds: runs of kFine patches, grouped in runs of kCoarse patches, so a query
   // touches only the runs that can pass (a range-limited query stays local).
   static constexpr std::size_t kFine = PatchMask::kRun;
