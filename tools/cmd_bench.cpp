@@ -22,7 +22,7 @@ struct BenchOptions {
   std::string mesh;
   std::size_t threads = 2;
   std::size_t viewpoints = 64;
-  std::size_t repeats = 5;
+  std::size_t repeats = 9;
   bool json = false;
   MeshFlags mesh_flags;
   SensorFlags sensor;
