@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "core/open_id_set.hpp"
 #include "core/parallel.hpp"
 #include "core/view_region.hpp"
 
@@ -46,31 +47,6 @@ double exit_distance(const Aabb& box, const Vec3& p, const Vec3& d) {
   return std::max(0.0, t);
 }
 
-// Unguarded, not-unreachable patch ids with O(1) removal (swap with last), in a deterministic
-// order that depends only on the sequence of removals.
-class OpenPatches {
- public:
-  explicit OpenPatches(std::size_t n) : ids_(n), pos_(n) {
-    for (std::size_t i = 0; i < n; ++i) ids_[i] = pos_[i] = static_cast<std::uint32_t>(i);
-  }
-  bool empty() const { return ids_.empty(); }
-  std::size_t size() const { return ids_.size(); }
-  std::uint32_t at(std::size_t i) const { return ids_[i]; }
-  void remove(std::uint32_t id) {
-    const std::uint32_t p = pos_[id];
-    if (p == kGone) return;
-    const std::uint32_t last = ids_.back();
-    ids_[p] = last;
-    pos_[last] = p;
-    ids_.pop_back();
-    pos_[id] = kGone;
-  }
-
- private:
-  static constexpr std::uint32_t kGone = UINT32_MAX;
-  std::vector<std::uint32_t> ids_;
-  std::vector<std::uint32_t> pos_;
-};
 
 }  // namespace
 
@@ -206,7 +182,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   result.total_area = kernel.patches().total_area;
   result.unreachable.assign(n, 0);
   PatchMask guarded(n);
-  OpenPatches open(n);
+  OpenIdSet open(n);
   double covered = 0.0, unreachable = 0.0;
 
   const std::size_t k = options.candidates;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/open_id_set.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
@@ -26,31 +27,6 @@ namespace {
 // Purposes for Rng::for_item (distinct from the 3D planner's, though streams never meet).
 enum Purpose : std::uint64_t { kPickPiece = 101, kCandidate = 102 };
 
-// Open (unguarded, not unreachable) piece ids with O(1) removal, in an order that depends only
-// on the sequence of removals.
-class OpenPieces {
- public:
-  explicit OpenPieces(std::size_t n) : ids_(n), pos_(n) {
-    for (std::size_t i = 0; i < n; ++i) ids_[i] = pos_[i] = static_cast<std::uint32_t>(i);
-  }
-  bool empty() const { return ids_.empty(); }
-  std::size_t size() const { return ids_.size(); }
-  std::uint32_t at(std::size_t i) const { return ids_[i]; }
-  void remove(std::uint32_t id) {
-    const std::uint32_t p = pos_[id];
-    if (p == kGone) return;
-    const std::uint32_t last = ids_.back();
-    ids_[p] = last;
-    pos_[last] = p;
-    ids_.pop_back();
-    pos_[id] = kGone;
-  }
-
- private:
-  static constexpr std::uint32_t kGone = UINT32_MAX;
-  std::vector<std::uint32_t> ids_;
-  std::vector<std::uint32_t> pos_;
-};
 
 }  // namespace
 
@@ -150,7 +126,7 @@ PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
   result.total_length = kernel.pieces().total_length;
   result.unreachable.assign(n, 0);
   std::vector<std::uint8_t> guarded(n, 0);
-  OpenPieces open(n);
+  OpenIdSet open(n);
   double covered = 0.0, unreachable = 0.0;
 
   const std::size_t k = options.candidates;
