@@ -4,6 +4,11 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <algorithm>
+#include <atomic>
 
 namespace sightline {
 
@@ -31,6 +36,27 @@ ThreadLimit::ThreadLimit(std::size_t threads) : impl_(std::make_unique<Impl>()) 
 }
 
 ThreadLimit::~ThreadLimit() = default;
+
+void run_concurrently(std::size_t n, std::size_t concurrency,
+                      const std::function<void(std::size_t)>& body) {
+  if (n == 0) return;
+  const std::size_t workers = std::clamp<std::size_t>(concurrency, 1, n);
+  // The global control lifts TBB's worker cap (the core count) for a wider arena; each of the
+  // `workers` tasks pulls the next index, so items start in order whatever the scheduling.
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism,
+                            std::max(workers, hardware_threads()));
+  tbb::task_arena arena(static_cast<int>(workers));
+  std::atomic<std::size_t> next{0};
+  arena.execute([&] {
+    tbb::task_group group;
+    for (std::size_t w = 0; w < workers; ++w) {
+      group.run([&] {
+        for (std::size_t i = next++; i < n; i = next++) body(i);
+      });
+    }
+    group.wait();
+  });
+}
 
 std::size_t hardware_threads() {
   return static_cast<std::size_t>(tbb::info::default_concurrency());

@@ -34,6 +34,12 @@ class ThreadLimit {
   std::unique_ptr<Impl> impl_;
 };
 
+// Calls body(i) for every i in [0, n), in increasing order of start, with up to `concurrency`
+// calls running at once, even more than there are cores. For bodies that mostly wait (on child
+// processes), where a core-sized pool would leave jobs queued behind idle waits.
+void run_concurrently(std::size_t n, std::size_t concurrency,
+                      const std::function<void(std::size_t)>& body);
+
 // Number of hardware threads available to this process.
 std::size_t hardware_threads();
 

@@ -9,6 +9,8 @@ namespace sightline::cli {
 constexpr int kExitOk = 0;
 constexpr int kExitInputFailure = 1;
 constexpr int kExitUsage = 2;
+// batch: some inputs failed or timed out (the others are done).
+constexpr int kExitSomeFailed = 3;
 
 // A registered command: `run` is called after parsing when its sub-command was chosen and
 // returns the process exit code.
@@ -19,5 +21,7 @@ void register_info(CLI::App& app, CommandRunner& runner);        // tools/cmd_in
 void register_visibility(CLI::App& app, CommandRunner& runner);  // tools/cmd_visibility.cpp
 void register_bench(CLI::App& app, CommandRunner& runner);       // tools/cmd_bench.cpp
 void register_plan(CLI::App& app, CommandRunner& runner);        // tools/cmd_plan.cpp
+void register_batch(CLI::App& app, CommandRunner& runner);       // tools/cmd_batch.cpp
+void register_batch_merge(CLI::App& app, CommandRunner& runner); // tools/cmd_batch_merge.cpp
 
 }  // namespace sightline::cli

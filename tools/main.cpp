@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   register_visibility(app, runner);
   register_bench(app, runner);
   register_plan(app, runner);
+  register_batch(app, runner);
+  register_batch_merge(app, runner);
   std::vector<std::string> args;
   try {
     args = with_config_flags(argc, argv);

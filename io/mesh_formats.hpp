@@ -1,0 +1,19 @@
+#pragma once
+// Which file names hold models the loaders read, for picking mesh files out of folders.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sightline::io {
+
+// Every extension assimp's importers register (Assimp::Importer::GetExtensionList), lower case,
+// without the dot ("obj", "mesh.xml"), plus the planar "geojson" and "wkt"; sorted.
+std::vector<std::string> mesh_file_extensions();
+
+// Whether a file found in a folder is worth loading: its name ends (case-insensitively) with one
+// of mesh_file_extensions(), except those that, in a folder, almost always hold something else:
+// animation- or camera-only formats (bvh, md5anim, md5camera, mot, vta), archives (pk3, zip)
+// and generic .xml/.raw (assimp's Ogre/Irrlicht/raw readers still get *.mesh.xml, *.irrmesh).
+bool is_mesh_file_name(const std::filesystem::path& path);
+
+}  // namespace sightline::io

@@ -1,0 +1,28 @@
+#pragma once
+// One input of `sightline batch`: reuse its earlier outputs when nothing changed, otherwise run
+// `sightline plan` on it in a child process and turn the outcome into a summary row.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/batch_summary.hpp"
+#include "tools/batch_inputs.hpp"
+
+namespace sightline::cli {
+
+struct BatchJobSettings {
+  std::filesystem::path outdir;
+  // `plan` flags for this input (without the input, -o and --threads): what decides the result,
+  // stored in batch.json to detect a changed configuration.
+  std::vector<std::string> parameters;
+  std::size_t threads = 1;     // --threads for the child
+  double time_limit_s = 0.0;   // SIGTERM after this (<= 0: none)
+  double grace_s = 2.0;        // then SIGKILL
+  bool force = false;          // ignore earlier outputs
+};
+
+// Never throws for a bad input: every failure becomes the row's status and error.
+// Writes OUTDIR/<name>/batch.json (hash, parameters, row) after the child finished.
+io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& settings);
+
+}  // namespace sightline::cli

@@ -1,0 +1,109 @@
+#include "tools/child_process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+namespace sightline::cli {
+
+std::string signal_name(int sig) {
+  switch (sig) {
+    case SIGSEGV: return "SIGSEGV";
+    case SIGABRT: return "SIGABRT";
+    case SIGBUS: return "SIGBUS";
+    case SIGFPE: return "SIGFPE";
+    case SIGILL: return "SIGILL";
+    case SIGKILL: return "SIGKILL";
+    case SIGTERM: return "SIGTERM";
+    case SIGINT: return "SIGINT";
+    default: return "signal " + std::to_string(sig);
+  }
+}
+
+ChildOutcome run_self(const std::vector<std::string>& args, const std::filesystem::path& log,
+                      double time_limit_s, double grace_s) {
+  using clock = std::chrono::steady_clock;
+  ChildOutcome out;
+  // Everything the child needs is built before fork: between fork and exec a child of a
+  // multi-threaded process may only make async-signal-safe calls (no allocation).
+  static const char kSelf[] = "/proc/self/exe";
+  std::vector<std::string> argv_text{"sightline"};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log_path = log.string();
+  const pid_t parent = ::getpid();
+
+  const auto t0 = clock::now();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    out.error = std::string("cannot start a child process: ") + std::strerror(errno);
+    return out;
+  }
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (in < 0 || fd < 0 || ::dup2(in, 0) < 0 || ::dup2(fd, 1) < 0 || ::dup2(fd, 2) < 0) {
+      ::_exit(127);
+    }
+    ::execv(kSelf, argv.data());
+    ::_exit(127);
+  }
+
+  const bool limited = time_limit_s > 0;
+  const auto term_at = t0 + std::chrono::duration_cast<clock::duration>(
+                                std::chrono::duration<double>(std::max(time_limit_s, 0.0)));
+  const auto kill_at = term_at + std::chrono::duration_cast<clock::duration>(
+                                     std::chrono::duration<double>(std::max(grace_s, 0.0)));
+  bool termed = false, killed = false;
+  int status = 0;
+  // Polling with a short, growing sleep: waitpid cannot time out, and a SIGCHLD handler would
+  // be process-global state that a library-like command should not install.
+  auto nap = std::chrono::milliseconds(1);
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) {
+      out.error = std::string("lost the child process: ") + std::strerror(errno);
+      return out;
+    }
+    const auto now = clock::now();
+    if (limited && !termed && now >= term_at) {
+      ::kill(pid, SIGTERM);
+      termed = true;
+    }
+    if (limited && !killed && now >= kill_at) {
+      ::kill(pid, SIGKILL);
+      killed = true;
+    }
+    std::this_thread::sleep_for(nap);
+    nap = std::min(nap * 2, std::chrono::milliseconds(20));
+  }
+  out.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  if (WIFEXITED(status)) {
+    out.kind = ChildOutcome::Kind::Exited;
+    out.code = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    out.code = WTERMSIG(status);
+    out.kind = termed ? ChildOutcome::Kind::TimedOut : ChildOutcome::Kind::Signaled;
+  }
+  // A child that exited on its own in the instant after SIGTERM still counts as finished.
+  if (termed && out.kind == ChildOutcome::Kind::Exited && out.code != 0) {
+    out.kind = ChildOutcome::Kind::TimedOut;
+    out.code = SIGTERM;
+  }
+  return out;
+}
+
+}  // namespace sightline::cli

@@ -1,0 +1,28 @@
+#pragma once
+// Running one `sightline` sub-command as a child process with a wall-clock limit, so a crash,
+// hang or runaway allocation in one batch job cannot take the batch (or other jobs) with it.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sightline::cli {
+
+struct ChildOutcome {
+  enum class Kind { Exited, Signaled, TimedOut, NotStarted };
+  Kind kind = Kind::NotStarted;
+  int code = 0;          // exit status (Exited) or signal number (Signaled, TimedOut)
+  double seconds = 0.0;  // wall time from start to reaping
+  std::string error;     // NotStarted: why
+};
+
+// Runs this executable (/proc/self/exe) with `args` (without argv[0]); stdin is /dev/null,
+// stdout and stderr go to `log` (truncated). After `time_limit_s` (<= 0: none) the child gets
+// SIGTERM and, `grace_s` later, SIGKILL. It also dies with SIGKILL if this process dies first.
+// Thread-safe; blocks until the child has been reaped.
+ChildOutcome run_self(const std::vector<std::string>& args, const std::filesystem::path& log,
+                      double time_limit_s, double grace_s);
+
+// "SIGSEGV" etc.
+std::string signal_name(int sig);
+
+}  // namespace sightline::cli

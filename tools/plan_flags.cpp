@@ -1,0 +1,98 @@
+#include "tools/plan_flags.hpp"
+
+#include "core/error.hpp"
+
+namespace sightline::cli {
+
+PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
+  // A flag given twice (config file, then command line) keeps its last value.
+  sub.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  // Everything registered from here on is a plan flag; the options added before are the
+  // command's own (positional inputs, -o).
+  const std::size_t before = sub.get_options().size();
+  sub.add_option("--config", f.config,
+                 "TOML file of flag values (keys: flag names, '_' for '-'); flags given on the "
+                 "command line win");
+  f.sensor.add_to(sub);
+  f.mesh_flags.add_to(sub);
+  sub.add_option("--coverage", f.coverage, "Coverage target, fraction of reachable area");
+  sub.add_option("--candidates", f.candidates, "Candidates scored per round (k)");
+  auto* ws = sub.add_option("--workspace", f.workspace, "xmin,ymin,zmin,xmax,ymax,zmax");
+  auto* margin = sub.add_option(
+      "--margin", f.margin,
+      "Workspace = bounding box grown by M metres (default: min(20% of diagonal, range))");
+  ws->excludes(margin);
+  sub.add_option("--clearance", f.clearance, "Distance kept from every surface, metres");
+  sub.add_option("--seed", f.seed, "Random seed");
+  sub.add_option("--threads", f.threads, "Worker threads (0 = all)");
+  sub.add_option("--max-guards", f.max_guards, "Stop after this many guards");
+  if (set.time_limit) {
+    sub.add_option("--time-limit", f.time_limit, "Stop guard selection after S seconds");
+  }
+  sub.add_option("--guards", f.guards, "Guard method: randomized (default) or greedy")
+      ->check(CLI::IsMember({"randomized", "greedy"}));
+  sub.add_option("--sampling", f.sampling, "Candidate draws: rays (default) or rejection")
+      ->check(CLI::IsMember({"rays", "rejection"}));
+  sub.add_option("--pool", f.pool, "Greedy: approximate grid pool size");
+  sub.add_flag("--no-prune", f.no_prune, "Keep redundant guards");
+  sub.add_option("--start", f.start,
+                 "Path start X,Y,Z (default: the guard nearest the bounding box's min corner)");
+  sub.add_flag("--closed", f.closed, "Return to the start (closed tour)");
+  sub.add_flag("--no-render", f.no_render, "Skip the PNG snapshots and report");
+
+  PlanFlagOptions out;
+  const auto all = sub.get_options();
+  out.options.assign(all.begin() + static_cast<std::ptrdiff_t>(before), all.end());
+  return out;
+}
+
+std::vector<std::string> PlanFlagOptions::given_arguments() const {
+  std::vector<std::string> args;
+  for (CLI::Option* o : options) {
+    if (o->count() == 0 || o->get_lnames().empty()) continue;
+    const std::string name = o->get_lnames().front();
+    if (name == "config") continue;
+    if (o->get_type_size_max() == 0) {
+      if (o->as<bool>()) args.push_back("--" + name);
+    } else {
+      // `=` keeps values that start with '-' (negative coordinates) attached to their flag.
+      args.push_back("--" + name + "=" + o->as<std::string>());
+    }
+  }
+  return args;
+}
+
+CLI::Option* PlanFlagOptions::find(const std::string& name) const {
+  for (CLI::Option* o : options) {
+    for (const auto& l : o->get_lnames()) {
+      if (l == name) return o;
+    }
+  }
+  return nullptr;
+}
+
+PlanOptions to_plan_options(const PlanFlags& f) {
+  PlanOptions o;
+  o.sensor = f.sensor.constraints();
+  o.guards.coverage_target = f.coverage;
+  o.guards.candidates = f.candidates;
+  o.guards.seed = f.seed;
+  if (f.max_guards) o.guards.max_guards = *f.max_guards;
+  if (f.time_limit) o.guards.time_limit_s = *f.time_limit;
+  o.guards.sampling =
+      f.sampling == "rejection" ? CandidateSampling::Rejection : CandidateSampling::RayShooting;
+  o.guards.prune = !f.no_prune;
+  o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
+  o.greedy_pool = f.pool;
+  o.patch_size = f.sensor.patch_size.value_or(0.0);
+  if (f.workspace) o.workspace = parse_box(*f.workspace, "--workspace");
+  o.margin = f.margin.value_or(-1.0);
+  o.clearance = f.clearance;
+  o.threads = f.threads;
+  if (f.start) o.start = parse_vec3(*f.start, "--start");
+  o.closed = f.closed;
+  o.validate();
+  return o;
+}
+
+}  // namespace sightline::cli

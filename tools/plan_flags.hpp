@@ -1,0 +1,61 @@
+#pragma once
+// The flags of `sightline plan`, shared with `sightline batch` so both commands take the same
+// plan options from one definition.
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/planner.hpp"
+#include "tools/cli_util.hpp"
+#include "tools/sensor_flags.hpp"
+
+namespace sightline::cli {
+
+struct PlanFlags {
+  std::string config;
+  SensorFlags sensor;
+  MeshFlags mesh_flags;
+  double coverage = 0.99;
+  std::size_t candidates = GuardOptions{}.candidates;
+  std::optional<std::string> workspace;
+  std::optional<double> margin;
+  double clearance = 0.0;
+  std::uint64_t seed = 1;
+  std::size_t threads = 0;
+  std::optional<std::size_t> max_guards;
+  std::optional<double> time_limit;
+  std::string guards = "randomized";
+  std::string sampling = "rays";
+  std::size_t pool = 20'000;
+  bool no_prune = false;
+  bool no_render = false;
+  std::optional<std::string> start;
+  bool closed = false;
+};
+
+// Which plan flags a command registers. `batch` has its own per-file --time-limit (a wall-clock
+// budget that also bounds guard selection), so it leaves plan's out.
+struct PlanFlagSet {
+  bool time_limit = true;
+};
+
+// The registered plan options, so a command can forward what the user gave to a `plan` child.
+struct PlanFlagOptions {
+  std::vector<CLI::Option*> options;
+
+  // "--name=value" (or "--name" for a given flag) for every option given on the command line or
+  // through --config, last value winning; --config itself is left out (already expanded).
+  std::vector<std::string> given_arguments() const;
+  // The registered option with long name `name` (without dashes), or nullptr.
+  CLI::Option* find(const std::string& name) const;
+};
+
+// Registers the plan flags on `sub` (with the last-value-wins policy --config relies on).
+PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set = {});
+
+// Validated planner options; throws ParameterError naming the flag.
+PlanOptions to_plan_options(const PlanFlags& f);
+
+}  // namespace sightline::cli
