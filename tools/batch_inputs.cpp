@@ -49,7 +49,13 @@ void add_folder(const fs::path& root, const fs::path& outdir, std::vector<BatchI
 }
 
 void add_manifest(const fs::path& file, std::vector<BatchInput>& out) {
-  const io::Manifest m = io::read_manifest(file);
+  io::Manifest m;
+  try {
+    m = io::read_manifest(file);
+  } catch (const InputError& e) {
+    // The manifest is part of the command, like its flags: a mistake in it is a usage error.
+    throw ParameterError("manifest " + e.file(), e.reason());
+  }
   for (const auto& row : m.rows) {
     BatchInput in;
     in.path = row.path;

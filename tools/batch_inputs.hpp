@@ -23,8 +23,8 @@ struct BatchInput {
 // Expands the command line's inputs: a folder contributes its mesh files (recursively, hidden
 // entries skipped, `outdir` skipped when it is inside), a .csv file is a manifest, any other
 // file is taken as given. The result is sorted by relative path (then path), duplicates
-// removed, indexed and named. Throws ParameterError for an input that does not exist and
-// InputError for a malformed manifest.
+// removed, indexed and named. Throws ParameterError for an input that does not exist or a
+// malformed manifest (both usage errors), InputError for an unreadable folder.
 std::vector<BatchInput> collect_batch_inputs(const std::vector<std::string>& args,
                                              const std::filesystem::path& outdir);
 

@@ -1,0 +1,304 @@
+// `sightline batch`: one row per input with the right status, exit codes (0 all good, 3 some
+// failed, 2 usage), resume, shards + batch-merge, hostile names, manifests, time limits.
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <vector>
+#include <sstream>
+
+#include "tests/cli_run.hpp"
+#include "tests/temp_dir.hpp"
+
+using sightline::test::run_cli;
+using sightline::test::shell_quote;
+using sightline::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A unit cube as OBJ, offset by `x` so files differ in content.
+std::string cube_obj(double x = 0.0) {
+  std::ostringstream s;
+  for (int i = 0; i < 8; ++i) {
+    s << "v " << x + (i & 1) << " " << ((i >> 1) & 1) << " " << ((i >> 2) & 1) << "\n";
+  }
+  s << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  return s.str();
+}
+
+// The same cube as ASCII STL (12 outward triangles).
+std::string cube_stl() {
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  auto v = [](int i) {
+    return std::to_string(i & 1) + " " + std::to_string((i >> 1) & 1) + " " + std::to_string((i >> 2) & 1);
+  };
+  std::string s = "solid cube\n";
+  for (const auto& f : q) {
+    for (const auto& t : {std::array<int, 3>{f[0], f[1], f[2]}, std::array<int, 3>{f[0], f[2], f[3]}}) {
+      s += " facet normal 0 0 0\n  outer loop\n";
+      for (int i : t) s += "   vertex " + v(i) + "\n";
+      s += "  endloop\n endfacet\n";
+    }
+  }
+  return s + "endsolid cube\n";
+}
+
+// A bumpy sheet of 2 n^2 triangles as binary STL: loading and preprocessing alone take
+// longer than a second, so it is the slow job.
+std::string sheet_stl(int n) {
+  std::string s(80, '\0');
+  auto put = [&s](const void* p, std::size_t k) { s.append(static_cast<const char*>(p), k); };
+  const std::uint32_t count = static_cast<std::uint32_t>(2 * n * n);
+  put(&count, 4);
+  auto vert = [n](int i, int j) {
+    return std::array<float, 3>{static_cast<float>(i) / n, static_cast<float>(j) / n,
+                                static_cast<float>(0.05 * std::sin(i * 0.7) * std::cos(j * 0.5))};
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const auto a = vert(i, j), b = vert(i + 1, j), c = vert(i + 1, j + 1), d = vert(i, j + 1);
+      const std::array<const std::array<float, 3>*, 6> tri{&a, &b, &c, &a, &c, &d};
+      for (int k = 0; k < 2; ++k) {
+        const float normal[3] = {0, 0, 0};
+        put(normal, sizeof normal);
+        for (int m = 0; m < 3; ++m) put(tri[3 * k + m]->data(), 12);
+        const std::uint16_t attr = 0;
+        put(&attr, 2);
+      }
+    }
+  }
+  return s;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// status by input file name
+std::map<std::string, std::string> statuses(const nlohmann::json& summary) {
+  std::map<std::string, std::string> out;
+  for (const auto& r : summary["rows"]) {
+    out[fs::path(r["input"].get<std::string>()).filename().string()] = r["status"];
+  }
+  return out;
+}
+
+std::vector<bool> skipped_flags(const fs::path& out) {
+  std::vector<bool> flags;
+  const auto summary = read_json(out / "summary.json");
+  for (const auto& r : summary["rows"]) flags.push_back(r["skipped"].get<bool>());
+  return flags;
+}
+
+std::string batch(const fs::path& out, const std::string& inputs) {
+  return "batch " + inputs + " -o " + shell_quote(out.string()) + " --no-render --jobs 2";
+}
+
+}  // namespace
+
+TEST_CASE("batch: one row per input, failures isolated, exit 3", "[batch][cli]") {
+  TempDir t;
+  fs::create_directories(t.path() / "in" / "sub");
+  t.write("in/cube.obj", cube_obj());
+  t.write("in/cube.stl", cube_stl());
+  t.write("in/sub/cube2.obj", cube_obj(3.0));
+  t.write("in/empty.obj", "");
+  t.write("in/garbage.obj", "this is not a mesh\n\x01\x02\x03 f 9 9 9\n");
+  fs::copy_file("/usr/share/assimp/models/invalid/malformed.obj", t.path() / "in" / "malformed.obj");
+  t.write("in/readme.txt", "not a mesh");        // not a mesh extension: skipped
+  t.write("in/.hidden.obj", cube_obj());          // hidden: skipped
+  const fs::path out = t.path() / "out";
+
+  const auto r = run_cli(batch(out, shell_quote((t.path() / "in").string())), false);
+  CHECK(r.exit_code == 3);
+  const auto summary = read_json(out / "summary.json");
+  REQUIRE(summary["rows"].size() == 6);
+  const auto s = statuses(summary);
+  CHECK(s.at("cube.obj") == "ok");
+  CHECK(s.at("cube.stl") == "ok");
+  CHECK(s.at("cube2.obj") == "ok");
+  CHECK(s.at("empty.obj") == "failed");
+  CHECK(s.at("garbage.obj") == "failed");
+  CHECK(s.at("malformed.obj") == "failed");
+  for (const auto& row : summary["rows"]) {
+    const fs::path dir = out / row["name"].get<std::string>();
+    if (row["status"] == "ok") {
+      CHECK(fs::exists(dir / "plan.json"));
+      CHECK(row["guards"].get<int>() > 0);
+      CHECK(row["triangles"] == 12);
+      CHECK(row["error"] == "");
+    } else {
+      CHECK_FALSE(fs::exists(dir / "plan.json"));
+      CHECK_FALSE(row["error"].get<std::string>().empty());
+    }
+  }
+  CHECK(fs::exists(out / "sub__cube2.obj" / "plan.json"));
+  // summary.csv: header + one line per input
+  const std::string csv = read_text(out / "summary.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 7);
+  CHECK(csv.rfind("input,name,status,error,triangles,area,coverage,", 0) == 0);
+  CHECK(read_text(out / "index.html").find("class=\"failed\"") != std::string::npos);
+}
+
+TEST_CASE("batch: all good exits 0; a rerun reuses unchanged inputs", "[batch][cli]") {
+  TempDir t;
+  fs::create_directories(t.path() / "in");
+  t.write("in/a.obj", cube_obj());
+  t.write("in/b.stl", cube_stl());
+  const fs::path out = t.path() / "out";
+  const std::string cmd = batch(out, shell_quote((t.path() / "in").string()));
+  REQUIRE(run_cli(cmd, false).exit_code == 0);
+  const auto mtime = fs::last_write_time(out / "a.obj" / "plan.json");
+  const auto job = read_json(out / "a.obj" / "batch.json");
+  CHECK(job["hash"].get<std::string>().size() == 16);
+  CHECK_FALSE(job["parameters"].empty());
+
+  // Unchanged: both reused, nothing rewritten.
+  REQUIRE(run_cli(cmd, false).exit_code == 0);
+  CHECK(skipped_flags(out) == std::vector<bool>{true, true});
+  CHECK(fs::last_write_time(out / "a.obj" / "plan.json") == mtime);
+
+  // An edited file is planned again, the other still reused.
+  t.write("in/a.obj", cube_obj(1.0));
+  REQUIRE(run_cli(cmd, false).exit_code == 0);
+  CHECK(skipped_flags(out) == std::vector<bool>{false, true});
+
+  // Changed parameters and --force redo everything.
+  REQUIRE(run_cli(cmd + " --max-range 5", false).exit_code == 0);
+  CHECK(skipped_flags(out) == std::vector<bool>{false, false});
+  REQUIRE(run_cli(cmd + " --max-range 5 --force", false).exit_code == 0);
+  CHECK(skipped_flags(out) == std::vector<bool>{false, false});
+  CHECK(read_json(out / "b.stl" / "plan.json")["constraints"]["max_range"] == Approx(5.0));
+}
+
+TEST_CASE("batch: shards 1/2 and 2/2 cover every input once; batch-merge joins them", "[batch][cli]") {
+  TempDir t;
+  fs::create_directories(t.path() / "in");
+  for (int i = 0; i < 5; ++i) t.write("in/c" + std::to_string(i) + ".obj", cube_obj(i));
+  const std::string in = shell_quote((t.path() / "in").string());
+  REQUIRE(run_cli(batch(t.path() / "s1", in) + " --shard 1/2", false).exit_code == 0);
+  REQUIRE(run_cli(batch(t.path() / "s2", in) + " --shard 2/2", false).exit_code == 0);
+  std::multiset<std::string> seen;
+  std::set<std::size_t> indices;
+  for (const char* s : {"s1", "s2"}) {
+    const auto shard = read_json(t.path() / s / "summary.json");
+    for (const auto& row : shard["rows"]) {
+      seen.insert(row["input"].get<std::string>());
+      indices.insert(row["index"].get<std::size_t>());
+    }
+  }
+  CHECK(seen.size() == 5);
+  CHECK(std::set<std::string>(seen.begin(), seen.end()).size() == 5);
+  CHECK(indices == std::set<std::size_t>{0, 1, 2, 3, 4});
+
+  const auto m = run_cli("batch-merge " + shell_quote((t.path() / "s1").string()) + " " +
+                             shell_quote((t.path() / "s2").string()) + " -o " +
+                             shell_quote((t.path() / "all").string()),
+                         false);
+  CHECK(m.exit_code == 0);
+  const auto merged = read_json(t.path() / "all" / "summary.json");
+  REQUIRE(merged["rows"].size() == 5);
+  for (std::size_t i = 0; i < 5; ++i) CHECK(merged["rows"][i]["index"] == i);
+  // The merged index links into the shard folders.
+  CHECK(read_text(t.path() / "all" / "index.html").find("../s2/") != std::string::npos);
+
+  CHECK(run_cli(batch(t.path() / "s3", in) + " --shard 3/2", true).exit_code == 2);
+  CHECK(run_cli(batch(t.path() / "s3", in) + " --shard x", true).exit_code == 2);
+}
+
+TEST_CASE("batch: hostile names stay inside OUTDIR and are escaped in index.html", "[batch][cli]") {
+  TempDir t;
+  fs::create_directories(t.path() / "data" / "m" / "n");
+  const fs::path evil = t.write("data/..__evil<img src=x onerror=alert(1)>.obj", cube_obj());
+  t.write("x.obj", cube_obj(2.0));  // reached from the manifest as ../../../x.obj
+  t.write("data/-rf.obj", cube_obj(4.0));
+  t.write("data/m/n/list.csv",
+          "path,max_range\n../../../x.obj,7\n\"../../-rf.obj\",\n");
+  const fs::path out = t.path() / "data" / "out";
+  const auto r = run_cli(batch(out, shell_quote(evil.string()) + " " +
+                                        shell_quote((t.path() / "data/m/n/list.csv").string())),
+                         false);
+  CHECK(r.exit_code == 0);
+  const auto summary = read_json(out / "summary.json");
+  REQUIRE(summary["rows"].size() == 3);
+  for (const auto& row : summary["rows"]) {
+    const std::string name = row["name"];
+    CHECK(row["status"] == "ok");
+    CHECK(name.find('/') == std::string::npos);
+    CHECK(name.find("..") == std::string::npos);
+    CHECK(name[0] != '.');
+    CHECK(name[0] != '-');
+    CHECK(fs::exists(out / name / "plan.json"));
+  }
+  // Nothing was written beside OUTDIR or above it.
+  std::set<std::string> top;
+  for (const auto& e : fs::directory_iterator(t.path())) top.insert(e.path().filename().string());
+  CHECK(top == std::set<std::string>{"data", "x.obj"});
+  std::set<std::string> data;
+  for (const auto& e : fs::directory_iterator(t.path() / "data")) data.insert(e.path().filename().string());
+  CHECK(data.size() == 4);  // the evil file, -rf.obj, m, out
+  // The manifest's per-file value reached its plan.
+  bool found = false;
+  for (const auto& row : summary["rows"]) {
+    if (fs::path(row["input"].get<std::string>()).filename() == "x.obj") {
+      found = true;
+      CHECK(read_json(out / row["name"].get<std::string>() / "plan.json")["constraints"]["max_range"] ==
+            Approx(7.0));
+    }
+  }
+  CHECK(found);
+  const std::string html = read_text(out / "index.html");
+  CHECK(html.find("<img src=x") == std::string::npos);
+  CHECK(html.find("&lt;img src=x onerror=alert(1)&gt;") != std::string::npos);
+}
+
+TEST_CASE("batch: manifests with unknown columns and missing inputs are usage errors", "[batch][cli]") {
+  TempDir t;
+  t.write("a.obj", cube_obj());
+  const auto bad = t.write("bad.csv", "path,colour\na.obj,red\n");
+  CHECK(run_cli(batch(t.path() / "o1", shell_quote(bad.string())), true).exit_code == 2);
+  const auto nopath = t.write("nopath.csv", "file\na.obj\n");
+  CHECK(run_cli(batch(t.path() / "o2", shell_quote(nopath.string())), true).exit_code == 2);
+  CHECK(run_cli(batch(t.path() / "o3", shell_quote((t.path() / "missing").string())), true).exit_code == 2);
+  CHECK(run_cli(batch(t.path() / "o4", shell_quote(t.path().string())) + " --max-range -1", true)
+            .exit_code == 2);
+}
+
+TEST_CASE("batch: a job past --time-limit is killed, the others finish", "[batch][cli]") {
+  TempDir t;
+  fs::create_directories(t.path() / "in");
+  t.write("in/a.obj", cube_obj());
+  t.write("in/b.obj", cube_obj(1.0));
+  t.write("in/heavy.stl", sheet_stl(250));
+  const fs::path out = t.path() / "out";
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_cli(batch(out, shell_quote((t.path() / "in").string())) + " --time-limit 1.5", false);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CHECK(r.exit_code == 3);
+  const auto s = statuses(read_json(out / "summary.json"));
+  CHECK(s.at("a.obj") == "ok");
+  CHECK(s.at("b.obj") == "ok");
+  CHECK(s.at("heavy.stl") == "timeout");
+  CHECK(wall < 20.0);
+  const auto summary = read_json(out / "summary.json");
+  for (const auto& row : summary["rows"]) {
+    CHECK(row["seconds"].get<double>() < 1.5 + 2.5);  // limit + SIGKILL grace + reaping
+  }
+}
