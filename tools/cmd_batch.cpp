@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -91,7 +92,7 @@ std::vector<std::string> plan_parameters(const BatchFlags& f, const BatchInput& 
       return false;
     });
     const std::string flag = "--" + o->get_lnames().front();
-    if (o->get_type_size_max() == 0) {
+    if (o->get_expected_max() == 0) {
       if (is_true(value)) args.push_back(flag);
       else if (!is_false(value)) {
         throw ParameterError("manifest column '" + column + "'",

@@ -40,7 +40,7 @@ int run_batch_merge(const MergeFlags& f) {
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return rows[a].index < rows[b].index; });
   std::vector<io::BatchRow> merged;
-  std::map<std::string, fs::path> folder_by_key;
+  std::map<std::size_t, fs::path> folder_by_index;
   std::size_t duplicates = 0;
   for (std::size_t i : order) {
     const io::BatchRow& r = rows[i];
@@ -48,19 +48,19 @@ int run_batch_merge(const MergeFlags& f) {
       ++duplicates;
       if (merged.back().status == "pending" && r.status != "pending") {
         merged.back() = r;
-        folder_by_key[std::to_string(r.index)] = folders[i];
+        folder_by_index[r.index] = folders[i];
       }
       continue;
     }
     merged.push_back(r);
-    folder_by_key[std::to_string(r.index)] = folders[i];
+    folder_by_index[r.index] = folders[i];
   }
   const fs::path outdir = f.outdir;
   std::error_code ec;
   fs::create_directories(outdir, ec);
   if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
   write_batch_summary(outdir, merged, [&](const io::BatchRow& r) {
-    return folder_by_key.at(std::to_string(r.index));
+    return folder_by_index.at(r.index);
   });
 
   std::size_t bad = 0, pending = 0;

@@ -52,7 +52,7 @@ std::vector<std::string> PlanFlagOptions::given_arguments() const {
     if (o->count() == 0 || o->get_lnames().empty()) continue;
     const std::string name = o->get_lnames().front();
     if (name == "config") continue;
-    if (o->get_type_size_max() == 0) {
+    if (o->get_expected_max() == 0) {
       if (o->as<bool>()) args.push_back("--" + name);
     } else {
       // `=` keeps values that start with '-' (negative coordinates) attached to their flag.
