@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +17,9 @@
 #include <vector>
 #include <sstream>
 
+#include "io/batch_summary.hpp"
+#include "io/manifest.hpp"
+#include "io/mesh_formats.hpp"
 #include "tests/cli_run.hpp"
 #include "tests/temp_dir.hpp"
 
@@ -301,4 +306,43 @@ TEST_CASE("batch: a job past --time-limit is killed, the others finish", "[batch
   for (const auto& row : summary["rows"]) {
     CHECK(row["seconds"].get<double>() < 1.5 + 2.5);  // limit + SIGKILL grace + reaping
   }
+}
+
+TEST_CASE("manifest CSV: quotes, CRLF, BOM, comments, relative paths", "[batch]") {
+  TempDir t;
+  fs::create_directories(t.path() / "m");
+  const auto file = t.write("m/list.csv",
+                            "\xEF\xBB\xBFPath , Max_Range,units\r\n"
+                            "# a comment\r\n"
+                            "a.obj,5,\r\n"
+                            "\r\n"
+                            "\"b, \"\"quoted\"\".stl\",,mm\r\n"
+                            "/abs/c.ply\n");
+  const auto m = sightline::io::read_manifest(file);
+  CHECK(m.columns == std::vector<std::string>{"path", "max_range", "units"});
+  REQUIRE(m.rows.size() == 3);
+  CHECK(m.rows[0].path == t.path() / "m" / "a.obj");
+  CHECK(m.rows[0].values == std::vector<std::pair<std::string, std::string>>{{"max_range", "5"}});
+  CHECK(m.rows[1].path_text == "b, \"quoted\".stl");
+  CHECK(m.rows[1].values == std::vector<std::pair<std::string, std::string>>{{"units", "mm"}});
+  CHECK(m.rows[2].path == fs::path("/abs/c.ply"));
+  CHECK(m.rows[2].line == 6);
+  CHECK_THROWS(sightline::io::read_manifest(t.write("bad.csv", "path\n\"open\n")));
+  CHECK_THROWS(sightline::io::read_manifest(t.write("wide.csv", "path\na.obj,1\n")));
+}
+
+TEST_CASE("mesh file names come from assimp's importers", "[batch]") {
+  using sightline::io::is_mesh_file_name;
+  const auto ext = sightline::io::mesh_file_extensions();
+  CHECK(std::find(ext.begin(), ext.end(), "obj") != ext.end());
+  CHECK(std::find(ext.begin(), ext.end(), "geojson") != ext.end());
+  CHECK(is_mesh_file_name("a/B.OBJ"));
+  CHECK(is_mesh_file_name("x.mesh.xml"));
+  CHECK(is_mesh_file_name("plan.wkt"));
+  CHECK_FALSE(is_mesh_file_name("notes.txt"));
+  CHECK_FALSE(is_mesh_file_name("texture.png"));
+  CHECK_FALSE(is_mesh_file_name("walk.bvh"));
+  CHECK_FALSE(is_mesh_file_name("config.xml"));
+  CHECK_FALSE(is_mesh_file_name(".obj"));
+  CHECK(sightline::io::html_escape("<a href='x'>&\"") == "&lt;a href=&#39;x&#39;&gt;&amp;&quot;");
 }
