@@ -118,7 +118,7 @@ std::string batch(const fs::path& out, const std::string& inputs) {
 
 }  // namespace
 
-TEST_CASE("batch: one row per input, failures isolated, exit 3", "[batch][cli]") {
+TEST_CASE("batch: one row per input with failures isolated and exit 3", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in" / "sub");
   t.write("in/cube.obj", cube_obj());
@@ -162,7 +162,7 @@ TEST_CASE("batch: one row per input, failures isolated, exit 3", "[batch][cli]")
   CHECK(read_text(out / "index.html").find("class=\"failed\"") != std::string::npos);
 }
 
-TEST_CASE("batch: all good exits 0; a rerun reuses unchanged inputs", "[batch][cli]") {
+TEST_CASE("batch: all good exits 0 and a rerun reuses unchanged inputs", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
   t.write("in/a.obj", cube_obj());
@@ -193,7 +193,7 @@ TEST_CASE("batch: all good exits 0; a rerun reuses unchanged inputs", "[batch][c
   CHECK(read_json(out / "b.stl" / "plan.json")["constraints"]["max_range"] == Approx(5.0));
 }
 
-TEST_CASE("batch: shards 1/2 and 2/2 cover every input once; batch-merge joins them", "[batch][cli]") {
+TEST_CASE("batch: shards 1/2 and 2/2 cover every input once and batch-merge joins them", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
   for (int i = 0; i < 5; ++i) t.write("in/c" + std::to_string(i) + ".obj", cube_obj(i));
@@ -286,7 +286,7 @@ TEST_CASE("batch: manifests with unknown columns and missing inputs are usage er
             .exit_code == 2);
 }
 
-TEST_CASE("batch: a job past --time-limit is killed, the others finish", "[batch][cli]") {
+TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
   t.write("in/a.obj", cube_obj());
@@ -308,7 +308,7 @@ TEST_CASE("batch: a job past --time-limit is killed, the others finish", "[batch
   }
 }
 
-TEST_CASE("manifest CSV: quotes, CRLF, BOM, comments, relative paths", "[batch]") {
+TEST_CASE("manifest CSV: quotes and CRLF and BOM and comments and relative paths", "[batch]") {
   TempDir t;
   fs::create_directories(t.path() / "m");
   const auto file = t.write("m/list.csv",
