@@ -9,6 +9,8 @@ namespace sightline::cli {
 constexpr int kExitOk = 0;
 constexpr int kExitInputFailure = 1;
 constexpr int kExitUsage = 2;
+// batch: some inputs failed or timed out (the others are done).
+constexpr int kExitSomeFailed = 3;
 
 // A registered command: `run` is called after parsing when its sub-command was chosen and
 // returns the process exit code.
@@ -20,5 +22,7 @@ void register_visibility(CLI::App& app, CommandRunner& runner);  // tools/cmd_vi
 void register_bench(CLI::App& app, CommandRunner& runner);       // tools/cmd_bench.cpp
 void register_plan(CLI::App& app, CommandRunner& runner);        // tools/cmd_plan.cpp
 void register_render(CLI::App& app, CommandRunner& runner);      // tools/cmd_render.cpp
+void register_batch(CLI::App& app, CommandRunner& runner);       // tools/cmd_batch.cpp
+void register_batch_merge(CLI::App& app, CommandRunner& runner); // tools/cmd_batch_merge.cpp
 
 }  // namespace sightline::cli
