@@ -263,6 +263,32 @@ void RayCaster::occluded_to(const Vec3& target, std::span<const Vec3> origins,
   }
 }
 
+void RayCaster::occluded_to_local(const Vec3& target_local, std::span<const Vec3f> origins,
+                                  std::span<std::uint8_t> blocked) const {
+  prepare_thread();
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  constexpr std::size_t kBlock = 2048;
+  thread_local std::vector<RTCRay> block(kBlock);
+  RTCRay* rays = block.data();
+  const std::size_t n = origins.size();
+  for (std::size_t b = 0; b < n; b += kBlock) {
+    const std::size_t m = std::min(kBlock, n - b);
+    for (std::size_t i = 0; i < m; ++i) {
+      RTCRay& r = rays[i];
+      const Vec3f& o = origins[b + i];
+      r.org_x = o.x(), r.org_y = o.y(), r.org_z = o.z();
+      r.dir_x = static_cast<float>(target_local.x() - o.x());
+      r.dir_y = static_cast<float>(target_local.y() - o.y());
+      r.dir_z = static_cast<float>(target_local.z() - o.z());
+      r.tnear = 0.0f, r.tfar = 1.0f, r.time = 0.0f;
+      r.mask = 0xFFFFFFFFu, r.id = 0, r.flags = 0;
+    }
+    rtcOccluded1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRay));
+    for (std::size_t i = 0; i < m; ++i) blocked[b + i] = rays[i].tfar < 0.0f;
+  }
+}
+
 namespace {
 
 Hit to_hit(const RTCRayHit& rh, const std::vector<Vec3f>& normals) {

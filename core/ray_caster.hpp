@@ -55,6 +55,11 @@ class RayCaster {
   // the Segment form, with less data moved (the visibility kernel's hot path).
   void occluded_to(const Vec3& target, std::span<const Vec3> origins,
                    std::span<std::uint8_t> blocked) const;
+  // The same with origins already in Embree's frame (p - origin_offset(), as floats) and the
+  // target as (target - origin_offset()): callers that keep per-item float origins skip the
+  // conversion per ray.
+  void occluded_to_local(const Vec3& target_local, std::span<const Vec3f> origins_local,
+                         std::span<std::uint8_t> blocked) const;
 
   // The first triangle met by the ray within [t_near, t_far].
   Hit first_hit(const Ray& ray) const;

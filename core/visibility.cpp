@@ -28,6 +28,14 @@ VisibilityKernel::VisibilityKernel(const RayCaster& caster, const PatchSet& patc
     nx_[i] = static_cast<float>(p.normal.x()), ny_[i] = static_cast<float>(p.normal.y());
     nz_[i] = static_cast<float>(p.normal.z());
   }
+  front_.resize(n);
+  back_.resize(n);
+  const double eps = caster.surface_epsilon();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Patch& p = patches.patches[i];
+    front_[i] = (p.centre + eps * p.normal - origin_).cast<float>();
+    back_[i] = (p.centre - eps * p.normal - origin_).cast<float>();
+  }
 }
 
 VisibilityKernel::~VisibilityKernel() = default;
@@ -48,8 +56,8 @@ bool VisibilityKernel::within_constraints(std::uint32_t id, const Vec3& v) const
 
 Vec3 VisibilityKernel::sight_origin(std::uint32_t id, const Vec3& v) const {
   const Patch& p = patches_.patches[id];
-  const double side = p.normal.dot(v - p.centre) >= 0.0 ? 1.0 : -1.0;
-  return p.centre + (side * caster_.surface_epsilon()) * p.normal;
+  const bool front = p.normal.dot(v - p.centre) >= 0.0;
+  return (front ? front_[id] : back_[id]).cast<double>() + origin_;
 }
 
 Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
@@ -58,10 +66,13 @@ Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
 
 void VisibilityKernel::cast(const Vec3& v, std::span<const std::uint32_t> ids,
                             std::span<std::uint8_t> blocked) const {
-  thread_local std::vector<Vec3> origins;
+  thread_local std::vector<Vec3f> origins;
   origins.resize(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) origins[i] = sight_origin(ids[i], v);
-  caster_.occluded_to(v, origins, blocked);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const Patch& p = patches_.patches[ids[i]];
+    origins[i] = p.normal.dot(v - p.centre) >= 0.0 ? front_[ids[i]] : back_[ids[i]];
+  }
+  caster_.occluded_to_local(v - origin_, origins, blocked);
 }
 
 void VisibilityKernel::cull(const Vec3& v, const PatchMask* skip,
@@ -186,8 +197,10 @@ void VisibilityKernel::unoccluded_from(const Vec3& v, std::span<const std::uint3
 
 bool VisibilityKernel::sees(const Vec3& v, std::uint32_t id) const {
   if (!within_constraints(id, v)) return false;
-  const Segment s = sight_line(id, v);
-  return !caster_.occluded(s.from, s.to);
+  // The same ray as the batched paths cast, so single and batched answers agree exactly.
+  std::uint8_t blocked = 0;
+  cast(v, std::span<const std::uint32_t>(&id, 1), std::span<std::uint8_t>(&blocked, 1));
+  return !blocked;
 }
 
 }  // namespace sightline

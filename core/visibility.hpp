@@ -79,6 +79,8 @@ class VisibilityKernel {
   Vec3 origin_;  // recentring offset of the float copies
   // Patch centres and normals as separate arrays, so the culling loop vectorises.
   std::vector<float> cx_, cy_, cz_, nx_, ny_, nz_;
+  // Sight-line origins just off each patch, on its front and back side, in Embree's frame.
+  std::vector<Vec3f> front_, back_;
   // Two-level bounds: runs of kFine patches, grouped in runs of kCoarse patches, so a query
   // touches only the runs that can pass (a range-limited query stays local).
   static constexpr std::size_t kFine = PatchMask::kRun;
