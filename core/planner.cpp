@@ -36,10 +36,9 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel, cons
                     const PlanOptions& options, Plan& plan) {
   plan.closed = options.closed;
   plan.start = options.start ? *options.start : default_start(mesh, plan.guards);
-  if (!space.is_free(plan.start)) {
-    throw ParameterError("--start", "the start is not in free space (outside the workspace, "
-                                    "inside a solid or closer than --clearance to a surface)");
-  }
+  // No guard (e.g. a workspace with no free space: everything unreachable) means no path; the
+  // default start is then the bounding box's corner, which need not be free, so stop here.
+  if (plan.guards.guards.empty() && !options.start) return;
   auto t = std::chrono::steady_clock::now();
   std::vector<Vec3> positions;
   for (const auto& g : plan.guards.guards) positions.push_back(g.position);
@@ -139,6 +138,11 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   plan.margin = options.margin >= 0 ? options.margin : default_margin(mesh, options.sensor);
   plan.workspace = options.workspace ? *options.workspace : mesh.bbox.grown(plan.margin);
   const FreeSpace space(caster, mesh, plan.workspace, options.clearance);
+  // A start the path cannot leave is the user's mistake; say so before the long guard stage.
+  if (options.connect && options.start && !space.is_free(*options.start)) {
+    throw ParameterError("--start", "the start is not in free space (outside the workspace, "
+                                    "inside a solid or closer than --clearance to a surface)");
+  }
   const VisibilityKernel kernel(caster, plan.patches, options.sensor);
 
   t = std::chrono::steady_clock::now();

@@ -51,6 +51,10 @@ PlanOptions to_plan_options(const PlanFlags& f) {
   o.guards.prune = !f.no_prune;
   o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
   o.greedy_pool = f.pool;
+  // PlanOptions reads 0 as "default"; a 0 the user typed is a mistake, not a request for it.
+  if (f.sensor.patch_size && !(*f.sensor.patch_size > 0.0)) {
+    throw ParameterError("--patch-size", "must be a positive number of metres");
+  }
   o.patch_size = f.sensor.patch_size.value_or(0.0);
   if (f.workspace) o.workspace = parse_box(*f.workspace, "--workspace");
   o.margin = f.margin.value_or(-1.0);
