@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "io/config_file.hpp"
 #include "tools/commands.hpp"
+#include "tools/signal_cleanup.hpp"
 
 namespace {
 
@@ -29,6 +30,7 @@ std::vector<std::string> with_config_flags(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace sightline::cli;
+  install_signal_cleanup();
   CLI::App app{"Sightline: inspection path planning over 3D models"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("sightline ") + SIGHTLINE_VERSION_STRING);
