@@ -13,11 +13,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SIGHTLINE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SIGHTLINE_BUILD_RENDER "Build the OSMesa renderer" ON)
+option(SIGHTLINE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan+UBSan)" OFF)
 
 include(cmake/SightlineWarnings.cmake)
 
 if(SIGHTLINE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SIGHTLINE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SIGHTLINE_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation everywhere, the libFuzzer main only in the fuzz targets.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +53,9 @@ add_subdirectory(io)
 add_subdirectory(render)
 add_subdirectory(tools)
 add_subdirectory(benchmarks)
+if(SIGHTLINE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(SIGHTLINE_BUILD_TESTS)
   enable_testing()

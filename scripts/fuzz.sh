@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan+UBSan) into ./build-fuzz and runs each mesh format's
+# fuzzer for SECONDS (default 60) from the seed corpus in tests/fuzz_corpus/FORMAT.
+# Usage: scripts/fuzz.sh [SECONDS] [FORMAT...]   (formats: stl obj ply off; default all)
+# New corpus entries go to build-fuzz/corpus/FORMAT (not committed); crashes to
+# build-fuzz/crashes/FORMAT. Copy a fixed crasher to tests/data/crashers/ so the regular suite
+# (test_crashers.cpp) keeps loading it. Environment: FUZZ_JOBS (parallel fuzzers, default 1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_PER_FORMAT=${1:-60}
+shift || true
+FORMATS=("$@")
+((${#FORMATS[@]})) || FORMATS=(stl obj ply off)
+
+BUILD=build-fuzz
+# Fuzzer-only tree: tests, renderer output and benchmarks are not needed, only the targets.
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DSIGHTLINE_FUZZ=ON -DSIGHTLINE_BUILD_TESTS=OFF >/dev/null
+targets=()
+for f in "${FORMATS[@]}"; do targets+=("fuzz_mesh_$f"); done
+cmake --build "$BUILD" --target "${targets[@]}"
+
+# Leaks are findings too; abort on the first UBSan report so it becomes a crash file.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+status=0
+for f in "${FORMATS[@]}"; do
+  mkdir -p "$BUILD/corpus/$f" "$BUILD/crashes/$f"
+  echo "fuzz: $f for ${SECONDS_PER_FORMAT}s" >&2
+  # -rss_limit_mb: an input that needs more than this is a finding (allocation from a header).
+  "$BUILD/fuzz/fuzz_mesh_$f" -max_total_time="$SECONDS_PER_FORMAT" -rss_limit_mb=2048 \
+    -timeout=20 -max_len=65536 -print_final_stats=1 \
+    -artifact_prefix="$BUILD/crashes/$f/" "$BUILD/corpus/$f" "tests/fuzz_corpus/$f" || status=1
+done
+exit $status
