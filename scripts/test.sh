@@ -1,6 +1,24 @@
 #!/usr/bin/env bash
-# Sets up (packages + build), then runs the whole test suite with CTest.
+# Sets up (packages + Release build in ./build), runs the whole test suite with CTest, then
+# builds the suite again under AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan and
+# runs it there too. The CLI the tests spawn is the instrumented one in that tree.
+# Environment: BUILD_DIR (default build), ASAN_BUILD_DIR (default build-asan),
+# SIGHTLINE_SKIP_ASAN=1 for a quick local run (Release only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)"
+
+if [[ "${SIGHTLINE_SKIP_ASAN:-0}" == 1 ]]; then
+  echo "test: SIGHTLINE_SKIP_ASAN=1, sanitizer run skipped" >&2
+  exit 0
+fi
+ASAN_BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
+SIGHTLINE_SKIP_APT=1 BUILD_DIR="$ASAN_BUILD_DIR" scripts/setup.sh \
+  -DSIGHTLINE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# Any report fails the test that triggered it (child CLI processes inherit these).
+# Suppressions cover third-party code only; see the file for why each entry is there.
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan.supp"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
+ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --parallel "$(nproc)"
