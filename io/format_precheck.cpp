@@ -66,6 +66,15 @@ void check_off(const std::filesystem::path& path, const std::string& head, std::
     std::string w;
     while (tokens.size() < 6 && words >> w) tokens.push_back(w);
   }
+  // assimp reads counts glued to the keyword ("OFF3333 4 0") as counts, so split them off
+  // (found by fuzzing: tests/data/crashers/off_glued_count.off allocated 4 GB).
+  if (!tokens.empty()) {
+    const auto kw = tokens[0].find("OFF");
+    if (kw != std::string::npos && kw + 3 < tokens[0].size()) {
+      tokens.insert(tokens.begin() + 1, tokens[0].substr(kw + 3));
+      tokens[0].resize(kw + 3);
+    }
+  }
   std::size_t i = 0;
   if (i < tokens.size() && tokens[i].size() >= 3 &&
       tokens[i].compare(tokens[i].size() - 3, 3, "OFF") == 0) {
@@ -101,6 +110,15 @@ std::size_t ply_type_size(const std::string& t) {
 // binary size (a list at least its count field).
 void check_ply(const std::filesystem::path& path, const std::string& head, std::uintmax_t size,
                std::size_t max_triangles) {
+  // assimp's PLY reader never returns on a header without end_header (found by fuzzing:
+  // tests/data/crashers/ply_no_end_header.ply), so that is refused before anything else.
+  if (head.find("\nend_header") == std::string::npos) {
+    throw InputError(path.string(),
+                     head.size() < kHeaderBytes
+                         ? "the PLY header has no end_header line (truncated file?)"
+                         : "no PLY end_header in the first " + std::to_string(kHeaderBytes / 1024) +
+                               " KiB (header too long or file corrupt)");
+  }
   std::istringstream in(head);
   std::string line;
   bool binary = false;

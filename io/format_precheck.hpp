@@ -8,6 +8,8 @@
 // every face is at least one triangle, so a model over the limit is refused before import.
 // 3. OBJ face statements without any vertex, which assimp skips with only a log message; they
 // mean a truncated or corrupt file, so we refuse it rather than plan on a partial surface.
+// 4. PLY headers without an end_header line (within the first 64 KiB), on which assimp's PLY
+// reader loops forever.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -16,8 +18,8 @@ namespace sightline::io {
 
 // Throws InputError(file, reason) when an OFF or PLY header declares more vertices, faces or
 // other elements than `file_size` bytes can hold, declares more faces than max_triangles
-// (the reason says how to raise the limit), or an OBJ has an empty `f` statement (the
-// reason gives its line number). Other formats, and headers it cannot parse, pass unchanged
+// (the reason says how to raise the limit), a PLY header has no end_header, or an OBJ has an
+// empty `f` statement (the reason gives its line number). Other formats, and headers it cannot parse, pass unchanged
 // (assimp reports those itself).
 void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size,
                      std::size_t max_triangles);

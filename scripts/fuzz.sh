@@ -23,7 +23,9 @@ cmake --build "$BUILD" --target "${targets[@]}"
 
 # Leaks are findings too; abort on the first UBSan report so it becomes a crash file.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan.supp}
+# assimp's own leaks on malformed files are suppressed (see the file); ours are findings.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
 status=0
 for f in "${FORMATS[@]}"; do
   mkdir -p "$BUILD/corpus/$f" "$BUILD/crashes/$f"
