@@ -186,6 +186,25 @@ RawMesh flatten(const aiScene& scene, const std::vector<Instance>& instances, co
   return raw;
 }
 
+// Some importers (PLY, found by fuzzing: tests/data/crashers/ply_polygon_flag.ply) flag a mesh
+// as having polygons when none of its faces has more than three corners; assimp's Triangulate
+// step then fails an assertion and aborts the process. Such a scene is corrupt; refuse it.
+void check_primitive_types(const aiScene& scene, const std::string& file) {
+  for (unsigned mi = 0; mi < scene.mNumMeshes; ++mi) {
+    const aiMesh* m = scene.mMeshes[mi];
+    if (m == nullptr || (m->mPrimitiveTypes & aiPrimitiveType_POLYGON) == 0) continue;
+    bool has_polygon = false;
+    for (unsigned f = 0; f < m->mNumFaces && !has_polygon; ++f) {
+      has_polygon = m->mFaces[f].mNumIndices > 3;
+    }
+    if (!has_polygon) {
+      throw InputError(file, "mesh " + std::to_string(mi) +
+                                 " is inconsistent (declares polygons but has none); the file "
+                                 "is corrupt");
+    }
+  }
+}
+
 // Assimp's logger is global; one import at a time keeps the captured messages per load.
 std::mutex& import_mutex() {
   static std::mutex m;
@@ -216,7 +235,14 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
         aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
     const aiScene* scene = nullptr;
     try {
-      scene = importer.ReadFile(file, flags);
+      // Import and post-process in two steps, to check the importer's output in between.
+      scene = importer.ReadFile(file, 0);
+      if (scene != nullptr) {
+        check_primitive_types(*scene, file);
+        scene = importer.ApplyPostProcessing(flags);
+      }
+    } catch (const InputError&) {
+      throw;  // ours, already says what is wrong
     } catch (const std::bad_alloc&) {
       throw InputError(file, "out of memory while reading (is the file corrupt?)");
     } catch (const std::exception& e) {
