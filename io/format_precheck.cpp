@@ -106,13 +106,24 @@ std::size_t ply_type_size(const std::string& t) {
   return 1;  // unknown type: assume the least, so the check never refuses a valid file
 }
 
+// Whether `head` has an `end_header` keyword on its own line start, followed by white space
+// ("end_header$junk" is not one for assimp, which then reads on forever).
+bool has_end_header_line(const std::string& head) {
+  const std::string key = "\nend_header";
+  for (auto p = head.find(key); p != std::string::npos; p = head.find(key, p + 1)) {
+    const auto q = p + key.size();
+    if (q < head.size() && std::isspace(static_cast<unsigned char>(head[q]))) return true;
+  }
+  return false;
+}
+
 // PLY: every element needs, per instance, one byte per property (ASCII: one character) or its
 // binary size (a list at least its count field).
 void check_ply(const std::filesystem::path& path, const std::string& head, std::uintmax_t size,
                std::size_t max_triangles) {
-  // assimp's PLY reader never returns on a header without end_header (found by fuzzing:
-  // tests/data/crashers/ply_no_end_header.ply), so that is refused before anything else.
-  if (head.find("\nend_header") == std::string::npos) {
+  // assimp's PLY reader never returns on a header without an end_header line (found by
+  // fuzzing: tests/data/crashers/ply_no_end_header*.ply), so that is refused first.
+  if (!has_end_header_line(head)) {
     throw InputError(path.string(),
                      head.size() < kHeaderBytes
                          ? "the PLY header has no end_header line (truncated file?)"
