@@ -226,7 +226,7 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
     check_off(path, head, file_size, max_triangles);
   } else if (ext == ".stl") {
     check_stl(path, head, file_size, max_triangles);
-  } else if (head.rfind("ply", 0) == 0) {
+  } else if (lower(head.substr(0, 3)) == "ply") {  // assimp takes "Ply" too (fuzzing found it)
     check_ply(path, head, file_size, max_triangles);
   }
 }
