@@ -66,6 +66,15 @@ void check_off(const std::filesystem::path& path, const std::string& head, std::
     std::string w;
     while (tokens.size() < 6 && words >> w) tokens.push_back(w);
   }
+  // assimp reads counts glued to the keyword ("OFF3333 4 0") as counts, so split them off
+  // (found by fuzzing: tests/data/crashers/off_glued_count.off allocated 4 GB).
+  if (!tokens.empty()) {
+    const auto kw = tokens[0].find("OFF");
+    if (kw != std::string::npos && kw + 3 < tokens[0].size()) {
+      tokens.insert(tokens.begin() + 1, tokens[0].substr(kw + 3));
+      tokens[0].resize(kw + 3);
+    }
+  }
   std::size_t i = 0;
   if (i < tokens.size() && tokens[i].size() >= 3 &&
       tokens[i].compare(tokens[i].size() - 3, 3, "OFF") == 0) {
@@ -97,10 +106,30 @@ std::size_t ply_type_size(const std::string& t) {
   return 1;  // unknown type: assume the least, so the check never refuses a valid file
 }
 
+// Whether `head` has an `end_header` keyword on its own line start, followed by white space
+// ("end_header$junk" is not one for assimp, which then reads on forever).
+bool has_end_header_line(const std::string& head) {
+  const std::string key = "\nend_header";
+  for (auto p = head.find(key); p != std::string::npos; p = head.find(key, p + 1)) {
+    const auto q = p + key.size();
+    if (q < head.size() && std::isspace(static_cast<unsigned char>(head[q]))) return true;
+  }
+  return false;
+}
+
 // PLY: every element needs, per instance, one byte per property (ASCII: one character) or its
 // binary size (a list at least its count field).
 void check_ply(const std::filesystem::path& path, const std::string& head, std::uintmax_t size,
                std::size_t max_triangles) {
+  // assimp's PLY reader never returns on a header without an end_header line (found by
+  // fuzzing: tests/data/crashers/ply_no_end_header*.ply), so that is refused first.
+  if (!has_end_header_line(head)) {
+    throw InputError(path.string(),
+                     head.size() < kHeaderBytes
+                         ? "the PLY header has no end_header line (truncated file?)"
+                         : "no PLY end_header in the first " + std::to_string(kHeaderBytes / 1024) +
+                               " KiB (header too long or file corrupt)");
+  }
   std::istringstream in(head);
   std::string line;
   bool binary = false;
@@ -197,7 +226,7 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
     check_off(path, head, file_size, max_triangles);
   } else if (ext == ".stl") {
     check_stl(path, head, file_size, max_triangles);
-  } else if (head.rfind("ply", 0) == 0) {
+  } else if (lower(head.substr(0, 3)) == "ply") {  // assimp takes "Ply" too (fuzzing found it)
     check_ply(path, head, file_size, max_triangles);
   }
 }
