@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -53,6 +54,66 @@ void check_face_limit(const std::filesystem::path& path, double faces, std::size
   }
 }
 
+// ASCII OFF body: every face line lists as many indices as it declares, each below the vertex
+// count. assimp 5.2 reads past the end of a short face line (fuzzing found a SEGV:
+// tests/data/crashers/off_face_past_end.off). Lines are counted after the header line that
+// holds the face count; blank and comment lines are skipped.
+void check_off_faces(const std::filesystem::path& path, std::size_t vertices, std::size_t faces) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t number = 0;
+  int header_tokens = 0;  // keyword (optional) + vertex count + face count
+  bool in_body = false;
+  std::size_t vertex_lines = 0, face_lines = 0;
+  while (face_lines < faces && std::getline(in, line)) {
+    ++number;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    if (!in_body) {
+      std::string w;
+      while (words >> w) {
+        if (header_tokens == 0 && w.find("OFF") != std::string::npos) continue;
+        if (++header_tokens == 2) break;  // the face count: the rest of this line is edges
+      }
+      in_body = header_tokens >= 2;
+      continue;
+    }
+    std::string first;
+    if (!(words >> first)) continue;  // blank line
+    if (vertex_lines < vertices) {
+      ++vertex_lines;
+      continue;
+    }
+    ++face_lines;
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(first.c_str(), &end, 10);
+    if (end == first.c_str() || *end != '\0') {
+      throw InputError(path.string(), "line " + std::to_string(number) +
+                                          ": a face must start with its vertex count");
+    }
+    for (unsigned long long k = 0; k < n; ++k) {
+      std::string index;
+      if (!(words >> index)) {
+        throw InputError(path.string(), "line " + std::to_string(number) + ": the face declares " +
+                                            std::to_string(n) + " vertices but lists " +
+                                            std::to_string(k));
+      }
+      const unsigned long long v = std::strtoull(index.c_str(), &end, 10);
+      if (end == index.c_str() || *end != '\0' || v >= vertices) {
+        throw InputError(path.string(), "line " + std::to_string(number) + ": vertex index '" +
+                                            index + "' is not below the vertex count " +
+                                            std::to_string(vertices));
+      }
+    }
+  }
+  if (face_lines < faces) {
+    throw InputError(path.string(), "the header declares " + std::to_string(faces) +
+                                        " faces but the file holds " +
+                                        std::to_string(face_lines));
+  }
+}
+
 // OFF: [ST][C][N][4][n]OFF [dim] nVertices nFaces nEdges, '#' comments allowed before.
 void check_off(const std::filesystem::path& path, const std::string& head, std::uintmax_t size,
                std::size_t max_triangles) {
@@ -94,6 +155,9 @@ void check_off(const std::filesystem::path& path, const std::string& head, std::
     implausible(path, what.str(), vertices + faces, size);
   }
   check_face_limit(path, faces, max_triangles);
+  if (head.find("BINARY") == std::string::npos) {
+    check_off_faces(path, static_cast<std::size_t>(vertices), static_cast<std::size_t>(faces));
+  }
 }
 
 std::size_t ply_type_size(const std::string& t) {

@@ -15,7 +15,7 @@ if [[ "${SIGHTLINE_SKIP_ASAN:-0}" == 1 ]]; then
 fi
 ASAN_BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
 SIGHTLINE_SKIP_APT=1 BUILD_DIR="$ASAN_BUILD_DIR" scripts/setup.sh \
-  -DSIGHTLINE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  -DSIGHTLINE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSIGHTLINE_BUILD_BENCHMARKS=OFF
 # Any report fails the test that triggered it (child CLI processes inherit these).
 # Suppressions cover third-party code only; see the file for why each entry is there.
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
