@@ -246,23 +246,6 @@ void RayCaster::occluded(std::span<const Segment> segments, std::span<std::uint8
   }
 }
 
-void RayCaster::occluded_to(const Vec3& target, std::span<const Vec3> origins,
-                            std::span<std::uint8_t> blocked) const {
-  prepare_thread();
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  constexpr std::size_t kBlock = 2048;
-  thread_local std::vector<RTCRay> block(kBlock);
-  RTCRay* rays = block.data();
-  const std::size_t n = origins.size();
-  for (std::size_t b = 0; b < n; b += kBlock) {
-    const std::size_t m = std::min(kBlock, n - b);
-    for (std::size_t i = 0; i < m; ++i) fill_segment_ray(rays[i], origins[b + i], target, offset_);
-    rtcOccluded1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRay));
-    for (std::size_t i = 0; i < m; ++i) blocked[b + i] = rays[i].tfar < 0.0f;
-  }
-}
-
 void RayCaster::occluded_to_local(const Vec3& target_local, std::span<const Vec3f> origins,
                                   std::span<std::uint8_t> blocked) const {
   prepare_thread();

@@ -51,13 +51,10 @@ class RayCaster {
   // Batched occlusion: blocked[i] = occluded(segments[i]). Sizes must match.
   void occluded(std::span<const Segment> segments, std::span<std::uint8_t> blocked) const;
 
-  // Many segments sharing one end: blocked[i] = occluded(origins[i], target). Same answers as
-  // the Segment form, with less data moved (the visibility kernel's hot path).
-  void occluded_to(const Vec3& target, std::span<const Vec3> origins,
-                   std::span<std::uint8_t> blocked) const;
-  // The same with origins already in Embree's frame (p - origin_offset(), as floats) and the
-  // target as (target - origin_offset()): callers that keep per-item float origins skip the
-  // conversion per ray.
+  // Many segments sharing one end, the visibility kernel's hot path: blocked[i] tells whether
+  // the segment origins[i] -> target is occluded, with the origins already in Embree's frame
+  // (p - origin_offset(), as floats) and the target given as (target - origin_offset()), so
+  // no conversion is done per ray.
   void occluded_to_local(const Vec3& target_local, std::span<const Vec3f> origins_local,
                          std::span<std::uint8_t> blocked) const;
 
