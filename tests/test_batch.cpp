@@ -292,9 +292,13 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   t.write("in/a.obj", cube_obj());
   t.write("in/b.obj", cube_obj(1.0));
   t.write("in/heavy.stl", sheet_stl(250));
+  // The heavy job scores 200,000 candidates in its first round: far past 1.5 s on any machine,
+  // and guard selection checks its own limit only between rounds, so the batch must kill it.
+  const auto manifest =
+      t.write("jobs.csv", "path,candidates\nin/a.obj,\nin/b.obj,\nin/heavy.stl,200000\n");
   const fs::path out = t.path() / "out";
   const auto start = std::chrono::steady_clock::now();
-  const auto r = run_cli(batch(out, shell_quote((t.path() / "in").string())) + " --time-limit 1.5", false);
+  const auto r = run_cli(batch(out, shell_quote(manifest.string())) + " --time-limit 1.5", false);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK(r.exit_code == 3);
   const auto s = statuses(read_json(out / "summary.json"));
