@@ -16,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "core/planner.hpp"
+#include "fuzz/tiny_plan.hpp"
 #include "io/mesh_loader.hpp"
 
 namespace {
@@ -57,15 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // a clean rejection is the expected outcome for most inputs
   }
 
-  // A tiny plan: coarse patches, few guards, short limits, one thread (reproducible findings).
-  sightline::PlanOptions o;
-  o.sensor.max_incidence_deg = 75.0;
-  o.patch_size = loaded.mesh.bbox.diagonal() / 4.0;
-  o.guards.candidates = 4;
-  o.guards.max_guards = 4;
-  o.guards.time_limit_s = 0.05;
-  o.tour_time_limit_s = 0.05;
-  o.threads = 1;
+  const sightline::PlanOptions o = sightline::fuzz::tiny_plan_options(loaded.mesh);
   // Any exception here escapes and is reported: a mesh the loader accepted must be plannable.
   (void)sightline::plan_inspection(loaded.mesh, o);
   return 0;

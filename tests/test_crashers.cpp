@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/planner.hpp"
+#include "fuzz/tiny_plan.hpp"
 #include "io/mesh_loader.hpp"
 
 using namespace sightline;
@@ -28,15 +29,7 @@ TEST_CASE("every fuzzing crasher loads and plans, or is an InputError", "[io][fu
       CHECK_FALSE(e.reason().empty());
       continue;
     }
-    // The fuzzer's tiny plan.
-    PlanOptions o;
-    o.sensor.max_incidence_deg = 75.0;
-    o.patch_size = loaded.mesh.bbox.diagonal() / 4.0;
-    o.guards.candidates = 4;
-    o.guards.max_guards = 4;
-    o.guards.time_limit_s = 0.05;
-    o.tour_time_limit_s = 0.05;
-    o.threads = 1;
+    const PlanOptions o = fuzz::tiny_plan_options(loaded.mesh);  // as the fuzzer plans
     CHECK_NOTHROW(plan_inspection(loaded.mesh, o));
   }
 }

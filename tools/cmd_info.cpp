@@ -10,6 +10,7 @@
 
 #include "core/ray_caster.hpp"
 #include "io/mesh_loader.hpp"
+#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 
 namespace sightline::cli {
@@ -18,18 +19,13 @@ namespace {
 struct InfoOptions {
   std::string mesh;
   bool json = false;
-  std::optional<double> scale;
-  std::optional<std::string> units;
-  std::size_t max_triangles = io::LoadOptions{}.max_triangles;
+  MeshFlags mesh_flags;
 };
 
 nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 int run_info(const InfoOptions& opt) {
-  io::LoadOptions load;
-  if (opt.units) load.scale = io::units_to_metres(*opt.units);
-  if (opt.scale) load.scale = *opt.scale;
-  load.max_triangles = opt.max_triangles;
+  const io::LoadOptions load = opt.mesh_flags.load_options();
   const io::LoadedMesh loaded = io::load_mesh(opt.mesh, load);
   for (const auto& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
   const Mesh& m = loaded.mesh;
@@ -88,11 +84,7 @@ void register_info(CLI::App& app, CommandRunner& runner) {
   CLI::App* sub = app.add_subcommand("info", "Load a mesh and print its statistics");
   sub->add_option("mesh", opt->mesh, "Mesh file (any format assimp reads)")->required();
   sub->add_flag("--json", opt->json, "Print JSON instead of text");
-  auto* scale = sub->add_option("--scale", opt->scale, "Multiply coordinates by S (to metres)");
-  auto* units = sub->add_option("--units", opt->units, "File units: mm, cm, m, in or ft");
-  scale->excludes(units);
-  sub->add_option("--max-triangles", opt->max_triangles, "Refuse models with more triangles")
-      ->check(CLI::PositiveNumber);
+  opt->mesh_flags.add_to(*sub);
   sub->callback([&runner, opt] { runner = [opt] { return run_info(*opt); }; });
 }
 
