@@ -14,8 +14,8 @@
 #include <string>
 
 #include "core/parallel.hpp"
-#include "core/planar_guards.hpp"
-#include "core/planar_roadmap.hpp"
+#include "core/planar/guards.hpp"
+#include "core/planar/roadmap.hpp"
 #include "io/planar_file.hpp"
 
 using namespace sightline;

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/palette.hpp"
 #include "render/png_writer.hpp"

@@ -7,15 +7,15 @@
 #include <cstdlib>
 #include <vector>
 
-#include "core/free_space.hpp"
-#include "core/inspection_path.hpp"
-#include "core/mesh.hpp"
+#include "core/free_space/free_space.hpp"
+#include "core/route/inspection_path.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
-#include "core/ray_caster.hpp"
-#include "core/roadmap.hpp"
-#include "core/shortest_paths.hpp"
-#include "core/tour.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/route/roadmap.hpp"
+#include "core/route/shortest_paths.hpp"
+#include "core/route/tour.hpp"
 
 using namespace sightline;
 

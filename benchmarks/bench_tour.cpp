@@ -9,9 +9,9 @@
 #include <ctime>
 #include <vector>
 
-#include "core/distance_matrix.hpp"
+#include "core/route/distance_matrix.hpp"
 #include "core/random.hpp"
-#include "core/tour.hpp"
+#include "core/route/tour.hpp"
 
 using namespace sightline;
 

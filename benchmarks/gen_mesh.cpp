@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry.hpp"
+#include "core/math.hpp"
 #include "core/random.hpp"
 
 using sightline::kPi;

@@ -1,6 +1,6 @@
 // Writes the planar benchmark scenes (GeoJSON, metres):
 //   gen_planar_scenes [out_dir=scenes] [hilbert_order=4]
-//   <out>/hilbert<order>.geojson  the Hilbert corridor polygon (core/planar_hilbert.hpp)
+//   <out>/hilbert<order>.geojson  the Hilbert corridor polygon (core/planar/hilbert.hpp)
 //   <out>/hilbert2.geojson        the "simple workspace" of the paper's Figure 4
 //   <out>/corridors.geojson       a hall with long narrow side corridors (the paper's Figure 6)
 //   <out>/office.geojson          an office floor: rooms off a corridor, desks as holes
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/planar_hilbert.hpp"
+#include "core/planar/hilbert.hpp"
 #include "io/atomic_file.hpp"
 #include "io/planar_geojson.hpp"
 

@@ -3,13 +3,13 @@
 #include <chrono>
 
 #include "core/error.hpp"
-#include "core/free_space.hpp"
+#include "core/free_space/free_space.hpp"
 #include "core/parallel.hpp"
-#include "core/ray_caster.hpp"
-#include "core/inspection_path.hpp"
-#include "core/shortest_paths.hpp"
-#include "core/tour.hpp"
-#include "core/visibility.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/route/inspection_path.hpp"
+#include "core/route/shortest_paths.hpp"
+#include "core/route/tour.hpp"
+#include "core/geometry/visibility.hpp"
 
 namespace sightline {
 namespace {

@@ -6,12 +6,12 @@
 #include <optional>
 #include <string>
 
-#include "core/greedy_guards.hpp"
-#include "core/guard_selection.hpp"
-#include "core/roadmap.hpp"
-#include "core/mesh.hpp"
-#include "core/patches.hpp"
-#include "core/sensor.hpp"
+#include "core/guards/greedy_guards.hpp"
+#include "core/guards/guard_selection.hpp"
+#include "core/route/roadmap.hpp"
+#include "core/geometry/mesh.hpp"
+#include "core/geometry/patches.hpp"
+#include "core/geometry/sensor.hpp"
 
 namespace sightline {
 

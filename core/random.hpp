@@ -3,7 +3,7 @@
 // hashing, so results never depend on thread count or scheduling order.
 #include <cstdint>
 
-#include "core/geometry.hpp"
+#include "core/math.hpp"
 
 namespace sightline {
 

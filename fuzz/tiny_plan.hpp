@@ -1,7 +1,7 @@
 #pragma once
 // The fuzzer's tiny plan, shared with the crasher regression test so a crasher is replayed
 // exactly as it was found: coarse patches, few guards, short limits, one thread.
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
 
 namespace sightline::fuzz {

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
 
 namespace sightline::io {

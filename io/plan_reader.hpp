@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "core/sensor.hpp"
+#include "core/math.hpp"
+#include "core/geometry/sensor.hpp"
 
 namespace sightline::io {
 

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/planar_polygon.hpp"
-#include "core/planar_scene.hpp"
+#include "core/planar/polygon.hpp"
+#include "core/planar/scene.hpp"
 
 namespace sightline::io {
 

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/planar_planner.hpp"
+#include "core/planar/planner.hpp"
 #include "core/planner.hpp"
 
 namespace sightline::io {

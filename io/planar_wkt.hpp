@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/planar_polygon.hpp"
+#include "core/planar/polygon.hpp"
 
 namespace sightline::io {
 

@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "core/geometry.hpp"
+#include "core/math.hpp"
 
 namespace sightline::render {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/geometry.hpp"
+#include "core/math.hpp"
 
 namespace sightline::render {
 

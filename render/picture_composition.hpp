@@ -2,7 +2,7 @@
 // The 2D composition of a picture: where the model, the legend and the caption band go, and the
 // screen-space triangles of everything drawn over the shaded mesh (path, markers, text panels).
 // Pure CPU geometry; the GL renderer only uploads and draws it.
-#include "core/geometry.hpp"
+#include "core/math.hpp"
 #include "render/camera.hpp"
 #include "render/overlay_geometry.hpp"
 #include "render/render_scene.hpp"

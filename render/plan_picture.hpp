@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
 #include "render/render_scene.hpp"
 

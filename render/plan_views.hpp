@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
 #include "render/camera.hpp"
 #include "render/plan_picture.hpp"

@@ -7,8 +7,8 @@
 // rectangle) are drawn in neutral grey.
 #include <vector>
 
-#include "core/mesh.hpp"
-#include "core/planar_pieces.hpp"
+#include "core/geometry/mesh.hpp"
+#include "core/planar/pieces.hpp"
 #include "render/image.hpp"
 #include "render/palette.hpp"
 

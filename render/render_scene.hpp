@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "core/mesh.hpp"
+#include "core/math.hpp"
+#include "core/geometry/mesh.hpp"
 #include "render/image.hpp"
 #include "render/palette.hpp"
 

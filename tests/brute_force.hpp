@@ -2,10 +2,10 @@
 // Independent coverage check for tests: dense random points on the surface, each tested
 // against every guard with plain range / incidence arithmetic and one occlusion ray. It shares
 // nothing with the visibility kernel but the ray caster.
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/random.hpp"
-#include "core/ray_caster.hpp"
-#include "core/sensor.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/geometry/sensor.hpp"
 
 namespace sightline::test {
 

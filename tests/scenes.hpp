@@ -1,6 +1,6 @@
 #pragma once
 // Analytic test scenes built in code, so expected answers can be derived by hand.
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 
 namespace sightline::test {
 

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/planner.hpp"
-#include "core/ray_caster.hpp"
+#include "core/geometry/ray_caster.hpp"
 #include "tests/brute_force.hpp"
 #include "tests/scenes.hpp"
 

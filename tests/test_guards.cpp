@@ -2,13 +2,13 @@
 // surface, determinism.
 #include <catch2/catch.hpp>
 
-#include "core/free_space.hpp"
-#include "core/greedy_guards.hpp"
-#include "core/guard_selection.hpp"
+#include "core/free_space/free_space.hpp"
+#include "core/guards/greedy_guards.hpp"
+#include "core/guards/guard_selection.hpp"
 #include "core/parallel.hpp"
-#include "core/patches.hpp"
+#include "core/geometry/patches.hpp"
 #include "core/planner.hpp"
-#include "core/ray_caster.hpp"
+#include "core/geometry/ray_caster.hpp"
 #include "tests/brute_force.hpp"
 #include "tests/scenes.hpp"
 

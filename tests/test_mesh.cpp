@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/error.hpp"
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "tests/scenes.hpp"
 
 using namespace sightline;

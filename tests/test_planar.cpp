@@ -7,9 +7,9 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
-#include "core/planar_guards.hpp"
-#include "core/planar_hilbert.hpp"
-#include "core/planar_roadmap.hpp"
+#include "core/planar/guards.hpp"
+#include "core/planar/hilbert.hpp"
+#include "core/planar/roadmap.hpp"
 #include "io/planar_file.hpp"
 #include "io/planar_geojson.hpp"
 #include "io/planar_wkt.hpp"

@@ -4,7 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/planner.hpp"
-#include "core/ray_caster.hpp"
+#include "core/geometry/ray_caster.hpp"
 #include "tests/scenes.hpp"
 
 using namespace sightline;

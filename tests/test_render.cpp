@@ -17,7 +17,7 @@
 #include <stb/stb_image.h>
 
 #include "core/error.hpp"
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "render/camera.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/palette.hpp"

@@ -5,14 +5,14 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/free_space.hpp"
-#include "core/inspection_path.hpp"
+#include "core/free_space/free_space.hpp"
+#include "core/route/inspection_path.hpp"
 #include "core/parallel.hpp"
-#include "core/path_shortcut.hpp"
+#include "core/route/path_shortcut.hpp"
 #include "core/random.hpp"
-#include "core/ray_caster.hpp"
-#include "core/roadmap.hpp"
-#include "core/shortest_paths.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/route/roadmap.hpp"
+#include "core/route/shortest_paths.hpp"
 #include "tests/scenes.hpp"
 
 using namespace sightline;

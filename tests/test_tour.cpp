@@ -7,14 +7,14 @@
 #include <numeric>
 #include <vector>
 
-#include "core/distance_matrix.hpp"
+#include "core/route/distance_matrix.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
-#include "core/tour.hpp"
-#include "core/tour_bound.hpp"
-#include "core/tour_construction.hpp"
-#include "core/tour_improvement.hpp"
+#include "core/route/tour.hpp"
+#include "core/route/tour_bound.hpp"
+#include "core/route/tour_construction.hpp"
+#include "core/route/tour_improvement.hpp"
 
 using namespace sightline;
 

@@ -2,12 +2,12 @@
 #include <catch2/catch.hpp>
 
 #include "core/error.hpp"
-#include "core/free_space.hpp"
+#include "core/free_space/free_space.hpp"
 #include "core/parallel.hpp"
-#include "core/patches.hpp"
-#include "core/ray_caster.hpp"
-#include "core/view_region.hpp"
-#include "core/visibility.hpp"
+#include "core/geometry/patches.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/guards/view_region.hpp"
+#include "core/geometry/visibility.hpp"
 #include "tests/scenes.hpp"
 
 using namespace sightline;

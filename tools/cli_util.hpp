@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry.hpp"
+#include "core/math.hpp"
 #include "io/mesh_loader.hpp"
 
 namespace sightline::cli {

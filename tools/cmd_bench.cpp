@@ -5,12 +5,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "core/free_space.hpp"
+#include "core/free_space/free_space.hpp"
 #include "core/parallel.hpp"
-#include "core/patches.hpp"
+#include "core/geometry/patches.hpp"
 #include "core/random.hpp"
-#include "core/ray_caster.hpp"
-#include "core/visibility.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/geometry/visibility.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/sensor_flags.hpp"

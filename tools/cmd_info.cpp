@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "core/ray_caster.hpp"
+#include "core/geometry/ray_caster.hpp"
 #include "io/mesh_loader.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"

@@ -3,9 +3,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "core/patches.hpp"
-#include "core/ray_caster.hpp"
-#include "core/visibility.hpp"
+#include "core/geometry/patches.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/geometry/visibility.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/sensor_flags.hpp"

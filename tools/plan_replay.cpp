@@ -1,8 +1,8 @@
 #include "tools/plan_replay.hpp"
 
 #include "core/error.hpp"
-#include "core/ray_caster.hpp"
-#include "core/visibility.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/geometry/visibility.hpp"
 
 namespace sightline::cli {
 

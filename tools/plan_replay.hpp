@@ -3,7 +3,7 @@
 // patch size, and what the stored guards see is recomputed with the visibility kernel under the
 // plan's constraints. Guards, tour and path are taken as stored; so is which surface is
 // unreachable (that records where the guard loop found no viewpoint, not recomputable).
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
 #include "io/plan_reader.hpp"
 

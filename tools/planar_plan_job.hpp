@@ -14,7 +14,7 @@
 // mode), --scale / --units scale the coordinates, and --start's z is ignored.
 #include <string>
 
-#include "core/planar_planner.hpp"
+#include "core/planar/planner.hpp"
 #include "io/planar_file.hpp"  // is_planar_file, for run_plan_job's dispatch
 #include "io/planar_plan_json.hpp"
 #include "tools/plan_job.hpp"

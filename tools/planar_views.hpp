@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <string>
 
-#include "core/planar_planner.hpp"
-#include "core/planar_scene.hpp"
+#include "core/planar/planner.hpp"
+#include "core/planar/scene.hpp"
 #include "core/planner.hpp"
 
 namespace sightline::cli {

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "core/mesh.hpp"
+#include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
 #include "render/plan_views.hpp"
 

@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 
-#include "core/sensor.hpp"
+#include "core/geometry/sensor.hpp"
 
 namespace sightline::cli {
 

@@ -1,0 +1,48 @@
+#pragma once
+// Free-space validity (OMPL's "state validity checker"): where the robot may be and which
+// straight moves it may make. A point is free when it lies inside the workspace box, outside
+// every closed solid and at least `clearance` from the surface. For open meshes all space off
+// the surface is free.
+#include <cstddef>
+#include <vector>
+
+#include "core/geometry/mesh.hpp"
+
+#include "core/math.hpp"
+#include "core/geometry/ray_caster.hpp"
+
+namespace sightline {
+
+class FreeSpace {
+ public:
+  // Space inside a closed object of `mesh` is not free: it is detected by the first surface met
+  // along a few rays being a closed object's triangle seen from behind. The caster (built on
+  // the same mesh) must outlive this object. Throws ParameterError("--clearance") for a
+  // negative or non-finite clearance and ParameterError("--workspace") for an empty box.
+  FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& workspace, double clearance);
+
+  bool in_workspace(const Vec3& p) const { return workspace_.contains(p); }
+  // Inside a closed solid (always false for open meshes).
+  bool inside_solid(const Vec3& p) const;
+  bool is_free(const Vec3& p) const;
+
+  // The straight move a -> b stays in the workspace, crosses no surface and keeps `clearance`
+  // everywhere along it. Exact up to `tolerance` (default: the caster's epsilon): the distance
+  // field is 1-Lipschitz, so a sub-segment is proven clear once the distance at its midpoint
+  // exceeds clearance + half its length; otherwise it is bisected. Endpoints must be free.
+  bool segment_free(const Vec3& a, const Vec3& b) const;
+
+  const Aabb& workspace() const { return workspace_; }
+  double clearance() const { return clearance_; }
+  const RayCaster& caster() const { return caster_; }
+
+ private:
+  bool segment_clear(const Vec3& a, const Vec3& b, double da, double db, int depth) const;
+
+  const RayCaster& caster_;
+  Aabb workspace_;
+  double clearance_;
+  std::vector<std::uint8_t> closed_triangle_;  // per triangle: belongs to a closed object
+};
+
+}  // namespace sightline

@@ -1,0 +1,176 @@
+#include "core/geometry/mesh.hpp"
+
+#include <cstring>
+#include <unordered_map>
+
+#include "core/error.hpp"
+
+namespace sightline {
+namespace {
+
+struct PositionHash {
+  std::size_t operator()(const Vec3& p) const {
+    std::uint64_t h = 0x12345;
+    for (int i = 0; i < 3; ++i) {
+      double c = p[i] == 0.0 ? 0.0 : p[i];  // +0 and -0 weld together
+      std::uint64_t bits;
+      std::memcpy(&bits, &c, sizeof bits);
+      h = (h ^ bits) * 0x100000001B3ull + (h >> 29);
+    }
+    return static_cast<std::size_t>(h);
+  }
+};
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  return (static_cast<std::uint64_t>(a) << 32) | b;
+}
+
+// Closed = every directed edge appears once and its reverse appears once.
+bool is_closed(const std::vector<Triangle>& tris) {
+  std::unordered_map<std::uint64_t, int> directed;
+  directed.reserve(tris.size() * 3);
+  for (const auto& t : tris) {
+    for (int k = 0; k < 3; ++k) {
+      if (++directed[edge_key(t[k], t[(k + 1) % 3])] > 1) return false;
+    }
+  }
+  for (const auto& [key, count] : directed) {
+    const auto a = static_cast<std::uint32_t>(key >> 32);
+    const auto b = static_cast<std::uint32_t>(key & 0xffffffffu);
+    if (directed.find(edge_key(b, a)) == directed.end()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double signed_volume(const Mesh& mesh) {
+  double v = 0.0;
+  const Vec3 o = mesh.bbox.centre();  // about the centre for precision far from the origin
+  for (const auto& t : mesh.triangles) {
+    const Vec3 a = mesh.vertices[t[0]] - o, b = mesh.vertices[t[1]] - o,
+               c = mesh.vertices[t[2]] - o;
+    v += a.dot(b.cross(c));
+  }
+  return v / 6.0;
+}
+
+Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
+  if (raw.triangles.empty()) throw GeometryError("the mesh has no triangles");
+  if (raw.triangles.size() > options.max_triangles) {
+    throw GeometryError("the mesh has " + std::to_string(raw.triangles.size()) +
+                        " triangles, more than the allowed " +
+                        std::to_string(options.max_triangles));
+  }
+  for (std::size_t i = 0; i < raw.vertices.size(); ++i) {
+    if (!raw.vertices[i].allFinite()) {
+      // Name the first triangle using it, if any, so the user can find it.
+      for (std::size_t t = 0; t < raw.triangles.size(); ++t) {
+        const auto& tri = raw.triangles[t];
+        if (tri[0] == i || tri[1] == i || tri[2] == i) {
+          throw GeometryError("vertex " + std::to_string(i) + " has a NaN or infinite coordinate",
+                              t);
+        }
+      }
+    }
+  }
+  for (std::size_t t = 0; t < raw.triangles.size(); ++t) {
+    for (auto v : raw.triangles[t]) {
+      if (v >= raw.vertices.size()) {
+        throw GeometryError("vertex index " + std::to_string(v) + " out of range", t);
+      }
+    }
+  }
+  if (raw.object_names.empty()) raw.object_names.push_back("mesh");
+  if (raw.object_ids.empty()) raw.object_ids.assign(raw.triangles.size(), 0);
+  if (raw.object_ids.size() != raw.triangles.size()) {
+    throw GeometryError("object ids (" + std::to_string(raw.object_ids.size()) +
+                        ") do not match the triangles (" + std::to_string(raw.triangles.size()) +
+                        ")");
+  }
+
+  Mesh mesh;
+  mesh.object_names = std::move(raw.object_names);
+
+  // Weld identical positions. Vertices no triangle uses are dropped at the same time.
+  std::vector<std::uint32_t> remap(raw.vertices.size(), UINT32_MAX);
+  std::unordered_map<Vec3, std::uint32_t, PositionHash> first_at;
+  std::size_t used = 0;
+  for (const auto& tri : raw.triangles) {
+    for (auto v : tri) {
+      if (remap[v] != UINT32_MAX) continue;
+      ++used;
+      if (options.weld) {
+        auto [it, inserted] =
+            first_at.try_emplace(raw.vertices[v], static_cast<std::uint32_t>(mesh.vertices.size()));
+        if (inserted) mesh.vertices.push_back(raw.vertices[v]);
+        remap[v] = it->second;
+      } else {
+        remap[v] = static_cast<std::uint32_t>(mesh.vertices.size());
+        mesh.vertices.push_back(raw.vertices[v]);
+      }
+    }
+  }
+  mesh.vertices_welded = used - mesh.vertices.size();
+
+  Aabb raw_box;
+  for (const auto& v : mesh.vertices) raw_box.add(v);
+  // Zero-area threshold relative to the model's size, so it works at any scale.
+  const double diag = raw_box.diagonal();
+  const double min_double_area = diag * diag * 1e-24;
+
+  mesh.triangles.reserve(raw.triangles.size());
+  for (std::size_t t = 0; t < raw.triangles.size(); ++t) {
+    Triangle tri = {remap[raw.triangles[t][0]], remap[raw.triangles[t][1]],
+                    remap[raw.triangles[t][2]]};
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+      ++mesh.degenerate_dropped;
+      continue;
+    }
+    const Vec3& a = mesh.vertices[tri[0]];
+    const Vec3 n = (mesh.vertices[tri[1]] - a).cross(mesh.vertices[tri[2]] - a);
+    const double double_area = n.norm();
+    if (!(double_area > min_double_area) || !std::isfinite(double_area)) {
+      ++mesh.degenerate_dropped;
+      continue;
+    }
+    mesh.triangles.push_back(tri);
+    mesh.normals.push_back(n / double_area);
+    mesh.areas.push_back(0.5 * double_area);
+    mesh.object_ids.push_back(raw.object_ids[t]);
+    mesh.surface_area += 0.5 * double_area;
+  }
+  if (mesh.triangles.empty()) {
+    throw GeometryError("all " + std::to_string(raw.triangles.size()) +
+                        " triangles are degenerate (zero area)");
+  }
+  for (const auto& t : mesh.triangles) {
+    for (auto v : t) mesh.bbox.add(mesh.vertices[v]);
+  }
+  // Closedness per object: objects may touch or share welded vertices without being one solid.
+  std::vector<std::vector<Triangle>> by_object(mesh.object_names.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const std::uint32_t o = mesh.object_ids[t];
+    if (o >= by_object.size()) by_object.resize(o + 1);
+    by_object[o].push_back(mesh.triangles[t]);
+  }
+  while (mesh.object_names.size() < by_object.size()) {
+    mesh.object_names.push_back("object " + std::to_string(mesh.object_names.size()));
+  }
+  mesh.object_closed.assign(by_object.size(), 0);
+  mesh.closed = true;
+  for (std::size_t o = 0; o < by_object.size(); ++o) {
+    if (by_object[o].empty()) continue;  // an object whose triangles were all degenerate
+    mesh.object_closed[o] = is_closed(by_object[o]);
+    mesh.closed = mesh.closed && mesh.object_closed[o];
+  }
+  // Whole-mesh flip only: flipping objects one by one would turn cavity walls inside out.
+  if (mesh.closed && options.orient_closed_outwards && signed_volume(mesh) < 0.0) {
+    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+    for (auto& n : mesh.normals) n = -n;
+    mesh.orientation_flipped = true;
+  }
+  return mesh;
+}
+
+}  // namespace sightline

@@ -1,0 +1,112 @@
+#include "core/guards/greedy_guards.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <queue>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+
+namespace sightline {
+
+GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace& space,
+                                 const GreedyOptions& options) {
+  if (!(options.coverage_target > 0.0) || options.coverage_target > 1.0) {
+    throw ParameterError("--coverage", "must be in (0, 1]");
+  }
+  if (options.pool_size == 0) throw ParameterError("--pool", "must be at least 1");
+  const auto start = std::chrono::steady_clock::now();
+  const auto& patches = kernel.patches().patches;
+  const std::size_t n = patches.size();
+
+  // Only the workspace within sensor range of the model can see anything.
+  Aabb box = space.workspace();
+  const double range = kernel.constraints().max_range;
+  if (std::isfinite(range)) {
+    const Aabb reach = kernel.caster().bounds().grown(range);
+    box.min = box.min.cwiseMax(reach.min);
+    box.max = box.max.cwiseMin(reach.max);
+  }
+  const Vec3 ext = box.extent();
+  const double volume = std::max(ext.prod(), 1e-300);
+  const double step = std::cbrt(volume / static_cast<double>(options.pool_size));
+  const Eigen::Vector3i cells = (ext / step).array().ceil().cast<int>().cwiseMax(1);
+  std::vector<Vec3> grid;
+  for (int i = 0; i < cells.x(); ++i)
+    for (int j = 0; j < cells.y(); ++j)
+      for (int l = 0; l < cells.z(); ++l) {
+        const Vec3 f((i + 0.5) / cells.x(), (j + 0.5) / cells.y(), (l + 0.5) / cells.z());
+        grid.push_back(box.min + ext.cwiseProduct(f));
+      }
+  std::vector<std::uint8_t> free(grid.size());
+  parallel_for(grid.size(), [&](std::size_t i) { free[i] = space.is_free(grid[i]); }, 64);
+  std::vector<Vec3> pool;
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (free[i]) pool.push_back(grid[i]);
+  const auto sets = kernel.visible_from_each(pool);
+
+  GuardResult result;
+  result.total_area = kernel.patches().total_area;
+  result.candidates_scored = pool.size();
+  std::vector<std::uint8_t> coverable(n, 0);
+  for (const auto& s : sets)
+    for (auto id : s) coverable[id] = 1;
+  double coverable_area = 0.0;
+  result.unreachable.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (coverable[i]) coverable_area += patches[i].area;
+    else result.unreachable[i] = 1;
+  }
+
+  // Lazy greedy: stale gains are upper bounds, so a popped gain that is still exact is the max.
+  std::vector<std::uint8_t> covered(n, 0);
+  auto gain = [&](std::size_t c) {
+    double a = 0.0;
+    for (auto id : sets[c])
+      if (!covered[id]) a += patches[id].area;
+    return a;
+  };
+  using Entry = std::pair<double, std::size_t>;
+  auto cmp = [](const Entry& a, const Entry& b) {
+    return a.first < b.first || (a.first == b.first && a.second > b.second);
+  };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(cmp)> heap(cmp);
+  for (std::size_t c = 0; c < pool.size(); ++c) heap.push({gain(c), c});
+  double covered_area = 0.0;
+  result.status = CoverageStatus::Complete;
+  while (!heap.empty() && covered_area < options.coverage_target * coverable_area * (1 - 1e-12)) {
+    if (result.guards.size() >= options.max_guards) {
+      result.status = CoverageStatus::MaxGuards;
+      break;
+    }
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+        options.time_limit_s) {
+      result.status = CoverageStatus::TimeLimit;
+      break;
+    }
+    auto [g, c] = heap.top();
+    heap.pop();
+    const double exact = gain(c);
+    if (exact <= 0.0) continue;
+    if (!heap.empty() && exact < heap.top().first) {
+      heap.push({exact, c});
+      continue;
+    }
+    Guard guard;
+    guard.position = pool[c];
+    guard.new_area = exact;
+    for (auto id : sets[c]) covered[id] = 1;
+    covered_area += exact;
+    result.guards.push_back(std::move(guard));
+    ++result.rounds;
+  }
+  const CoverageStatus stop = result.status;
+  finish_guards(kernel, options.prune, result);
+  if (stop == CoverageStatus::Complete &&
+      result.fraction() < options.coverage_target * (1 - 1e-12)) {
+    result.status = CoverageStatus::Partial;
+  }
+  return result;
+}
+
+}  // namespace sightline

@@ -1,0 +1,71 @@
+#pragma once
+// The planar inspection planner: floor plan in, plan out. The 2D counterpart of
+// core/planner.hpp with the same stages, statuses and determinism:
+//   pieces -> guards (select_planar_guards) -> roadmap (the visibility graph over the start,
+//   the guards and the reflex corners) -> all-pairs shortest paths between terminals ->
+//   tour (solve_tour on that matrix) -> polyline (the shortest paths between consecutive
+//   terminals, joined).
+// No shortcutting is needed, unlike in 3D: with clearance 0 the visibility graph gives exact
+// Euclidean shortest paths, so each leg is already as short as it can be.
+//
+// Guards the start cannot reach (another component of the free region) leave the plan as
+// unreachable_guards; the boundary only they saw becomes unreachable length. Expected outcomes
+// are statuses; only bad parameters throw (ParameterError naming the flag).
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/planar/guards.hpp"
+#include "core/planar/pieces.hpp"
+#include "core/planar/scene.hpp"
+#include "core/geometry/sensor.hpp"
+
+namespace sightline {
+
+struct PlanarPlanOptions {
+  SensorConstraints sensor;
+  PlanarGuardOptions guards;     // coverage target, k, seed, limits, clearance, pruning
+  double piece_length = 0.0;     // metres; 0 = default_piece_length()
+  // Path: an open path from `start` (default: the guard nearest the minimum corner of the
+  // inspected walls' bounding box) or a closed tour back to it.
+  std::optional<Vec2> start;
+  bool closed = false;
+  bool connect = true;           // false: guards only, no roadmap or tour
+  double tour_time_limit_s = 30.0;
+  std::size_t threads = 0;       // 0 = all hardware threads
+
+  void validate() const;  // throws ParameterError naming the flag
+};
+
+struct PlanarPlanTimings {
+  double pieces_ms = 0, guards_ms = 0, roadmap_ms = 0, tour_ms = 0, total_ms = 0;
+};
+
+struct PlanarPlan {
+  PlanarPieceSet pieces;
+  PlanarGuardResult guards;                     // reachable guards only (once connected)
+  std::vector<PlanarGuard> unreachable_guards;  // guards the start has no path to
+  Vec2 start{0, 0};
+  bool closed = false;
+  // tour = guard ids in visiting order; path = the polyline from the start through every
+  // guard (back to the start when closed); path_guard[i] = guard id visited at point i or -1.
+  std::vector<std::size_t> tour;
+  std::vector<Vec2> path;
+  std::vector<std::int64_t> path_guard;
+  double path_length = 0.0;       // sum of segment lengths, metres
+  double mst_preorder_length = 0.0;
+  double improved_length = 0.0;
+  double lower_bound = 0.0;
+  std::size_t roadmap_nodes = 0;
+  std::size_t roadmap_edges = 0;
+  PlanarPlanTimings timings;
+};
+
+// The box the default start is chosen against: the inspected walls' bounding box (the floor
+// plan itself in interior mode, the shapes and not the enclosing rectangle in exterior mode).
+Box2 inspected_bounds(const PlanarWorkspace& ws);
+
+PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOptions& options,
+                                  const PlanarGuardProgressCallback& progress = {});
+
+}  // namespace sightline

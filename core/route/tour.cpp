@@ -1,0 +1,84 @@
+#include "core/route/tour.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/route/tour_bound.hpp"
+#include "core/route/tour_construction.hpp"
+#include "core/route/tour_improvement.hpp"
+
+namespace sightline {
+
+TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
+  const std::size_t n = d.size();
+  if (!(options.time_limit_s >= 0.0)) {
+    throw ParameterError("time limit", "must be a non-negative number of seconds");
+  }
+  if (n > 0 && options.start >= n) {
+    throw ParameterError("start", "node " + std::to_string(options.start) + " out of range for " +
+                                      std::to_string(n) + " nodes");
+  }
+  TourResult result;
+  if (n == 0) return result;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+
+  result.order = mst_preorder(d, options.start);
+  result.mst_preorder_length = tour_length(d, result.order, options.closed);
+  if (n == 3 && !options.closed) {
+    // Two candidate paths; take the shorter (the first on a tie, as the walk ordered them).
+    std::vector<std::size_t> other{result.order[0], result.order[2], result.order[1]};
+    if (tour_length(d, other, false) < result.mst_preorder_length) result.order = other;
+  }
+  if (n <= 3) {
+    // Every closed tour of <= 3 nodes has the same length: nothing to improve, bound exact.
+    result.improved_length = tour_length(d, result.order, options.closed);
+    result.lower_bound = result.improved_length;
+    return result;
+  }
+
+  // First descent alone: its length is a good enough upper bound for the bound's step sizes,
+  // so the perturbation rounds and the bound can then run side by side (two independent tasks,
+  // same results for any thread count).
+  ImprovementOptions descent;
+  descent.kicks = 0;
+  const std::vector<std::size_t> local = improve_tour(d, result.order, options.closed, descent);
+  const double local_length = tour_length(d, local, options.closed);
+
+  const double remaining = std::max(0.0, options.time_limit_s - elapsed());
+  std::vector<std::size_t> improved;
+  double bound = 0.0;
+  parallel_for(2, [&](std::size_t task) {
+    if (task == 0) {
+      ImprovementOptions improve;
+      improve.seed = options.seed;
+      improve.time_limit_s = remaining;
+      improved = improve_tour(d, local, options.closed, improve);
+    } else {
+      BoundOptions b;
+      b.closed = options.closed;
+      b.start = options.start;
+      b.upper_bound = std::min(local_length, result.mst_preorder_length);
+      b.time_limit_s = remaining;
+      bound = held_karp_bound(d, b);
+    }
+  });
+  const double improved_length = tour_length(d, improved, options.closed);
+  if (improved_length <= result.mst_preorder_length) {
+    result.order = std::move(improved);
+    result.improved_length = improved_length;
+  } else {
+    result.improved_length = result.mst_preorder_length;  // rounding guard; not expected
+  }
+  // The bound may equal the optimum, and then rounding could put it a hair above our tour.
+  result.lower_bound = std::min(bound, result.improved_length);
+  return result;
+}
+
+}  // namespace sightline
