@@ -67,7 +67,7 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   if (job.show_progress) {
     progress = [](const GuardProgress& p) {
       std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
-                   p.reachable_area > 0 ? 100.0 * p.covered_area / p.reachable_area : 0.0,
+                   p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0,
                    p.elapsed_s);
     };
   }

@@ -124,7 +124,7 @@ PlanJobOutcome run_planar_plan_job(const PlanJob& job) {
   if (job.show_progress) {
     progress = [](const PlanarGuardProgress& p) {
       std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
-                   p.reachable_length > 0 ? 100.0 * p.covered_length / p.reachable_length : 0.0,
+                   p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0,
                    p.elapsed_s);
     };
   }

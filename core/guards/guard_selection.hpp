@@ -1,16 +1,8 @@
 #pragma once
-// Guard selection: Danner & Kavraki's randomized incremental art-gallery loop (after
-// González-Baños & Latombe), in 3D over surface patches.
-//
-//   while covered < target * reachable:
-//     p = a random patch not yet guarded (and not marked unreachable)
-//     draw k candidates from the region that sees p, keep the free ones that see p
-//     score each by the unguarded area it sees (in parallel), keep the best as a guard
-// p is seen by every valid candidate, so each round guards p and the loop ends. A patch with no
-// valid candidate after a bounded number of draws is marked unreachable, never retried.
-//
-// Deterministic for a seed whatever the thread count: every random draw comes from
-// Rng::for_item(seed, purpose, item) and all reductions run in a fixed order.
+// Guard selection in 3D: the paper's loop (core/guards/covering_loop.hpp) over surface patches.
+// Candidates are drawn in the sphere-cone region that sees the round's patch and must be free;
+// they are scored by the unguarded area they see, lazily (bounds first, rays only while a bound
+// can still win).
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -18,42 +10,17 @@
 #include <vector>
 
 #include "core/free_space/free_space.hpp"
+#include "core/guards/covering_loop.hpp"
+#include "core/guards/surface_workspace.hpp"
 #include "core/random.hpp"
 #include "core/geometry/visibility.hpp"
 
 namespace sightline {
 
-// How candidates are drawn around a patch p.
-enum class CandidateSampling {
-  // Rays from p inside its cone; a candidate is placed on the free part of its ray (up to the
-  // first hit, the range, or the workspace wall), so it sees p by construction. Surface seen
-  // only through narrow gaps stays coverable.
-  RayShooting,
-  // The paper's plain sampling of the sphere-cone region, rejecting points without line of
-  // sight to p.
-  Rejection,
-};
-
-enum class CoverageStatus {
-  Complete,   // the coverage target is met on the whole surface
-  Partial,    // met on the reachable surface, but unreachable surface keeps the total below it
-  TimeLimit,  // stopped by the time limit
-  MaxGuards,  // stopped by the guard limit
-};
-const char* to_string(CoverageStatus status);
-
-struct GuardOptions {
-  double coverage_target = 0.99;  // of the reachable area, in (0, 1]
-  std::size_t candidates = 30;    // k, candidates scored per round
-  std::size_t draws_per_candidate = 8;  // bound on draws: k * this before p is unreachable
-  std::size_t max_guards = std::numeric_limits<std::size_t>::max();
-  double time_limit_s = std::numeric_limits<double>::infinity();
-  std::uint64_t seed = 1;
+// The loop's options (coverage target of the reachable area, k, limits, seed, pruning) and how
+// candidates are drawn.
+struct GuardOptions : CoveringOptions {
   CandidateSampling sampling = CandidateSampling::RayShooting;
-  bool prune = true;  // drop guards whose patches are all seen by other guards
-
-  // Throws ParameterError naming the flag (--coverage, --candidates, --max-guards, ...).
-  void validate() const;
 };
 
 struct Guard {
@@ -63,12 +30,7 @@ struct Guard {
   std::vector<std::uint32_t> seen;  // ids of every patch it sees (ascending)
 };
 
-struct GuardProgress {
-  std::size_t guards;
-  double covered_area;
-  double reachable_area;
-  double elapsed_s;
-};
+using GuardProgress = CoverProgress;  // covered and reachable are areas, m^2
 
 struct GuardResult {
   std::vector<Guard> guards;
@@ -90,16 +52,11 @@ struct GuardResult {
   }
 };
 
-using GuardProgressCallback = std::function<void(const GuardProgress&)>;
+using GuardProgressCallback = CoverProgressCallback;
 
 // The randomized loop. The kernel and free space must share one caster.
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress = {});
-
-// Draws one candidate for patch `patch_id` (nullopt-like: returns false when the draw fails).
-// Exposed for tests and for the sampling benchmark.
-bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
-                    std::uint32_t patch_id, CandidateSampling sampling, Rng& rng, Vec3& out);
 
 // Completes a result from its guards' positions: full visible sets, seen areas, coverage,
 // redundancy pruning (if asked) and new areas in guard order. Shared by both selectors.

@@ -1,42 +1,27 @@
 #pragma once
-// Planar guard selection: the paper's Section 2.1 loop, mirroring core/guards/guard_selection.hpp
-// (same statuses, options and determinism) over boundary pieces instead of surface patches.
-//
-//   while covered < target * reachable length:
-//     p = a random piece not yet guarded (and not marked unreachable)
-//     draw candidates from the region that sees p: rays from p's midpoint inside its
-//       incidence wedge, a candidate placed area-uniformly on the free part of its ray (up to
-//       the first wall, the range, minus the clearance) - disc ∩ wedge ∩ visibility polygon
-//     score the first k valid candidates (in parallel) by the unguarded length they see
-//     keep the best as a guard
-// p is seen by every valid candidate, so each round guards p and the loop terminates. A piece
-// with no valid candidate after k * draws_per_candidate draws is marked unreachable and never
-// retried. Walls with inspect = false have no pieces, so they never need covering.
-//
-// Deterministic for a seed whatever the thread count: every draw comes from
-// Rng::for_item(seed, purpose, item) and reductions run in index order.
+// Planar guard selection: the paper's Section 2.1 loop (core/guards/covering_loop.hpp, the same
+// code as in 3D) over boundary pieces instead of surface patches. Candidates for a piece p are
+// drawn by rays from p's midpoint inside its incidence wedge, placed area-uniformly on the free
+// part of the ray (up to the first wall, the range, minus the clearance): disc ∩ wedge ∩
+// visibility polygon. Every valid candidate is scored exactly by the unguarded length it sees.
+// Walls with inspect = false have no pieces, so they never need covering.
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <vector>
 
-#include "core/guards/guard_selection.hpp"  // CoverageStatus, shared with the 3D planner
+#include "core/guards/covering_loop.hpp"
 #include "core/planar/visibility.hpp"
 #include "core/random.hpp"
 
 namespace sightline {
 
-struct PlanarGuardOptions {
-  double coverage_target = 0.99;        // of the reachable length, in (0, 1]
-  std::size_t candidates = 30;          // k, candidates scored per round
-  std::size_t draws_per_candidate = 8;  // bound on draws: k * this before p is unreachable
-  std::size_t max_guards = std::numeric_limits<std::size_t>::max();
-  double time_limit_s = std::numeric_limits<double>::infinity();
-  std::uint64_t seed = 1;
+// The loop's options (coverage target of the reachable length, k, limits, seed, pruning) and
+// the clearance guards keep.
+struct PlanarGuardOptions : CoveringOptions {
   double clearance = 0.0;  // metres; guards keep at least this distance from every wall
-  bool prune = true;       // drop guards whose pieces are all seen by other guards
 
-  // Throws ParameterError naming the flag (--coverage, --candidates, --max-guards, ...).
+  // The loop's checks and --clearance; throws ParameterError naming the flag.
   void validate() const;
 };
 
@@ -67,13 +52,8 @@ struct PlanarGuardResult {
   }
 };
 
-struct PlanarGuardProgress {
-  std::size_t guards;
-  double covered_length;
-  double reachable_length;
-  double elapsed_s;
-};
-using PlanarGuardProgressCallback = std::function<void(const PlanarGuardProgress&)>;
+using PlanarGuardProgress = CoverProgress;  // covered and reachable are lengths, m
+using PlanarGuardProgressCallback = CoverProgressCallback;
 
 // The randomized loop.
 PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,

@@ -1,0 +1,243 @@
+#pragma once
+// The paper's randomized incremental art-gallery loop (Danner & Kavraki, after González-Baños &
+// Latombe), written once for every kind of workspace: 3D surface patches and planar wall pieces.
+//
+//   while covered < target * reachable:
+//     p = a random element (patch, wall piece) not yet guarded and not given up on
+//     draw candidates from the region that sees p, until k are valid
+//     keep the candidate that sees p and the most unguarded measure (area, length)
+// p is seen by the winner, so every round guards p and the loop terminates. An element with no
+// valid candidate after k * draws_per_candidate draws is marked unreachable and not retried; a
+// later guard that sees it after all clears the mark.
+//
+// A workspace W provides:
+//   using Candidate = ...;                           // a viewpoint (Vec3, Vec2, a pose, ...)
+//   std::size_t element_count() const;
+//   double measure(std::uint32_t id) const;          // area or length of element id
+//   double total_measure() const;                    // of all elements
+//   std::uint64_t stream() const;                    // distinguishes its random streams
+//   bool draw(std::uint32_t target, Rng& rng, Candidate& out) const;
+//       // one draw from the region that sees target; false when it fails. Thread-safe.
+//   std::size_t choose(std::span<const Candidate> cands, std::uint32_t target,
+//                      const PatchMask& guarded, std::vector<std::uint32_t>& seen,
+//                      double& score, LoopCounters& counters) const;
+//       // the index of the candidate that sees target and the most unguarded measure (ties to
+//       // the lowest index), its unguarded visible set (ascending) in seen and its measure in
+//       // score; cands.size() when none sees target. May run in parallel inside.
+//
+// Deterministic for a seed whatever the thread count: draws come from Rng::for_item streams
+// keyed by (seed, round, draw index), the accepted candidates are the first k valid draws by
+// index, and choose() must be deterministic too.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "core/guards/open_id_set.hpp"
+#include "core/guards/patch_mask.hpp"
+#include "core/parallel.hpp"
+#include "core/random.hpp"
+
+namespace sightline {
+
+enum class CoverageStatus {
+  Complete,   // the coverage target is met on the whole surface
+  Partial,    // met on the reachable surface, but unreachable surface keeps the total below it
+  TimeLimit,  // stopped by the time limit
+  MaxGuards,  // stopped by the guard limit
+};
+const char* to_string(CoverageStatus status);
+
+// The loop's parameters, shared by every workspace.
+struct CoveringOptions {
+  double coverage_target = 0.99;        // of the reachable measure, in (0, 1]
+  std::size_t candidates = 30;          // k, candidates scored per round
+  std::size_t draws_per_candidate = 8;  // bound on draws: k * this before p is unreachable
+  std::size_t max_guards = std::numeric_limits<std::size_t>::max();
+  double time_limit_s = std::numeric_limits<double>::infinity();
+  std::uint64_t seed = 1;
+  bool prune = true;  // drop guards whose elements are all seen by other guards
+
+  // Throws ParameterError naming the flag (--coverage, --candidates, --max-guards, ...).
+  void validate() const;
+};
+
+// Where a running loop stands (area in 3D, length in 2D).
+struct CoverProgress {
+  std::size_t guards;
+  double covered;
+  double reachable;
+  double elapsed_s;
+};
+using CoverProgressCallback = std::function<void(const CoverProgress&)>;
+
+// Work done by a workspace's choose(), summed over the run.
+struct LoopCounters {
+  std::size_t candidates_scored = 0;  // candidates whose visible set was computed
+  std::size_t tests = 0;              // sight tests (occlusion rays in 3D)
+};
+
+template <class Candidate>
+struct CoveringOutcome {
+  std::vector<Candidate> guards;        // in the order they were chosen
+  std::vector<double> new_measure;      // per guard: measure it guarded first
+  std::vector<std::uint8_t> unreachable;  // per element: no viewpoint found (and never seen)
+  CoverageStatus status = CoverageStatus::Complete;  // Complete, TimeLimit or MaxGuards
+  std::size_t rounds = 0;
+  std::size_t draws = 0;
+  LoopCounters counters;
+};
+
+template <class Workspace>
+CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
+    const Workspace& ws, const CoveringOptions& options,
+    const CoverProgressCallback& progress = {}) {
+  using Candidate = typename Workspace::Candidate;
+  enum : std::uint64_t { kPick = 1, kDraw = 2 };  // offsets from the workspace's stream
+  options.validate();
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const std::size_t n = ws.element_count();
+  const double total = ws.total_measure();
+
+  CoveringOutcome<Candidate> out;
+  out.unreachable.assign(n, 0);
+  PatchMask guarded(n);
+  OpenIdSet open(n);
+  double covered = 0.0, unreachable = 0.0;
+  const std::size_t k = options.candidates;
+  const std::size_t max_draws = k * options.draws_per_candidate;
+  std::vector<Candidate> draws(max_draws);
+  std::vector<std::uint8_t> valid(max_draws);
+  std::vector<Candidate> chosen;
+  std::vector<std::uint32_t> seen;
+
+  for (std::uint64_t round = 0;; ++round) {
+    if (covered >= options.coverage_target * (total - unreachable) * (1.0 - 1e-12) || open.empty())
+      break;
+    if (out.guards.size() >= options.max_guards) {
+      out.status = CoverageStatus::MaxGuards;
+      break;
+    }
+    if (elapsed() > options.time_limit_s) {
+      out.status = CoverageStatus::TimeLimit;
+      break;
+    }
+    ++out.rounds;
+    Rng pick = Rng::for_item(options.seed, ws.stream() + kPick, round);
+    const std::uint32_t p = open.at(pick.below(open.size()));
+
+    // Draw k at a time until k are valid: draw i uses its own stream, so the accepted set (the
+    // first k valid draws by index) does not depend on the thread count.
+    chosen.clear();
+    for (std::size_t b = 0; b < max_draws && chosen.size() < k; b += k) {
+      const std::size_t m = std::min(k, max_draws - b);
+      parallel_for(m, [&](std::size_t j) {
+        Rng rng = Rng::for_item(options.seed, hash_combine(ws.stream() + kDraw, round), b + j);
+        valid[b + j] = ws.draw(p, rng, draws[b + j]);
+      });
+      out.draws += m;
+      for (std::size_t j = 0; j < m && chosen.size() < k; ++j)
+        if (valid[b + j]) chosen.push_back(draws[b + j]);
+    }
+
+    double score = 0.0;
+    const std::size_t best =
+        chosen.empty() ? 0 : ws.choose(std::span<const Candidate>(chosen), p, guarded, seen, score,
+                                       out.counters);
+    if (chosen.empty() || best >= chosen.size()) {
+      out.unreachable[p] = 1;
+      unreachable += ws.measure(p);
+      open.remove(p);
+      continue;
+    }
+    for (auto id : seen) {
+      guarded.set(id);
+      covered += ws.measure(id);
+      if (out.unreachable[id]) {  // seen after all: it was reachable
+        out.unreachable[id] = 0;
+        unreachable -= ws.measure(id);
+      }
+      open.remove(id);
+    }
+    out.guards.push_back(chosen[best]);
+    out.new_measure.push_back(score);
+    if (progress) progress({out.guards.size(), covered, total - unreachable, elapsed()});
+  }
+  return out;
+}
+
+// Redundancy pruning over the guards' full visible sets: guards are tried from the one that
+// added least (stable in guard order), and one goes when every element it sees stays seen by
+// the guards still kept. Returns keep flags; seen_of(g) and new_of(g) read guard g.
+template <class SeenOf, class NewOf>
+std::vector<std::uint8_t> redundant_guard_filter(std::size_t guards, std::size_t elements,
+                                                 SeenOf seen_of, NewOf new_of) {
+  std::vector<std::uint8_t> keep(guards, 1);
+  if (guards < 2) return keep;
+  std::vector<std::uint32_t> count(elements, 0);
+  for (std::size_t g = 0; g < guards; ++g)
+    for (auto id : seen_of(g)) ++count[id];
+  std::vector<std::size_t> order(guards);
+  for (std::size_t i = 0; i < guards; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return new_of(a) < new_of(b); });
+  for (std::size_t g : order) {
+    const auto& seen = seen_of(g);
+    if (!std::all_of(seen.begin(), seen.end(), [&](std::uint32_t id) { return count[id] >= 2; }))
+      continue;
+    keep[g] = 0;
+    for (auto id : seen) --count[id];
+  }
+  return keep;
+}
+
+// Keeps the guards whose flag is set, in order; returns how many went.
+template <class Guard>
+std::size_t keep_flagged(std::vector<Guard>& guards, const std::vector<std::uint8_t>& keep) {
+  std::vector<Guard> kept;
+  for (std::size_t g = 0; g < guards.size(); ++g)
+    if (keep[g]) kept.push_back(std::move(guards[g]));
+  const std::size_t gone = guards.size() - kept.size();
+  guards = std::move(kept);
+  return gone;
+}
+
+// Coverage from the guards' full visible sets, in guard order: fills each guard's new and seen
+// measure (through the member pointers), the covered flags and total; clears the unreachable
+// mark of every covered element and returns the unreachable measure left.
+template <class Guard, class Measure>
+double tally_coverage(std::vector<Guard>& guards, std::size_t elements, Measure measure,
+                      double Guard::*new_measure, double Guard::*seen_measure,
+                      std::vector<std::uint8_t>& covered, double& covered_total,
+                      std::vector<std::uint8_t>& unreachable) {
+  covered.assign(elements, 0);
+  covered_total = 0.0;
+  for (auto& g : guards) {
+    g.*new_measure = 0.0;
+    g.*seen_measure = 0.0;
+    for (auto id : g.seen) {
+      g.*seen_measure += measure(id);
+      if (!covered[id]) {
+        covered[id] = 1;
+        g.*new_measure += measure(id);
+      }
+    }
+    covered_total += g.*new_measure;
+  }
+  unreachable.resize(elements, 0);
+  double unreachable_total = 0.0;
+  for (std::size_t i = 0; i < elements; ++i) {
+    if (covered[i]) unreachable[i] = 0;
+    if (unreachable[i]) unreachable_total += measure(static_cast<std::uint32_t>(i));
+  }
+  return unreachable_total;
+}
+
+}  // namespace sightline
