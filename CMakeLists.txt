@@ -44,6 +44,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Missions: exact WGS84 <-> local ENU conversion (Debian libgeographiclib-dev).
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 
 # Version string baked into outputs (plan.json "version").
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sightline_version.hpp @ONLY)

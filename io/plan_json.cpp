@@ -13,6 +13,26 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// Per guard, the area-weighted centroid of the patches it saw first (in guard order, the ones
+// `new_area` counts); null when it added none. Missions aim omnidirectional guards there.
+std::vector<json> first_covered_centroids(const Plan& plan) {
+  const auto& patches = plan.patches.patches;
+  std::vector<std::uint8_t> covered(patches.size(), 0);
+  std::vector<json> out;
+  for (const Guard& g : plan.guards.guards) {
+    Vec3 sum = Vec3::Zero();
+    double area = 0.0;
+    for (auto id : g.seen) {
+      if (id >= patches.size() || covered[id]) continue;
+      covered[id] = 1;
+      sum += patches[id].area * patches[id].centre;
+      area += patches[id].area;
+    }
+    out.push_back(area > 0.0 ? vec(sum / area) : json(nullptr));
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const PlanOptions& options,
@@ -36,11 +56,13 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};
   j["method"] = options.method == GuardMethod::Greedy ? "greedy" : "randomized";
   json guards = json::array();
+  const std::vector<json> centroids = first_covered_centroids(plan);
   for (std::size_t i = 0; i < g.guards.size(); ++i) {
     guards.push_back({{"id", i},
                       {"position", vec(g.guards[i].position)},
                       {"new_area", g.guards[i].new_area},
-                      {"seen_area", g.guards[i].seen_area}});
+                      {"seen_area", g.guards[i].seen_area},
+                      {"new_area_centroid", centroids[i]}});
   }
   j["guards"] = std::move(guards);
   std::size_t unreachable_patches = 0;

@@ -13,6 +13,8 @@ PACKAGES=(
   # Hardening: libFuzzer and the sanitizer runtimes for scripts/fuzz.sh (clang), GNU time for
   # benchmarks/memory.sh (peak RSS).
   clang libclang-rt-14-dev time
+  # Missions (sightline export): WGS84 geodesy; the tests' XML parser and GDAL's ogrinfo.
+  libgeographiclib-dev libpugixml-dev gdal-bin
 )
 
 if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then

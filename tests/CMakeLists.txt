@@ -1,9 +1,12 @@
 find_package(Catch2 2 REQUIRED)
+# Mission tests parse the KML with a real XML parser and compare with GeographicLib itself.
+find_package(pugixml REQUIRED)
 include(Catch)
 file(GLOB SIGHTLINE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sightline_tests ${SIGHTLINE_TEST_SOURCES})
 target_link_libraries(sightline_tests PRIVATE sightline_core sightline_io sightline_render
-  Catch2::Catch2 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+  Catch2::Catch2 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+  pugixml::pugixml PkgConfig::GEOGRAPHICLIB)
 target_compile_definitions(sightline_tests PRIVATE
   SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SIGHTLINE_CLI="$<TARGET_FILE:sightline>")

@@ -10,6 +10,7 @@
 #include "render/plan_views.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
+#include "tools/mission_flags.hpp"
 #include "tools/plan_flags.hpp"
 #include "tools/plan_job.hpp"
 
@@ -20,6 +21,8 @@ struct PlanCommandFlags {
   std::string mesh;
   std::string outdir;
   PlanFlags plan;
+  std::optional<std::string> export_formats;  // --export qgc,kml: mission files too
+  MissionFlags mission;
 };
 
 int run_plan(const PlanCommandFlags& c) {
@@ -40,6 +43,15 @@ int run_plan(const PlanCommandFlags& c) {
   render::parse_size(f.size, job.pictures.width, job.pictures.height);
   job.pictures.colour_by = render::parse_colour_by(f.colour_by);
   job.show_progress = stderr_is_terminal();
+  // Mission flags too, so a bad --origin is reported before planning, not after.
+  std::vector<io::MissionFormat> formats;
+  io::MissionOptions mission;
+  if (c.export_formats) {
+    formats = io::parse_mission_formats(*c.export_formats, "--export");
+    mission = c.mission.options();
+  } else if (c.mission.origin) {
+    throw ParameterError("--origin", "applies with --export only");
+  }
   const PlanJobOutcome r = run_plan_job(job);
   std::cout << "status: " << r.status << "\n"
             << "guards: " << r.guards << "\n"
@@ -53,6 +65,7 @@ int run_plan(const PlanCommandFlags& c) {
     std::cout << "report: " << (job.outdir / "report.html").string() << " (render " << r.render_ms
               << " ms)\n";
   }
+  if (c.export_formats) print_export_summary(export_mission(job.outdir / "plan.json", job.outdir, formats, mission));
   return kExitOk;
 }
 
@@ -68,6 +81,10 @@ void register_plan(CLI::App& app, CommandRunner& runner) {
       ->required();
   sub->add_option("-o,--output", f->outdir, "Output folder")->required();
   add_plan_flags(*sub, f->plan);
+  sub->add_option("--export", f->export_formats,
+                  "Also write mission files into the output folder: qgc, wpl, kml, csv "
+                  "(comma-separated; needs --origin; see `sightline export`)");
+  f->mission.add_to(*sub);
   sub->callback([&runner, f] { runner = [f] { return run_plan(*f); }; });
 }
 

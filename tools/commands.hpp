@@ -24,5 +24,6 @@ void register_plan(CLI::App& app, CommandRunner& runner);        // tools/cmd_pl
 void register_render(CLI::App& app, CommandRunner& runner);      // tools/cmd_render.cpp
 void register_batch(CLI::App& app, CommandRunner& runner);       // tools/cmd_batch.cpp
 void register_batch_merge(CLI::App& app, CommandRunner& runner); // tools/cmd_batch_merge.cpp
+void register_export(CLI::App& app, CommandRunner& runner);      // tools/cmd_export.cpp
 
 }  // namespace sightline::cli

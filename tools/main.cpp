@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   register_render(app, runner);
   register_batch(app, runner);
   register_batch_merge(app, runner);
+  register_export(app, runner);
   std::vector<std::string> args;
   try {
     args = with_config_flags(argc, argv);

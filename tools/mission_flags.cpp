@@ -1,0 +1,88 @@
+#include "tools/mission_flags.hpp"
+
+#include <iostream>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/plan_reader.hpp"
+#include "tools/cli_util.hpp"
+
+namespace sightline::cli {
+
+void MissionFlags::add_to(CLI::App& sub) {
+  sub.add_option("--origin", origin,
+                 "LAT,LON,ALT: WGS84 degrees and metres above mean sea level of the model "
+                 "frame's origin (x east, y north, z up)");
+  sub.add_option("--speed", speed, "Flight speed, m/s (default 3)");
+  sub.add_option("--takeoff-alt", takeoff_alt,
+                 "Takeoff altitude above home, metres (default: the path start's, at least 2)");
+  sub.add_option("--hold", hold, "Seconds held at each guard before its photo (default 1)");
+  sub.add_option("--heading-mode", heading_mode,
+                 "guard: the vehicle turns to each guard's view (default); path: it faces along "
+                 "the path and the gimbal yaws")
+      ->check(CLI::IsMember({"guard", "path"}));
+  sub.add_option("--end", end, "After the last waypoint: rtl (return to launch, default) or land")
+      ->check(CLI::IsMember({"rtl", "land"}));
+  sub.add_option("--firmware", firmware, "Autopilot recorded in the .plan: px4 (default) or ardupilot")
+      ->check(CLI::IsMember({"px4", "ardupilot"}));
+  sub.add_option("--gimbal-pitch", gimbal_pitch,
+                 "MIN,MAX gimbal pitch in degrees (default -90,30; a camera plan's limits win)");
+}
+
+io::MissionOptions MissionFlags::options() const {
+  if (!origin) throw ParameterError("--origin", "is required: LAT,LON,ALT of the model origin");
+  io::MissionOptions o;
+  const auto g = parse_numbers(*origin, 3, "--origin");
+  o.origin = {g[0], g[1], g[2]};
+  o.speed = speed;
+  o.takeoff_alt = takeoff_alt.value_or(-1.0);
+  if (takeoff_alt && *takeoff_alt < 0.0) throw ParameterError("--takeoff-alt", "must be >= 0 metres");
+  o.hold_s = hold;
+  o.heading = heading_mode == "path" ? io::HeadingMode::Path : io::HeadingMode::Guard;
+  o.end = end == "land" ? io::MissionEnd::Land : io::MissionEnd::ReturnToLaunch;
+  o.firmware = firmware == "ardupilot" ? io::Firmware::ArduPilot : io::Firmware::Px4;
+  const auto p = parse_numbers(gimbal_pitch, 2, "--gimbal-pitch");
+  o.pitch_min_deg = p[0];
+  o.pitch_max_deg = p[1];
+  o.validate();
+  return o;
+}
+
+ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
+                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options) {
+  const io::StoredPlan plan = io::read_plan(plan_file);
+  const io::Mission m = io::build_mission(plan, plan_file.string(), options);
+  std::error_code ec;
+  std::filesystem::create_directories(outdir, ec);
+  if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
+  ExportOutcome r;
+  for (const auto f : formats) {
+    const auto file = outdir / io::mission_file_name(f);
+    io::write_file_atomically(file, io::mission_text(m, f));
+    r.files.push_back(file);
+  }
+  r.waypoints = m.waypoints.size();
+  for (const auto& w : m.waypoints) {
+    r.guards += w.guard >= 0;
+    r.below_home += w.rel_alt < 0.0;
+  }
+  r.guards_without_view = m.guards_without_view;
+  return r;
+}
+
+void print_export_summary(const ExportOutcome& r) {
+  std::cout << "mission: " << r.waypoints << " waypoints, " << r.guards << " photos\n";
+  if (r.guards_without_view) {
+    std::cerr << "warning: " << r.guards_without_view
+              << " guards have no view direction in the plan (written before new_area_centroid); "
+                 "they face along the path with the gimbal level\n";
+  }
+  if (r.below_home) {
+    std::cerr << "warning: " << r.below_home
+              << " waypoints are below the origin's altitude (z < 0): check that the model's "
+                 "ground is at z = 0 and --origin's altitude is the ground's\n";
+  }
+  for (const auto& f : r.files) std::cout << "wrote: " << f.string() << "\n";
+}
+
+}  // namespace sightline::cli

@@ -1,0 +1,46 @@
+#pragma once
+// The mission flags shared by `sightline export` and `sightline plan --export`, and the one
+// function both call to turn a plan.json into mission files.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/mission.hpp"
+#include "io/mission_formats.hpp"
+
+namespace sightline::cli {
+
+struct MissionFlags {
+  std::optional<std::string> origin;  // "LAT,LON,ALT"
+  double speed = io::MissionOptions{}.speed;
+  std::optional<double> takeoff_alt;
+  double hold = io::MissionOptions{}.hold_s;
+  std::string heading_mode = "guard";
+  std::string end = "rtl";
+  std::string firmware = "px4";
+  std::string gimbal_pitch = "-90,30";
+
+  // --origin, --speed, --takeoff-alt, --hold, --heading-mode, --end, --firmware, --gimbal-pitch
+  void add_to(CLI::App& sub);
+  // Validated options; throws ParameterError naming the flag (--origin when it is missing).
+  io::MissionOptions options() const;
+};
+
+struct ExportOutcome {
+  std::vector<std::filesystem::path> files;
+  std::size_t waypoints = 0;
+  std::size_t guards = 0;
+  std::size_t guards_without_view = 0;
+  std::size_t below_home = 0;  // waypoints lower than the origin
+};
+
+// Reads `plan_file`, builds the mission and writes each format into `outdir` atomically.
+ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
+                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options);
+
+// The summary lines both commands print.
+void print_export_summary(const ExportOutcome& r);
+
+}  // namespace sightline::cli
