@@ -3,25 +3,13 @@
 // (number, heading, gimbal pitch), and placemarks for home and the path start.
 #include <cstdio>
 
+#include "io/batch_summary.hpp"
 #include "io/mission_formats.hpp"
 
 namespace sightline::io {
 namespace {
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+// Names and descriptions go through html_escape (io/batch_summary): its entities are XML too.
 
 std::string one_decimal(double v) {
   char buf[32];
@@ -35,8 +23,8 @@ std::string coordinate(const GeoPoint& g) {
 
 std::string point_placemark(const std::string& name, const std::string& description,
                             const std::string& style, const GeoPoint& g) {
-  return "    <Placemark>\n      <name>" + xml_escape(name) + "</name>\n      <description>" +
-         xml_escape(description) + "</description>\n      <styleUrl>#" + style +
+  return "    <Placemark>\n      <name>" + html_escape(name) + "</name>\n      <description>" +
+         html_escape(description) + "</description>\n      <styleUrl>#" + style +
          "</styleUrl>\n      <Point>\n        <altitudeMode>absolute</altitudeMode>\n"
          "        <coordinates>" + coordinate(g) + "</coordinates>\n      </Point>\n    </Placemark>\n";
 }
@@ -47,7 +35,7 @@ std::string mission_to_kml(const Mission& m) {
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n  <Document>\n"
-      "    <name>" + xml_escape("Sightline mission: " + m.source) + "</name>\n"
+      "    <name>" + html_escape("Sightline mission: " + m.source) + "</name>\n"
       "    <Style id=\"path\"><LineStyle><color>ff00a5ff</color><width>3</width></LineStyle></Style>\n"
       "    <Style id=\"guard\"><IconStyle><color>ff0000ff</color></IconStyle></Style>\n"
       "    <Style id=\"marker\"><IconStyle><color>ff00ff00</color></IconStyle></Style>\n"
