@@ -13,27 +13,26 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// Per guard, the area-weighted centroid of the patches it saw first (in guard order, the ones
-// `new_area` counts); null when it added none. Missions aim omnidirectional guards there.
-std::vector<json> first_covered_centroids(const Plan& plan) {
-  const auto& patches = plan.patches.patches;
-  std::vector<std::uint8_t> covered(patches.size(), 0);
+}  // namespace
+
+std::vector<nlohmann::ordered_json> first_covered_centroids(const std::vector<Guard>& guards,
+                                                            const std::vector<Vec3>& centres,
+                                                            const std::vector<double>& measures) {
+  std::vector<std::uint8_t> covered(centres.size(), 0);
   std::vector<json> out;
-  for (const Guard& g : plan.guards.guards) {
+  for (const Guard& g : guards) {
     Vec3 sum = Vec3::Zero();
-    double area = 0.0;
+    double total = 0.0;
     for (auto id : g.seen) {
-      if (id >= patches.size() || covered[id]) continue;
+      if (id >= centres.size() || covered[id]) continue;
       covered[id] = 1;
-      sum += patches[id].area * patches[id].centre;
-      area += patches[id].area;
+      sum += measures[id] * centres[id];
+      total += measures[id];
     }
-    out.push_back(area > 0.0 ? vec(sum / area) : json(nullptr));
+    out.push_back(total > 0.0 ? vec(sum / total) : json(nullptr));
   }
   return out;
 }
-
-}  // namespace
 
 nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const PlanOptions& options,
                             const PlanSource& source) {
@@ -56,7 +55,13 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};
   j["method"] = options.method == GuardMethod::Greedy ? "greedy" : "randomized";
   json guards = json::array();
-  const std::vector<json> centroids = first_covered_centroids(plan);
+  std::vector<Vec3> centres;
+  std::vector<double> areas;
+  for (const Patch& p : plan.patches.patches) {
+    centres.push_back(p.centre);
+    areas.push_back(p.area);
+  }
+  const std::vector<json> centroids = first_covered_centroids(g.guards, centres, areas);
   for (std::size_t i = 0; i < g.guards.size(); ++i) {
     guards.push_back({{"id", i},
                       {"position", vec(g.guards[i].position)},

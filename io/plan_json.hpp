@@ -3,6 +3,7 @@
 // Field names and meanings are stable; new fields may be added.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
@@ -17,6 +18,13 @@ struct PlanSource {
 
 nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const PlanOptions& options,
                             const PlanSource& source);
+
+// Per guard (in guard order), the measure-weighted centroid of the elements (patches, wall
+// pieces) it saw first, i.e. those its new_area counts; null when it added none. Ids in `seen`
+// index `centres` and `measures`. Missions aim omnidirectional guards there.
+std::vector<nlohmann::ordered_json> first_covered_centroids(const std::vector<Guard>& guards,
+                                                            const std::vector<Vec3>& centres,
+                                                            const std::vector<double>& measures);
 
 // id,x,y,z,new_area,seen_area: one row per guard, in guard order.
 std::string guards_to_csv(const Plan& plan);

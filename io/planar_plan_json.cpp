@@ -72,6 +72,15 @@ nlohmann::ordered_json planar_plan_to_json(const PlanarWorkspace& ws, const Plan
   json base = plan_to_json(stand_in, lifted, options, {source.path, source.scale, source.load_ms});
   base["input"]["edges"] = ws.edges().size();
   base["patches"] = {{"count", plan.pieces.count()}, {"size", plan.pieces.piece_length}};
+  // The lifted plan has no patches; aim at the wall pieces each guard covered first instead.
+  std::vector<Vec3> centres;
+  std::vector<double> lengths;
+  for (const PlanarPiece& p : plan.pieces.pieces) {
+    centres.push_back(lift(p.centre));
+    lengths.push_back(p.length);
+  }
+  const auto centroids = first_covered_centroids(lifted.guards.guards, centres, lengths);
+  for (std::size_t i = 0; i < centroids.size(); ++i) base["guards"][i]["new_area_centroid"] = centroids[i];
 
   // Same key order as 3D, with the planar markers right after "version".
   json out;

@@ -630,3 +630,31 @@ TEST_CASE("plan --export writes the chosen mission files beside plan.json", "[mi
     CHECK(!std::filesystem::exists(out / "mission.csv"));
   }
 }
+
+TEST_CASE("planar plans aim guards at the wall pieces they covered first", "[missions]") {
+  test::TempDir dir;
+  const auto out = dir.path() / "h2";
+  REQUIRE(test::run_cli("plan " + test::shell_quote(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/hilbert2.geojson") +
+                            " -o " + test::shell_quote(out.string()) + " --no-render --export csv " + kOriginFlag,
+                        true).exit_code == 0);
+  const json plan = json::parse(read_text(out / "plan.json"));
+  REQUIRE(plan["guards"].size() >= 2);
+  double length = 0.0;
+  for (const auto& g : plan["guards"]) {
+    if (g["new_area"].get<double>() == 0.0) continue;
+    REQUIRE(g["new_area_centroid"].is_array());
+    CHECK(g["new_area_centroid"][2] == 0.0);  // in the floor plan's plane
+    length += g["new_area"].get<double>();
+  }
+  CHECK(length == Approx(plan["coverage"]["covered_area"].get<double>()));
+  // Level view: every photo row has a gimbal pitch of ~0 (the walls are at the guards' height).
+  const auto lines = split(read_text(out / "mission.csv"), '\n');
+  std::size_t photos = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto c = split(lines[i], ',');
+    if (c[6] != "1") continue;
+    ++photos;
+    CHECK(std::abs(std::stod(c[5])) < 0.01);
+  }
+  CHECK(photos == plan["tour"].size());
+}

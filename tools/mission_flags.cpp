@@ -74,7 +74,7 @@ void print_export_summary(const ExportOutcome& r) {
   std::cout << "mission: " << r.waypoints << " waypoints, " << r.guards << " photos\n";
   if (r.guards_without_view) {
     std::cerr << "warning: " << r.guards_without_view
-              << " guards have no view direction in the plan (written before new_area_centroid); "
+              << " guards have no view direction in the plan (no camera, no new_area_centroid); "
                  "they face along the path with the gimbal level\n";
   }
   if (r.below_home) {
