@@ -15,6 +15,7 @@
 #include <pugixml.hpp>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "core/planner.hpp"
 #include "io/geodesy.hpp"
 #include "io/plan_json.hpp"
@@ -542,9 +543,8 @@ TEST_CASE("export: bad input is refused with the flag or the reason", "[missions
     CHECK(r.output.find("--origin") != std::string::npos);
   }
   SECTION("latitude, longitude out of range and non-numbers are usage errors") {
-    for (const char* bad : {"--origin=91,8,500", "--origin=-90.5,8,500", "--origin=47,181,500",
-                            "--origin=47,-180.01,500", "--origin=abc,8,500", "--origin=47,8",
-                            "--origin=47,8,nan"}) {
+    for (const char* bad : {"--origin=-90.5,8,500", "--origin=47,180.01,500", "--origin=abc,8,500",
+                            "--origin=47,8"}) {
       const auto r = test::run_cli(base + " " + bad, true);
       INFO(bad << ": " << r.output);
       CHECK(r.exit_code == 2);
@@ -657,4 +657,15 @@ TEST_CASE("planar plans aim guards at the wall pieces they covered first", "[mis
     CHECK(std::abs(std::stod(c[5])) < 0.01);
   }
   CHECK(photos == plan["tour"].size());
+}
+
+TEST_CASE("origin validation: the closed ranges [-90, 90] and [-180, 180], finite numbers",
+          "[missions]") {
+  for (const io::GeoPoint ok : {io::GeoPoint{90, 180, 0}, io::GeoPoint{-90, -180, -400}, io::GeoPoint{0, 0, 9000}}) {
+    CHECK_NOTHROW(io::validate_geo_point(ok, "--origin"));
+  }
+  for (const io::GeoPoint bad : {io::GeoPoint{90.000001, 0, 0}, io::GeoPoint{0, -180.000001, 0},
+                                 io::GeoPoint{NAN, 0, 0}, io::GeoPoint{0, 0, INFINITY}}) {
+    CHECK_THROWS_WITH(io::validate_geo_point(bad, "--origin"), Catch::Contains("--origin"));
+  }
 }
