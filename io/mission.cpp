@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "core/geometry/convex_hull.hpp"
 
 namespace sightline::io {
 namespace {
@@ -203,6 +204,15 @@ Mission build_mission(const StoredPlan& plan, const std::string& plan_file,
     m.items.push_back(item(mav::kNavReturnToLaunch, mav::kFrameMission, {0, 0, 0, 0, 0, 0, 0}));
   }
   return m;
+}
+
+void add_footprint(Mission& m, const Mesh& mesh) {
+  const LocalFrame frame(m.home);
+  m.footprint.clear();
+  for (Vec3 p : convex_hull_xy(mesh.vertices)) {
+    p.z() = mesh.bbox.min.z();
+    m.footprint.push_back(frame.to_geo(p));
+  }
 }
 
 }  // namespace sightline::io

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry/mesh.hpp"
 #include "io/geodesy.hpp"
 #include "io/plan_reader.hpp"
 
@@ -73,12 +74,17 @@ struct Mission {
   std::vector<MavItem> items;              // takeoff ... end, without the home item
   std::size_t guards_without_view = 0;     // guards with no direction (faced along the path)
   std::string source;                      // the plan file, for names in the outputs
+  std::vector<GeoPoint> footprint;         // KML only: the model's outline, empty unless added
 };
 
 // Throws InputError(plan file) when the plan has no guards or no path (planned without
 // connecting, or a status with no guards), ParameterError for bad options.
 Mission build_mission(const StoredPlan& plan, const std::string& plan_file,
                       const MissionOptions& options);
+
+// The model's outline on the ground for the KML: the convex hull of the mesh's vertices in xy,
+// at the mesh's lowest z.
+void add_footprint(Mission& m, const Mesh& mesh);
 
 // Shared number formatting: shortest text that reads back exactly ("%.17g" trimmed).
 std::string exact_number(double v);

@@ -38,11 +38,22 @@ std::string mission_to_kml(const Mission& m) {
       "    <name>" + html_escape("Sightline mission: " + m.source) + "</name>\n"
       "    <Style id=\"path\"><LineStyle><color>ff00a5ff</color><width>3</width></LineStyle></Style>\n"
       "    <Style id=\"guard\"><IconStyle><color>ff0000ff</color></IconStyle></Style>\n"
+      "    <Style id=\"footprint\"><LineStyle><color>ff808080</color></LineStyle>"
+      "<PolyStyle><color>40808080</color></PolyStyle></Style>\n"
       "    <Style id=\"marker\"><IconStyle><color>ff00ff00</color></IconStyle></Style>\n"
       "    <Placemark>\n      <name>Inspection path</name>\n      <styleUrl>#path</styleUrl>\n"
       "      <LineString>\n        <altitudeMode>absolute</altitudeMode>\n        <coordinates>\n";
   for (const MissionWaypoint& w : m.waypoints) out += "          " + coordinate(w.geo) + "\n";
   out += "        </coordinates>\n      </LineString>\n    </Placemark>\n";
+  if (m.footprint.size() >= 3) {
+    out += "    <Placemark>\n      <name>Model footprint (convex hull)</name>\n"
+           "      <styleUrl>#footprint</styleUrl>\n      <Polygon>\n"
+           "        <altitudeMode>absolute</altitudeMode>\n        <outerBoundaryIs><LinearRing>"
+           "<coordinates>\n";
+    for (const GeoPoint& g : m.footprint) out += "          " + coordinate(g) + "\n";
+    out += "          " + coordinate(m.footprint.front()) + "\n";  // a ring closes on itself
+    out += "        </coordinates></LinearRing></outerBoundaryIs>\n      </Polygon>\n    </Placemark>\n";
+  }
   out += point_placemark("Home", "planned home (origin), takeoff and " +
                                      std::string(m.options.end == MissionEnd::Land ? "landing" : "return"),
                          "marker", m.home);

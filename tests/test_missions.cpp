@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/geometry/convex_hull.hpp"
 #include "core/planner.hpp"
 #include "io/geodesy.hpp"
 #include "io/plan_json.hpp"
@@ -72,6 +73,12 @@ double elevation_at(const Origin& o, double lat, double lon, const Vec3& d) {
 double angle_diff(double a, double b) {
   double d = std::fmod(std::abs(a - b), 360.0);
   return d > 180.0 ? 360.0 - d : d;
+}
+
+std::string exact(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
 }
 
 std::string read_text(const std::filesystem::path& p) {
@@ -667,5 +674,54 @@ TEST_CASE("origin validation: the closed ranges [-90, 90] and [-180, 180], finit
   for (const io::GeoPoint bad : {io::GeoPoint{90.000001, 0, 0}, io::GeoPoint{0, -180.000001, 0},
                                  io::GeoPoint{NAN, 0, 0}, io::GeoPoint{0, 0, INFINITY}}) {
     CHECK_THROWS_WITH(io::validate_geo_point(bad, "--origin"), Catch::Contains("--origin"));
+  }
+}
+
+TEST_CASE("convex_hull_xy: corners only, counter-clockwise, interior and collinear points dropped",
+          "[missions]") {
+  std::vector<Vec3> pts = {{0, 0, 5}, {2, 0, 1}, {1, 0, 0}, {2, 2, 0}, {0, 2, 0}, {1, 1, 3}, {0, 1, 0}, {2, 2, 9}};
+  const auto hull = convex_hull_xy(pts);
+  REQUIRE(hull.size() == 4);
+  CHECK(hull[0] == Vec3(0, 0, 0));
+  CHECK(hull[1] == Vec3(2, 0, 0));
+  CHECK(hull[2] == Vec3(2, 2, 0));
+  CHECK(hull[3] == Vec3(0, 2, 0));
+  CHECK(convex_hull_xy({{1, 1, 0}, {1, 1, 2}}).size() == 1);
+}
+
+TEST_CASE("export --footprint outlines the model in the KML", "[missions]") {
+  PlanFile f;
+  // The far_plan boxes as an OBJ the plan points at.
+  RawMesh raw = test::box_raw({700, 500, 0}, {704, 503, 3});
+  test::append(raw, test::box_raw({708, 500, 0}, {710, 504, 5}));
+  std::string obj;
+  for (const auto& v : raw.vertices) obj += "v " + exact(v.x()) + " " + exact(v.y()) + " " + exact(v.z()) + "\n";
+  for (const auto& t : raw.triangles) obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+  const auto mesh_file = f.dir.write("boxes.obj", obj);
+  write_plan(f, [&](json& j) { j["input"]["mesh"] = mesh_file.string(); });
+  const auto out = f.dir.path() / "out";
+  const auto r = test::run_cli("export " + test::shell_quote(f.path.string()) + " -o " +
+                                   test::shell_quote(out.string()) + " --format kml --footprint " + kOriginFlag,
+                               true);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  pugi::xml_document doc;
+  REQUIRE(doc.load_file((out / "mission.kml").c_str()));
+  const auto ring = doc.select_node("//Polygon/outerBoundaryIs/LinearRing/coordinates");
+  REQUIRE(ring);
+  std::stringstream coords(ring.node().child_value());
+  std::vector<Vec3> points;
+  std::string tuple;
+  while (coords >> tuple) {
+    const auto c = split(tuple, ',');
+    REQUIRE(c.size() == 3);
+    points.push_back(to_enu(kOrigin, std::stod(c[1]), std::stod(c[0]), std::stod(c[2])));
+  }
+  // The hull of the two boxes' footprints, on the ground (z = 0), as a closed ring.
+  const std::vector<Vec3> expected = {{700, 500, 0}, {710, 500, 0}, {710, 504, 0}, {708, 504, 0}, {700, 503, 0}};
+  REQUIRE(points.size() == expected.size() + 1);
+  CHECK((points.front() - points.back()).norm() < 1e-6);
+  for (const auto& e : expected) {
+    CHECK(std::any_of(points.begin(), points.end(), [&](const Vec3& p) { return (p - e).norm() < 0.01; }));
   }
 }

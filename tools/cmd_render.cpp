@@ -10,6 +10,7 @@
 #include "io/mesh_loader.hpp"
 #include "io/plan_reader.hpp"
 #include "tools/commands.hpp"
+#include "tools/locate_mesh.hpp"
 #include "tools/plan_replay.hpp"
 #include "tools/run_pictures.hpp"
 
@@ -25,17 +26,6 @@ struct RenderFlags {
   std::string size = "1600x1200";
   std::string colour_by = "coverage";
 };
-
-// The plan records the mesh as the planning run was given it, usually relative to where that
-// run was started; the plan's own folder is the next best guess.
-fs::path locate_mesh(const std::string& recorded, const fs::path& plan_file) {
-  const fs::path p(recorded);
-  if (p.is_absolute() || fs::exists(p)) return p;
-  const fs::path beside = plan_file.parent_path() / p;
-  if (fs::exists(beside)) return beside;
-  throw InputError(recorded, "mesh of " + plan_file.string() +
-                                 " not found (relative to the current folder or to the plan's)");
-}
 
 // The plan's folder as seen from the output folder, for the report's links to plan.json etc.
 std::string outputs_prefix(const fs::path& plan_file, const fs::path& outdir) {

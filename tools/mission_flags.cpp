@@ -1,11 +1,14 @@
 #include "tools/mission_flags.hpp"
 
+#include <algorithm>
 #include <iostream>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/mesh_loader.hpp"
 #include "io/plan_reader.hpp"
 #include "tools/cli_util.hpp"
+#include "tools/locate_mesh.hpp"
 
 namespace sightline::cli {
 
@@ -27,6 +30,8 @@ void MissionFlags::add_to(CLI::App& sub) {
       ->check(CLI::IsMember({"px4", "ardupilot"}));
   sub.add_option("--gimbal-pitch", gimbal_pitch,
                  "MIN,MAX gimbal pitch in degrees (default -90,30; a camera plan's limits win)");
+  sub.add_flag("--footprint", footprint,
+               "KML: outline the model (the convex hull of its mesh, loaded again)");
 }
 
 io::MissionOptions MissionFlags::options() const {
@@ -49,9 +54,21 @@ io::MissionOptions MissionFlags::options() const {
 }
 
 ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
-                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options) {
+                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options,
+                             bool footprint) {
   const io::StoredPlan plan = io::read_plan(plan_file);
-  const io::Mission m = io::build_mission(plan, plan_file.string(), options);
+  io::Mission m = io::build_mission(plan, plan_file.string(), options);
+  const bool kml = std::find(formats.begin(), formats.end(), io::MissionFormat::Kml) != formats.end();
+  if (footprint && kml) {
+    if (plan.json.value("planar", false)) {
+      std::cerr << "warning: --footprint: a floor plan has no mesh to outline; skipped\n";
+    } else {
+      io::LoadOptions load;
+      load.scale = plan.scale;
+      const io::LoadedMesh loaded = io::load_mesh(locate_mesh(plan.mesh, plan_file), load);
+      io::add_footprint(m, loaded.mesh);
+    }
+  }
   std::error_code ec;
   std::filesystem::create_directories(outdir, ec);
   if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());

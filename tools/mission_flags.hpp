@@ -21,6 +21,7 @@ struct MissionFlags {
   std::string end = "rtl";
   std::string firmware = "px4";
   std::string gimbal_pitch = "-90,30";
+  bool footprint = false;  // KML: the model's outline (loads the plan's mesh)
 
   // --origin, --speed, --takeoff-alt, --hold, --heading-mode, --end, --firmware, --gimbal-pitch
   void add_to(CLI::App& sub);
@@ -37,8 +38,10 @@ struct ExportOutcome {
 };
 
 // Reads `plan_file`, builds the mission and writes each format into `outdir` atomically.
+// footprint: the KML also outlines the model (its mesh is loaded again, as `render` does).
 ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
-                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options);
+                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options,
+                             bool footprint = false);
 
 // The summary lines both commands print.
 void print_export_summary(const ExportOutcome& r);
