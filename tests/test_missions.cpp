@@ -156,6 +156,14 @@ Vec3 expected_view(const json& plan, int g) {
 const Origin kOrigin{47.3977, 8.5456, 488.0};
 const std::string kOriginFlag = "--origin=47.3977,8.5456,488";
 
+// `sightline export PLAN -o OUT FLAGS --origin=...` (stderr captured).
+test::CliResult run_export(const std::filesystem::path& plan, const std::filesystem::path& out,
+                           const std::string& flags = "") {
+  return test::run_cli("export " + test::shell_quote(plan.string()) + " -o " +
+                           test::shell_quote(out.string()) + " " + flags + " " + kOriginFlag,
+                       true);
+}
+
 // QGroundControl's required keys and types, as read from its loader (docs/missions.md):
 // PlanMasterController::loadFromFile, JsonHelper::validateExternalQGCJsonFile,
 // MissionController::_loadJsonMissionFileV2, MissionItem::load, GeoFenceController::load,
@@ -338,9 +346,7 @@ TEST_CASE("export round trip: .plan, .waypoints, .kml and .csv put every waypoin
   const Expected e = expected_waypoints(f.doc);
   REQUIRE(e.vertices.size() >= 3);
   const auto out = f.dir.path() / "out";
-  const auto r = test::run_cli("export " + test::shell_quote(f.path.string()) + " -o " +
-                                   test::shell_quote(out.string()) + " " + kOriginFlag,
-                               true);
+  const auto r = run_export(f.path, out);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
 
@@ -445,9 +451,7 @@ TEST_CASE("GDAL's ogrinfo reads the KML: the LineString has one point per path v
   write_plan(f);
   const Expected e = expected_waypoints(f.doc);
   const auto out = f.dir.path() / "out";
-  REQUIRE(test::run_cli("export " + test::shell_quote(f.path.string()) + " -o " +
-                            test::shell_quote(out.string()) + " --format kml " + kOriginFlag,
-                        true).exit_code == 0);
+  REQUIRE(run_export(f.path, out, "--format kml").exit_code == 0);
   const std::string cmd = "ogrinfo -ro -al " + test::shell_quote((out / "mission.kml").string()) + " 2>&1";
   std::string text;
   FILE* pipe = ::popen(cmd.c_str(), "r");
@@ -480,9 +484,7 @@ TEST_CASE("export: camera view directions and gimbal limits from the plan are us
   });
   const Expected e = expected_waypoints(f.doc);
   const auto out = f.dir.path() / "out";
-  REQUIRE(test::run_cli("export " + test::shell_quote(f.path.string()) + " -o " +
-                            test::shell_quote(out.string()) + " --format qgc " + kOriginFlag,
-                        true).exit_code == 0);
+  REQUIRE(run_export(f.path, out, "--format qgc").exit_code == 0);
   const auto items = qgc_items(json::parse(read_text(out / "mission.plan")));
   std::size_t k = 0, seen = 0;
   double mount_pitch = NAN;
@@ -511,10 +513,7 @@ TEST_CASE("export --heading-mode path: the vehicle faces along the path, the gim
   write_plan(f);
   const Expected e = expected_waypoints(f.doc);
   const auto out = f.dir.path() / "out";
-  REQUIRE(test::run_cli("export " + test::shell_quote(f.path.string()) + " -o " +
-                            test::shell_quote(out.string()) +
-                            " --format qgc --heading-mode path --end land " + kOriginFlag,
-                        true).exit_code == 0);
+  REQUIRE(run_export(f.path, out, "--format qgc --heading-mode path --end land").exit_code == 0);
   const auto items = qgc_items(json::parse(read_text(out / "mission.plan")));
   CHECK(items.back().command == 21);  // land
   std::vector<const Item*> wps;
@@ -567,9 +566,7 @@ TEST_CASE("export: bad input is refused with the flag or the reason", "[missions
       j["path"] = json::array();
       j["tour"] = json::array();
     });
-    auto r = test::run_cli("export " + test::shell_quote(no_path.path.string()) + " -o " +
-                               test::shell_quote((no_path.dir.path() / "out").string()) + " " + kOriginFlag,
-                           true);
+    auto r = run_export(no_path.path, no_path.dir.path() / "out");
     CHECK(r.exit_code == 1);
     CHECK(r.output.find("no path") != std::string::npos);
     CHECK(!std::filesystem::exists(no_path.dir.path() / "out" / "mission.plan"));
@@ -580,9 +577,7 @@ TEST_CASE("export: bad input is refused with the flag or the reason", "[missions
       j["tour"] = json::array();
       j["status"] = "time_limit";
     });
-    r = test::run_cli("export " + test::shell_quote(no_guards.path.string()) + " -o " +
-                          test::shell_quote((no_guards.dir.path() / "out").string()) + " " + kOriginFlag,
-                      true);
+    r = run_export(no_guards.path, no_guards.dir.path() / "out");
     CHECK(r.exit_code == 1);
     CHECK(r.output.find("no guards") != std::string::npos);
     CHECK(r.output.find("time_limit") != std::string::npos);
@@ -700,9 +695,7 @@ TEST_CASE("export --footprint outlines the model in the KML", "[missions]") {
   const auto mesh_file = f.dir.write("boxes.obj", obj);
   write_plan(f, [&](json& j) { j["input"]["mesh"] = mesh_file.string(); });
   const auto out = f.dir.path() / "out";
-  const auto r = test::run_cli("export " + test::shell_quote(f.path.string()) + " -o " +
-                                   test::shell_quote(out.string()) + " --format kml --footprint " + kOriginFlag,
-                               true);
+  const auto r = run_export(f.path, out, "--format kml --footprint");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   pugi::xml_document doc;
