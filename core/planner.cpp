@@ -130,9 +130,10 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   plan.timings.bvh_ms = ms_since(t);
 
   t = std::chrono::steady_clock::now();
-  const double size =
-      options.patch_size > 0 ? options.patch_size : default_patch_size(mesh, options.sensor.max_range);
-  plan.patches = make_patches(mesh, size);
+  std::string patch_warning;
+  plan.patches =
+      make_patches_within_budget(mesh, options.patch_size, options.sensor.max_range, patch_warning);
+  if (!patch_warning.empty()) plan.warnings.push_back(patch_warning);
   plan.timings.patches_ms = ms_since(t);
 
   plan.margin = options.margin >= 0 ? options.margin : default_margin(mesh, options.sensor);

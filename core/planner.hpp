@@ -22,7 +22,7 @@ struct PlanOptions {
   GuardOptions guards;          // coverage target, k, seed, limits, sampling, pruning
   GuardMethod method = GuardMethod::Randomized;
   std::size_t greedy_pool = 20'000;
-  double patch_size = 0.0;      // metres; 0 = default_patch_size()
+  double patch_size = 0.0;      // metres; 0 = default_patch_size(), grown to fit the budget
   std::optional<Aabb> workspace;  // default: the bounding box grown by `margin`
   double margin = -1.0;         // metres; < 0 = default_margin()
   double clearance = 0.0;       // metres kept from every surface by guards (and the path)
@@ -68,6 +68,7 @@ struct Plan {
   TourStats tour_stats;
   RoadmapStats roadmap;
   PlanTimings timings;
+  std::vector<std::string> warnings;  // e.g. the default patch size grown to fit the budget
 };
 
 Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,

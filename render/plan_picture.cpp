@@ -82,42 +82,14 @@ std::string caption_title(const Mesh& mesh, const std::string& title, const std:
 
 namespace {
 
-// Splits triangle t of `mesh` into the n x n sub-triangles make_patches() cut it into and appends
-// the one of each patch in `ids`, coloured. A patch's place in the lattice is recovered from its
-// centre: in the basis u = (b - a) / n, v = (c - a) / n its coordinates are (i + 1/3, j + 1/3)
-// for an "up" triangle and (i + 2/3, j + 2/3) for a "down" one.
-void append_patches(const Mesh& mesh, std::size_t t, std::size_t n, const std::vector<Patch>& patches,
-                    std::span<const std::uint32_t> ids, const std::vector<Rgb>& colour, Mesh& out,
-                    std::vector<Rgb>& out_colours) {
-  const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
-  const double nd = static_cast<double>(n);
-  const Vec3 u = (b - a) / nd, v = (c - a) / nd;
-  const double uu = u.dot(u), uv = u.dot(v), vv = v.dot(v), det = uu * vv - uv * uv;
-  // Lattice points from integer coordinates by one expression, so neighbouring sub-triangles
-  // share bit-identical corners and rasterise without cracks between them.
-  const auto lattice = [&](long i, long j) -> Vec3 {
-    if (i == 0 && j == 0) return a;
-    if (i == static_cast<long>(n) && j == 0) return b;
-    if (i == 0 && j == static_cast<long>(n)) return c;
-    return a + (b - a) * (static_cast<double>(i) / nd) + (c - a) * (static_cast<double>(j) / nd);
-  };
+// Appends the piece of triangle t (as make_patches() cut it, `pieces`) of each patch in `ids`,
+// coloured. Pieces come from one bisection, so neighbouring pieces share bit-identical corners.
+void append_patches(const Mesh& mesh, std::size_t t, const std::vector<std::array<Vec3, 3>>& pieces,
+                    const std::vector<Patch>& patches, std::span<const std::uint32_t> ids,
+                    const std::vector<Rgb>& colour, Mesh& out, std::vector<Rgb>& out_colours) {
   for (const auto id : ids) {
-    const Vec3 d = patches[id].centre - a;
-    const double du = d.dot(u), dv = d.dot(v);
-    const long ks = std::lround(3.0 * (du * vv - dv * uv) / det);
-    const long kr = std::lround(3.0 * (dv * uu - du * uv) / det);
-    const long i = std::max(0L, ks) / 3, j = std::max(0L, kr) / 3;
-    const bool up = ks % 3 != 2;
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
-    if (up) {
-      out.vertices.push_back(lattice(i, j));
-      out.vertices.push_back(lattice(i + 1, j));
-      out.vertices.push_back(lattice(i, j + 1));
-    } else {
-      out.vertices.push_back(lattice(i + 1, j));
-      out.vertices.push_back(lattice(i + 1, j + 1));
-      out.vertices.push_back(lattice(i, j + 1));
-    }
+    for (const Vec3& corner : pieces[patches[id].piece]) out.vertices.push_back(corner);
     out.triangles.push_back({base, base + 1, base + 2});
     out.normals.push_back(mesh.normals[t]);
     out_colours.push_back(colour[id]);
@@ -177,12 +149,14 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
     const std::span<const std::uint32_t> own(ids.data() + first[t], first[t + 1] - first[t]);
     const bool uniform = std::all_of(own.begin(), own.end(),
                                      [&](std::uint32_t id) { return colour[id] == colour[own[0]]; });
-    const auto n = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(own.size()))));
-    if (!own.empty() && !uniform && n * n == own.size() && own.size() - 1 <= budget) {
-      budget -= own.size() - 1;
-      ++split_triangles;
-      append_patches(mesh, t, n, patches, own, colour, surface_, scene.triangle_colours);
-      continue;
+    if (!own.empty() && !uniform && own.size() - 1 <= budget) {
+      const auto pieces = triangle_pieces(mesh, t, plan.patches.patch_size);
+      if (pieces.size() == own.size()) {
+        budget -= own.size() - 1;
+        ++split_triangles;
+        append_patches(mesh, t, pieces, patches, own, colour, surface_, scene.triangle_colours);
+        continue;
+      }
     }
     surface_.triangles.push_back(mesh.triangles[t]);
     surface_.normals.push_back(mesh.normals[t]);

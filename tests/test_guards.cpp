@@ -165,14 +165,15 @@ TEST_CASE("ray-shooting candidates see surface behind a narrow gap", "[guards]")
   test::append(raw, test::box_raw({-2, -2, 0.5}, {-0.05, 2, 0.6}));
   test::append(raw, test::box_raw({0.05, -2, 0.5}, {2, 2, 0.6}));
   Setup st(std::move(raw), s, 0.05, 3.0);
-  // Patch ids on the floor right under the slot.
+  // The floor patch nearest the slot's middle (well inside the 10 cm slot's shadow).
   std::uint32_t target = UINT32_MAX;
+  double nearest = kInf;
   for (std::uint32_t i = 0; i < st.patches.count(); ++i) {
     const Patch& p = st.patches.patches[i];
-    if (p.centre.z() < 0.01 && std::abs(p.centre.x()) < 0.02 && std::abs(p.centre.y()) < 0.1)
-      target = i;
+    if (p.centre.z() < 0.01 && p.centre.norm() < nearest) nearest = p.centre.norm(), target = i;
   }
   REQUIRE(target != UINT32_MAX);
+  REQUIRE(std::abs(st.patches.patches[target].centre.x()) < 0.03);
   int shooting_ok = 0, rejection_ok = 0;
   for (std::uint64_t i = 0; i < 200; ++i) {
     Vec3 c;

@@ -18,22 +18,129 @@ double seen_area(const VisibilityKernel& k, const Vec3& v) { return k.visible_ar
 
 }  // namespace
 
+// The bound make_patches() promises: 2 * area / s^2 + triangles.
+std::size_t patch_bound(const Mesh& mesh, double s) {
+  return static_cast<std::size_t>(2.0 * mesh.surface_area / (s * s)) + mesh.triangle_count();
+}
+
 TEST_CASE("patch areas sum to the mesh area and respect the size bound", "[patches]") {
   const Mesh sphere = build_mesh(test::sphere_raw({0, 0, 0}, 1.0));
   for (double size : {1.0, 0.2, 0.05}) {
     const PatchSet set = make_patches(sphere, size);
     CHECK(set.total_area == Approx(sphere.surface_area).epsilon(1e-12));
     CHECK(set.count() >= sphere.triangle_count());
+    CHECK(set.count() <= patch_bound(sphere, size));
+    // Every triangle's pieces: areas sum exactly (halvings), the piece index matches the order
+    // triangle_pieces() draws them in, and each piece's centre is its centroid.
+    std::vector<double> per_triangle(sphere.triangle_count(), 0.0);
+    std::vector<std::size_t> pieces(sphere.triangle_count(), 0);
+    for (const auto& p : set.patches) per_triangle[p.triangle] += p.area, ++pieces[p.triangle];
+    for (std::size_t t = 0; t < sphere.triangle_count(); t += 97) {
+      CHECK(per_triangle[t] == Approx(sphere.areas[t]).epsilon(1e-14));
+      CHECK(piece_count(sphere, t, size) == pieces[t]);
+    }
+    for (std::size_t i = 0; i < set.count(); i += 101) {
+      const Patch& p = set.patches[i];
+      const auto corners = triangle_pieces(sphere, p.triangle, size);
+      REQUIRE(p.piece < corners.size());
+      const auto& c = corners[p.piece];
+      CHECK((p.centre - (c[0] + c[1] + c[2]) / 3.0).norm() < 1e-12);
+      CHECK(0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm() == Approx(p.area).epsilon(1e-9));
+    }
   }
   const Mesh cube = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
-  // Each right triangle of the unit cube has a longest edge sqrt(2): n = ceil(sqrt2/0.1) = 15.
+  // Each right triangle of the unit cube (area 1/2) is bisected into right isosceles halves
+  // while its area is above s^2 = 0.01: six times, 64 pieces of area 1/128 (hypotenuse 0.177,
+  // still above s, but the area rule stops it).
   const PatchSet set = make_patches(cube, 0.1);
-  CHECK(set.count() == 12u * 15u * 15u);
-  for (const auto& p : set.patches) CHECK(p.area == Approx(0.5 / 225.0));
+  CHECK(set.count() == 12u * 64u);
+  for (const auto& p : set.patches) CHECK(p.area == 0.5 / 64.0);
+  // At s = 1 the area rule stops at once: one patch per triangle.
+  CHECK(make_patches(cube, 1.0).count() == 12u);
   CHECK(default_patch_size(cube, kInf) == Approx(std::sqrt(3.0) / 100.0));
   CHECK(default_patch_size(cube, 0.2) == Approx(0.01));
   CHECK_THROWS_AS(make_patches(cube, 0.0), ParameterError);
   CHECK_THROWS_AS(make_patches(cube, 1e-6), ParameterError);
+  // The count never grows with the size.
+  std::size_t last = SIZE_MAX;
+  for (double s : {0.02, 0.03, 0.05, 0.08, 0.13, 0.21}) {
+    const std::size_t n = make_patches(sphere, s).count();
+    CHECK(n <= last);
+    last = n;
+  }
+}
+
+TEST_CASE("patch counts follow the area on slivers and CAD-like strips", "[patches]") {
+  // A fan of 200 slivers around the origin: 10 m long, 1 cm wide at the rim (area 0.05 m^2
+  // each). n x n splitting at s = 0.1 made 100^2 = 10,000 patches per sliver.
+  RawMesh fan;
+  fan.vertices.push_back({0, 0, 0});
+  const int slivers = 200;
+  const double r = 10.0, step = 0.01 / r;  // radians per sliver: a 1 cm rim
+  for (int i = 0; i <= slivers; ++i)
+    fan.vertices.push_back({r * std::cos(i * step), r * std::sin(i * step), 0.0});
+  for (int i = 0; i < slivers; ++i)
+    fan.triangles.push_back({0, static_cast<std::uint32_t>(i + 1), static_cast<std::uint32_t>(i + 2)});
+  const Mesh fan_mesh = build_mesh(fan);
+  for (double s : {0.1, 0.03, 0.01}) {
+    const PatchSet set = make_patches(fan_mesh, s);
+    INFO("s = " << s);
+    CHECK(set.count() <= patch_bound(fan_mesh, s));
+    // Halvings are exact, so each triangle's pieces sum to its area up to the round-off of the
+    // additions themselves.
+    std::vector<double> per_triangle(fan_mesh.triangle_count(), 0.0);
+    for (const auto& p : set.patches) per_triangle[p.triangle] += p.area;
+    for (std::size_t t = 0; t < per_triangle.size(); ++t)
+      CHECK(per_triangle[t] == Approx(fan_mesh.areas[t]).epsilon(1e-13));
+    CHECK(set.total_area == Approx(fan_mesh.surface_area).epsilon(1e-10));
+  }
+  // At s = 0.1 each sliver (area 0.05) is halved three times (to 0.00625 <= s^2): 8 pieces;
+  // at s = 1 (area <= s^2) each stays whole.
+  CHECK(make_patches(fan_mesh, 0.1).count() == 200u * 8u);
+  CHECK(make_patches(fan_mesh, 1.0).count() == 200u);
+
+  // A CAD-like strip: a 20 m x 5 cm fillet band of 400 long thin triangles (window frames,
+  // wall strips), plus a 2 m x 2 m plate in two triangles.
+  RawMesh strip;
+  const int n = 200;
+  for (int i = 0; i <= n; ++i) {
+    strip.vertices.push_back({20.0 * i / n, 0.0, 0.0});
+    strip.vertices.push_back({20.0 * i / n + 0.3, 0.05, 0.02});  // sheared: long diagonals
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto a = static_cast<std::uint32_t>(2 * i);
+    strip.triangles.push_back({a, a + 2, a + 1});
+    strip.triangles.push_back({a + 1, a + 2, a + 3});
+  }
+  test::append(strip, test::plane_raw(1.0, 1.0));
+  const Mesh strip_mesh = build_mesh(strip);
+  for (double s : {0.2, 0.05, 0.02}) {
+    const PatchSet set = make_patches(strip_mesh, s);
+    INFO("s = " << s);
+    CHECK(set.count() <= patch_bound(strip_mesh, s));
+    CHECK(set.total_area == Approx(strip_mesh.surface_area).epsilon(1e-10));
+  }
+}
+
+TEST_CASE("the default patch size grows to fit the budget; an explicit one over it fails", "[patches]") {
+  const Mesh cube = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
+  std::string warning;
+  // Default size diag / 100 = 0.0173 m: 12 * 2^11 = 24,576 patches (area 0.5 / 2048 < s^2).
+  const PatchSet full = make_patches_within_budget(cube, 0.0, kInf, warning);
+  CHECK(warning.empty());
+  CHECK(full.count() == 12u * 2048u);
+  CHECK(full.patch_size == Approx(std::sqrt(3.0) / 100.0));
+  // A budget of 1,000: the size grows until at most 1,000 patches (12 * 64 = 768 fit).
+  const PatchSet grown = make_patches_within_budget(cube, 0.0, kInf, warning, 1000);
+  CHECK(grown.count() <= 1000u);
+  CHECK(grown.count() >= 12u * 64u);
+  CHECK(grown.patch_size > full.patch_size);
+  CHECK(warning.find("using") != std::string::npos);
+  CHECK(grown.total_area == Approx(6.0).epsilon(1e-12));
+  // An explicit size over the budget is the user's error.
+  CHECK_THROWS_AS(make_patches_within_budget(cube, 0.0173, kInf, warning, 1000), ParameterError);
+  // No size fits a budget below the triangle count.
+  CHECK_THROWS_AS(make_patches_within_budget(cube, 0.0, kInf, warning, 10), GeometryError);
 }
 
 TEST_CASE("ray caster answers occlusion, first hit and distance on a cube", "[raycast]") {
@@ -183,7 +290,7 @@ TEST_CASE("visibility of many viewpoints is identical on 1 and 2 threads", "[vis
 }
 
 TEST_CASE("view region samples satisfy range and incidence and fill the volume", "[sampling]") {
-  Patch p{{0, 0, 0}, {0, 0, 1}, 1.0, 0};
+  Patch p{{0, 0, 0}, {0, 0, 1}, 1.0, 0, 0};
   SensorConstraints s;
   s.max_range = 2.0;
   s.min_range = 0.5;

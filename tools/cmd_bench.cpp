@@ -39,8 +39,11 @@ int run_bench_visibility(const BenchOptions& opt) {
   const Mesh& mesh = loaded.mesh;
   ThreadLimit limit(opt.threads);
   const RayCaster caster(mesh);
-  const double size = sf.patch_size ? *sf.patch_size : default_patch_size(mesh, sensor.max_range);
-  const PatchSet patches = make_patches(mesh, size);
+  std::string patch_warning;
+  const PatchSet patches = sf.patch_size ? make_patches(mesh, *sf.patch_size)
+                                         : make_patches_within_budget(mesh, 0.0, sensor.max_range,
+                                                                      patch_warning);
+  if (!patch_warning.empty()) std::cerr << "warning: " << patch_warning << "\n";
   const VisibilityKernel kernel(caster, patches, sensor);
   const FreeSpace space(caster, mesh, mesh.bbox.grown(0.2 * mesh.bbox.diagonal()), 0.0);
 

@@ -28,9 +28,11 @@ int run_visibility(const VisibilityOptions& opt) {
   for (const auto& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
   const Mesh& mesh = loaded.mesh;
   const RayCaster caster(mesh);
-  const double size = opt.sensor.patch_size ? *opt.sensor.patch_size
-                                            : default_patch_size(mesh, sensor.max_range);
-  const PatchSet patches = make_patches(mesh, size);
+  std::string patch_warning;
+  const PatchSet patches = opt.sensor.patch_size
+                               ? make_patches(mesh, *opt.sensor.patch_size)
+                               : make_patches_within_budget(mesh, 0.0, sensor.max_range, patch_warning);
+  if (!patch_warning.empty()) std::cerr << "warning: " << patch_warning << "\n";
   const VisibilityKernel kernel(caster, patches, sensor);
   std::vector<std::uint32_t> seen;
   std::size_t rays = 0;

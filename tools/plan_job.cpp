@@ -73,6 +73,7 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   }
   const Plan plan = plan_inspection(loaded.mesh, job.options, progress);
   if (job.show_progress) std::fprintf(stderr, "\n");
+  for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
 
   std::error_code ec;
   std::filesystem::create_directories(job.outdir, ec);
