@@ -54,10 +54,13 @@ bool VisibilityKernel::within_constraints(std::uint32_t id, const Vec3& v) const
   return passes(id, static_cast<float>(r.x()), static_cast<float>(r.y()), static_cast<float>(r.z()));
 }
 
+inline bool VisibilityKernel::front_side(std::size_t id, float vx, float vy, float vz) const {
+  return nx_[id] * (vx - cx_[id]) + ny_[id] * (vy - cy_[id]) + nz_[id] * (vz - cz_[id]) >= 0.0f;
+}
+
 Vec3 VisibilityKernel::sight_origin(std::uint32_t id, const Vec3& v) const {
-  const Patch& p = patches_.patches[id];
-  const bool front = p.normal.dot(v - p.centre) >= 0.0;
-  return (front ? front_[id] : back_[id]).cast<double>() + origin_;
+  const Vec3f r = (v - origin_).cast<float>();
+  return (front_side(id, r.x(), r.y(), r.z()) ? front_[id] : back_[id]).cast<double>() + origin_;
 }
 
 Segment VisibilityKernel::sight_line(std::uint32_t id, const Vec3& v) const {
@@ -68,11 +71,13 @@ void VisibilityKernel::cast(const Vec3& v, std::span<const std::uint32_t> ids,
                             std::span<std::uint8_t> blocked) const {
   thread_local std::vector<Vec3f> origins;
   origins.resize(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    const Patch& p = patches_.patches[ids[i]];
-    origins[i] = p.normal.dot(v - p.centre) >= 0.0 ? front_[ids[i]] : back_[ids[i]];
-  }
-  caster_.occluded_to_local(v - origin_, origins, blocked);
+  const Vec3 r = v - origin_;
+  const float vx = static_cast<float>(r.x()), vy = static_cast<float>(r.y()),
+              vz = static_cast<float>(r.z());
+  // The side from the float copies (as the cull's test): no pass over the double patches.
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    origins[i] = front_side(ids[i], vx, vy, vz) ? front_[ids[i]] : back_[ids[i]];
+  caster_.occluded_to_local(r, origins, blocked);
 }
 
 void VisibilityKernel::cull(const Vec3& v, const PatchMask* skip,

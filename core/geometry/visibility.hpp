@@ -71,6 +71,8 @@ class VisibilityKernel {
   // Floats, recentred on the model (as Embree's coordinates): half the bandwidth and twice the
   // SIMD width of doubles in the culling loop; every path (batched or single) uses this test.
   bool passes(std::size_t id, float vx, float vy, float vz) const;
+  // Whether v is on the side patch id's normal points to (which sight-line origin to use).
+  bool front_side(std::size_t id, float vx, float vy, float vz) const;
 
   const RayCaster& caster_;
   const PatchSet& patches_;
