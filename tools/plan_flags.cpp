@@ -33,6 +33,9 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
       ->check(CLI::IsMember({"randomized", "greedy"}));
   sub.add_option("--sampling", f.sampling, "Candidate draws: rays (default) or rejection")
       ->check(CLI::IsMember({"rays", "rejection"}));
+  sub.add_option("--scoring", f.scoring,
+                 "Candidate scores: estimate (sampled, the winner verified; default) or exact")
+      ->check(CLI::IsMember({"estimate", "exact"}));
   sub.add_option("--pool", f.pool, "Greedy: approximate grid pool size");
   sub.add_flag("--no-prune", f.no_prune, "Keep redundant guards");
   sub.add_option("--start", f.start,
@@ -89,6 +92,7 @@ PlanOptions to_plan_options(const PlanFlags& f) {
   if (f.time_limit) o.guards.time_limit_s = *f.time_limit;
   o.guards.sampling =
       f.sampling == "rejection" ? CandidateSampling::Rejection : CandidateSampling::RayShooting;
+  o.guards.scoring = f.scoring == "exact" ? CandidateScoring::Exact : CandidateScoring::Estimate;
   o.guards.prune = !f.no_prune;
   o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
   o.greedy_pool = f.pool;

@@ -28,6 +28,7 @@ struct PlanFlags {
   std::optional<double> time_limit;
   std::string guards = "randomized";
   std::string sampling = "rays";
+  std::string scoring = "estimate";
   std::size_t pool = 20'000;
   bool no_prune = false;
   bool no_render = false;

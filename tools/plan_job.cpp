@@ -39,6 +39,7 @@ std::string effective_config(const PlanJob& job, const Plan& plan) {
   if (o.guards.max_guards != GuardOptions{}.max_guards) s << "max_guards = " << o.guards.max_guards << "\n";
   if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
   if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
+  if (o.guards.scoring == CandidateScoring::Exact) s << "scoring = \"exact\"\n";
   if (!o.guards.prune) s << "no_prune = true\n";
   if (!job.render) s << "no_render = true\n";
   const render::PictureOptions pictures_default;

@@ -60,7 +60,7 @@ std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uin
 
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress) {
-  const SurfaceWorkspace ws(kernel, space, options.sampling);
+  const SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed);
   auto loop = run_covering_loop(ws, options, progress);
   GuardResult result;
   result.total_area = kernel.patches().total_area;

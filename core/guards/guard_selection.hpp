@@ -21,6 +21,7 @@ namespace sightline {
 // candidates are drawn.
 struct GuardOptions : CoveringOptions {
   CandidateSampling sampling = CandidateSampling::RayShooting;
+  CandidateScoring scoring = CandidateScoring::Estimate;
 };
 
 struct Guard {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/guards/score_estimate.hpp"
 #include "core/guards/view_region.hpp"
 #include "core/parallel.hpp"
 
@@ -47,19 +48,109 @@ bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
   return true;
 }
 
+SurfaceWorkspace::SurfaceWorkspace(const VisibilityKernel& kernel, const FreeSpace& space,
+                                   CandidateSampling sampling, CandidateScoring scoring,
+                                   std::uint64_t seed)
+    : kernel_(kernel), space_(space), sampling_(sampling), scoring_(scoring), seed_(seed) {
+  area_.reserve(kernel.patches().count());
+  for (const auto& p : kernel.patches().patches) area_.push_back(p.area);
+}
+
 std::size_t SurfaceWorkspace::choose(std::span<const Vec3> cands, std::uint32_t target,
                                      const PatchMask& guarded, std::vector<std::uint32_t>& seen,
                                      double& score, LoopCounters& counters) const {
-  const auto& patches = kernel_.patches().patches;
   const std::size_t nc = cands.size();
-  std::vector<std::vector<std::uint32_t>> culled(nc), visible(nc);
+  std::vector<std::vector<std::uint32_t>> culled(nc);
   std::vector<double> bound(nc, 0.0);
   parallel_for(nc, [&](std::size_t c) {
     kernel_.candidates_from(cands[c], culled[c], &guarded);
     double a = 0.0;
-    for (auto id : culled[c]) a += patches[id].area;
+    for (auto id : culled[c]) a += area_[id];
     bound[c] = a;
   });
+  if (scoring_ == CandidateScoring::Exact)
+    return choose_exact(cands, target, culled, bound, seen, score, counters);
+
+  // Candidates that can see the target, in decreasing bound order (ties to the lower index).
+  std::vector<std::size_t> order;
+  for (std::size_t c = 0; c < nc; ++c)
+    if (std::binary_search(culled[c].begin(), culled[c].end(), target)) order.push_back(c);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return bound[a] > bound[b] || (bound[a] == bound[b] && a < b);
+  });
+  std::vector<AreaEstimate> est(nc);
+  std::vector<std::vector<std::uint32_t>> exact(nc);
+  std::vector<std::uint8_t> estimated(nc, 0);
+  auto estimate = [&](std::span<const std::size_t> which) {
+    parallel_for(which.size(), [&](std::size_t i) {
+      const std::size_t c = which[i];
+      // Streams keyed by (seed, target, candidate): no two rounds share a target.
+      Rng rng = Rng::for_item(hash_combine(seed_, 0xe571'3a7eull), target, c);
+      est[c] = estimate_seen_area(kernel_, cands[c], culled[c], area_, bound[c], kEstimateSamples,
+                                  rng, &exact[c]);
+      estimated[c] = 1;
+    });
+    for (std::size_t c : which) counters.tests += est[c].rays;
+  };
+  // Wave 1: the few largest bounds (the likely winners). Wave 2: every other candidate whose
+  // bound still beats the best lower confidence limit; the rest cannot win (score <= bound).
+  const std::size_t first = std::min<std::size_t>(order.size(), 4);
+  estimate(std::span<const std::size_t>(order.data(), first));
+  double floor = 0.0;
+  for (std::size_t i = 0; i < first; ++i)
+    floor = std::max(floor, est[order[i]].value - 2.0 * est[order[i]].sigma);
+  std::vector<std::size_t> rest;
+  for (std::size_t i = first; i < order.size(); ++i)
+    if (bound[order[i]] >= floor) rest.push_back(order[i]);
+  estimate(rest);
+
+  // Rank by estimate (ties to the lower index); verify the best and the close calls.
+  std::vector<std::size_t> ranked;
+  for (std::size_t c : order)
+    if (estimated[c]) ranked.push_back(c);
+  std::sort(ranked.begin(), ranked.end(), [&](std::size_t a, std::size_t b) {
+    return est[a].value > est[b].value || (est[a].value == est[b].value && a < b);
+  });
+  std::size_t best = nc;
+  double best_score = -1.0;
+  std::size_t verified = 0;
+  std::vector<std::uint32_t> visible;
+  for (std::size_t r = 0; r < ranked.size(); ++r) {
+    const std::size_t c = ranked[r];
+    if (best < nc) {
+      // Stop at three verified, or when c's estimate is clearly below the leader's.
+      const AreaEstimate& lead = est[ranked[0]];
+      if (verified >= 3 || est[c].value + 2.0 * est[c].sigma < lead.value - 2.0 * lead.sigma ||
+          bound[c] < best_score)
+        break;
+    }
+    if (est[c].exact) {
+      visible = std::move(exact[c]);
+    } else {
+      kernel_.unoccluded_from(cands[c], culled[c], visible);
+      counters.tests += culled[c].size();
+    }
+    ++counters.candidates_scored;
+    ++verified;
+    if (!std::binary_search(visible.begin(), visible.end(), target)) continue;  // round-off
+    double a = 0.0;
+    for (auto id : visible) a += area_[id];
+    if (a > best_score || (a == best_score && c < best)) {
+      best_score = a, best = c;
+      seen.swap(visible);
+    }
+  }
+  if (best < nc) score = best_score;
+  return best;
+}
+
+std::size_t SurfaceWorkspace::choose_exact(std::span<const Vec3> cands, std::uint32_t target,
+                                           const std::vector<std::vector<std::uint32_t>>& culled,
+                                           const std::vector<double>& bound,
+                                           std::vector<std::uint32_t>& seen, double& score,
+                                           LoopCounters& counters) const {
+  const std::size_t nc = cands.size();
+  std::vector<std::vector<std::uint32_t>> visible(nc);
   std::vector<std::size_t> order(nc);
   for (std::size_t c = 0; c < nc; ++c) order[c] = c;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -75,7 +166,7 @@ std::size_t SurfaceWorkspace::choose(std::span<const Vec3> cands, std::uint32_t 
     ++counters.candidates_scored;
     if (!std::binary_search(visible[c].begin(), visible[c].end(), target)) continue;  // round-off
     double a = 0.0;
-    for (auto id : visible[c]) a += patches[id].area;
+    for (auto id : visible[c]) a += area_[id];
     if (a > best_score || (a == best_score && c < best)) best_score = a, best = c;
   }
   if (best < nc) {

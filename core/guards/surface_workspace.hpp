@@ -29,14 +29,27 @@ enum class CandidateSampling {
 bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
                     std::uint32_t patch_id, CandidateSampling sampling, Rng& rng, Vec3& out);
 
+// How choose() ranks a round's candidates.
+enum class CandidateScoring {
+  // Estimate, then verify: every candidate's new area is estimated from a stratified sample
+  // of its cull set (core/guards/score_estimate.hpp, kEstimateSamples rays); the exact visible
+  // set is computed for the best estimate, and for up to two more whose estimates are within
+  // two standard errors of it; the best exact score wins.
+  Estimate,
+  // Exact visible sets, computed lazily in decreasing cull-bound order (the reference).
+  Exact,
+};
+
 class SurfaceWorkspace {
  public:
   using Candidate = Vec3;
+  static constexpr std::size_t kEstimateSamples = 1024;
 
-  // The kernel and free space must share one caster and outlive this object.
+  // The kernel and free space must share one caster and outlive this object. `seed` keys the
+  // estimates' sample streams (with the round's target patch, which no later round repeats).
   SurfaceWorkspace(const VisibilityKernel& kernel, const FreeSpace& space,
-                   CandidateSampling sampling)
-      : kernel_(kernel), space_(space), sampling_(sampling) {}
+                   CandidateSampling sampling,
+                   CandidateScoring scoring = CandidateScoring::Estimate, std::uint64_t seed = 1);
 
   std::size_t element_count() const { return kernel_.patches().count(); }
   double measure(std::uint32_t id) const { return kernel_.patches().patches[id].area; }
@@ -47,18 +60,29 @@ class SurfaceWorkspace {
     return draw_candidate(kernel_, space_, target, sampling_, rng, out);
   }
 
-  // Lazy scoring: the unguarded area passing range and incidence bounds a candidate's score
-  // from above, so candidates are scored in decreasing bound order and rays are cast only while
-  // a bound can still beat the best exact score. Same winner as scoring them all: the highest
-  // score, ties to the lowest index. counters.tests counts occlusion rays.
+  // The unguarded area passing range and incidence bounds a candidate's score from above, so
+  // candidates are taken in decreasing bound order and those whose bound cannot beat the best
+  // score found (exact, or an estimate less two standard errors) are never cast. Exact scoring
+  // returns the highest score, ties to the lowest index; estimated scoring the highest exact
+  // score among the verified candidates (see CandidateScoring). `seen` is always the winner's
+  // exact unguarded visible set. counters.tests counts occlusion rays; candidates_scored the
+  // candidates whose exact set was computed.
   std::size_t choose(std::span<const Vec3> cands, std::uint32_t target, const PatchMask& guarded,
                      std::vector<std::uint32_t>& seen, double& score,
                      LoopCounters& counters) const;
 
  private:
+  std::size_t choose_exact(std::span<const Vec3> cands, std::uint32_t target,
+                           const std::vector<std::vector<std::uint32_t>>& culled,
+                           const std::vector<double>& bound, std::vector<std::uint32_t>& seen,
+                           double& score, LoopCounters& counters) const;
+
   const VisibilityKernel& kernel_;
   const FreeSpace& space_;
   CandidateSampling sampling_;
+  CandidateScoring scoring_;
+  std::uint64_t seed_;
+  std::vector<double> area_;  // per patch, contiguous (the sampling pass reads it by id)
 };
 
 }  // namespace sightline
