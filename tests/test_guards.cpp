@@ -11,31 +11,13 @@
 #include "core/geometry/ray_caster.hpp"
 #include "tests/brute_force.hpp"
 #include "tests/scenes.hpp"
+#include "tests/setup.hpp"
 
 using namespace sightline;
 
 namespace {
 
-struct Setup {
-  Mesh mesh;
-  RayCaster rc;
-  PatchSet patches;
-  SensorConstraints sensor;
-  FreeSpace space;
-  VisibilityKernel kernel;
-  Setup(RawMesh raw, const SensorConstraints& s, double patch, double margin, double clearance = 0)
-      : mesh(build_mesh(std::move(raw))),
-        rc(mesh),
-        patches(make_patches(mesh, patch)),
-        sensor(s),
-        space(rc, mesh, mesh.bbox.grown(margin), clearance),
-        kernel(rc, patches, sensor) {}
-  std::vector<Vec3> positions(const GuardResult& r) const {
-    std::vector<Vec3> p;
-    for (const auto& g : r.guards) p.push_back(g.position);
-    return p;
-  }
-};
+using test::Setup;
 
 // Index of the cube face (0..5: -x,+x,-y,+y,-z,+z) a normal points along.
 int face_of(const Vec3& n) {

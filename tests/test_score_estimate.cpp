@@ -2,6 +2,7 @@
 // determinism across thread counts, and the guard count against exact scoring.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/free_space/free_space.hpp"
@@ -13,6 +14,7 @@
 #include "core/parallel.hpp"
 #include "tests/brute_force.hpp"
 #include "tests/scenes.hpp"
+#include "tests/setup.hpp"
 
 using namespace sightline;
 
@@ -30,21 +32,10 @@ RawMesh random_scene(std::uint64_t seed, int boxes) {
   return raw;
 }
 
-struct Scene {
-  Mesh mesh;
-  RayCaster rc;
-  PatchSet patches;
-  SensorConstraints sensor;
-  FreeSpace space;
-  VisibilityKernel kernel;
+// A test setup with a 2 m margin and the patch areas by id.
+struct Scene : test::Setup {
   std::vector<double> area;
-  Scene(RawMesh raw, const SensorConstraints& s, double patch)
-      : mesh(build_mesh(std::move(raw))),
-        rc(mesh),
-        patches(make_patches(mesh, patch)),
-        sensor(s),
-        space(rc, mesh, mesh.bbox.grown(2.0), 0.0),
-        kernel(rc, patches, sensor) {
+  Scene(RawMesh raw, const SensorConstraints& s, double patch) : Setup(std::move(raw), s, patch, 2.0) {
     for (const auto& p : patches.patches) area.push_back(p.area);
   }
 };
@@ -177,13 +168,14 @@ TEST_CASE("estimated scoring: same plan on 1 and 2 threads, fewer rays, about as
     return select_guards(sc.kernel, sc.space, oo);
   };
   const GuardResult a = run(1, CandidateScoring::Estimate), b = run(2, CandidateScoring::Estimate);
-  REQUIRE(a.guards.size() == b.guards.size());
-  for (std::size_t i = 0; i < a.guards.size(); ++i) {
-    CHECK(a.guards[i].position == b.guards[i].position);
-    CHECK(a.guards[i].seen == b.guards[i].seen);
-  }
-  CHECK(a.covered == b.covered);
-  CHECK(a.rays == b.rays);
+  // Same guards, in the same order, seeing the same patches, with the same rays cast.
+  const bool same = a.guards.size() == b.guards.size() && a.covered == b.covered &&
+                    a.rays == b.rays &&
+                    std::equal(a.guards.begin(), a.guards.end(), b.guards.begin(),
+                               [](const Guard& g, const Guard& h) {
+                                 return g.position == h.position && g.seen == h.seen;
+                               });
+  CHECK(same);
   const GuardResult x = run(2, CandidateScoring::Exact);
   CHECK(a.rays < x.rays);
   CHECK(static_cast<double>(a.guards.size()) <= 1.15 * static_cast<double>(x.guards.size()) + 1);
