@@ -107,6 +107,10 @@ void PlanOptions::validate() const {
       throw ParameterError("--workspace", "needs xmin < xmax, ymin < ymax, zmin < zmax, finite");
     }
   }
+  if (guards.camera) guards.camera->validate();
+  if (method == GuardMethod::Greedy && guards.camera) {
+    throw ParameterError("--guards", "greedy selection has no camera orientation; use randomized");
+  }
   if (greedy_pool == 0) throw ParameterError("--pool", "must be at least 1");
   if (start && !start->allFinite()) throw ParameterError("--start", "must be finite");
   if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
@@ -124,6 +128,8 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   const auto t0 = std::chrono::steady_clock::now();
   ThreadLimit limit(options.threads);
   Plan plan;
+  plan.sensor = options.sensor;
+  plan.camera = options.guards.camera;
 
   auto t = std::chrono::steady_clock::now();
   RayCaster caster(mesh);

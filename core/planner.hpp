@@ -53,6 +53,8 @@ struct TourStats {
 
 struct Plan {
   PatchSet patches;
+  SensorConstraints sensor;           // the constraints it was planned with
+  std::optional<CameraModel> camera;  // the guards' camera (nullopt: omnidirectional)
   Aabb workspace;
   double margin = 0.0;
   GuardResult guards;            // reachable guards only (once connected)

@@ -1,6 +1,6 @@
 #include "io/config_file.hpp"
 
-#include <toml++/toml.h>
+#include "io/toml_file.hpp"
 
 #include <sstream>
 
@@ -23,18 +23,7 @@ std::string number_text(const toml::node& n) {
 }  // namespace
 
 std::vector<std::string> config_to_arguments(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) {
-    throw InputError(file.string(), "config file not found");
-  }
-  toml::table table;
-  try {
-    table = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    std::ostringstream where;
-    where << "TOML syntax error at line " << e.source().begin.line << ", column "
-          << e.source().begin.column << ": " << e.description();
-    throw InputError(file.string(), where.str());
-  }
+  const toml::table table = read_toml_file(file, "config file");
   std::vector<std::string> args;
   for (const auto& [key, node] : table) {
     std::string flag = "--" + std::string(key.str());

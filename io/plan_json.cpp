@@ -13,6 +13,13 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// A guard's view fields (with a camera only, so omnidirectional plans keep their bytes).
+void add_view(json& g, const Orientation& view) {
+  g["yaw_deg"] = view.yaw_deg;
+  g["pitch_deg"] = view.pitch_deg;
+  g["direction"] = vec(camera_frame(view).forward);
+}
+
 }  // namespace
 
 std::vector<nlohmann::ordered_json> first_covered_centroids(const std::vector<Guard>& guards,
@@ -50,6 +57,15 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"max_incidence_deg", options.sensor.max_incidence_deg},
                       {"two_sided", options.sensor.two_sided},
                       {"clearance", options.clearance}};
+  if (const auto& cam = plan.camera) {
+    json& c = j["constraints"];
+    c["fov_h_deg"] = cam->fov_h_deg;
+    c["fov_v_deg"] = cam->fov_v_deg;
+    c["pitch_range_deg"] = json::array({cam->pitch_min_deg, cam->pitch_max_deg});
+    c["yaw"] = cam->fixed_yaw_deg ? json(*cam->fixed_yaw_deg) : json("free");
+    c["gsd_mm_per_px"] = cam->gsd_mm_per_px ? json(*cam->gsd_mm_per_px) : json(nullptr);
+    c["camera"] = cam->name.empty() ? json(nullptr) : json(cam->name);
+  }
   j["workspace"] = {{"min", vec(plan.workspace.min)}, {"max", vec(plan.workspace.max)},
                     {"margin", options.workspace ? json(nullptr) : json(plan.margin)}};
   j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};
@@ -63,11 +79,13 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   }
   const std::vector<json> centroids = first_covered_centroids(g.guards, centres, areas);
   for (std::size_t i = 0; i < g.guards.size(); ++i) {
-    guards.push_back({{"id", i},
-                      {"position", vec(g.guards[i].position)},
-                      {"new_area", g.guards[i].new_area},
-                      {"seen_area", g.guards[i].seen_area},
-                      {"new_area_centroid", centroids[i]}});
+    json guard = {{"id", i},
+                  {"position", vec(g.guards[i].position)},
+                  {"new_area", g.guards[i].new_area},
+                  {"seen_area", g.guards[i].seen_area},
+                  {"new_area_centroid", centroids[i]}};
+    if (plan.camera) add_view(guard, g.guards[i].view);
+    guards.push_back(std::move(guard));
   }
   j["guards"] = std::move(guards);
   std::size_t unreachable_patches = 0;
@@ -104,7 +122,9 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   j["closed"] = plan.closed;
   json unreachable = json::array();
   for (const auto& u : plan.unreachable_guards) {
-    unreachable.push_back({{"position", vec(u.position)}, {"seen_area", u.seen_area}});
+    json guard = {{"position", vec(u.position)}, {"seen_area", u.seen_area}};
+    if (plan.camera) add_view(guard, u.view);
+    unreachable.push_back(std::move(guard));
   }
   j["unreachable_guards"] = std::move(unreachable);
   j["roadmap"] = {{"nodes", plan.roadmap.nodes},
@@ -130,13 +150,19 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
 }
 
 std::string guards_to_csv(const Plan& plan) {
-  std::string out = "id,x,y,z,new_area,seen_area\n";
+  std::string out = plan.camera ? "id,x,y,z,new_area,seen_area,yaw_deg,pitch_deg\n"
+                                 : "id,x,y,z,new_area,seen_area\n";
   char line[256];
   for (std::size_t i = 0; i < plan.guards.guards.size(); ++i) {
     const Guard& g = plan.guards.guards[i];
-    std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, g.position.x(),
+    std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g", i, g.position.x(),
                   g.position.y(), g.position.z(), g.new_area, g.seen_area);
     out += line;
+    if (plan.camera) {
+      std::snprintf(line, sizeof line, ",%.9g,%.9g", g.view.yaw_deg, g.view.pitch_deg);
+      out += line;
+    }
+    out += "\n";
   }
   return out;
 }

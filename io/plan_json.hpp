@@ -26,7 +26,8 @@ std::vector<nlohmann::ordered_json> first_covered_centroids(const std::vector<Gu
                                                             const std::vector<Vec3>& centres,
                                                             const std::vector<double>& measures);
 
-// id,x,y,z,new_area,seen_area: one row per guard, in guard order.
+// id,x,y,z,new_area,seen_area: one row per guard, in guard order; with a camera also
+// yaw_deg,pitch_deg.
 std::string guards_to_csv(const Plan& plan);
 
 // The JSON as written to disk: 2-space indented, keys in schema order, trailing newline.

@@ -16,6 +16,10 @@ Vec3 vec(const json& j) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
+Orientation view_of(const json& g) {
+  return {g.at("yaw_deg").get<double>(), g.at("pitch_deg").get<double>()};
+}
+
 }  // namespace
 
 StoredPlan read_plan(const std::filesystem::path& path) {
@@ -46,13 +50,31 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     p.sensor.min_range = c.at("min_range").get<double>();
     p.sensor.max_incidence_deg = c.at("max_incidence_deg").get<double>();
     p.sensor.two_sided = c.at("two_sided").get<bool>();
+    if (c.contains("fov_h_deg")) {
+      field = "constraints (camera)";
+      CameraModel m;
+      m.fov_h_deg = c.at("fov_h_deg").get<double>();
+      m.fov_v_deg = c.at("fov_v_deg").get<double>();
+      m.pitch_min_deg = c.at("pitch_range_deg").at(0).get<double>();
+      m.pitch_max_deg = c.at("pitch_range_deg").at(1).get<double>();
+      if (c.at("yaw").is_number()) m.fixed_yaw_deg = c.at("yaw").get<double>();
+      if (!c.at("gsd_mm_per_px").is_null()) m.gsd_mm_per_px = c.at("gsd_mm_per_px").get<double>();
+      if (!c.at("camera").is_null()) m.name = c.at("camera").get<std::string>();
+      p.camera = m;
+    }
     field = "patches";
     p.patch_size = j.at("patches").at("size").get<double>();
     p.patch_count = j.at("patches").at("count").get<std::size_t>();
     field = "guards";
-    for (const auto& g : j.at("guards")) p.guards.push_back(vec(g.at("position")));
+    for (const auto& g : j.at("guards")) {
+      p.guards.push_back(vec(g.at("position")));
+      if (p.camera) p.views.push_back(view_of(g));
+    }
     field = "unreachable_guards";
-    for (const auto& g : j.at("unreachable_guards")) p.unreachable_guards.push_back(vec(g.at("position")));
+    for (const auto& g : j.at("unreachable_guards")) {
+      p.unreachable_guards.push_back(vec(g.at("position")));
+      if (p.camera) p.unreachable_views.push_back(view_of(g));
+    }
     field = "coverage.unreachable_patch_runs";
     // Absent in plans written before it was added: then no surface is drawn as unreachable.
     if (const auto& cov = j.at("coverage"); cov.contains("unreachable_patch_runs")) {

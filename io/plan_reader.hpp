@@ -5,10 +5,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/camera/camera_model.hpp"
+#include "core/camera/frame.hpp"
 #include "core/math.hpp"
 #include "core/geometry/sensor.hpp"
 
@@ -24,6 +27,9 @@ struct StoredPlan {
   std::size_t patch_count = 0;  // patches.count (to check the rebuilt patches)
   std::vector<Vec3> guards;     // reachable guards, in guard id order
   std::vector<Vec3> unreachable_guards;
+  // With a camera (constraints.fov_h_deg present): its model and every guard's orientation.
+  std::optional<CameraModel> camera;
+  std::vector<Orientation> views, unreachable_views;
   std::vector<std::pair<std::size_t, std::size_t>> unreachable_patch_runs;  // [first, count]
   std::vector<std::size_t> tour;
   std::vector<Vec3> path;

@@ -32,6 +32,7 @@ inline constexpr Rgb kNeutralGrey = {176, 178, 182};
 inline constexpr Rgb kBackground = {238, 241, 245};
 // Guard marker fill and the start marker fill.
 inline constexpr Rgb kGuardColour = {255, 150, 20};
+inline constexpr Rgb kFrustumColour = {40, 70, 200};
 inline constexpr Rgb kStartColour = {255, 255, 255};
 
 }  // namespace sightline::render

@@ -92,22 +92,78 @@ void add_caption(OverlayTriangles& out, const RenderScene& scene, const PictureL
   }
 }
 
+// Screen depth pulled towards the viewer, so lines and markers on the surface are not hidden
+// by it (as the path).
+ScreenPoint pulled(const Camera& camera, const Vec3& world, double by) {
+  ScreenPoint p = camera.project(world);
+  p.depth = std::clamp(p.depth - by, -0.998, 0.998);
+  return p;
+}
+
+// Guard discs: a faded copy without depth test, then the full disc depth-tested, so a guard
+// behind the surface shows faded, as the path does.
+void add_guard_discs(SceneOverlays& out, const RenderScene& scene, const Camera& camera,
+                     double u) {
+  const double r = 4.5 * u, rim = std::max(1.0, 0.8 * u);
+  for (const Vec3& g : scene.guards) {
+    const ScreenPoint p = pulled(camera, g, 4e-3);
+    add_disc(out.path_hidden, p.x, p.y, p.depth, r + rim, mix(kInk, kBackground, 0.55));
+    add_disc(out.path_hidden, p.x, p.y, p.depth, r, mix(kGuardColour, kBackground, 0.55));
+  }
+  for (const Vec3& g : scene.guards) {
+    const ScreenPoint p = pulled(camera, g, 4e-3);
+    add_disc(out.path_visible, p.x, p.y, p.depth, r + rim, kInk);
+    add_disc(out.path_visible, p.x, p.y, p.depth - 1e-4, r, kGuardColour);
+  }
+}
+
+// Frusta as pyramid edges: faded copies in the hidden layer, full ones depth-tested.
+void add_frusta(SceneOverlays& out, const RenderScene& scene, const Camera& camera, double u) {
+  const double width = 0.6 + 0.6 * u;
+  for (const FrustumMarker& f : scene.frusta) {
+    std::vector<std::vector<Vec3>> edges = {
+        {f.corners[0], f.corners[1], f.corners[2], f.corners[3], f.corners[0]}};
+    for (const Vec3& c : f.corners) edges.push_back({f.apex, c});
+    for (const auto& edge : edges) {
+      std::vector<ScreenPoint> pts;
+      for (const Vec3& q : edge) pts.push_back(pulled(camera, q, 2e-3));
+      add_thick_polyline(out.path_hidden, pts,
+                         std::vector<Rgb>(pts.size(), mix(kFrustumColour, kBackground, 0.6)),
+                         0.6 * width);
+      add_thick_polyline(out.path_visible, pts, std::vector<Rgb>(pts.size(), kFrustumColour),
+                         width);
+    }
+  }
+}
+
 void add_markers(OverlayTriangles& out, const RenderScene& scene, const Camera& camera,
                  double u) {
   const double r = 4.5 * u, rim = std::max(1.0, 0.8 * u);
-  for (std::size_t i = 0; i < scene.guards.size(); ++i) {
-    const ScreenPoint p = camera.project(scene.guards[i]);
-    add_disc(out, p.x, p.y, kOnTopDepth, r + rim, kInk);
-    add_disc(out, p.x, p.y, kOnTopDepth, r, kGuardColour);
-  }
-  // Numbers after all discs, so a neighbour's disc never covers a label.
+  // Numbers on top, in tour order; a label that would overlap one already placed (or cover
+  // another guard's disc centre) is left out, so hundreds of guards stay readable.
   const double ts = std::max(1.0, 0.85 * u);
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Box> placed;
+  std::vector<ScreenPoint> centres;
+  for (const Vec3& g : scene.guards) centres.push_back(camera.project(g));
   for (std::size_t i = 0; i < scene.guards.size(); ++i) {
-    const ScreenPoint p = camera.project(scene.guards[i]);
+    const ScreenPoint& p = centres[i];
     const std::string label = std::to_string(i + 1);
     const double w = text_width(label, ts), h = kTextCapHeight * ts, m = 1.5 * ts;
     const double lx = p.x + r + rim, ly = p.y - r - rim - h - 2 * m;
-    add_rect(out, lx, ly, lx + w + 2 * m, ly + h + 2 * m, kOnTopDepth, kLabelBox);
+    const Box box{lx, ly, lx + w + 2 * m, ly + h + 2 * m};
+    const auto overlaps = [&](const Box& b) {
+      return box.x0 < b.x1 && b.x0 < box.x1 && box.y0 < b.y1 && b.y0 < box.y1;
+    };
+    if (std::any_of(placed.begin(), placed.end(), overlaps)) continue;
+    const bool covers_disc = std::any_of(centres.begin(), centres.end(), [&](const ScreenPoint& c) {
+      return c.x > box.x0 && c.x < box.x1 && c.y > box.y0 && c.y < box.y1;
+    });
+    if (covers_disc) continue;
+    placed.push_back(box);
+    add_rect(out, box.x0, box.y0, box.x1, box.y1, kOnTopDepth, kLabelBox);
     add_text(out, lx + m + 0.5 * ts, ly + m, label, ts, kLabelText);
   }
   if (scene.start) {
@@ -145,6 +201,10 @@ Aabb scene_bounds(const RenderScene& scene) {
   }
   for (const auto& p : scene.path) box.add(p);
   for (const auto& g : scene.guards) box.add(g);
+  for (const auto& f : scene.frusta) {
+    box.add(f.apex);
+    for (const auto& c : f.corners) box.add(c);
+  }
   if (scene.start) box.add(*scene.start);
   return box;
 }
@@ -190,6 +250,8 @@ SceneOverlays build_overlays(const RenderScene& scene, const Camera& camera,
     add_thick_polyline(out.path_hidden, pts, faded, 0.6 * width);
     add_thick_polyline(out.path_visible, pts, colours, width);
   }
+  add_frusta(out, scene, camera, u);
+  add_guard_discs(out, scene, camera, u);
   add_markers(out.on_top, scene, camera, u);
   add_legend(out.on_top, scene, layout);
   add_caption(out.on_top, scene, layout, camera.image_width);

@@ -194,6 +194,18 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
   }
   scene.path = plan.path;
   scene.guards = guards_in_tour_order(plan);
+  if (plan.camera) {
+    // Depth from the range, capped by the model's size (the workspace may be far larger).
+    const double depth = frustum_marker_length(plan.sensor.max_range, mesh.bbox.diagonal());
+    for (const Guard& g : plan.guards.guards) {
+      const CameraFrame f = camera_frame(g.view);
+      const double h = depth * plan.camera->tan_half_h(), v = depth * plan.camera->tan_half_v();
+      const Vec3 c = g.position + depth * f.forward;
+      scene.frusta.push_back({g.position,
+                              {c - h * f.right - v * f.up, c + h * f.right - v * f.up,
+                               c + h * f.right + v * f.up, c - h * f.right + v * f.up}});
+    }
+  }
   if (!plan.path.empty()) scene.start = plan.start;
 
   scene.caption.push_back(caption_title(mesh, title, view));
@@ -208,6 +220,17 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
     line += "   path " + format("%.2f", plan.path_length) + " m" + (plan.closed ? " (closed)" : "");
   }
   scene.caption.push_back(line);
+  if (plan.camera) {
+    std::string cam = "camera " + format("%.4g", plan.camera->fov_h_deg) + " x " +
+                      format("%.4g", plan.camera->fov_v_deg) + " deg, pitch " +
+                      format("%.4g", plan.camera->pitch_min_deg) + ".." +
+                      format("%.4g", plan.camera->pitch_max_deg);
+    if (plan.camera->gsd_mm_per_px) {
+      cam += ", GSD " + format("%.3g", *plan.camera->gsd_mm_per_px) + " mm/px";
+    }
+    if (!plan.camera->name.empty()) cam += "  " + plan.camera->name;
+    scene.caption.push_back(cam);
+  }
 }
 
 }  // namespace sightline::render

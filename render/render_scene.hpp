@@ -2,6 +2,7 @@
 // Everything one picture shows, as plain data. Independent of the planner: callers translate their
 // results (coverage, tour, guards) into this. Nothing here is owned except by value; `mesh` must
 // outlive every render call that uses the scene.
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,13 @@ struct LegendEntry {
   std::string label;  // printable ASCII; other bytes are drawn as '?'
 };
 
+// A camera guard's view frustum as a small pyramid: apex and the four far corners, in order
+// around the rectangle.
+struct FrustumMarker {
+  Vec3 apex;
+  std::array<Vec3, 4> corners;
+};
+
 struct RenderScene {
   // The surface; may be null to draw only the path and markers.
   const Mesh* mesh = nullptr;
@@ -27,8 +35,11 @@ struct RenderScene {
   // The tour as a polyline in world coordinates, drawn from start (t = 0) to end (t = 1) with
   // path_colour(t) by arc length. Fewer than two points draws no line.
   std::vector<Vec3> path;
-  // Guard positions in tour order; drawn as discs numbered 1..n.
+  // Guard positions in tour order; drawn as discs numbered 1..n (faded where the surface hides
+  // them). Labels that would overlap an earlier one are left out.
   std::vector<Vec3> guards;
+  // Camera guards' frusta, drawn as thin pyramids (faded where hidden).
+  std::vector<FrustumMarker> frusta;
   // The robot's start, drawn as a distinct square marker labelled "S".
   std::optional<Vec3> start;
   // Caption band lines (e.g. mesh name, coverage, guards, path length), drawn top to bottom.

@@ -126,10 +126,10 @@ TEST_CASE("choose() keeps the winner's exact visible set and beats no exact scor
   int rounds = 0;
   for (std::uint32_t target = 0; target < sc.patches.count() && rounds < 6; target += 997) {
     if (guarded.test(target)) continue;
-    std::vector<Vec3> cands;
+    std::vector<Pose> cands;
     for (std::uint64_t d = 0; d < 400 && cands.size() < 30; ++d) {
       Rng rng = Rng::for_item(9, target, d);
-      Vec3 c;
+      Pose c;
       if (est.draw(target, rng, c)) cands.push_back(c);
     }
     if (cands.size() < 10) continue;
@@ -142,7 +142,7 @@ TEST_CASE("choose() keeps the winner's exact visible set and beats no exact scor
     REQUIRE(be < cands.size());
     REQUIRE(bx < cands.size());
     // The winner's set is its exact unguarded visible set, and its score that set's area.
-    sc.kernel.visible_from(cands[be], check, &guarded);
+    sc.kernel.visible_from(cands[be].position, check, &guarded);
     CHECK(seen_est == check);
     double a = 0.0;
     for (auto id : check) a += sc.area[id];

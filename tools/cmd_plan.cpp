@@ -52,7 +52,14 @@ int run_plan(const PlanCommandFlags& c) {
   } else if (c.mission.origin) {
     throw ParameterError("--origin", "applies with --export only");
   }
+  if (job.options.guards.camera && io::is_planar_file(c.mesh)) {
+    throw ParameterError(f.camera.fov ? "--fov" : "--camera",
+                         "applies to meshes only (floor plans keep the omnidirectional sensor)");
+  }
   const PlanJobOutcome r = run_plan_job(job);
+  if (job.options.guards.camera) {
+    std::cout << "camera: " << describe(*job.options.guards.camera, job.options.sensor) << "\n";
+  }
   std::cout << "status: " << r.status << "\n"
             << "guards: " << r.guards << "\n"
             << "coverage: " << r.coverage << " of the surface, " << r.coverage_of_reachable

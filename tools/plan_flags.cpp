@@ -14,6 +14,7 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
                  "TOML file of flag values (keys: flag names, '_' for '-'); flags given on the "
                  "command line win");
   f.sensor.add_to(sub);
+  f.camera.add_to(sub, true);
   f.mesh_flags.add_to(sub);
   sub.add_option("--coverage", f.coverage, "Coverage target, fraction of reachable area");
   sub.add_option("--candidates", f.candidates, "Candidates scored per round (k)");
@@ -85,6 +86,7 @@ CLI::Option* PlanFlagOptions::find(const std::string& name) const {
 PlanOptions to_plan_options(const PlanFlags& f) {
   PlanOptions o;
   o.sensor = f.sensor.constraints();
+  o.guards.camera = f.camera.model(o.sensor);
   o.guards.coverage_target = f.coverage;
   o.guards.candidates = f.candidates;
   o.guards.seed = f.seed;

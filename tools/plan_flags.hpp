@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/planner.hpp"
+#include "tools/camera_flags.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/sensor_flags.hpp"
 
@@ -16,6 +17,7 @@ namespace sightline::cli {
 struct PlanFlags {
   std::string config;
   SensorFlags sensor;
+  CameraFlags camera;
   MeshFlags mesh_flags;
   double coverage = 0.99;
   std::size_t candidates = GuardOptions{}.candidates;

@@ -36,6 +36,12 @@ std::string effective_config(const PlanJob& job, const Plan& plan) {
     << (o.guards.sampling == CandidateSampling::Rejection ? "rejection" : "rays") << "\"\n"
     << "start = [" << plan.start.x() << ", " << plan.start.y() << ", " << plan.start.z() << "]\n"
     << "closed = " << (o.closed ? "true" : "false") << "\n";
+  if (const auto& cam = o.guards.camera) {
+    // The FOV the camera file gave and the range its GSD allowed (max_range above) repeat it.
+    s << "fov = [" << cam->fov_h_deg << ", " << cam->fov_v_deg << "]\n"
+      << "pitch_range = [" << cam->pitch_min_deg << ", " << cam->pitch_max_deg << "]\n";
+    if (cam->fixed_yaw_deg) s << "yaw = \"fixed:" << *cam->fixed_yaw_deg << "\"\n";
+  }
   if (o.guards.max_guards != GuardOptions{}.max_guards) s << "max_guards = " << o.guards.max_guards << "\n";
   if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
   if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";

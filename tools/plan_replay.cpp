@@ -23,13 +23,21 @@ Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::stri
   const auto& patches = plan.patches.patches;
   GuardResult& g = plan.guards;
   g.total_area = plan.patches.total_area;
-  const auto seen = kernel.visible_from_each(stored.guards);
+  plan.sensor = stored.sensor;
+  plan.camera = stored.camera;
+  std::vector<Frustum> views;
+  if (stored.camera) {
+    for (std::size_t i = 0; i < stored.guards.size(); ++i)
+      views.emplace_back(Pose{stored.guards[i], stored.views[i]}, *stored.camera);
+  }
+  const auto seen = kernel.visible_from_each(stored.guards, nullptr, nullptr, views);
   g.guards.resize(stored.guards.size());
   g.covered.assign(patches.size(), 0);
   // Areas summed in guard order then patch order, as the planner's own bookkeeping does.
   for (std::size_t i = 0; i < g.guards.size(); ++i) {
     Guard& guard = g.guards[i];
     guard.position = stored.guards[i];
+    if (stored.camera) guard.view = stored.views[i];
     guard.seen = seen[i];
     for (auto id : guard.seen) {
       guard.seen_area += patches[id].area;
@@ -47,7 +55,12 @@ Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::stri
   for (std::size_t id = 0; id < patches.size(); ++id) {
     if (g.unreachable[id]) g.unreachable_area += patches[id].area;
   }
-  for (const auto& p : stored.unreachable_guards) plan.unreachable_guards.push_back({p, 0.0, 0.0, {}});
+  for (std::size_t i = 0; i < stored.unreachable_guards.size(); ++i) {
+    Guard u;
+    u.position = stored.unreachable_guards[i];
+    if (stored.camera) u.view = stored.unreachable_views[i];
+    plan.unreachable_guards.push_back(std::move(u));
+  }
   plan.start = stored.start;
   plan.closed = stored.closed;
   plan.tour = stored.tour;

@@ -97,6 +97,20 @@ render::Report plan_report(const json& plan, const std::vector<render::View>& vi
       {"max incidence", number(con("max_incidence_deg"), "%.6g", "°")},
       {"two-sided", text(con("two_sided"))},
       {"clearance", number(con("clearance"), "%.6g", " m")},
+      {"camera", con("fov_h_deg").is_null()
+                     ? std::string("omnidirectional")
+                     : (con("camera").is_string() ? text(con("camera")) + ": " : std::string()) +
+                           "FOV " + number(con("fov_h_deg"), "%.4g", "°") + " × " +
+                           number(con("fov_v_deg"), "%.4g", "°") + ", pitch " +
+                           number(con("pitch_range_deg")[0], "%.4g", "°") + " to " +
+                           number(con("pitch_range_deg")[1], "%.4g", "°") + ", yaw " +
+                           (con("yaw").is_number() ? number(con("yaw"), "%.4g", "° fixed")
+                                                   : std::string("free"))},
+      {"ground sample distance", con("gsd_mm_per_px").is_null()
+                                     ? std::string("—")
+                                     : number(con("gsd_mm_per_px"), "%.4g", " mm/px") +
+                                           " (max range " + number(con("max_range"), "%.4g", " m") +
+                                           ")"},
       {"patch size", number(field(plan, {"patches", "size"}), "%.6g", " m") + "  (" +
                          text(field(plan, {"patches", "count"})) + " patches)"},
       {"workspace", point(field(plan, {"workspace", "min"})) + " to " +

@@ -134,6 +134,26 @@ void VisibilityKernel::visible_from(const Vec3& v, std::vector<std::uint32_t>& s
   if (rays) *rays += candidates.size();
 }
 
+void VisibilityKernel::keep_in_view(const Frustum& view, std::vector<std::uint32_t>& ids) const {
+  std::erase_if(ids, [&](std::uint32_t id) { return !view.contains(patches_.patches[id].centre); });
+}
+
+void VisibilityKernel::visible_from(const Frustum& view, std::vector<std::uint32_t>& seen,
+                                    const PatchMask* skip, std::size_t* rays) const {
+  thread_local std::vector<std::uint32_t> candidates;
+  thread_local std::vector<std::uint8_t> blocked;
+  candidates.clear();
+  cull(view.apex(), skip, candidates);
+  keep_in_view(view, candidates);
+  blocked.resize(candidates.size());
+  cast(view.apex(), candidates, blocked);
+  seen.clear();
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (!blocked[i]) seen.push_back(candidates[i]);
+  }
+  if (rays) *rays += candidates.size();
+}
+
 double VisibilityKernel::visible_area(const Vec3& v, const PatchMask* skip) const {
   std::vector<std::uint32_t> seen;
   visible_from(v, seen, skip);
@@ -143,11 +163,14 @@ double VisibilityKernel::visible_area(const Vec3& v, const PatchMask* skip) cons
 }
 
 std::vector<std::vector<std::uint32_t>> VisibilityKernel::visible_from_each(
-    std::span<const Vec3> viewpoints, const PatchMask* skip,
-    std::size_t* rays) const {
+    std::span<const Vec3> viewpoints, const PatchMask* skip, std::size_t* rays,
+    std::span<const Frustum> views) const {
   const std::size_t nv = viewpoints.size();
   std::vector<std::vector<std::uint32_t>> candidates(nv);
-  parallel_for(nv, [&](std::size_t v) { cull(viewpoints[v], skip, candidates[v]); });
+  parallel_for(nv, [&](std::size_t v) {
+    cull(viewpoints[v], skip, candidates[v]);
+    if (!views.empty()) keep_in_view(views[v], candidates[v]);
+  });
   std::vector<std::size_t> first(nv + 1, 0);
   for (std::size_t v = 0; v < nv; ++v) first[v + 1] = first[v] + candidates[v].size();
   const std::size_t total = first[nv];
@@ -206,6 +229,10 @@ bool VisibilityKernel::sees(const Vec3& v, std::uint32_t id) const {
   std::uint8_t blocked = 0;
   cast(v, std::span<const std::uint32_t>(&id, 1), std::span<std::uint8_t>(&blocked, 1));
   return !blocked;
+}
+
+bool VisibilityKernel::sees(const Frustum& view, std::uint32_t id) const {
+  return view.contains(patches_.patches[id].centre) && sees(view.apex(), id);
 }
 
 }  // namespace sightline

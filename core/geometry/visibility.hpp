@@ -1,12 +1,14 @@
 #pragma once
 // The visibility kernel: which patches a viewpoint sees under the sensor's constraints.
 // Range and incidence are culled first (touching only patches within range through the
-// patch index), then one occlusion ray per surviving patch, cast in batches.
+// patch index), then one occlusion ray per surviving patch, cast in batches. With a camera pose
+// (a Frustum), the culled patches are also filtered to those whose centre is in view.
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
 
+#include "core/camera/frustum.hpp"
 #include "core/geometry/patch_bounds.hpp"
 #include "core/guards/patch_mask.hpp"
 #include "core/geometry/patches.hpp"
@@ -28,15 +30,20 @@ class VisibilityKernel {
   void visible_from(const Vec3& v, std::vector<std::uint32_t>& seen,
                     const PatchMask* skip = nullptr, std::size_t* rays = nullptr) const;
 
+  // The same for a camera pose: only the patches whose centre is in the frustum (apex = v).
+  void visible_from(const Frustum& view, std::vector<std::uint32_t>& seen,
+                    const PatchMask* skip = nullptr, std::size_t* rays = nullptr) const;
+
   // Area of the patches seen from v that are not skipped.
   double visible_area(const Vec3& v, const PatchMask* skip = nullptr) const;
 
   // Every viewpoint's visible set, computed in parallel (results independent of threads):
   // all viewpoints are culled first, then their rays are cast in equal-sized parallel chunks,
-  // so one viewpoint that sees much does not leave the other threads idle.
+  // so one viewpoint that sees much does not leave the other threads idle. `views`, when not
+  // empty, gives each viewpoint's camera frustum (views[i].apex() == viewpoints[i]).
   std::vector<std::vector<std::uint32_t>> visible_from_each(
       std::span<const Vec3> viewpoints, const PatchMask* skip = nullptr,
-      std::size_t* rays = nullptr) const;
+      std::size_t* rays = nullptr, std::span<const Frustum> views = {}) const;
 
   // The two steps of visible_from, for callers that prune between them (lazy guard scoring):
   // the ids (ascending) passing range and incidence and not skipped, then those of a given
@@ -50,6 +57,9 @@ class VisibilityKernel {
   bool within_constraints(std::uint32_t id, const Vec3& v) const;
   // The full test for one patch, occlusion included.
   bool sees(const Vec3& v, std::uint32_t id) const;
+  bool sees(const Frustum& view, std::uint32_t id) const;
+  // Removes from `ids` the patches whose centre is outside the frustum (the camera filter).
+  void keep_in_view(const Frustum& view, std::vector<std::uint32_t>& ids) const;
   // The occlusion segment for patch id and viewpoint v: from just off the patch (on v's side)
   // to v. Precondition: within_constraints(id, v).
   Segment sight_line(std::uint32_t id, const Vec3& v) const;

@@ -18,12 +18,14 @@
 //   std::uint64_t stream() const;                    // distinguishes its random streams
 //   bool draw(std::uint32_t target, Rng& rng, Candidate& out) const;
 //       // one draw from the region that sees target; false when it fails. Thread-safe.
-//   std::size_t choose(std::span<const Candidate> cands, std::uint32_t target,
+//   std::size_t choose(std::span<Candidate> cands, std::uint32_t target,
 //                      const PatchMask& guarded, std::vector<std::uint32_t>& seen,
 //                      double& score, LoopCounters& counters) const;
 //       // the index of the candidate that sees target and the most unguarded measure (ties to
 //       // the lowest index), its unguarded visible set (ascending) in seen and its measure in
-//       // score; cands.size() when none sees target. May run in parallel inside.
+//       // score; cands.size() when none sees target. May run in parallel inside. It may
+//       // settle what a draw leaves open in the candidates (a camera's orientation): the
+//       // winner is taken from cands after the call.
 //
 // Deterministic for a seed whatever the thread count: draws come from Rng::for_item streams
 // keyed by (seed, round, draw index), the accepted candidates are the first k valid draws by
@@ -149,7 +151,7 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
 
     double score = 0.0;
     const std::size_t best =
-        chosen.empty() ? 0 : ws.choose(std::span<const Candidate>(chosen), p, guarded, seen, score,
+        chosen.empty() ? 0 : ws.choose(std::span<Candidate>(chosen), p, guarded, seen, score,
                                        out.counters);
     if (chosen.empty() || best >= chosen.size()) {
       out.unreachable[p] = 1;

@@ -15,13 +15,18 @@ static void recompute_coverage(const PatchSet& set, GuardResult& result) {
   result.total_area = set.total_area;
 }
 
-void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result) {
+void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result,
+                   const CameraModel* camera) {
   const auto& patches = kernel.patches().patches;
   const std::size_t n = patches.size();
   {
     std::vector<Vec3> positions;
-    for (const auto& g : result.guards) positions.push_back(g.position);
-    auto sets = kernel.visible_from_each(positions);
+    std::vector<Frustum> views;
+    for (const auto& g : result.guards) {
+      positions.push_back(g.position);
+      if (camera) views.emplace_back(Pose{g.position, g.view}, *camera);
+    }
+    auto sets = kernel.visible_from_each(positions, nullptr, nullptr, views);
     for (std::size_t g = 0; g < sets.size(); ++g) result.guards[g].seen = std::move(sets[g]);
   }
   if (prune) {
@@ -60,7 +65,8 @@ std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uin
 
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress) {
-  const SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed);
+  const CameraModel* camera = options.camera ? &*options.camera : nullptr;
+  const SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
   auto loop = run_covering_loop(ws, options, progress);
   GuardResult result;
   result.total_area = kernel.patches().total_area;
@@ -72,12 +78,13 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   result.rays = loop.counters.tests;
   for (std::size_t g = 0; g < loop.guards.size(); ++g) {
     Guard guard;
-    guard.position = loop.guards[g];
+    guard.position = loop.guards[g].position;
+    if (camera) guard.view = loop.guards[g].view;
     guard.new_area = loop.new_measure[g];
     result.guards.push_back(std::move(guard));
   }
   const CoverageStatus stop = result.status;
-  finish_guards(kernel, options.prune, result);
+  finish_guards(kernel, options.prune, result, camera);
   if (stop == CoverageStatus::Complete && result.fraction() < options.coverage_target * (1 - 1e-12)) {
     result.status = CoverageStatus::Partial;
   }

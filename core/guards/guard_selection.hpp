@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
+#include "core/camera/camera_model.hpp"
+#include "core/camera/frame.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/surface_workspace.hpp"
@@ -22,10 +25,13 @@ namespace sightline {
 struct GuardOptions : CoveringOptions {
   CandidateSampling sampling = CandidateSampling::RayShooting;
   CandidateScoring scoring = CandidateScoring::Estimate;
+  // A camera: guards are poses and see only inside their frustum. nullopt: omnidirectional.
+  std::optional<CameraModel> camera;
 };
 
 struct Guard {
   Vec3 position;
+  Orientation view;  // where the camera looks (with a camera only)
   double new_area = 0.0;   // area first guarded by this guard, in guard order
   double seen_area = 0.0;  // all area this guard sees
   std::vector<std::uint32_t> seen;  // ids of every patch it sees (ascending)
@@ -59,9 +65,11 @@ using GuardProgressCallback = CoverProgressCallback;
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress = {});
 
-// Completes a result from its guards' positions: full visible sets, seen areas, coverage,
-// redundancy pruning (if asked) and new areas in guard order. Shared by both selectors.
-void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result);
+// Completes a result from its guards' positions (poses, with a camera): full visible sets, seen
+// areas, coverage, redundancy pruning (if asked) and new areas in guard order. Shared by both
+// selectors.
+void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result,
+                   const CameraModel* camera = nullptr);
 
 // Removes the guards with the given indices (ascending; e.g. guards no path can reach). The
 // surface only they saw becomes unreachable, and coverage and new areas are recomputed.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/camera/orientation_choice.hpp"
 #include "core/guards/score_estimate.hpp"
 #include "core/guards/view_region.hpp"
 #include "core/parallel.hpp"
@@ -50,26 +51,51 @@ bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
 
 SurfaceWorkspace::SurfaceWorkspace(const VisibilityKernel& kernel, const FreeSpace& space,
                                    CandidateSampling sampling, CandidateScoring scoring,
-                                   std::uint64_t seed)
-    : kernel_(kernel), space_(space), sampling_(sampling), scoring_(scoring), seed_(seed) {
+                                   std::uint64_t seed, const CameraModel* camera)
+    : kernel_(kernel),
+      space_(space),
+      sampling_(sampling),
+      scoring_(scoring),
+      seed_(seed),
+      camera_(camera) {
   area_.reserve(kernel.patches().count());
   for (const auto& p : kernel.patches().patches) area_.push_back(p.area);
 }
 
-std::size_t SurfaceWorkspace::choose(std::span<const Vec3> cands, std::uint32_t target,
+bool SurfaceWorkspace::draw(std::uint32_t target, Rng& rng, Pose& out) const {
+  if (!draw_candidate(kernel_, space_, target, sampling_, rng, out.position)) return false;
+  return !camera_ ||
+         can_view(*camera_, kernel_.patches().patches[target].centre - out.position);
+}
+
+std::size_t SurfaceWorkspace::choose(std::span<Pose> poses, std::uint32_t target,
                                      const PatchMask& guarded, std::vector<std::uint32_t>& seen,
                                      double& score, LoopCounters& counters) const {
-  const std::size_t nc = cands.size();
+  const std::size_t nc = poses.size();
+  std::vector<Vec3> cands(nc);
+  for (std::size_t c = 0; c < nc; ++c) cands[c] = poses[c].position;
   std::vector<std::vector<std::uint32_t>> culled(nc);
   std::vector<double> bound(nc, 0.0);
+  // With a camera, only patches within the view spread of the target can be in a frustum that
+  // holds it: the rest are dropped before bounds and rays (the choice is the same).
+  const double spread = camera_ ? camera_->view_spread_rad() : kPi;
+  const double cos_spread = std::cos(std::min(spread, kPi)) - 1e-9;
+  const auto& patches = kernel_.patches().patches;
   parallel_for(nc, [&](std::size_t c) {
     kernel_.candidates_from(cands[c], culled[c], &guarded);
+    if (camera_ && spread < kPi) {
+      const Vec3 to_target = (patches[target].centre - cands[c]).normalized();
+      std::erase_if(culled[c], [&](std::uint32_t id) {
+        const Vec3 d = patches[id].centre - cands[c];
+        return d.dot(to_target) < cos_spread * d.norm();
+      });
+    }
     double a = 0.0;
     for (auto id : culled[c]) a += area_[id];
     bound[c] = a;
   });
-  if (scoring_ == CandidateScoring::Exact)
-    return choose_exact(cands, target, culled, bound, seen, score, counters);
+  if (camera_ || scoring_ == CandidateScoring::Exact)
+    return choose_exact(poses, target, culled, bound, seen, score, counters);
 
   // Candidates that can see the target, in decreasing bound order (ties to the lower index).
   std::vector<std::size_t> order;
@@ -144,7 +170,7 @@ std::size_t SurfaceWorkspace::choose(std::span<const Vec3> cands, std::uint32_t 
   return best;
 }
 
-std::size_t SurfaceWorkspace::choose_exact(std::span<const Vec3> cands, std::uint32_t target,
+std::size_t SurfaceWorkspace::choose_exact(std::span<Pose> cands, std::uint32_t target,
                                            const std::vector<std::vector<std::uint32_t>>& culled,
                                            const std::vector<double>& bound,
                                            std::vector<std::uint32_t>& seen, double& score,
@@ -161,12 +187,19 @@ std::size_t SurfaceWorkspace::choose_exact(std::span<const Vec3> cands, std::uin
   for (std::size_t c : order) {
     if (best < nc && (bound[c] < best_score || (bound[c] == best_score && c > best))) continue;
     if (!std::binary_search(culled[c].begin(), culled[c].end(), target)) continue;
-    kernel_.unoccluded_from(cands[c], culled[c], visible[c]);
+    kernel_.unoccluded_from(cands[c].position, culled[c], visible[c]);
     counters.tests += culled[c].size();
     ++counters.candidates_scored;
     if (!std::binary_search(visible[c].begin(), visible[c].end(), target)) continue;  // round-off
     double a = 0.0;
-    for (auto id : visible[c]) a += area_[id];
+    if (camera_) {
+      const auto view =
+          aim_at_patches(*camera_, kernel_.patches(), cands[c].position, target, visible[c], a);
+      if (!view) continue;
+      cands[c].view = *view;
+    } else {
+      for (auto id : visible[c]) a += area_[id];
+    }
     if (a > best_score || (a == best_score && c < best)) best_score = a, best = c;
   }
   if (best < nc) {

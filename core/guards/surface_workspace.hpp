@@ -6,6 +6,8 @@
 #include <span>
 #include <vector>
 
+#include "core/camera/camera_model.hpp"
+#include "core/camera/frame.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/covering_loop.hpp"
@@ -42,23 +44,26 @@ enum class CandidateScoring {
 
 class SurfaceWorkspace {
  public:
-  using Candidate = Vec3;
+  // A position and, with a camera, the orientation choose() gives it (unused without one).
+  using Candidate = Pose;
   static constexpr std::size_t kEstimateSamples = 1024;
 
-  // The kernel and free space must share one caster and outlive this object. `seed` keys the
-  // estimates' sample streams (with the round's target patch, which no later round repeats).
+  // The kernel and free space must share one caster and outlive this object; so must the
+  // camera, when given (nullptr: the omnidirectional sensor). `seed` keys the estimates' sample
+  // streams (with the round's target patch, which no later round repeats).
   SurfaceWorkspace(const VisibilityKernel& kernel, const FreeSpace& space,
                    CandidateSampling sampling,
-                   CandidateScoring scoring = CandidateScoring::Estimate, std::uint64_t seed = 1);
+                   CandidateScoring scoring = CandidateScoring::Estimate, std::uint64_t seed = 1,
+                   const CameraModel* camera = nullptr);
 
   std::size_t element_count() const { return kernel_.patches().count(); }
   double measure(std::uint32_t id) const { return kernel_.patches().patches[id].area; }
   double total_measure() const { return kernel_.patches().total_area; }
   std::uint64_t stream() const { return 0; }
 
-  bool draw(std::uint32_t target, Rng& rng, Vec3& out) const {
-    return draw_candidate(kernel_, space_, target, sampling_, rng, out);
-  }
+  // A position as draw_candidate gives; with a camera, one from which some orientation within
+  // the gimbal limits has target in view.
+  bool draw(std::uint32_t target, Rng& rng, Pose& out) const;
 
   // The unguarded area passing range and incidence bounds a candidate's score from above, so
   // candidates are taken in decreasing bound order and those whose bound cannot beat the best
@@ -67,12 +72,16 @@ class SurfaceWorkspace {
   // score among the verified candidates (see CandidateScoring). `seen` is always the winner's
   // exact unguarded visible set. counters.tests counts occlusion rays; candidates_scored the
   // candidates whose exact set was computed.
-  std::size_t choose(std::span<const Vec3> cands, std::uint32_t target, const PatchMask& guarded,
+  // With a camera, scoring is exact (the estimates know no orientation): a candidate's score is
+  // that of its best orientation (aim_at_patches over the unguarded patches it sees in every
+  // direction: occlusion does not depend on where the camera looks), written into the
+  // candidate; patches beyond the FOV's spread from the target are dropped first.
+  std::size_t choose(std::span<Pose> cands, std::uint32_t target, const PatchMask& guarded,
                      std::vector<std::uint32_t>& seen, double& score,
                      LoopCounters& counters) const;
 
  private:
-  std::size_t choose_exact(std::span<const Vec3> cands, std::uint32_t target,
+  std::size_t choose_exact(std::span<Pose> cands, std::uint32_t target,
                            const std::vector<std::vector<std::uint32_t>>& culled,
                            const std::vector<double>& bound, std::vector<std::uint32_t>& seen,
                            double& score, LoopCounters& counters) const;
@@ -82,6 +91,7 @@ class SurfaceWorkspace {
   CandidateSampling sampling_;
   CandidateScoring scoring_;
   std::uint64_t seed_;
+  const CameraModel* camera_;
   std::vector<double> area_;  // per patch, contiguous (the sampling pass reads it by id)
 };
 

@@ -1,0 +1,90 @@
+#include "tools/camera_flags.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "io/camera_file.hpp"
+#include "tools/cli_util.hpp"
+
+namespace sightline::cli {
+
+void CameraFlags::add_to(CLI::App& sub, bool gimbal) {
+  auto* f = sub.add_option("--fov", fov,
+                           "Camera field of view H,V in degrees (full angles); default: "
+                           "omnidirectional sensor");
+  auto* c = sub.add_option("--camera", camera_file,
+                           "Camera optics TOML (sensor_width_mm, sensor_height_mm, "
+                           "focal_length_mm, image_width_px, image_height_px): gives the FOV");
+  f->excludes(c);
+  sub.add_option("--gsd", gsd,
+                 "Ground sample distance needed, mm per pixel (with --camera): caps the range");
+  if (gimbal) {
+    sub.add_option("--pitch-range", pitch_range,
+                   "Gimbal pitch limits MIN,MAX in degrees from the horizontal (default -90,30)");
+    sub.add_option("--yaw", yaw, "Camera yaw: free (default) or fixed:DEG (from +x towards +y)");
+  }
+}
+
+std::optional<CameraModel> CameraFlags::model(SensorConstraints& sensor) const {
+  if (!fov && !camera_file) {
+    if (gsd) throw ParameterError("--gsd", "needs --camera (the optics give the range)");
+    if (pitch_range) throw ParameterError("--pitch-range", "needs --fov or --camera");
+    if (yaw != "free") throw ParameterError("--yaw", "needs --fov or --camera");
+    return std::nullopt;
+  }
+  CameraModel m;
+  if (fov) {
+    const auto hv = parse_numbers(*fov, 2, "--fov");
+    m.fov_h_deg = hv[0];
+    m.fov_v_deg = hv[1];
+    if (gsd) throw ParameterError("--gsd", "needs --camera (the optics give the range)");
+  } else {
+    const Optics optics = io::read_camera_file(*camera_file);
+    m.fov_h_deg = optics.fov_h_deg();
+    m.fov_v_deg = optics.fov_v_deg();
+    m.name = optics.name.empty() ? *camera_file : optics.name;
+    if (gsd) {
+      if (!std::isfinite(*gsd) || !(*gsd > 0.0)) {
+        throw ParameterError("--gsd", "must be a positive number of millimetres per pixel");
+      }
+      m.gsd_mm_per_px = *gsd;
+      sensor.max_range = std::min(sensor.max_range, optics.range_for_gsd(*gsd));
+    }
+  }
+  if (pitch_range) {
+    const auto p = parse_numbers(*pitch_range, 2, "--pitch-range");
+    m.pitch_min_deg = p[0];
+    m.pitch_max_deg = p[1];
+  }
+  if (yaw != "free") {
+    const std::string prefix = "fixed:";
+    if (yaw.rfind(prefix, 0) != 0) throw ParameterError("--yaw", "must be free or fixed:DEG");
+    m.fixed_yaw_deg = parse_numbers(yaw.substr(prefix.size()), 1, "--yaw")[0];
+  }
+  m.validate();
+  sensor.validate();
+  return m;
+}
+
+std::string describe(const CameraModel& camera, const SensorConstraints& sensor) {
+  char text[512];
+  std::snprintf(text, sizeof text, "FOV %.4g x %.4g deg, pitch %.4g..%.4g deg, yaw ",
+                camera.fov_h_deg, camera.fov_v_deg, camera.pitch_min_deg, camera.pitch_max_deg);
+  std::string out = text;
+  if (camera.fixed_yaw_deg) {
+    std::snprintf(text, sizeof text, "fixed %.4g deg", *camera.fixed_yaw_deg);
+    out += text;
+  } else {
+    out += "free";
+  }
+  if (camera.gsd_mm_per_px) {
+    std::snprintf(text, sizeof text, ", GSD %.4g mm/px: max range %.4g m", *camera.gsd_mm_per_px,
+                  sensor.max_range);
+    out += text;
+  }
+  if (!camera.name.empty()) out += " (" + camera.name + ")";
+  return out;
+}
+
+}  // namespace sightline::cli

@@ -1,0 +1,35 @@
+#pragma once
+// The camera flags: --fov or --camera FILE (with --gsd), and for `plan` the gimbal limits
+// (--pitch-range, --yaw free|fixed:DEG). Without --fov and --camera the sensor stays
+// omnidirectional.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "core/camera/camera_model.hpp"
+#include "core/camera/optics.hpp"
+#include "core/geometry/sensor.hpp"
+
+namespace sightline::cli {
+
+struct CameraFlags {
+  std::optional<std::string> fov;          // "H,V" degrees
+  std::optional<std::string> camera_file;  // optics TOML
+  std::optional<double> gsd;               // mm per pixel
+  std::optional<std::string> pitch_range;  // "MIN,MAX" degrees
+  std::string yaw = "free";                // free | fixed:DEG
+
+  // --fov, --camera, --gsd; with `gimbal` also --pitch-range and --yaw.
+  void add_to(CLI::App& sub, bool gimbal);
+
+  // The camera model (nullopt: omnidirectional). With --gsd, lowers sensor.max_range to the
+  // range the optics allow for it. Throws ParameterError naming the flag, InputError for a bad
+  // camera file.
+  std::optional<CameraModel> model(SensorConstraints& sensor) const;
+};
+
+// One line describing a camera for logs and reports, e.g.
+// "84 x 62 deg, pitch -90..30, yaw free, 2 mm/px up to 7.3 m (DJI ...)".
+std::string describe(const CameraModel& camera, const SensorConstraints& sensor);
+
+}  // namespace sightline::cli
