@@ -269,7 +269,8 @@ TEST_CASE("a narrow camera on a cube reaches the target; each guard sees its rou
   CameraModel cam = camera(40, 30);
   cam.pitch_min_deg = -90;
   cam.pitch_max_deg = 90;  // the bottom face needs a camera that looks up
-  const RecordingWorkspace ws(kernel, space, CandidateSampling::RayShooting, &cam);
+  const RecordingWorkspace ws(kernel, space, CandidateSampling::RayShooting,
+                              CandidateScoring::Exact, 1, &cam);
   CoveringOptions co;
   co.coverage_target = 0.95;
   const auto loop = run_covering_loop(ws, co);
