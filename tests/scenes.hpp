@@ -79,4 +79,33 @@ inline RawMesh sphere_raw(const Vec3& c, double r, int rings = 24, int segments 
   return raw;
 }
 
+
+// The axis-aligned box [lo, hi] with a square hole of side w in the middle of its +x face: the
+// other five faces as in box_raw, the +x face as a frame of four strips around the hole.
+inline RawMesh box_with_hole_raw(const Vec3& lo, const Vec3& hi, double w) {
+  RawMesh raw = box_raw(lo, hi);
+  // Drop box_raw's two +x triangles (the last two), then add the frame.
+  raw.triangles.resize(raw.triangles.size() - 2);
+  raw.object_ids.resize(raw.triangles.size());
+  const double x = hi.x(), cy = 0.5 * (lo.y() + hi.y()), cz = 0.5 * (lo.z() + hi.z());
+  const double y0 = cy - w / 2, y1 = cy + w / 2, z0 = cz - w / 2, z1 = cz + w / 2;
+  // Outward (+x) quads in the plane x = hi.x: (ya..yb) x (za..zb).
+  auto quad = [&](double ya, double yb, double za, double zb) {
+    const auto base = static_cast<std::uint32_t>(raw.vertices.size());
+    raw.vertices.push_back({x, ya, za});
+    raw.vertices.push_back({x, yb, za});
+    raw.vertices.push_back({x, yb, zb});
+    raw.vertices.push_back({x, ya, zb});
+    raw.triangles.push_back({base, base + 1, base + 2});
+    raw.triangles.push_back({base, base + 2, base + 3});
+    raw.object_ids.push_back(0);
+    raw.object_ids.push_back(0);
+  };
+  quad(lo.y(), hi.y(), lo.z(), z0);  // below the hole
+  quad(lo.y(), hi.y(), z1, hi.z());  // above
+  quad(lo.y(), y0, z0, z1);          // left
+  quad(y1, hi.y(), z0, z1);          // right
+  return raw;
+}
+
 }  // namespace sightline::test
