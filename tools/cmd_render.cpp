@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/plan_reader.hpp"
+#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/locate_mesh.hpp"
 #include "tools/plan_replay.hpp"

@@ -25,5 +25,6 @@ void register_render(CLI::App& app, CommandRunner& runner);      // tools/cmd_re
 void register_batch(CLI::App& app, CommandRunner& runner);       // tools/cmd_batch.cpp
 void register_batch_merge(CLI::App& app, CommandRunner& runner); // tools/cmd_batch_merge.cpp
 void register_export(CLI::App& app, CommandRunner& runner);      // tools/cmd_export.cpp
+void register_audit(CLI::App& app, CommandRunner& runner);       // tools/cmd_audit.cpp
 
 }  // namespace sightline::cli

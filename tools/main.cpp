@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   register_bench(app, runner);
   register_plan(app, runner);
   register_render(app, runner);
+  register_audit(app, runner);
   register_batch(app, runner);
   register_batch_merge(app, runner);
   register_export(app, runner);

@@ -1,0 +1,240 @@
+#include "core/audit/coverage_audit.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "core/guards/view_region.hpp"
+#include "core/parallel.hpp"
+#include "core/random.hpp"
+
+namespace sightline {
+namespace {
+
+constexpr std::uint64_t kCoverabilityPurpose = 0xc0ab1e;
+
+// The camera frame of core/camera/frame.hpp (forward, right, up; roll 0) and the frustum's
+// half-angle tangents. TODO(issue 13): use core/camera's Frustum once it is on main.
+struct ViewFrustum {
+  Vec3 f, r, u;
+  double th, tv;
+  bool contains(const Vec3& d) const {  // d = point - apex
+    const double z = d.dot(f);
+    return z > 0 && std::abs(d.dot(r)) <= th * z && std::abs(d.dot(u)) <= tv * z;
+  }
+};
+
+ViewFrustum make_frustum(const AuditViewpoint& v, const AuditOptions& o) {
+  const double y = deg_to_rad(v.yaw_deg), p = deg_to_rad(v.pitch_deg);
+  ViewFrustum fr;
+  fr.f = Vec3(std::cos(p) * std::cos(y), std::cos(p) * std::sin(y), std::sin(p));
+  fr.r = Vec3(std::sin(y), -std::cos(y), 0.0);
+  fr.u = fr.r.cross(fr.f);
+  fr.th = std::tan(deg_to_rad(o.fov_h_deg / 2));
+  fr.tv = std::tan(deg_to_rad(o.fov_v_deg / 2));
+  return fr;
+}
+
+// Distance from p along unit d to the box's boundary (p inside).
+double exit_distance(const Aabb& box, const Vec3& p, const Vec3& d) {
+  double t = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0) t = std::min(t, (box.max[i] - p[i]) / d[i]);
+    if (d[i] < 0) t = std::min(t, (box.min[i] - p[i]) / d[i]);
+  }
+  return std::max(0.0, t);
+}
+
+struct DisjointSets {
+  std::vector<std::uint32_t> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+// Clusters of uncovered samples: samples closer than `link` are joined (grid hashing).
+std::vector<AuditGap> cluster_gaps(const AuditResult& r, std::span<const AuditViewpoint> views,
+                                   double link, std::size_t max_gaps) {
+  std::vector<std::uint32_t> open;
+  for (std::size_t i = 0; i < r.state.size(); ++i)
+    if (r.state[i] != SampleState::Covered) open.push_back(static_cast<std::uint32_t>(i));
+  if (open.empty()) return {};
+  auto cell_of = [&](const Vec3& p) {
+    return Eigen::Vector3i((p / link).array().floor().cast<int>());
+  };
+  auto key = [](const Eigen::Vector3i& c) {
+    return hash_combine(hash_combine(static_cast<std::uint64_t>(c.x()), static_cast<std::uint64_t>(c.y())),
+                        static_cast<std::uint64_t>(c.z()));
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  for (std::uint32_t k = 0; k < open.size(); ++k) grid[key(cell_of(r.points[open[k]].position))].push_back(k);
+  DisjointSets sets(open.size());
+  const double link2 = link * link;
+  for (std::uint32_t k = 0; k < open.size(); ++k) {
+    const Vec3& p = r.points[open[k]].position;
+    const Eigen::Vector3i c = cell_of(p);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == grid.end()) continue;
+          for (auto m : it->second)
+            if (m < k && (r.points[open[m]].position - p).squaredNorm() <= link2) sets.unite(k, m);
+        }
+  }
+  std::unordered_map<std::uint32_t, std::size_t> index;
+  std::vector<AuditGap> gaps;
+  for (std::uint32_t k = 0; k < open.size(); ++k) {
+    const std::uint32_t root = sets.find(k);
+    auto [it, added] = index.try_emplace(root, gaps.size());
+    if (added) gaps.emplace_back();
+    AuditGap& g = gaps[it->second];
+    g.centroid += r.points[open[k]].position;
+    ++g.samples;
+    if (r.state[open[k]] == SampleState::NotCoverable) g.not_coverable += 1.0;
+  }
+  for (auto& g : gaps) {
+    g.centroid /= static_cast<double>(g.samples);
+    g.not_coverable /= static_cast<double>(g.samples);
+    g.area = static_cast<double>(g.samples) * r.area_per_sample;
+  }
+  std::stable_sort(gaps.begin(), gaps.end(),
+                   [](const AuditGap& a, const AuditGap& b) { return a.samples > b.samples; });
+  if (gaps.size() > max_gaps) gaps.resize(max_gaps);
+  for (auto& g : gaps) {
+    g.nearest_viewpoint = SIZE_MAX;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const double d = (views[v].position - g.centroid).norm();
+      if (d < g.nearest_distance) g.nearest_distance = d, g.nearest_viewpoint = v;
+    }
+  }
+  return gaps;
+}
+
+}  // namespace
+
+void AuditOptions::validate() const {
+  sensor.validate();
+  if (samples == 0) throw ParameterError("--points", "must be at least 1");
+  if (!(fov_h_deg > 0 && fov_h_deg < 180) || !(fov_v_deg > 0 && fov_v_deg < 180))
+    throw ParameterError("--fov", "full angles must be in (0, 180) degrees");
+}
+
+double binomial_standard_error(double p, std::size_t n) {
+  return n ? std::sqrt(std::max(0.0, p * (1 - p)) / static_cast<double>(n)) : 0.0;
+}
+
+AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const FreeSpace& space,
+                           std::span<const AuditViewpoint> viewpoints, const AuditOptions& options) {
+  options.validate();
+  AuditResult r;
+  r.points = sample_surface(mesh, options.samples, options.seed);
+  const std::size_t n = r.points.size();
+  r.samples = n;
+  r.viewpoints = viewpoints.size();
+  r.area_per_sample = mesh.surface_area / static_cast<double>(n);
+  r.state.assign(n, SampleState::Uncovered);
+
+  // A viewpoint inside a closed solid sees nothing (no sensor can be there).
+  std::vector<AuditViewpoint> views;
+  std::vector<ViewFrustum> frusta;
+  for (const auto& v : viewpoints) {
+    if (space.inside_solid(v.position)) {
+      ++r.viewpoints_inside_solid;
+      continue;
+    }
+    views.push_back(v);
+    frusta.push_back(make_frustum(v, options));
+  }
+  const SensorConstraints& s = options.sensor;
+  const double max2 = s.max_range * s.max_range, min2 = s.min_range * s.min_range;
+  const double cos_lim = s.cos_max_incidence(), cos2 = cos_lim * cos_lim;
+  const double eps = caster.surface_epsilon();
+  std::atomic<std::size_t> rays{0};
+  parallel_for(n, [&](std::size_t i) {
+    const SurfaceSample& q = r.points[i];
+    std::size_t cast = 0;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const Vec3 d = views[v].position - q.position;
+      const double d2 = d.squaredNorm();
+      if (d2 > max2 || d2 < min2) continue;
+      double c = q.normal.dot(d);
+      if (s.two_sided) c = std::abs(c);
+      if (!(c > 0) || c * c < cos2 * d2) continue;
+      if (views[v].oriented && !frusta[v].contains(-d)) continue;
+      const Vec3 from = q.position + (q.normal.dot(d) >= 0 ? eps : -eps) * q.normal;
+      ++cast;
+      if (!caster.occluded(from, views[v].position)) {
+        r.state[i] = SampleState::Covered;
+        break;
+      }
+    }
+    rays += cast;
+  }, 256);
+  r.rays = rays;
+
+  // Coverability of the uncovered samples: a free point within range and cone with a clear line.
+  if (options.coverability_draws > 0) {
+    r.coverable_estimated = true;
+    const Aabb& box = space.workspace();
+    parallel_for(n, [&](std::size_t i) {
+      if (r.state[i] == SampleState::Covered) return;
+      const SurfaceSample& q = r.points[i];
+      const Patch at{q.position, q.normal, 0.0, q.triangle};
+      const ViewRegion region = view_region(at, s, box.diagonal());
+      Rng rng = Rng::for_item(options.seed, kCoverabilityPurpose, i);
+      for (std::size_t k = 0; k < options.coverability_draws; ++k) {
+        const Vec3 d = sample_view_direction(region, rng);
+        const Vec3 origin = q.position + (d.dot(q.normal) >= 0 ? eps : -eps) * q.normal;
+        if (!box.contains(origin)) continue;
+        double t_end = std::min(region.r_max, exit_distance(box, origin, d));
+        const Hit hit = caster.first_hit({origin, d, 0.0, t_end});
+        if (hit.hit()) t_end = std::min(t_end, hit.distance - space.clearance() - eps);
+        const double t_start = std::max(region.r_min, space.clearance() + eps);
+        if (!(t_end > t_start)) continue;
+        const Vec3 c = origin + sample_volume_radius(t_start, t_end, rng) * d;
+        if (space.is_free(c)) return;  // coverable (uncovered)
+      }
+      r.state[i] = SampleState::NotCoverable;
+    }, 64);
+  }
+
+  std::size_t covered = 0, coverable = 0;
+  std::vector<AuditObject> objects(mesh.object_names.size());
+  for (std::size_t o = 0; o < objects.size(); ++o) objects[o].name = mesh.object_names[o];
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool seen = r.state[i] == SampleState::Covered;
+    const bool can = r.state[i] != SampleState::NotCoverable;
+    covered += seen, coverable += can;
+    const std::uint32_t o = mesh.object_ids.empty() ? 0 : mesh.object_ids[r.points[i].triangle];
+    if (o >= objects.size()) objects.resize(o + 1);
+    ++objects[o].samples;
+    objects[o].coverage += seen;
+    objects[o].coverable += can;
+  }
+  for (auto& o : objects) {
+    o.area = static_cast<double>(o.samples) * r.area_per_sample;
+    if (o.samples) o.coverage /= static_cast<double>(o.samples), o.coverable /= static_cast<double>(o.samples);
+  }
+  r.objects = std::move(objects);
+  r.coverage = static_cast<double>(covered) / static_cast<double>(n);
+  r.coverable = static_cast<double>(coverable) / static_cast<double>(n);
+  r.standard_error = binomial_standard_error(r.coverage, n);
+  r.coverable_standard_error = binomial_standard_error(r.coverable, n);
+  // Uncovered samples within three mean spacings are one gap: a uniform sample has no neighbour
+  // that close with probability about exp(-9 pi), so one connected uncovered region is one gap.
+  const double link = 3.0 * std::sqrt(r.area_per_sample);
+  r.gaps = cluster_gaps(r, viewpoints, link, options.max_gaps);
+  return r;
+}
+
+}  // namespace sightline
