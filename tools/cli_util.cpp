@@ -82,15 +82,4 @@ std::string cpu_model() {
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
-// The plan records the mesh as the planning run was given it, usually relative to where that
-// run was started; the plan's own folder is the next best guess.
-std::filesystem::path locate_mesh(const std::string& recorded, const std::filesystem::path& plan_file) {
-  const std::filesystem::path p(recorded);
-  if (p.is_absolute() || std::filesystem::exists(p)) return p;
-  const std::filesystem::path beside = plan_file.parent_path() / p;
-  if (std::filesystem::exists(beside)) return beside;
-  throw InputError(recorded, "mesh of " + plan_file.string() +
-                                 " not found (relative to the current folder or to the plan's)");
-}
-
 }  // namespace sightline::cli

@@ -2,7 +2,6 @@
 // Small helpers shared by the sub-commands: parsing "X,Y,Z" style values, the mesh-loading
 // flags every command takes, and machine facts for benchmark output.
 #include <CLI/CLI.hpp>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,10 +26,6 @@ struct MeshFlags {
   void add_to(CLI::App& sub);
   io::LoadOptions load_options() const;
 };
-
-// The mesh a stored plan records, as the planning run was given it (usually relative to where
-// that run was started), else beside the plan file. Throws InputError naming the recorded path.
-std::filesystem::path locate_mesh(const std::string& recorded, const std::filesystem::path& plan_file);
 
 // "CPU model name" from /proc/cpuinfo, or "unknown".
 std::string cpu_model();

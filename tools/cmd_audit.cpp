@@ -17,6 +17,7 @@
 #include "render/render_scene.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
+#include "tools/locate_mesh.hpp"
 #include "tools/sensor_flags.hpp"
 
 namespace sightline::cli {

@@ -189,7 +189,7 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
     parallel_for(n, [&](std::size_t i) {
       if (r.state[i] == SampleState::Covered) return;
       const SurfaceSample& q = r.points[i];
-      const Patch at{q.position, q.normal, 0.0, q.triangle};
+      const Patch at{q.position, q.normal, 0.0, q.triangle, 0};
       const ViewRegion region = view_region(at, s, box.diagonal());
       Rng rng = Rng::for_item(options.seed, kCoverabilityPurpose, i);
       for (std::size_t k = 0; k < options.coverability_draws; ++k) {
