@@ -38,15 +38,6 @@ ViewFrustum make_frustum(const AuditViewpoint& v, const AuditOptions& o) {
   return fr;
 }
 
-// Distance from p along unit d to the box's boundary (p inside).
-double exit_distance(const Aabb& box, const Vec3& p, const Vec3& d) {
-  double t = kInf;
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0) t = std::min(t, (box.max[i] - p[i]) / d[i]);
-    if (d[i] < 0) t = std::min(t, (box.min[i] - p[i]) / d[i]);
-  }
-  return std::max(0.0, t);
-}
 
 struct DisjointSets {
   std::vector<std::uint32_t> parent;

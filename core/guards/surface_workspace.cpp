@@ -8,19 +8,6 @@
 #include "core/parallel.hpp"
 
 namespace sightline {
-namespace {
-
-// Distance from p along unit d to the workspace box's boundary (p inside the box).
-double exit_distance(const Aabb& box, const Vec3& p, const Vec3& d) {
-  double t = kInf;
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0) t = std::min(t, (box.max[i] - p[i]) / d[i]);
-    if (d[i] < 0) t = std::min(t, (box.min[i] - p[i]) / d[i]);
-  }
-  return std::max(0.0, t);
-}
-
-}  // namespace
 
 bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
                     std::uint32_t patch_id, CandidateSampling sampling, Rng& rng, Vec3& out) {

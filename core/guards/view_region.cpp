@@ -37,4 +37,13 @@ Vec3 sample_view_point(const ViewRegion& region, Rng& rng) {
   return region.apex + sample_volume_radius(region.r_min, region.r_max, rng) * d;
 }
 
+double exit_distance(const Aabb& box, const Vec3& p, const Vec3& d) {
+  double t = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0) t = std::min(t, (box.max[i] - p[i]) / d[i]);
+    if (d[i] < 0) t = std::min(t, (box.min[i] - p[i]) / d[i]);
+  }
+  return std::max(0.0, t);
+}
+
 }  // namespace sightline

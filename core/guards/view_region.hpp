@@ -27,6 +27,10 @@ Vec3 sample_view_direction(const ViewRegion& region, Rng& rng);
 // volume uniformly). Requires 0 <= a <= b.
 double sample_volume_radius(double a, double b, Rng& rng);
 
+// Distance from p (inside the box) along the unit direction d to the box's boundary: where a
+// view ray leaves the workspace.
+double exit_distance(const Aabb& box, const Vec3& p, const Vec3& d);
+
 // A point uniform over the region's volume.
 Vec3 sample_view_point(const ViewRegion& region, Rng& rng);
 
