@@ -15,6 +15,9 @@ PACKAGES=(
   clang libclang-rt-14-dev time
   # Missions (sightline export): WGS84 geodesy; the tests' XML parser and GDAL's ogrinfo.
   libgeographiclib-dev libpugixml-dev gdal-bin
+  # Batch recipes run for real (tests/recipes/): a one-node Slurm (scripts/slurm-local.sh) and
+  # GNU parallel.
+  slurm-wlm munge parallel
 )
 
 if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then

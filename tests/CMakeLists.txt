@@ -13,3 +13,14 @@ target_compile_definitions(sightline_tests PRIVATE
 add_dependencies(sightline_tests sightline)
 sightline_target_warnings(sightline_tests)
 catch_discover_tests(sightline_tests PROPERTIES TIMEOUT 300)
+
+# The batch recipes of docs/batch.md run as written (tests/recipes/): Slurm on a one-node
+# localhost cluster (root + slurm-wlm + munge) and GNU parallel. Exit 77 = skipped (says why).
+# Label `recipe`: scripts/test.sh leaves them out of the sanitizer pass (about 45 s of Slurm).
+foreach(recipe slurm_batch parallel_batch)
+  add_test(NAME recipe_${recipe}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recipes/${recipe}.sh $<TARGET_FILE:sightline>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(recipe_${recipe} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240
+                       LABELS recipe)
+endforeach()
