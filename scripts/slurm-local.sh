@@ -21,17 +21,22 @@ die() {
   exit 1
 }
 
-# Kills the daemon whose pid file is $1 (if running) and waits for it to exit.
-stop_pidfile() {
-  local file=$1 pid
-  [[ -s "$file" ]] || return 0
-  pid=$(<"$file")
-  kill -TERM "$pid" 2>/dev/null || return 0
+# Sends SIGTERM to the daemons whose pid files are given (those running), waits for all of them
+# together (each takes 1-2 s to shut down), SIGKILL after 5 s.
+stop_pidfiles() {
+  local file pids=() pid
+  for file in "$@"; do
+    [[ -s "$file" ]] || continue
+    pid=$(<"$file")
+    kill -TERM "$pid" 2>/dev/null && pids+=("$pid")
+  done
   for _ in $(seq 50); do
-    kill -0 "$pid" 2>/dev/null || return 0
+    local alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    ((alive)) || return 0
     sleep 0.1
   done
-  kill -KILL "$pid" 2>/dev/null || true
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
 }
 
 stop() {
@@ -43,9 +48,7 @@ stop() {
   if [[ -f "$dir/slurm.conf" && -s "$dir/slurmctld.pid" ]]; then
     SLURM_CONF="$dir/slurm.conf" timeout 10 scancel --full --quiet --user=root 2>/dev/null || true
   fi
-  stop_pidfile "$dir/slurmd.pid"
-  stop_pidfile "$dir/slurmctld.pid"
-  stop_pidfile "$dir/munged.pid"
+  stop_pidfiles "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munged.pid"
   rm -rf "$dir"
 }
 

@@ -1,10 +1,17 @@
 # Shared by the batch recipe tests (sourced): the 9-input folder, the one-machine reference
 # batch and the summary checks. Every helper fails the test through `fail`.
 # Needs: SIGHTLINE (the CLI), WORK (a scratch folder), TIME_LIMIT.
+# TIME_LIMIT is 10 s in both tests: a cube takes 0.3 s of CPU, but up to 3 s of wall time was
+# seen with both tests and a loaded 2-core machine (process start-up), and 3 s was too tight.
 
 fail() {
   echo "FAIL: $*" >&2
   exit 1
+}
+
+# Progress on stderr with the seconds since the test started (shown by ctest on failure).
+note() {
+  echo "[${SECONDS}s] $*" >&2
 }
 
 # A unit cube as OBJ, shifted by $1 along x so every file has different content.
@@ -43,18 +50,35 @@ name_status() {
   tail -n +2 "$1" | cut -d, -f2,3 | sort
 }
 
-# The one-machine batch of the same folder with the recipe's flags: WORK/reference.
-run_reference() {
+# The one-machine batch of the same folder with the recipe's flags, into WORK/reference: started
+# in the background (it runs beside the recipe, saving one time limit of wall time) and checked
+# by finish_reference.
+start_reference() {
+  (cd "$WORK" && exec "$SIGHTLINE" batch models/ -o reference --jobs 2 --time-limit "$TIME_LIMIT" \
+    --max-range 5 --no-render >reference.log 2>&1) &
+  REFERENCE_PID=$!
+}
+
+# For the EXIT trap: a failing test must not leave the reference batch running.
+kill_reference() {
+  [[ -n "${REFERENCE_PID:-}" ]] || return 0
+  kill "$REFERENCE_PID" 2>/dev/null || true
+  wait "$REFERENCE_PID" 2>/dev/null || true
+}
+
+finish_reference() {
   local code=0
-  (cd "$WORK" && "$SIGHTLINE" batch models/ -o reference --jobs 2 --time-limit "$TIME_LIMIT" \
-    --max-range 5 --no-render >reference.log 2>&1) || code=$?
+  wait "$REFERENCE_PID" || code=$?
+  REFERENCE_PID=""
   [[ $code -eq 3 ]] || fail "reference batch exited $code, expected 3 (one failed, one timeout)"
   # Known answers, so the comparisons below cannot pass vacuously.
   local expected
   expected=$(printf '%s\n' m0-cube.obj,ok m1-cube.obj,ok m2-broken.obj,failed m3-cube.obj,ok \
     m4-heavy.obj,timeout m5-cube.obj,ok m6-cube.obj,ok m7-cube.obj,ok m8-cube.obj,ok)
-  [[ "$(name_status "$WORK/reference/summary.csv")" == "$expected" ]] ||
+  if [[ "$(name_status "$WORK/reference/summary.csv")" != "$expected" ]]; then
+    cat "$WORK/reference/summary.csv" >&2
     fail "reference statuses: $(name_status "$WORK/reference/summary.csv" | tr '\n' ' ')"
+  fi
 }
 
 # Checks that merged summary.csv $1 has 9 rows with the reference's statuses.
@@ -62,8 +86,10 @@ same_as_reference() {
   local rows
   rows=$(tail -n +2 "$1" | wc -l)
   [[ $rows -eq 9 ]] || fail "$1 has $rows rows, expected 9"
-  [[ "$(name_status "$1")" == "$(name_status "$WORK/reference/summary.csv")" ]] ||
+  if [[ "$(name_status "$1")" != "$(name_status "$WORK/reference/summary.csv")" ]]; then
+    cat "$1" >&2
     fail "$1 statuses differ from the one-machine batch: $(name_status "$1" | tr '\n' ' ')"
+  fi
 }
 
 # The `skipped` column (the last one) of row NAME in summary.csv $1.

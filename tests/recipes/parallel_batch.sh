@@ -16,15 +16,15 @@ fi
 recipe=$(sed -n '/^<!-- begin parallel recipe -->$/,/^<!-- end parallel recipe -->$/p' \
   "$SRC/docs/batch.md" | sed '1,2d;$d' | sed '$d')
 [[ "$recipe" == *"--time-limit 600"* ]] || fail "the doc's parallel recipe lost its --time-limit 600"
-export TIME_LIMIT=3
+export TIME_LIMIT=10
 # The only change: the time limit, so the heavy input is killed in seconds.
 recipe=${recipe//--time-limit 600/--time-limit $TIME_LIMIT}
 
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/sightline-parallel-test.XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
+trap 'kill_reference; rm -rf "$WORK"' EXIT
 export PATH="$(dirname "$SIGHTLINE"):$PATH"
 make_models
-run_reference
+start_reference
 
 cd "$WORK"
 run_recipe() {
@@ -32,6 +32,9 @@ run_recipe() {
   bash -c "$recipe" >recipe.log 2>&1 || true
 }
 run_recipe
+note "recipe done"
+finish_reference
+note "reference done"
 same_as_reference out/summary.csv
 for k in 1 2 3 4; do
   [[ -f "out/shard-$k/summary.csv" ]] || fail "no out/shard-$k/summary.csv (see recipe.log)"
@@ -40,6 +43,7 @@ done
 grep -q 'shard-4/' out/index.html || fail "out/index.html does not link into the shards"
 
 run_recipe
+note "rerun done"
 same_as_reference out/summary.csv
 for name in m0-cube.obj m1-cube.obj m3-cube.obj m5-cube.obj m6-cube.obj m7-cube.obj m8-cube.obj; do
   [[ "$(skipped_of out/summary.csv "$name")" == true ]] || fail "$name was planned again on the rerun"

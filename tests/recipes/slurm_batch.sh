@@ -29,18 +29,20 @@ doc_copy=$(sed -n '/^<!-- begin scripts\/slurm-batch.sbatch -->$/,/^<!-- end scr
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/sightline-slurm-test.XXXXXX")
 SLURM_DIR="$WORK/slurm"
 cleanup() {
+  kill_reference
   "$SRC/scripts/slurm-local.sh" stop "$SLURM_DIR" || echo "warning: slurm-local stop failed" >&2
   rm -rf "$WORK"
 }
 trap cleanup EXIT
 eval "$("$SRC/scripts/slurm-local.sh" start "$SLURM_DIR")"
+note "slurm up: $SLURM_CONF"
 export PATH="$(dirname "$SIGHTLINE"):$PATH:/usr/sbin"  # the jobs inherit it (sbatch --export=ALL)
 
-# Short per-input limit (the heavy input is far past it), one input at a time per shard so the
-# cancel below lands while m4 runs with m1 done and m7 not started.
-export TIME_LIMIT=3 JOBS=1
+# One input at a time per shard, so the cancel below lands while m4 runs (for the whole
+# TIME_LIMIT) with m1 done and m7 not started.
+export TIME_LIMIT=10 JOBS=1
 make_models
-run_reference
+start_reference
 
 # Waits (at most $1 seconds) until none of the jobs $2... is pending, running or completing.
 wait_jobs() {
@@ -68,6 +70,9 @@ cd "$WORK"
 jobid=$(submit_shards --array=1-3)
 merge=$(sbatch --parsable --dependency=afterany:"$jobid" --wrap "sightline batch-merge out/shard-* -o out")
 wait_jobs 90 "$jobid" "$merge"
+note "array $jobid and merge job $merge done"
+finish_reference
+note "reference done"
 [[ -f out/summary.csv ]] || fail "batch-merge wrote no out/summary.csv (see $(ls slurm-"$merge".out))"
 same_as_reference out/summary.csv
 for k in 1 2 3; do
@@ -75,8 +80,7 @@ for k in 1 2 3; do
 done
 
 # 2. Cancel shard 2 while m4 runs (m1 done, m7 not started), then resubmit only that shard.
-# TIME_LIMIT 10: m4 runs long enough for the cancel to land first, whatever the machine.
-export TIME_LIMIT=10 OUT=out2
+export OUT=out2
 jobid=$(submit_shards --array=1-3)
 for _ in $(seq 300); do
   [[ -f out2/shard-2/m4-heavy.obj/plan.log ]] &&
@@ -84,8 +88,10 @@ for _ in $(seq 300); do
   sleep 0.2
 done
 [[ -f out2/shard-2/m4-heavy.obj/plan.log ]] || fail "shard 2 never started m4"
+note "m4 running in shard 2: scancel ${jobid}_2"
 scancel "${jobid}_2"
 wait_jobs 60 "$jobid"
+note "array $jobid ended"
 s2=$(name_status out2/shard-2/summary.csv | tr '\n' ' ')
 [[ "$s2" == "m1-cube.obj,ok m4-heavy.obj,pending m7-cube.obj,pending " ]] ||
   fail "after scancel, shard 2 is: $s2 (expected m1 ok, m4 and m7 pending)"
@@ -96,6 +102,7 @@ m1_mtime=$(stat -c %y "$m1_plan")
 jobid=$(SHARDS=3 submit_shards --array=2)
 merge=$(sbatch --parsable --dependency=afterany:"$jobid" --wrap "sightline batch-merge out2/shard-* -o out2")
 wait_jobs 90 "$jobid" "$merge"
+note "resubmitted shard $jobid and merge job $merge done"
 same_as_reference out2/summary.csv
 [[ "$(skipped_of out2/shard-2/summary.csv m1-cube.obj)" == true ]] || fail "m1 was planned again"
 [[ "$(stat -c %y "$m1_plan")" == "$m1_mtime" ]] || fail "m1's plan.json was rewritten"
