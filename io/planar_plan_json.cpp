@@ -1,5 +1,8 @@
 #include "io/planar_plan_json.hpp"
 
+#include <cstdio>
+
+#include "io/path_export.hpp"
 #include "io/plan_json.hpp"
 
 namespace sightline::io {
@@ -18,7 +21,45 @@ Guard lift(const PlanarGuard& g) {
   return out;
 }
 
+// Appends ",cell" to every line of a CSV text: the header gets `name`, row r gets cell(r).
+template <class Cell>
+std::string add_column(const std::string& csv, const char* name, Cell cell) {
+  std::string out;
+  std::size_t row = 0, begin = 0;
+  for (std::size_t end; (end = csv.find('\n', begin)) != std::string::npos; begin = end + 1) {
+    out.append(csv, begin, end - begin);
+    out += ',';
+    out += row == 0 ? std::string(name) : cell(row - 1);
+    out += '\n';
+    ++row;
+  }
+  return out;
+}
+
+std::string degrees(double a) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", a);
+  return text;
+}
+
 }  // namespace
+
+std::string planar_guards_csv(const PlanarPlan& plan, const Plan& lifted) {
+  const std::string csv = guards_to_csv(lifted);
+  if (!plan.sector) return csv;
+  return add_column(csv, "heading_deg",
+                    [&](std::size_t g) { return degrees(plan.guards.guards[g].heading_deg); });
+}
+
+std::string planar_path_csv(const PlanarPlan& plan, const Plan& lifted) {
+  const std::string csv = path_to_csv(lifted);
+  if (!plan.sector) return csv;
+  return add_column(csv, "heading_deg", [&](std::size_t i) {
+    const std::int64_t g = i < plan.path_guard.size() ? plan.path_guard[i] : -1;
+    return g >= 0 ? degrees(plan.guards.guards[static_cast<std::size_t>(g)].heading_deg)
+                  : std::string();
+  });
+}
 
 Plan lift_planar_plan(const PlanarWorkspace& ws, const PlanarPlan& plan,
                       const PlanarPlanSource& source) {
@@ -81,6 +122,15 @@ nlohmann::ordered_json planar_plan_to_json(const PlanarWorkspace& ws, const Plan
   }
   const auto centroids = first_covered_centroids(lifted.guards.guards, centres, lengths);
   for (std::size_t i = 0; i < centroids.size(); ++i) base["guards"][i]["new_area_centroid"] = centroids[i];
+  if (const auto& sector = plan.sector) {
+    base["constraints"]["fov_h_deg"] = sector->fov_deg;
+    base["constraints"]["heading"] =
+        sector->fixed_heading_deg ? json(*sector->fixed_heading_deg) : json("free");
+    for (std::size_t i = 0; i < plan.guards.guards.size(); ++i)
+      base["guards"][i]["heading_deg"] = plan.guards.guards[i].heading_deg;
+    for (std::size_t i = 0; i < plan.unreachable_guards.size(); ++i)
+      base["unreachable_guards"][i]["heading_deg"] = plan.unreachable_guards[i].heading_deg;
+  }
 
   // Same key order as 3D, with the planar markers right after "version".
   json out;

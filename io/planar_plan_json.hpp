@@ -9,8 +9,11 @@
 //   - areas are lengths: guards' new_area / seen_area and coverage's covered_area, total_area
 //     and unreachable_area are metres of wall; "unreachable_patches" counts pieces;
 //   - "guard_stats.rays" counts sight lines walked; "timings_ms.bvh" is the occlusion grid;
-//   - two extra keys after "version": "planar": true and "mode": "interior" | "exterior".
-// The lifted Plan also feeds the unchanged guards.csv / path.csv / path.ply / path.gltf writers.
+//   - two extra keys after "version": "planar": true and "mode": "interior" | "exterior";
+//   - with a sector (--fov H): "constraints" gets "fov_h_deg" and "heading" ("free" or the
+//     fixed heading), and every guard and unreachable guard "heading_deg".
+// The lifted Plan also feeds the unchanged guards.csv / path.csv / path.ply / path.gltf writers;
+// with a sector the CSV files gain a heading_deg column (planar_guards_csv, planar_path_csv).
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -32,6 +35,11 @@ struct PlanarPlanSource {
 // `patches` is left empty apart from its size bound; use the planar plan's pieces instead.
 Plan lift_planar_plan(const PlanarWorkspace& ws, const PlanarPlan& plan,
                       const PlanarPlanSource& source);
+
+// guards.csv and path.csv of the lifted plan, plus a last column heading_deg with a sector
+// (empty on path rows that are not guards).
+std::string planar_guards_csv(const PlanarPlan& plan, const Plan& lifted);
+std::string planar_path_csv(const PlanarPlan& plan, const Plan& lifted);
 
 nlohmann::ordered_json planar_plan_to_json(const PlanarWorkspace& ws, const PlanarPlan& plan,
                                            const Plan& lifted, const PlanOptions& options,

@@ -117,23 +117,24 @@ void add_guard_discs(SceneOverlays& out, const RenderScene& scene, const Camera&
   }
 }
 
-// Frusta as pyramid edges: faded copies in the hidden layer, full ones depth-tested.
+// Frusta as pyramid edges and the view outlines: faded copies in the hidden layer, full ones
+// depth-tested.
 void add_frusta(SceneOverlays& out, const RenderScene& scene, const Camera& camera, double u) {
   const double width = 0.6 + 0.6 * u;
+  const auto draw = [&](const std::vector<Vec3>& line) {
+    std::vector<ScreenPoint> pts;
+    for (const Vec3& q : line) pts.push_back(pulled(camera, q, 2e-3));
+    add_thick_polyline(out.path_hidden, pts,
+                       std::vector<Rgb>(pts.size(), mix(kFrustumColour, kBackground, 0.6)),
+                       0.6 * width);
+    add_thick_polyline(out.path_visible, pts, std::vector<Rgb>(pts.size(), kFrustumColour),
+                       width);
+  };
   for (const FrustumMarker& f : scene.frusta) {
-    std::vector<std::vector<Vec3>> edges = {
-        {f.corners[0], f.corners[1], f.corners[2], f.corners[3], f.corners[0]}};
-    for (const Vec3& c : f.corners) edges.push_back({f.apex, c});
-    for (const auto& edge : edges) {
-      std::vector<ScreenPoint> pts;
-      for (const Vec3& q : edge) pts.push_back(pulled(camera, q, 2e-3));
-      add_thick_polyline(out.path_hidden, pts,
-                         std::vector<Rgb>(pts.size(), mix(kFrustumColour, kBackground, 0.6)),
-                         0.6 * width);
-      add_thick_polyline(out.path_visible, pts, std::vector<Rgb>(pts.size(), kFrustumColour),
-                         width);
-    }
+    draw({f.corners[0], f.corners[1], f.corners[2], f.corners[3], f.corners[0]});
+    for (const Vec3& c : f.corners) draw({f.apex, c});
   }
+  for (const auto& line : scene.view_outlines) draw(line);
 }
 
 void add_markers(OverlayTriangles& out, const RenderScene& scene, const Camera& camera,
@@ -205,6 +206,8 @@ Aabb scene_bounds(const RenderScene& scene) {
     box.add(f.apex);
     for (const auto& c : f.corners) box.add(c);
   }
+  for (const auto& line : scene.view_outlines)
+    for (const auto& q : line) box.add(q);
   if (scene.start) box.add(*scene.start);
   return box;
 }

@@ -13,8 +13,10 @@
 #include "io/planar_file.hpp"
 #include "io/planar_geojson.hpp"
 #include "io/planar_wkt.hpp"
+#include "tests/planar_brute_force.hpp"
 
 using namespace sightline;
+using sightline::test::brute_coverage;
 
 namespace {
 
@@ -51,46 +53,6 @@ PlanarGuardResult plan(const PlanarScene& scene, const SensorConstraints& sc, Pl
                        const PlanarPieceSet& pieces) {
   const PlanarVisibility kernel(scene, pieces, sc);
   return select_planar_guards(kernel, opt);
-}
-
-// Plain, grid-free, floating-point check: does v see boundary point c on wall `edge`?
-bool brute_sees(const PlanarWorkspace& ws, const SensorConstraints& sc, std::uint32_t edge,
-                const Vec2& c, const Vec2& v) {
-  const Vec2 d = v - c;
-  const double dist = d.norm();
-  if (dist > sc.max_range || dist < sc.min_range) return false;
-  const double cosang = ws.edges()[edge].normal.dot(d) / dist;
-  if (!(cosang > 0) || cosang < std::cos(deg_to_rad(sc.max_incidence_deg))) return false;
-  for (std::uint32_t i = 0; i < ws.edges().size(); ++i) {
-    if (i == edge) continue;
-    const Vec2 a = ws.vertices()[ws.edges()[i].a], b = ws.vertices()[ws.edges()[i].b];
-    const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, v - a);
-    const double d3 = cross2(v - c, a - c), d4 = cross2(v - c, b - c);
-    if (d1 * d2 < 0 && d3 * d4 < 0) return false;
-  }
-  return true;
-}
-
-// Fraction of the inspected boundary seen by some guard, from points every `step` metres.
-double brute_coverage(const PlanarWorkspace& ws, const SensorConstraints& sc,
-                      const std::vector<PlanarGuard>& guards, double step) {
-  double seen = 0, total = 0;
-  for (std::uint32_t e = 0; e < ws.edges().size(); ++e) {
-    const PlanarEdge& edge = ws.edges()[e];
-    if (!edge.inspect) continue;
-    const int n = std::max(1, static_cast<int>(std::ceil(edge.length / step)));
-    for (int k = 0; k < n; ++k) {
-      const double t = (k + 0.37) / n;  // off the piece midpoints on purpose
-      const Vec2 c = ws.vertices()[edge.a] + t * (ws.vertices()[edge.b] - ws.vertices()[edge.a]);
-      total += edge.length / n;
-      for (const auto& g : guards)
-        if (brute_sees(ws, sc, e, c, g.position)) {
-          seen += edge.length / n;
-          break;
-        }
-    }
-  }
-  return seen / total;
 }
 
 std::string source(const char* rel) { return std::string(SIGHTLINE_SOURCE_DIR) + "/" + rel; }

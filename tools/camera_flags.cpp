@@ -8,6 +8,17 @@
 #include "tools/cli_util.hpp"
 
 namespace sightline::cli {
+namespace {
+
+// --yaw: nullopt for "free", the angle for "fixed:DEG".
+std::optional<double> parse_yaw(const std::string& yaw) {
+  if (yaw == "free") return std::nullopt;
+  const std::string prefix = "fixed:";
+  if (yaw.rfind(prefix, 0) != 0) throw ParameterError("--yaw", "must be free or fixed:DEG");
+  return parse_numbers(yaw.substr(prefix.size()), 1, "--yaw")[0];
+}
+
+}  // namespace
 
 void CameraFlags::add_to(CLI::App& sub, bool gimbal) {
   auto* f = sub.add_option("--fov", fov,
@@ -57,14 +68,37 @@ std::optional<CameraModel> CameraFlags::model(SensorConstraints& sensor) const {
     m.pitch_min_deg = p[0];
     m.pitch_max_deg = p[1];
   }
-  if (yaw != "free") {
-    const std::string prefix = "fixed:";
-    if (yaw.rfind(prefix, 0) != 0) throw ParameterError("--yaw", "must be free or fixed:DEG");
-    m.fixed_yaw_deg = parse_numbers(yaw.substr(prefix.size()), 1, "--yaw")[0];
-  }
+  m.fixed_yaw_deg = parse_yaw(yaw);
   m.validate();
   sensor.validate();
   return m;
+}
+
+std::optional<PlanarSector> CameraFlags::sector() const {
+  const char* why = "applies to meshes only (floor plans take --fov H and --yaw)";
+  if (camera_file) throw ParameterError("--camera", why);
+  if (gsd) throw ParameterError("--gsd", why);
+  if (pitch_range) throw ParameterError("--pitch-range", why);
+  if (!fov) {
+    if (yaw != "free") throw ParameterError("--yaw", "needs --fov");
+    return std::nullopt;
+  }
+  PlanarSector s;
+  s.fov_deg = parse_numbers(*fov, 1, "--fov")[0];
+  s.fixed_heading_deg = parse_yaw(yaw);
+  s.validate();
+  return s;
+}
+
+std::string describe(const PlanarSector& sector) {
+  char text[128];
+  if (sector.fixed_heading_deg) {
+    std::snprintf(text, sizeof text, "sector %.4g deg, heading fixed %.4g deg", sector.fov_deg,
+                  *sector.fixed_heading_deg);
+  } else {
+    std::snprintf(text, sizeof text, "sector %.4g deg, heading free", sector.fov_deg);
+  }
+  return text;
 }
 
 std::string describe(const CameraModel& camera, const SensorConstraints& sensor) {

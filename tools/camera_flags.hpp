@@ -1,7 +1,8 @@
 #pragma once
 // The camera flags: --fov or --camera FILE (with --gsd), and for `plan` the gimbal limits
 // (--pitch-range, --yaw free|fixed:DEG). Without --fov and --camera the sensor stays
-// omnidirectional.
+// omnidirectional. Floor plans take a sector instead: --fov H (one angle in (0, 360]) and
+// --yaw free|fixed:DEG for the heading.
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
@@ -9,11 +10,12 @@
 #include "core/camera/camera_model.hpp"
 #include "core/camera/optics.hpp"
 #include "core/geometry/sensor.hpp"
+#include "core/planar/sector.hpp"
 
 namespace sightline::cli {
 
 struct CameraFlags {
-  std::optional<std::string> fov;          // "H,V" degrees
+  std::optional<std::string> fov;          // "H,V" degrees ("H" for floor plans)
   std::optional<std::string> camera_file;  // optics TOML
   std::optional<double> gsd;               // mm per pixel
   std::optional<std::string> pitch_range;  // "MIN,MAX" degrees
@@ -26,7 +28,13 @@ struct CameraFlags {
   // range the optics allow for it. Throws ParameterError naming the flag, InputError for a bad
   // camera file.
   std::optional<CameraModel> model(SensorConstraints& sensor) const;
+  // The floor-plan sector (nullopt: omnidirectional). Throws ParameterError naming the flag;
+  // --camera, --gsd and --pitch-range are refused (they describe a rectangular sensor).
+  std::optional<PlanarSector> sector() const;
 };
+
+// One line describing a floor-plan sector, e.g. "sector 90 deg, heading free".
+std::string describe(const PlanarSector& sector);
 
 // One line describing a camera for logs and reports, e.g.
 // "84 x 62 deg, pitch -90..30, yaw free, 2 mm/px up to 7.3 m (DJI ...)".

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "io/planar_file.hpp"
 #include "tools/batch_inputs.hpp"
 #include "tools/batch_job.hpp"
 #include "tools/batch_report.hpp"
@@ -107,7 +108,6 @@ std::vector<std::string> plan_parameters(const BatchFlags& f, const BatchInput& 
 
 int run_batch(BatchFlags& f) {
   // Bad plan flags are the user's mistake, reported once here rather than once per input.
-  (void)to_plan_options(f.plan);
   (void)f.plan.mesh_flags.load_options();
   const Shard shard = f.shard ? parse_shard(*f.shard) : Shard{};
   const fs::path outdir = f.outdir;
@@ -117,6 +117,14 @@ int run_batch(BatchFlags& f) {
 
   const std::vector<BatchInput> all = collect_batch_inputs(f.inputs, outdir);
   if (all.empty()) throw ParameterError("INPUT", "no mesh files found");
+  // The camera flags read differently for meshes (--fov H,V) and floor plans (--fov H).
+  bool meshes = false, floor_plans = false;
+  for (const auto& in : all) (io::is_planar_file(in.path) ? floor_plans : meshes) = true;
+  if (meshes) (void)to_plan_options(f.plan);
+  if (floor_plans) {
+    (void)to_plan_options(f.plan, /*planar=*/true);
+    (void)f.plan.camera.sector();
+  }
   std::vector<BatchInput> mine;
   std::vector<std::vector<std::string>> parameters;
   for (const auto& in : all) {

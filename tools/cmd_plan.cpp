@@ -30,7 +30,9 @@ int run_plan(const PlanCommandFlags& c) {
   PlanJob job;
   job.mesh = c.mesh;
   job.outdir = c.outdir;
-  job.options = to_plan_options(f);
+  const bool planar = io::is_planar_file(c.mesh);
+  job.options = to_plan_options(f, planar);
+  if (planar) job.sector = f.camera.sector();
   job.load = f.mesh_flags.load_options();
   job.render = !f.no_render;
   job.exterior = f.exterior;
@@ -52,14 +54,11 @@ int run_plan(const PlanCommandFlags& c) {
   } else if (c.mission.origin) {
     throw ParameterError("--origin", "applies with --export only");
   }
-  if (job.options.guards.camera && io::is_planar_file(c.mesh)) {
-    throw ParameterError(f.camera.fov ? "--fov" : "--camera",
-                         "applies to meshes only (floor plans keep the omnidirectional sensor)");
-  }
   const PlanJobOutcome r = run_plan_job(job);
   if (job.options.guards.camera) {
     std::cout << "camera: " << describe(*job.options.guards.camera, job.options.sensor) << "\n";
   }
+  if (job.sector) std::cout << "camera: " << describe(*job.sector) << "\n";
   std::cout << "status: " << r.status << "\n"
             << "guards: " << r.guards << "\n"
             << "coverage: " << r.coverage << " of the surface, " << r.coverage_of_reachable

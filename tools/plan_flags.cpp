@@ -83,10 +83,10 @@ CLI::Option* PlanFlagOptions::find(const std::string& name) const {
   return nullptr;
 }
 
-PlanOptions to_plan_options(const PlanFlags& f) {
+PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   PlanOptions o;
   o.sensor = f.sensor.constraints();
-  o.guards.camera = f.camera.model(o.sensor);
+  if (!planar) o.guards.camera = f.camera.model(o.sensor);
   o.guards.coverage_target = f.coverage;
   o.guards.candidates = f.candidates;
   o.guards.seed = f.seed;

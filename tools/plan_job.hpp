@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/planar/sector.hpp"
 #include "core/planner.hpp"
 #include "io/mesh_loader.hpp"
 #include "render/plan_views.hpp"
@@ -22,6 +23,7 @@ struct PlanJob {
   render::PictureOptions pictures;  // views, size, colouring of the snapshots
   bool show_progress = false;       // progress line on stderr
   bool exterior = false;            // planar files: inspect the shapes from outside
+  std::optional<PlanarSector> sector;  // planar files: the guards' sector (nullopt: omni)
 };
 
 // What a job produced, for the command's summary and the batch summary row.

@@ -58,6 +58,7 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   p.guards.seed = o.guards.seed;
   p.guards.prune = o.guards.prune;
   p.guards.clearance = o.clearance;
+  p.guards.sector = job.sector;
   p.piece_length = o.patch_size;
   if (o.start) p.start = Vec2(o.start->x(), o.start->y());
   p.closed = o.closed;
@@ -89,6 +90,10 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
   if (source.exterior) s << "margin = " << source.margin << "\n";
   if (o.guards.max_guards != GuardOptions{}.max_guards) s << "max_guards = " << o.guards.max_guards << "\n";
   if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
+  if (job.sector) {
+    s << "fov = " << job.sector->fov_deg << "\n";
+    if (job.sector->fixed_heading_deg) s << "yaw = \"fixed:" << *job.sector->fixed_heading_deg << "\"\n";
+  }
   if (!o.guards.prune) s << "no_prune = true\n";
   if (!job.render) s << "no_render = true\n";
   return s.str();
@@ -136,8 +141,8 @@ PlanJobOutcome run_planar_plan_job(const PlanJob& job) {
   if (ec) throw InputError(job.outdir.string(), "cannot create the output folder: " + ec.message());
   const Plan lifted = io::lift_planar_plan(scene.workspace(), plan, source);
   const auto json = io::planar_plan_to_json(scene.workspace(), plan, lifted, job.options, source);
-  io::write_file_atomically(job.outdir / "guards.csv", io::guards_to_csv(lifted));
-  io::write_file_atomically(job.outdir / "path.csv", io::path_to_csv(lifted));
+  io::write_file_atomically(job.outdir / "guards.csv", io::planar_guards_csv(plan, lifted));
+  io::write_file_atomically(job.outdir / "path.csv", io::planar_path_csv(plan, lifted));
   io::write_file_atomically(job.outdir / "path.ply", io::path_to_ply(lifted));
   io::write_file_atomically(job.outdir / "path.gltf", io::path_to_gltf(lifted));
   io::write_file_atomically(job.outdir / "config.toml", planar_effective_config(job, plan, source));

@@ -9,8 +9,9 @@
 // PlanJob::render = false, and with a warning when no OpenGL context can be had.
 //
 // 3D-only options are refused with a ParameterError naming the flag: --guards greedy,
-// --sampling rejection, --workspace. --two-sided is ignored (a wall has one free side),
-// --patch-size is the piece length, --margin sizes the exterior rectangle (ignored in interior
+// --sampling rejection, --workspace, and the rectangular camera's --camera, --gsd and
+// --pitch-range (PlanJob::sector carries the floor plan's --fov H and --yaw). --two-sided is
+// ignored (a wall has one free side), --patch-size is the piece length, --margin sizes the exterior rectangle (ignored in interior
 // mode), --scale / --units scale the coordinates, and --start's z is ignored.
 #include <string>
 

@@ -1,8 +1,10 @@
 #include "tools/planar_views.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "core/camera/camera_model.hpp"
 #include "render/atomic_output.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/planar_walls.hpp"
@@ -45,12 +47,29 @@ void write_planar_views(const std::filesystem::path& outdir, const PlanarScene& 
     for (const auto& g : guards) rs.guards.push_back(g.position + up);
   }
   if (!lifted.path.empty()) rs.start = lifted.start + up;
+  if (plan.sector) {
+    // Each guard's sector as apex, arc, apex, as deep as a 3D guard's frustum marker.
+    const double depth = frustum_marker_length(text.max_range, ws.bounds().diagonal());
+    const double half = plan.sector->half_rad();
+    const int steps = std::max(2, static_cast<int>(std::ceil(plan.sector->fov_deg / 10.0)));
+    for (const PlanarGuard& g : plan.guards.guards) {
+      const Vec3 apex(g.position.x(), g.position.y(), 0.0);
+      std::vector<Vec3> line{apex + up};
+      for (int k = 0; k <= steps; ++k) {
+        const double a = deg_to_rad(g.heading_deg) - half + 2.0 * half * k / steps;
+        line.push_back(apex + up + depth * Vec3(std::cos(a), std::sin(a), 0.0));
+      }
+      line.push_back(apex + up);
+      rs.view_outlines.push_back(std::move(line));
+    }
+  }
   rs.legend = render::coverage_legend();
   if (text.exterior) rs.legend.push_back({render::kNeutralGrey, "enclosing rectangle"});
   const std::string range =
       std::isfinite(text.max_range) ? format("range %.3g m", text.max_range) : "no range limit";
   rs.caption.push_back(text.file + " (" + (text.exterior ? "exterior" : "interior") + "), " +
-                       format("incidence <= %.3g deg, ", text.max_incidence_deg) + range);
+                       format("incidence <= %.3g deg, ", text.max_incidence_deg) + range +
+                       (plan.sector ? format(", sector %.4g deg", plan.sector->fov_deg) : ""));
   rs.caption.push_back(
       std::to_string(guards.size()) + " guards, " +
       format("coverage %.1f%% of the walls (%.1f%% of reachable), path %.2f m",

@@ -5,12 +5,17 @@
 // part of the ray (up to the first wall, the range, minus the clearance): disc ∩ wedge ∩
 // visibility polygon. Every valid candidate is scored exactly by the unguarded length it sees.
 // Walls with inspect = false have no pieces, so they never need covering.
+// With a sector (a floor-plan camera), a candidate is a position and a heading: the heading is
+// chosen per candidate by core/planar/heading_choice.hpp over the unguarded pieces it sees, the
+// round's piece always in view; with a fixed heading, draws whose piece is outside it fail.
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "core/guards/covering_loop.hpp"
+#include "core/planar/sector.hpp"
 #include "core/planar/visibility.hpp"
 #include "core/random.hpp"
 
@@ -20,13 +25,15 @@ namespace sightline {
 // the clearance guards keep.
 struct PlanarGuardOptions : CoveringOptions {
   double clearance = 0.0;  // metres; guards keep at least this distance from every wall
+  std::optional<PlanarSector> sector;  // nullopt: omnidirectional guards
 
-  // The loop's checks and --clearance; throws ParameterError naming the flag.
+  // The loop's checks, --clearance and the sector's; throws ParameterError naming the flag.
   void validate() const;
 };
 
 struct PlanarGuard {
   Vec2 position;
+  double heading_deg = 0.0;         // with a sector only: where it looks, from +x towards +y
   double new_length = 0.0;          // length first guarded by this guard, in guard order
   double seen_length = 0.0;         // all length this guard sees
   std::vector<std::uint32_t> seen;  // ids of every piece it sees (ascending)
@@ -64,8 +71,9 @@ PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
 bool draw_planar_candidate(const PlanarVisibility& kernel, std::uint32_t id, double clearance,
                            Rng& rng, Vec2& out);
 
-// Completes a result from its guards' positions: visible sets, seen lengths, coverage,
-// redundancy pruning (if asked) and new lengths in guard order.
-void finish_planar_guards(const PlanarVisibility& kernel, bool prune, PlanarGuardResult& result);
+// Completes a result from its guards' positions (and headings, with a sector): visible sets,
+// seen lengths, coverage, redundancy pruning (if asked) and new lengths in guard order.
+void finish_planar_guards(const PlanarVisibility& kernel, bool prune, PlanarGuardResult& result,
+                          const PlanarSector* sector = nullptr);
 
 }  // namespace sightline

@@ -47,6 +47,7 @@ std::size_t default_start_guard(const PlanarWorkspace& ws, const PlanarGuardResu
 // viewpoint the robot can get to sees it), then coverage and new lengths are recomputed.
 std::vector<PlanarGuard> drop_planar_guards(const PlanarVisibility& kernel,
                                             const std::vector<std::uint8_t>& keep,
+                                            const PlanarGuardOptions& options,
                                             PlanarGuardResult& result) {
   std::vector<PlanarGuard> kept, dropped;
   std::vector<std::uint8_t> seen_by_kept(kernel.pieces().count(), 0);
@@ -64,7 +65,8 @@ std::vector<PlanarGuard> drop_planar_guards(const PlanarVisibility& kernel,
     dropped.push_back(std::move(result.guards[g]));
   }
   result.guards = std::move(kept);
-  finish_planar_guards(kernel, /*prune=*/false, result);
+  finish_planar_guards(kernel, /*prune=*/false, result,
+                       options.sector ? &*options.sector : nullptr);
   return dropped;
 }
 
@@ -159,7 +161,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
     plan.path_length += (plan.path[i] - plan.path[i - 1]).norm();
   plan.timings.tour_ms = ms_since(t);
 
-  plan.unreachable_guards = drop_planar_guards(kernel, keep, plan.guards);
+  plan.unreachable_guards = drop_planar_guards(kernel, keep, options.guards, plan.guards);
   if (plan.guards.status == CoverageStatus::Complete &&
       plan.guards.fraction() < options.guards.coverage_target * (1 - 1e-12)) {
     plan.guards.status = CoverageStatus::Partial;
@@ -196,6 +198,7 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
   const auto t0 = std::chrono::steady_clock::now();
   ThreadLimit limit(options.threads);
   PlanarPlan plan;
+  plan.sector = options.guards.sector;
 
   auto t = std::chrono::steady_clock::now();
   const double len = options.piece_length > 0

@@ -43,6 +43,7 @@ struct PlanarPlanTimings {
 
 struct PlanarPlan {
   PlanarPieceSet pieces;
+  std::optional<PlanarSector> sector;           // the guards' sector (nullopt: omnidirectional)
   PlanarGuardResult guards;                     // reachable guards only (once connected)
   std::vector<PlanarGuard> unreachable_guards;  // guards the start has no path to
   Vec2 start{0, 0};

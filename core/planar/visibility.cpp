@@ -46,21 +46,24 @@ bool PlanarVisibility::within_constraints(std::uint32_t id, const Vec2& v) const
   return c > 0.0 && c * c >= cos_limit_ * cos_limit_ * dist2;
 }
 
-bool PlanarVisibility::sees(const Vec2& v, std::uint32_t id) const {
+bool PlanarVisibility::sees(const Vec2& v, std::uint32_t id, const SectorView* view) const {
   if (!within_constraints(id, v)) return false;
   const PlanarPiece& p = pieces_.pieces[id];
+  if (view && !view->contains(p.centre - v)) return false;
   return scene_.segment_free(p.centre, v, p.edge);
 }
 
 void PlanarVisibility::visible_from(const Vec2& v, std::vector<std::uint32_t>& seen,
-                                    std::span<const std::uint8_t> skip, std::size_t* tests) const {
+                                    std::span<const std::uint8_t> skip, std::size_t* tests,
+                                    const SectorView* view) const {
   seen.clear();
   std::size_t walked = 0;
   auto consider = [&](std::uint32_t id) {
     if (!skip.empty() && skip[id]) return;
     if (!within_constraints(id, v)) return;
-    ++walked;
     const PlanarPiece& p = pieces_.pieces[id];
+    if (view && !view->contains(p.centre - v)) return;
+    ++walked;
     if (scene_.segment_free(p.centre, v, p.edge)) seen.push_back(id);
   };
   if (bucketed_) {

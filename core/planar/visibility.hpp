@@ -6,6 +6,8 @@
 //   wall is never seen edge-on), and
 //   the sight line [c, v] stays in the closed free region (exact test, core/planar/segment_grid.hpp;
 //   grazing a reflex vertex does not block).
+// With a sector (core/planar/sector.hpp), the direction c - v must also be in view; the
+// sector is tested before the sight line, so pieces outside it cost no walk.
 // SensorConstraints::two_sided is ignored: every planar wall has exactly one free side.
 // Range and incidence are culled first (with a range limit, only pieces in nearby cells of a
 // bucket grid are touched); one exact sight-line walk per surviving piece.
@@ -15,6 +17,7 @@
 
 #include "core/planar/pieces.hpp"
 #include "core/planar/scene.hpp"
+#include "core/planar/sector.hpp"
 #include "core/geometry/sensor.hpp"
 
 namespace sightline {
@@ -27,13 +30,14 @@ class PlanarVisibility {
 
   // Range and incidence only: could v see piece id if nothing were in the way?
   bool within_constraints(std::uint32_t id, const Vec2& v) const;
-  // The full test, occlusion included.
-  bool sees(const Vec2& v, std::uint32_t id) const;
+  // The full test, occlusion included (and the sector, if given).
+  bool sees(const Vec2& v, std::uint32_t id, const SectorView* view = nullptr) const;
   // Replaces `seen` with the ids (ascending) of the pieces seen from v; pieces with
-  // skip[id] != 0 are neither tested nor returned. `tests`, if given, is increased by the
-  // number of sight lines walked.
+  // skip[id] != 0, or outside `view` when given, are neither tested nor returned. `tests`, if
+  // given, is increased by the number of sight lines walked.
   void visible_from(const Vec2& v, std::vector<std::uint32_t>& seen,
-                    std::span<const std::uint8_t> skip = {}, std::size_t* tests = nullptr) const;
+                    std::span<const std::uint8_t> skip = {}, std::size_t* tests = nullptr,
+                    const SectorView* view = nullptr) const;
   // Length of the pieces seen from v that are not skipped, metres.
   double visible_length(const Vec2& v, std::span<const std::uint8_t> skip = {}) const;
 
