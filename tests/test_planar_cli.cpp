@@ -233,3 +233,68 @@ TEST_CASE("planar plans are the same on 1 and 2 threads", "[cli][planar][determi
     CHECK(read_text(dir.path() / "t1" / "path.csv") == read_text(dir.path() / "t2" / "path.csv"));
   }
 }
+
+TEST_CASE("plan on a floor plan with --fov: headings in plan.json, CSV and config", "[cli][planar][sector]") {
+  TempDir dir;
+  const auto out = dir.path() / "fov";
+  const json j = plan(scene("hilbert2.geojson"), out, "--no-render --fov 90");
+  CHECK(j["constraints"]["fov_h_deg"] == 90.0);
+  CHECK(j["constraints"]["heading"] == "free");
+  CHECK(j["coverage"]["fraction_of_reachable"].get<double>() >= 0.99 - 1e-12);
+  const std::size_t n = j["guards"].size();
+  REQUIRE(n > 0);
+  for (const auto& g : j["guards"]) {
+    const double h = g["heading_deg"].get<double>();
+    CHECK(h > -180.0);
+    CHECK(h <= 180.0);
+  }
+  // The CSV files carry the heading last, guard rows only in path.csv.
+  const std::string guards = read_text(out / "guards.csv");
+  CHECK(guards.rfind("id,x,y,z,new_area,seen_area,heading_deg\n", 0) == 0);
+  std::istringstream rows(guards);
+  std::string row;
+  std::getline(rows, row);
+  for (std::size_t g = 0; g < n && std::getline(rows, row); ++g) {
+    const double h = std::stod(row.substr(row.rfind(',') + 1));
+    CHECK(h == Approx(j["guards"][g]["heading_deg"].get<double>()).margin(1e-6));
+  }
+  CHECK(read_text(out / "path.csv").rfind("x,y,z,is_guard,guard_id,heading_deg\n", 0) == 0);
+  // The effective configuration repeats it (the start, now given, changes only the roadmap).
+  json again = plan(scene("hilbert2.geojson"), dir.path() / "again",
+                    "--no-render --config " + shell_quote((out / "config.toml").string()));
+  json first = j;
+  again.erase("roadmap");
+  first.erase("roadmap");
+  CHECK(without_times(again) == without_times(first));
+
+  // A fixed heading is every guard's.
+  const json fixed = plan(scene("hilbert2.geojson"), dir.path() / "fixed",
+                          "--no-render --fov 120 --yaw fixed:30 --coverage 0.5");
+  CHECK(fixed["constraints"]["heading"] == 30.0);
+  for (const auto& g : fixed["guards"]) CHECK(g["heading_deg"] == 30.0);
+
+  // Without --fov nothing of it is written.
+  const json omni = plan(scene("hilbert2.geojson"), dir.path() / "omni", "--no-render");
+  CHECK_FALSE(omni["constraints"].contains("fov_h_deg"));
+  CHECK_FALSE(omni["guards"][0].contains("heading_deg"));
+  CHECK(read_text(dir.path() / "omni" / "guards.csv").find("heading") == std::string::npos);
+}
+
+TEST_CASE("floor-plan sector flags: errors name the flag", "[cli][planar][sector]") {
+  TempDir dir;
+  const std::string base = "plan " + shell_quote(scene("hilbert2.geojson")) + " -o " +
+                           shell_quote((dir.path() / "x").string()) + " --no-render ";
+  for (const auto& [args, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"--fov 0", "--fov"},
+           {"--fov 360.5", "--fov"},
+           {"--fov 90,60", "--fov"},
+           {"--camera " + shell_quote(scene("camera_phantom4pro.toml")), "--camera"},
+           {"--fov 90 --pitch-range -10,10", "--pitch-range"},
+           {"--yaw fixed:10", "--yaw"}}) {
+    const auto r = run_cli(base + args, true, 60);
+    INFO(args << ": " << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find(flag) != std::string::npos);
+  }
+  CHECK(run_cli(base + "--fov 360 --coverage 0.5", true, 60).exit_code == 0);
+}

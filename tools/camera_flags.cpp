@@ -22,8 +22,8 @@ std::optional<double> parse_yaw(const std::string& yaw) {
 
 void CameraFlags::add_to(CLI::App& sub, bool gimbal) {
   auto* f = sub.add_option("--fov", fov,
-                           "Camera field of view H,V in degrees (full angles); default: "
-                           "omnidirectional sensor");
+                           "Camera field of view H,V in degrees (full angles); floor plans: one "
+                           "angle H in (0, 360], a sector; default: omnidirectional sensor");
   auto* c = sub.add_option("--camera", camera_file,
                            "Camera optics TOML (sensor_width_mm, sensor_height_mm, "
                            "focal_length_mm, image_width_px, image_height_px): gives the FOV");
@@ -33,7 +33,8 @@ void CameraFlags::add_to(CLI::App& sub, bool gimbal) {
   if (gimbal) {
     sub.add_option("--pitch-range", pitch_range,
                    "Gimbal pitch limits MIN,MAX in degrees from the horizontal (default -90,30)");
-    sub.add_option("--yaw", yaw, "Camera yaw: free (default) or fixed:DEG (from +x towards +y)");
+    sub.add_option("--yaw", yaw, "Camera yaw (floor plans: the sector's heading): free (default) or "
+                   "fixed:DEG (from +x towards +y)");
   }
 }
 
@@ -82,6 +83,9 @@ std::optional<PlanarSector> CameraFlags::sector() const {
   if (!fov) {
     if (yaw != "free") throw ParameterError("--yaw", "needs --fov");
     return std::nullopt;
+  }
+  if (fov->find(',') != std::string::npos) {
+    throw ParameterError("--fov", "floor plans take one angle H (a sector), not H,V");
   }
   PlanarSector s;
   s.fov_deg = parse_numbers(*fov, 1, "--fov")[0];
