@@ -1,6 +1,7 @@
 #include "core/planner.hpp"
 
 #include <chrono>
+#include <functional>
 
 #include "core/error.hpp"
 #include "core/free_space/free_space.hpp"
@@ -18,32 +19,22 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-// The default start: the guard nearest the bounding box's minimum corner (deterministic, on
-// the model's outside); the box's corner itself when there are no guards.
-Vec3 default_start(const Mesh& mesh, const GuardResult& guards) {
-  Vec3 best = mesh.bbox.min;
-  double best_d = kInf;
-  for (const auto& g : guards.guards) {
-    const double d = (g.position - mesh.bbox.min).squaredNorm();
-    if (d < best_d) best_d = d, best = g.position;
-  }
-  return best;
-}
-
 // Roadmap, shortest-paths graph, tour and the final polyline. Guards the roadmap cannot reach
 // leave the plan (their surface becomes unreachable).
-void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel, const Mesh& mesh,
-                    const PlanOptions& options, Plan& plan) {
+void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
+                    const PlanOptions& options, const std::function<double()>& remaining_s,
+                    Plan& plan) {
   plan.closed = options.closed;
-  plan.start = options.start ? *options.start : default_start(mesh, plan.guards);
-  // No guard (e.g. a workspace with no free space: everything unreachable) means no path; the
-  // default start is then the bounding box's corner, which need not be free, so stop here.
-  if (plan.guards.guards.empty() && !options.start) return;
+  // No reachable start (the whole workspace boundary is blocked) or no guard: no path.
+  if (!space.reachable()->start() || (plan.guards.guards.empty() && !options.start)) return;
   auto t = std::chrono::steady_clock::now();
   std::vector<Vec3> positions;
   for (const auto& g : plan.guards.guards) positions.push_back(g.position);
   RoadmapOptions ro;
   ro.seed = options.guards.seed;
+  // Half of what the time limit leaves; the voxel links after sampling are quick.
+  ro.time_limit_s = std::max(0.0, 0.5 * remaining_s());
+  if (options.on_stage) options.on_stage("roadmap");
   const Roadmap roadmap = build_roadmap(space, positions, plan.start, ro);
   plan.roadmap = roadmap.stats;
   // Shortest paths use the roadmap's guard numbering; keep it until the tour is built.
@@ -58,7 +49,8 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel, cons
     to.closed = options.closed;
     to.start = 0;
     to.seed = options.guards.seed;
-    to.time_limit_s = options.tour_time_limit_s;
+    to.time_limit_s = std::min(options.tour_time_limit_s, std::max(0.05, remaining_s()));
+    if (options.on_stage) options.on_stage("tour");
     const TourResult tour = solve_tour(d, to);
     plan.tour_stats = {tour.mst_preorder_length, tour.improved_length, tour.lower_bound};
     order = tour.order;
@@ -98,9 +90,11 @@ void PlanOptions::validate() const {
   if (std::isnan(margin) || !std::isfinite(margin)) {
     throw ParameterError("--margin", "must be a finite number of metres");
   }
-  if (!std::isfinite(clearance) || clearance < 0.0) {
-    throw ParameterError("--clearance", "must be a finite number >= 0");
+  if (!std::isfinite(clearance)) throw ParameterError("--clearance", "must be a finite number >= 0");
+  if (!std::isfinite(voxel_size) || voxel_size < 0.0) {
+    throw ParameterError("--voxel-size", "must be a finite number of metres >= 0 (0 = automatic)");
   }
+  if (max_voxels < 1) throw ParameterError("--max-voxels", "must be at least 1");
   if (workspace) {
     if (!workspace->min.allFinite() || !workspace->max.allFinite() || workspace->empty() ||
         !(workspace->extent().minCoeff() > 0.0)) {
@@ -126,6 +120,11 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
                      const GuardProgressCallback& progress) {
   options.validate();
   const auto t0 = std::chrono::steady_clock::now();
+  // --time-limit bounds the whole run: each stage gets a share of what is left.
+  const double limit_s = options.guards.time_limit_s;
+  const std::function<double()> remaining_s = [&] {
+    return limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   ThreadLimit limit(options.threads);
   Plan plan;
   plan.sensor = options.sensor;
@@ -144,28 +143,49 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
 
   plan.margin = options.margin >= 0 ? options.margin : default_margin(mesh, options.sensor);
   plan.workspace = options.workspace ? *options.workspace : mesh.bbox.grown(plan.margin);
-  const FreeSpace space(caster, mesh, plan.workspace, options.clearance);
-  // A start the path cannot leave is the user's mistake; say so before the long guard stage.
-  if (options.connect && options.start && !space.is_free(*options.start)) {
-    throw ParameterError("--start", "the start is not in free space (outside the workspace, "
-                                    "inside a solid or closer than --clearance to a surface)");
+  plan.clearance = options.clearance >= 0 ? options.clearance : default_clearance(plan.patches.patch_size);
+  t = std::chrono::steady_clock::now();
+  // A start in blocked space is the user's mistake: ReachableSpace says so (naming --start)
+  // before the long guard stage.
+  ReachableOptions ro;
+  ro.voxel_size = options.voxel_size;
+  ro.fallback_voxel_size = default_clearance(plan.patches.patch_size);
+  ro.max_voxels = options.max_voxels;
+  ro.start = options.start;
+  // Beyond the range from every surface a viewpoint sees nothing and no surface is near: the
+  // voxels only need to cover the model's box grown by the range.
+  if (std::isfinite(options.sensor.max_range)) {
+    ro.region = mesh.bbox.grown(1.05 * options.sensor.max_range + 2.0 * plan.clearance);
   }
+  if (options.on_stage) options.on_stage("free space");
+  const ReachableSpace reachable(mesh, plan.workspace, plan.clearance, ro);
+  plan.free_space = reachable.stats();
+  if (!reachable.warning().empty()) plan.warnings.push_back(reachable.warning());
+  plan.start = reachable.start().value_or(mesh.bbox.min);
+  const FreeSpace space(caster, mesh, plan.workspace, plan.clearance, &reachable);
+  plan.timings.free_space_ms = ms_since(t);
   const VisibilityKernel kernel(caster, plan.patches, options.sensor);
 
   t = std::chrono::steady_clock::now();
+  if (options.on_stage) options.on_stage("guards");
+  // The loop checks its limit between rounds and the final pass, roadmap and tour follow:
+  // leave them a fifth of what is left.
+  const double guard_limit_s = std::isfinite(limit_s) ? std::max(1e-3, 0.8 * remaining_s()) : limit_s;
+  GuardOptions guard_options = options.guards;
+  guard_options.time_limit_s = guard_limit_s;
   if (options.method == GuardMethod::Greedy) {
     GreedyOptions g;
     g.coverage_target = options.guards.coverage_target;
     g.pool_size = options.greedy_pool;
     g.max_guards = options.guards.max_guards;
-    g.time_limit_s = options.guards.time_limit_s;
+    g.time_limit_s = guard_limit_s;
     g.prune = options.guards.prune;
     plan.guards = select_guards_greedy(kernel, space, g);
   } else {
-    plan.guards = select_guards(kernel, space, options.guards, progress);
+    plan.guards = select_guards(kernel, space, guard_options, progress);
   }
   plan.timings.guards_ms = ms_since(t);
-  if (options.connect) connect_guards(space, kernel, mesh, options, plan);
+  if (options.connect) connect_guards(space, kernel, options, remaining_s, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

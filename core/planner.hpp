@@ -3,9 +3,12 @@
 // selects guards (randomized loop or greedy set cover) and reports every stage's time.
 // Expected outcomes (partial coverage, unreachable surface, limits) are statuses in the plan;
 // only invalid parameters throw (ParameterError naming the flag).
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "core/free_space/reachable_space.hpp"
 #include "core/guards/greedy_guards.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/route/roadmap.hpp"
@@ -19,20 +22,33 @@ enum class GuardMethod { Randomized, Greedy };
 
 struct PlanOptions {
   SensorConstraints sensor;
-  GuardOptions guards;          // coverage target, k, seed, limits, sampling, pruning
+  GuardOptions guards;          // coverage target, k, seed, limits, sampling, pruning;
+                                // guards.time_limit_s bounds the whole run (every stage)
   GuardMethod method = GuardMethod::Randomized;
   std::size_t greedy_pool = 20'000;
   double patch_size = 0.0;      // metres; 0 = default_patch_size(), grown to fit the budget
   std::optional<Aabb> workspace;  // default: the bounding box grown by `margin`
   double margin = -1.0;         // metres; < 0 = default_margin()
-  double clearance = 0.0;       // metres kept from every surface by guards (and the path)
+  // Metres kept from every surface by guards, roadmap and path; < 0 = default_clearance()
+  // (a quarter of the patch size); 0 is allowed (paths may then graze surfaces).
+  double clearance = -1.0;
+  // Reachable free space (see core/free_space/reachable_space.hpp): voxel side in metres
+  // (0 = the clearance, or a quarter of the patch size when the clearance is 0) and the
+  // voxel budget beyond which the default grid is coarsened (with a warning in Plan::warnings).
+  double voxel_size = 0.0;
+  std::size_t max_voxels = ReachableOptions{}.max_voxels;
   std::size_t threads = 0;      // 0 = all hardware threads
-  // Path: an open path from `start` (default: the guard nearest the bounding box's minimum
-  // corner) or a closed tour back to it.
+  // Path: an open path from `start` or a closed tour back to it. The start defines the inside:
+  // the reachable space is what can be reached from it (a room, a tank, a duct). Default: the
+  // robot comes from outside; reachable space is flooded from the whole workspace boundary
+  // and the path starts at the free boundary point nearest the bounding box's minimum corner.
   std::optional<Vec3> start;
   bool closed = false;
   bool connect = true;          // false: guards only, no roadmap or tour
   double tour_time_limit_s = 30.0;
+  // Called as each stage starts ("free space", "guards", "roadmap", "tour"), for progress
+  // reports; may be empty.
+  std::function<void(const char* stage)> on_stage;
 
   void validate() const;  // throws ParameterError naming the flag
 };
@@ -41,8 +57,13 @@ struct PlanOptions {
 // range (a viewpoint further than the range from every surface sees nothing).
 double default_margin(const Mesh& mesh, const SensorConstraints& sensor);
 
+// Default clearance: a quarter of the patch size, so guards and paths never graze surfaces
+// while passages a few patches wide stay open.
+inline double default_clearance(double patch_size) { return 0.25 * patch_size; }
+
 struct PlanTimings {
-  double bvh_ms = 0, patches_ms = 0, guards_ms = 0, roadmap_ms = 0, tour_ms = 0, total_ms = 0;
+  double bvh_ms = 0, patches_ms = 0, free_space_ms = 0, guards_ms = 0, roadmap_ms = 0,
+         tour_ms = 0, total_ms = 0;
 };
 
 struct TourStats {
@@ -57,6 +78,8 @@ struct Plan {
   std::optional<CameraModel> camera;  // the guards' camera (nullopt: omnidirectional)
   Aabb workspace;
   double margin = 0.0;
+  double clearance = 0.0;        // the clearance used (metres)
+  ReachableStats free_space;     // the reachable voxels
   GuardResult guards;            // reachable guards only (once connected)
   std::vector<Guard> unreachable_guards;  // guards no collision-free path reaches
   // The path (empty when not connected): tour = guard ids in visiting order; path = the
@@ -70,7 +93,9 @@ struct Plan {
   TourStats tour_stats;
   RoadmapStats roadmap;
   PlanTimings timings;
-  std::vector<std::string> warnings;  // e.g. the default patch size grown to fit the budget
+  // e.g. the default patch size grown to fit the budget, the voxel grid coarsened to fit its
+  // budget
+  std::vector<std::string> warnings;
 };
 
 Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,

@@ -56,7 +56,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"min_range", options.sensor.min_range},
                       {"max_incidence_deg", options.sensor.max_incidence_deg},
                       {"two_sided", options.sensor.two_sided},
-                      {"clearance", options.clearance}};
+                      {"clearance", plan.clearance}};
   if (const auto& cam = plan.camera) {
     json& c = j["constraints"];
     c["fov_h_deg"] = cam->fov_h_deg;
@@ -68,6 +68,15 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   }
   j["workspace"] = {{"min", vec(plan.workspace.min)}, {"max", vec(plan.workspace.max)},
                     {"margin", options.workspace ? json(nullptr) : json(plan.margin)}};
+  const ReachableStats& fs = plan.free_space;
+  j["free_space"] = {{"voxel_size", fs.voxel_size},
+                     {"reachable_volume", fs.reachable_volume},
+                     {"voxels", fs.voxels},
+                     {"dims", json::array({fs.dims[0], fs.dims[1], fs.dims[2]})},
+                     {"reachable_voxels", fs.reachable_voxels},
+                     {"blocked_voxels", fs.blocked_voxels},
+                     {"coarsened", fs.coarsened}};
+  j["warnings"] = plan.warnings;
   j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};
   j["method"] = options.method == GuardMethod::Greedy ? "greedy" : "randomized";
   json guards = json::array();
@@ -142,6 +151,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   j["timings_ms"] = {{"load", source.load_ms},
                      {"bvh", plan.timings.bvh_ms},
                      {"patches", plan.timings.patches_ms},
+                     {"free_space", plan.timings.free_space_ms},
                      {"guards", plan.timings.guards_ms},
                      {"roadmap", plan.timings.roadmap_ms},
                      {"tour", plan.timings.tour_ms},

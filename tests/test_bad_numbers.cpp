@@ -60,8 +60,8 @@ TEST_CASE("bad numbers are refused with exit 2 naming the flag", "[cli][bad-numb
       {"--workspace 1,1,1,0,0,0", "--workspace"}, {"--workspace nan,0,0,1,1,1", "--workspace"},
       {"--workspace 0,0,0,inf,1,1", "--workspace"}, {"--start nan,0,0", "--start"},
       {"--start 0,inf,0", "--start"},
-      // Inside cube_a (the unit cube at the origin): no path can leave it.
-      {"--start 0.5,0.5,0.5", "--start"},
+      // On cube_a's top face (the unit cube at the origin): blocked for any clearance.
+      {"--start 0.5,0.5,1", "--start"},
       // Outside the workspace (bounding box grown by the default margin).
       {"--start 100,0,0", "--start"},
   };

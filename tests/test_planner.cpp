@@ -82,7 +82,7 @@ TEST_CASE("a plan's path is collision-free, keeps clearance and visits every gua
   }
 }
 
-TEST_CASE("a guard sealed in a box is reported unreachable and its surface with it",
+TEST_CASE("a sealed cavity gets no guard and its surface is unreachable, classified up front",
           "[planner]") {
   // A hollow box (outer shell facing out, cavity walls facing in) next to a plain cube.
   RawMesh raw = test::box_raw({0, 0, 0}, {3, 3, 3});
@@ -99,14 +99,15 @@ TEST_CASE("a guard sealed in a box is reported unreachable and its surface with 
   o.guards.coverage_target = 1.0;
   o.start = Vec3(4.0, -0.5, 0.5);
   const Plan plan = plan_inspection(mesh, o);
-  // The cavity walls (area 6 * 4 = 24) are seen only from inside: those guards cannot be
-  // reached, so they leave the plan and the cavity becomes unreachable.
-  REQUIRE_FALSE(plan.unreachable_guards.empty());
-  for (const auto& g : plan.unreachable_guards) {
-    CHECK(g.position.minCoeff() > 0.5);
-    CHECK(g.position.maxCoeff() < 2.5);
+  // The cavity walls (area 6 * 4 = 24) are seen only from inside, which the start cannot
+  // reach: no guard is placed there (none to drop) and the cavity is unreachable surface.
+  CHECK(plan.unreachable_guards.empty());
+  for (const auto& g : plan.guards.guards) {
+    CHECK_FALSE((g.position.minCoeff() > 0.5 && g.position.maxCoeff() < 2.5));
   }
   CHECK(plan.guards.unreachable_area == Approx(24.0).epsilon(0.02));
+  // Classified before the loop: no round is spent on a cavity patch.
+  CHECK(plan.guards.rounds == plan.guards.guards.size() + plan.guards.pruned);
   CHECK(plan.guards.fraction_of_reachable() >= 0.99);
   CHECK(plan.guards.status == CoverageStatus::Partial);
   for (const auto& g : plan.guards.guards) CHECK(g.position.x() > -1.1);
@@ -132,9 +133,11 @@ TEST_CASE("a maze where straight lines are blocked still gets a valid path", "[p
   check_path_is_valid(mesh, plan, o.clearance);
 }
 
-TEST_CASE("a start inside a solid is rejected with the flag's name", "[planner]") {
+TEST_CASE("a start in blocked space is rejected with the flag's name", "[planner]") {
   const Mesh mesh = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
   PlanOptions o;
-  o.start = Vec3(0.5, 0.5, 0.5);
+  o.start = Vec3(0.5, 0.5, 1.0 + 1e-4);  // closer to the top face than the clearance
+  CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("--start"));
+  o.start = Vec3(0.5, 0.5, 50.0);  // outside the workspace
   CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("--start"));
 }

@@ -44,7 +44,8 @@ int run_plan(const PlanCommandFlags& c) {
   job.pictures.views = render::parse_views(f.views);
   render::parse_size(f.size, job.pictures.width, job.pictures.height);
   job.pictures.colour_by = render::parse_colour_by(f.colour_by);
-  job.show_progress = stderr_is_terminal();
+  job.show_progress = !f.quiet && stderr_is_terminal();
+  job.progress_lines = !f.quiet && !stderr_is_terminal();
   // Mission flags too, so a bad --origin is reported before planning, not after.
   std::vector<io::MissionFormat> formats;
   io::MissionOptions mission;

@@ -23,7 +23,15 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
       "--margin", f.margin,
       "Workspace = bounding box grown by M metres (default: min(20% of diagonal, range))");
   ws->excludes(margin);
-  sub.add_option("--clearance", f.clearance, "Distance kept from every surface, metres");
+  sub.add_option("--clearance", f.clearance,
+                 "Distance kept from every surface by guards and path, metres (default: a "
+                 "quarter of the patch size; 0 allowed)");
+  sub.add_option("--voxel-size", f.voxel_size,
+                 "Reachable free-space voxel side, metres (default: the clearance)");
+  sub.add_option("--max-voxels", f.max_voxels,
+                 "Voxel budget of the reachable free space; a default grid above it is coarsened "
+                 "with a warning");
+  sub.add_flag("--quiet", f.quiet, "No progress lines on stderr");
   sub.add_option("--seed", f.seed, "Random seed");
   sub.add_option("--threads", f.threads, "Worker threads (0 = all)");
   sub.add_option("--max-guards", f.max_guards, "Stop after this many guards");
@@ -40,7 +48,8 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
   sub.add_option("--pool", f.pool, "Greedy: approximate grid pool size");
   sub.add_flag("--no-prune", f.no_prune, "Keep redundant guards");
   sub.add_option("--start", f.start,
-                 "Path start X,Y,Z (default: the guard nearest the bounding box's min corner)");
+                 "Path start X,Y,Z; only space reachable from it is inspected (default: from "
+                 "outside, the free workspace-boundary point nearest the model's min corner)");
   sub.add_flag("--closed", f.closed, "Return to the start (closed tour)");
   sub.add_flag("--exterior", f.exterior,
                "Planar files: inspect the shapes' outside, inside an enclosing rectangle "
@@ -105,7 +114,12 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.patch_size = f.sensor.patch_size.value_or(0.0);
   if (f.workspace) o.workspace = parse_box(*f.workspace, "--workspace");
   o.margin = f.margin.value_or(-1.0);
-  o.clearance = f.clearance;
+  o.clearance = f.clearance.value_or(-1.0);
+  if (f.clearance && !(*f.clearance >= 0.0)) {
+    throw ParameterError("--clearance", "must be a finite number >= 0");
+  }
+  o.voxel_size = f.voxel_size;
+  o.max_voxels = f.max_voxels;
   o.threads = f.threads;
   if (f.start) o.start = parse_vec3(*f.start, "--start");
   o.closed = f.closed;

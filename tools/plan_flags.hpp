@@ -23,7 +23,10 @@ struct PlanFlags {
   std::size_t candidates = GuardOptions{}.candidates;
   std::optional<std::string> workspace;
   std::optional<double> margin;
-  double clearance = 0.0;
+  std::optional<double> clearance;
+  double voxel_size = 0.0;
+  std::size_t max_voxels = ReachableOptions{}.max_voxels;
+  bool quiet = false;
   std::uint64_t seed = 1;
   std::size_t threads = 0;
   std::optional<std::size_t> max_guards;

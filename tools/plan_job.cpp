@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -28,7 +29,7 @@ std::string effective_config(const PlanJob& job, const Plan& plan) {
     << "workspace = [" << plan.workspace.min.x() << ", " << plan.workspace.min.y() << ", "
     << plan.workspace.min.z() << ", " << plan.workspace.max.x() << ", " << plan.workspace.max.y()
     << ", " << plan.workspace.max.z() << "]\n"
-    << "clearance = " << o.clearance << "\n"
+    << "clearance = " << plan.clearance << "\n"
     << "seed = " << o.guards.seed << "\n"
     << "scale = " << job.load.scale << "\n"
     << "guards = \"" << (o.method == GuardMethod::Greedy ? "greedy" : "randomized") << "\"\n"
@@ -71,14 +72,42 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
 
   GuardProgressCallback progress;
+  PlanOptions options = job.options;
+  // Plain lines for logs: at most one per kLinePeriod seconds, so short runs print none.
+  constexpr double kLinePeriod = 5.0;
+  struct LineState {
+    std::string stage = "load";
+    GuardProgress last{0, 0.0, 0.0, 0.0};
+    double printed = 0.0;
+  };
+  auto lines = std::make_shared<LineState>();
+  auto print_line = [lines, t0] {
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (now - lines->printed < kLinePeriod) return;
+    lines->printed = now;
+    const GuardProgress& p = lines->last;
+    std::fprintf(stderr, "progress: %s, %zu guards, coverage %.1f%% of reachable, %.1f s\n",
+                 lines->stage.c_str(), p.guards,
+                 p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0, now);
+    std::fflush(stderr);
+  };
   if (job.show_progress) {
     progress = [](const GuardProgress& p) {
       std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
                    p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0,
                    p.elapsed_s);
     };
+  } else if (job.progress_lines) {
+    progress = [lines, print_line](const GuardProgress& p) {
+      lines->last = p;
+      print_line();
+    };
+    options.on_stage = [lines, print_line](const char* stage) {
+      lines->stage = stage;
+      print_line();
+    };
   }
-  const Plan plan = plan_inspection(loaded.mesh, job.options, progress);
+  const Plan plan = plan_inspection(loaded.mesh, options, progress);
   if (job.show_progress) std::fprintf(stderr, "\n");
   for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
 

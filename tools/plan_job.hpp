@@ -21,7 +21,8 @@ struct PlanJob {
   PlanOptions options;
   bool render = true;               // PNG snapshots and report.html (when the renderer exists)
   render::PictureOptions pictures;  // views, size, colouring of the snapshots
-  bool show_progress = false;       // progress line on stderr
+  bool show_progress = false;       // progress line on stderr, redrawn in place (a terminal)
+  bool progress_lines = false;      // plain progress lines every few seconds (logs, CI)
   bool exterior = false;            // planar files: inspect the shapes from outside
   std::optional<PlanarSector> sector;  // planar files: the guards' sector (nullopt: omni)
 };

@@ -57,7 +57,7 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   p.guards.time_limit_s = o.guards.time_limit_s;
   p.guards.seed = o.guards.seed;
   p.guards.prune = o.guards.prune;
-  p.guards.clearance = o.clearance;
+  p.guards.clearance = std::max(0.0, o.clearance);  // < 0 (automatic) is 0 in 2D
   p.guards.sector = job.sector;
   p.piece_length = o.patch_size;
   if (o.start) p.start = Vec2(o.start->x(), o.start->y());
@@ -81,7 +81,7 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
     << "patch_size = " << plan.pieces.piece_length << "\n"
     << "coverage = " << o.guards.coverage_target << "\n"
     << "candidates = " << o.guards.candidates << "\n"
-    << "clearance = " << o.clearance << "\n"
+    << "clearance = " << std::max(0.0, o.clearance) << "\n"
     << "seed = " << o.guards.seed << "\n"
     << "scale = " << job.load.scale << "\n"
     << "start = [" << plan.start.x() << ", " << plan.start.y() << ", 0]\n"

@@ -83,6 +83,7 @@ VoxelGrid flood_fill(const VoxelGrid& blocked, const std::vector<VoxelIndex>& se
   RowScanner scan(blocked, filled);
   const VoxelIndex& n = blocked.dims();
   std::vector<VoxelIndex> stack;
+  stack.reserve(seeds.size() + static_cast<std::size_t>(4 * n[1] + 4 * n[2]));
   for (const auto& s : seeds)
     if (blocked.inside(s)) stack.push_back(s);
   while (!stack.empty()) {

@@ -5,8 +5,8 @@
 namespace sightline {
 
 FreeSpace::FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& workspace,
-                     double clearance)
-    : caster_(caster), workspace_(workspace), clearance_(clearance) {
+                     double clearance, const ReachableSpace* reachable)
+    : caster_(caster), reachable_(reachable), workspace_(workspace), clearance_(clearance) {
   closed_triangle_.resize(mesh.triangle_count());
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     const std::uint32_t o = mesh.object_ids[t];
@@ -17,6 +17,12 @@ FreeSpace::FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& work
   }
   if (workspace.empty() || !workspace.min.allFinite() || !workspace.max.allFinite()) {
     throw ParameterError("--workspace", "the box is empty or not finite");
+  }
+  if (reachable && (reachable->clearance() != clearance ||
+                    reachable->workspace().min != workspace.min ||
+                    reachable->workspace().max != workspace.max)) {
+    throw ParameterError("--clearance", "the reachable space was built for another clearance "
+                                        "or workspace");
   }
 }
 
@@ -36,6 +42,9 @@ bool FreeSpace::inside_solid(const Vec3& p) const {
 
 bool FreeSpace::is_free(const Vec3& p) const {
   if (!p.allFinite() || !in_workspace(p)) return false;
+  // A reachable voxel is clear by construction (its box grown by the clearance meets no
+  // triangle) and connected to the start, which also rules out every enclosed cavity.
+  if (reachable_) return reachable_->contains(p);
   if (clearance_ > 0.0 && caster_.distance_to_surface(p, clearance_) < clearance_) return false;
   return !inside_solid(p);
 }

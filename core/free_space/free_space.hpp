@@ -1,15 +1,18 @@
 #pragma once
 // Free-space validity (OMPL's "state validity checker"): where the robot may be and which
-// straight moves it may make. A point is free when it lies inside the workspace box, outside
-// every closed solid and at least `clearance` from the surface. For open meshes all space off
-// the surface is free.
+// straight moves it may make. With a ReachableSpace (what the planner uses) a point is free
+// when it lies in a reachable voxel: inside the workspace, at least `clearance` from the
+// surface and connected to the start, whatever the mesh's closedness. Without one (the legacy
+// rule, kept for unit tests of the roadmap) it is free when inside the workspace, outside every
+// closed solid and at least `clearance` from the surface.
 #include <cstddef>
 #include <vector>
 
 #include "core/geometry/mesh.hpp"
 
-#include "core/math.hpp"
+#include "core/free_space/reachable_space.hpp"
 #include "core/geometry/ray_caster.hpp"
+#include "core/math.hpp"
 
 namespace sightline {
 
@@ -19,7 +22,10 @@ class FreeSpace {
   // along a few rays being a closed object's triangle seen from behind. The caster (built on
   // the same mesh) must outlive this object. Throws ParameterError("--clearance") for a
   // negative or non-finite clearance and ParameterError("--workspace") for an empty box.
-  FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& workspace, double clearance);
+  // `reachable`, when given, must outlive this object and be built with the same workspace
+  // and clearance (ParameterError("--clearance") otherwise).
+  FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& workspace, double clearance,
+            const ReachableSpace* reachable = nullptr);
 
   bool in_workspace(const Vec3& p) const { return workspace_.contains(p); }
   // Inside a closed solid (always false for open meshes).
@@ -35,11 +41,14 @@ class FreeSpace {
   const Aabb& workspace() const { return workspace_; }
   double clearance() const { return clearance_; }
   const RayCaster& caster() const { return caster_; }
+  // The reachable voxels, or nullptr (legacy rule).
+  const ReachableSpace* reachable() const { return reachable_; }
 
  private:
   bool segment_clear(const Vec3& a, const Vec3& b, double da, double db, int depth) const;
 
   const RayCaster& caster_;
+  const ReachableSpace* reachable_ = nullptr;
   Aabb workspace_;
   double clearance_;
   std::vector<std::uint8_t> closed_triangle_;  // per triangle: belongs to a closed object

@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/free_space/flood_fill.hpp"
 #include "core/free_space/surface_raster.hpp"
+#include "core/geometry/ray_box.hpp"
 
 namespace sightline {
 namespace {
@@ -30,16 +31,30 @@ std::string metres(double v) {
   return buf;
 }
 
-// Every unblocked voxel on the grid's six faces.
-std::vector<VoxelIndex> free_boundary(const VoxelGrid& blocked) {
+// Seeds for a flood from every unblocked voxel on the grid's six faces. The fill takes whole
+// runs along x, so one seed per open run of the rows on the y and z faces and the two end
+// voxels of every other row suffice (far fewer than every face voxel). `nearest` gets the
+// centre of the unblocked face voxel nearest `anchor` (none when every face voxel is blocked).
+std::vector<VoxelIndex> boundary_seeds(const VoxelGrid& blocked, const Vec3& anchor,
+                                       std::optional<Vec3>& nearest) {
   const VoxelIndex& n = blocked.dims();
   std::vector<VoxelIndex> out;
+  out.reserve(static_cast<std::size_t>(2 * n[1] * n[2]));
+  double best = kInf;
   VoxelIndex v;
   for (v[2] = 0; v[2] < n[2]; ++v[2]) {
     for (v[1] = 0; v[1] < n[1]; ++v[1]) {
       const bool face = v[2] == 0 || v[2] == n[2] - 1 || v[1] == 0 || v[1] == n[1] - 1;
+      bool open_before = false;
       for (v[0] = 0; v[0] < n[0]; v[0] += (face || v[0] == n[0] - 1) ? 1 : n[0] - 1) {
-        if (!blocked.test(v)) out.push_back(v);
+        const bool open = !blocked.test(v);
+        if (open) {
+          if (!face || !open_before) out.push_back(v);
+          const Vec3 c = blocked.centre(v);
+          const double d = (c - anchor).squaredNorm();
+          if (d < best) best = d, nearest = c;
+        }
+        open_before = open;
       }
     }
   }
@@ -120,13 +135,7 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
     seeds.push_back(s);
     start_ = *options.start;
   } else {
-    seeds = free_boundary(blocked_);
-    double best = kInf;
-    for (const auto& v : seeds) {
-      const Vec3 c = blocked_.centre(v);
-      const double d = (c - mesh.bbox.min).squaredNorm();
-      if (d < best) best = d, start_ = c;
-    }
+    seeds = boundary_seeds(blocked_, mesh.bbox.min, start_);
   }
   reachable_ = flood_fill(blocked_, seeds);
   // Outside the grid: reachable when the flood touches a grid face inside the workspace.
@@ -165,25 +174,9 @@ void ReachableSpace::reachable_intervals(const Vec3& origin, const Vec3& directi
                                          double t_near, double t_far,
                                          std::vector<RayInterval>& out, bool first_only) const {
   out.clear();
-  // The ray's parameter range inside a box (slabs); false when it misses.
-  auto clip = [&](const Aabb& box, double& ta, double& tb) {
-    ta = t_near, tb = t_far;
-    for (int i = 0; i < 3; ++i) {
-      if (direction[i] == 0.0) {
-        if (origin[i] < box.min[i] || origin[i] > box.max[i]) return false;
-        continue;
-      }
-      double a = (box.min[i] - origin[i]) / direction[i];
-      double b = (box.max[i] - origin[i]) / direction[i];
-      if (a > b) std::swap(a, b);
-      ta = std::max(ta, a);
-      tb = std::min(tb, b);
-    }
-    return ta <= tb;
-  };
-  double wa, wb, ta, tb;
-  if (!clip(workspace_, wa, wb)) return;
-  const bool in_grid = clip(reachable_.box(), ta, tb);
+  double wa = t_near, wb = t_far, ta = t_near, tb = t_far;
+  if (!clip_ray_to_box(workspace_, origin, direction, wa, wb)) return;
+  const bool in_grid = clip_ray_to_box(reachable_.box(), origin, direction, ta, tb);
   // Workspace outside the grid: reachable as a whole or not at all.
   if (outside_reachable_ && (!in_grid || wa < ta)) out.emplace_back(wa, in_grid ? ta : wb);
   if (!in_grid || (first_only && !out.empty())) return;

@@ -82,6 +82,11 @@ class ReachableSpace {
   const ReachableStats& stats() const { return stats_; }
   double clearance() const { return clearance_; }
   const Aabb& workspace() const { return workspace_; }
+  // Every unblocked voxel is reachable: no enclosed cavity, no sealed room (then a patch is
+  // unreachable only through occlusion, range or incidence, never through connectivity).
+  bool all_free_reachable() const {
+    return stats_.reachable_voxels + stats_.blocked_voxels == stats_.voxels;
+  }
   // Non-empty when the grid was coarsened (what and why, for the user).
   const std::string& warning() const { return warning_; }
 

@@ -63,6 +63,10 @@ struct CoveringOptions {
   double time_limit_s = std::numeric_limits<double>::infinity();
   std::uint64_t seed = 1;
   bool prune = true;  // drop guards whose elements are all seen by other guards
+  // Elements known to be unreachable before the loop starts (empty = none; e.g. no reachable
+  // viewpoint in their sensor cone): never picked as round targets, counted as unreachable
+  // until some guard sees them.
+  std::vector<std::uint8_t> known_unreachable;
 
   // Throws ParameterError naming the flag (--coverage, --candidates, --max-guards, ...).
   void validate() const;
@@ -119,6 +123,12 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
   std::vector<std::uint8_t> valid(max_draws);
   std::vector<Candidate> chosen;
   std::vector<std::uint32_t> seen;
+  for (std::size_t i = 0; i < std::min(n, options.known_unreachable.size()); ++i) {
+    if (!options.known_unreachable[i]) continue;
+    out.unreachable[i] = 1;
+    unreachable += ws.measure(static_cast<std::uint32_t>(i));
+    open.remove(static_cast<std::uint32_t>(i));
+  }
 
   for (std::uint64_t round = 0;; ++round) {
     if (covered >= options.coverage_target * (total - unreachable) * (1.0 - 1e-12) || open.empty())

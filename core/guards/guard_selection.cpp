@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/guards/unreachable_patches.hpp"
+
 namespace sightline {
 
 // Coverage, seen and new areas from the guards' visible sets; unreachable patches that some
@@ -67,7 +69,11 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
                           const GuardOptions& options, const GuardProgressCallback& progress) {
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   const SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
-  auto loop = run_covering_loop(ws, options, progress);
+  GuardOptions o = options;
+  if (o.classify_unreachable && space.reachable() && o.known_unreachable.empty()) {
+    o.known_unreachable = classify_unreachable_patches(kernel, space, o.seed);
+  }
+  auto loop = run_covering_loop(ws, o, progress);
   GuardResult result;
   result.total_area = kernel.patches().total_area;
   result.unreachable = std::move(loop.unreachable);

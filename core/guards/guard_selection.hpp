@@ -27,6 +27,9 @@ struct GuardOptions : CoveringOptions {
   CandidateScoring scoring = CandidateScoring::Estimate;
   // A camera: guards are poses and see only inside their frustum. nullopt: omnidirectional.
   std::optional<CameraModel> camera;
+  // With reachable free space: classify the patches no reachable viewpoint sees before the
+  // loop (core/guards/unreachable_patches.hpp) instead of one per round after failed draws.
+  bool classify_unreachable = true;
 };
 
 struct Guard {

@@ -3,18 +3,40 @@
 #include <algorithm>
 
 #include "core/camera/orientation_choice.hpp"
+#include "core/geometry/ray_box.hpp"
 #include "core/guards/score_estimate.hpp"
 #include "core/guards/view_region.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
+ViewRegion candidate_view_region(const VisibilityKernel& kernel, const FreeSpace& space,
+                                 std::uint32_t patch_id) {
+  const Patch& patch = kernel.patches().patches[patch_id];
+  const Aabb& box = space.workspace();
+  // No point of the box is farther from the patch than its farthest corner.
+  const double far = ((patch.centre - box.centre()).cwiseAbs() + 0.5 * box.extent()).norm();
+  return view_region(patch, kernel.constraints(), std::max(far, 1e-9));
+}
+
+bool view_ray_span(const VisibilityKernel& kernel, const FreeSpace& space, std::uint32_t patch_id,
+                   const Vec3& d, Vec3& origin, double& lo, double& hi) {
+  const Patch& patch = kernel.patches().patches[patch_id];
+  const ViewRegion region = candidate_view_region(kernel, space, patch_id);
+  const double eps = kernel.caster().surface_epsilon();
+  origin = patch.centre + (d.dot(patch.normal) >= 0 ? eps : -eps) * patch.normal;
+  lo = std::max(region.r_min, space.clearance() + eps);
+  hi = region.r_max;
+  // The patch may lie outside the workspace (a flight band above it): clip at entry and exit.
+  if (!clip_ray_to_box(space.workspace(), origin, d, lo, hi) || !(hi > lo)) return false;
+  // The first surface met occludes everything beyond it, inside the box or not.
+  const Hit hit = kernel.caster().first_hit({origin, d, 0.0, hi});
+  if (hit.hit()) hi = std::min(hi, hit.distance - space.clearance() - eps);
+  return hi > lo;
+}
 
 bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
                     std::uint32_t patch_id, CandidateSampling sampling, Rng& rng, Vec3& out) {
-  const Patch& patch = kernel.patches().patches[patch_id];
-  const Aabb& box = space.workspace();
-  const double range_cap = box.diagonal();
-  const ViewRegion region = view_region(patch, kernel.constraints(), range_cap);
+  const ViewRegion region = candidate_view_region(kernel, space, patch_id);
   if (sampling == CandidateSampling::Rejection) {
     const Vec3 c = sample_view_point(region, rng);
     if (!space.is_free(c) || !kernel.sees(c, patch_id)) return false;
@@ -22,15 +44,12 @@ bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
     return true;
   }
   const Vec3 d = sample_view_direction(region, rng);
-  const double eps = kernel.caster().surface_epsilon();
-  const Vec3 origin = patch.centre + (d.dot(patch.normal) >= 0 ? eps : -eps) * patch.normal;
-  if (!box.contains(origin)) return false;
-  double t_end = std::min(region.r_max, exit_distance(box, origin, d));
-  const Hit hit = kernel.caster().first_hit({origin, d, 0.0, t_end});
-  if (hit.hit()) t_end = std::min(t_end, hit.distance - space.clearance() - eps);
-  const double t_start = std::max(region.r_min, space.clearance() + eps);
-  if (!(t_end > t_start)) return false;
-  const Vec3 c = origin + sample_volume_radius(t_start, t_end, rng) * d;
+  Vec3 origin;
+  double lo, hi;
+  if (!view_ray_span(kernel, space, patch_id, d, origin, lo, hi)) return false;
+  // Volume-uniform on the span; rejecting points outside reachable space keeps it uniform on
+  // the reachable part, at O(1) per draw (no voxel walk).
+  const Vec3 c = origin + sample_volume_radius(lo, hi, rng) * d;
   if (!space.is_free(c) || !kernel.within_constraints(patch_id, c)) return false;
   out = c;
   return true;

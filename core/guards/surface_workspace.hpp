@@ -11,20 +11,37 @@
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/covering_loop.hpp"
+#include "core/guards/view_region.hpp"
 #include "core/random.hpp"
 
 namespace sightline {
 
 // How candidates are drawn around a patch p.
 enum class CandidateSampling {
-  // Rays from p inside its cone; a candidate is placed on the free part of its ray (up to the
-  // first hit, the range, or the workspace wall), so it sees p by construction. Surface seen
-  // only through narrow gaps stays coverable.
+  // Rays from p inside its cone; a candidate is placed on the part of its ray that is usable
+  // (view_ray_span: inside the workspace box, before the first hit and within range) and kept
+  // when it is free (reachable), so it sees p by construction. Surface seen only through narrow gaps stays
+  // coverable, and a patch outside the workspace box (a flight band above a structure) too.
   RayShooting,
   // The paper's plain sampling of the sphere-cone region, rejecting points without line of
   // sight to p.
   Rejection,
 };
+
+// The part [lo, hi] of the view ray from patch `patch_id` along unit direction d (inside the
+// patch's cone) where a viewpoint may sit, before voxels: at least min_range and the
+// clearance from the patch, within the range (capped at the farthest workspace corner),
+// inside the workspace box (the ray is clipped where it enters and where it leaves it, so the
+// patch itself may lie outside) and before the first surface it meets (less the clearance).
+// Sets `origin` (just off the patch on d's side; lo and hi are distances along d from it).
+// False when nothing is left.
+bool view_ray_span(const VisibilityKernel& kernel, const FreeSpace& space, std::uint32_t patch_id,
+                   const Vec3& d, Vec3& origin, double& lo, double& hi);
+
+// The view region of a patch for candidate draws: the sensor's, with an unlimited range capped
+// at the farthest workspace corner.
+ViewRegion candidate_view_region(const VisibilityKernel& kernel, const FreeSpace& space,
+                                 std::uint32_t patch_id);
 
 // Draws one candidate for patch `patch_id`; false when the draw fails. Exposed for tests and
 // for the sampling benchmark.

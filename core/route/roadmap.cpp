@@ -6,6 +6,7 @@
 #include <memory>
 #include <nanoflann.hpp>
 #include <numeric>
+#include <unordered_map>
 #include <utility>
 
 #include "core/error.hpp"
@@ -175,6 +176,106 @@ struct Builder {
     }
   }
 
+  // Joins the guards sampling left unconnected through reachable voxels (see the header).
+  void connect_through_voxels() {
+    const ReachableSpace* rs = space.reachable();
+    if (!rs || !map.start_free) return;
+    const std::vector<std::uint32_t> targets = unconnected_guards();
+    if (targets.empty()) return;
+    sets.grow(map.nodes.size());
+    const VoxelGrid& grid = rs->reachable();
+    const VoxelIndex& d = grid.dims();
+    auto flat = [&](const VoxelIndex& v) {
+      return static_cast<std::size_t>((v[2] * d[1] + v[1]) * d[0] + v[0]);
+    };
+    auto unflat = [&](std::size_t i) {
+      const auto x = static_cast<std::int64_t>(i);
+      return VoxelIndex{x % d[0], (x / d[0]) % d[1], x / (d[0] * d[1])};
+    };
+    static constexpr int kStep[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+                                        {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+    constexpr std::uint8_t kSource = 7;
+    // from[v]: 0 unvisited, 1..6 reached from the neighbour in direction from - 1 (inverse
+    // step), kSource a voxel of a connected node.
+    std::vector<std::uint8_t> from(grid.voxel_count(), 0);
+    std::unordered_map<std::size_t, std::uint32_t> source_node;  // source voxel -> its node
+    std::vector<std::size_t> queue;
+    for (std::uint32_t v = 0; v < map.nodes.size(); ++v) {
+      VoxelIndex c;
+      if (!valid[v] || sets.find(v) != 0 || !grid.locate(map.nodes[v], c) || !grid.test(c)) continue;
+      const std::size_t i = flat(c);
+      if (from[i]) continue;
+      from[i] = kSource;
+      queue.push_back(i);
+      source_node.emplace(i, v);
+    }
+    std::size_t left = 0;
+    std::vector<std::size_t> target_voxel(targets.size(), SIZE_MAX);
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      VoxelIndex c;
+      if (grid.locate(map.nodes[targets[k]], c) && grid.test(c)) target_voxel[k] = flat(c), ++left;
+    }
+    // Breadth-first until every target voxel is reached (or the component is exhausted).
+    auto reached = [&] {
+      std::size_t n = 0;
+      for (auto t : target_voxel) n += t != SIZE_MAX && from[t] != 0;
+      return n;
+    };
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      if ((head & 0xffff) == 0 && reached() == left) break;
+      const VoxelIndex u = unflat(queue[head]);
+      for (int s = 0; s < 6; ++s) {
+        const VoxelIndex w{u[0] + kStep[s][0], u[1] + kStep[s][1], u[2] + kStep[s][2]};
+        if (!grid.inside(w) || !grid.test(w)) continue;
+        const std::size_t i = flat(w);
+        if (from[i]) continue;
+        from[i] = static_cast<std::uint8_t>(s + 1);
+        queue.push_back(i);
+      }
+    }
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      if (target_voxel[k] == SIZE_MAX || !from[target_voxel[k]]) continue;
+      // The chain of voxel centres from the guard to a source voxel, then that voxel's node.
+      std::vector<Vec3> pts{map.nodes[targets[k]]};
+      std::size_t i = target_voxel[k];
+      while (from[i] != kSource) {
+        pts.push_back(grid.centre(unflat(i)));
+        const VoxelIndex u = unflat(i);
+        const int s = from[i] - 1;
+        i = flat({u[0] - kStep[s][0], u[1] - kStep[s][1], u[2] - kStep[s][2]});
+      }
+      pts.push_back(grid.centre(unflat(i)));
+      const std::uint32_t end_node = source_node.at(i);
+      pts.push_back(map.nodes[end_node]);
+      // Shorten: from each kept point jump as far ahead (up to 64 points) as a free segment
+      // allows; a single step is always free (same or adjacent voxels).
+      std::uint32_t prev = targets[k];
+      for (std::size_t a = 0; a + 1 < pts.size();) {
+        std::size_t b = a + 1;
+        for (std::size_t step = 64; step >= 2; step /= 2) {
+          const std::size_t c = std::min(pts.size() - 1, a + step);
+          if (c > b && space.segment_free(pts[a], pts[c])) {
+            b = c;
+            break;
+          }
+        }
+        ++map.stats.edge_checks;
+        std::uint32_t node = end_node;
+        if (b + 1 < pts.size()) {
+          node = static_cast<std::uint32_t>(map.nodes.size());
+          map.nodes.push_back(pts[b]);
+          valid.push_back(1);
+          sets.grow(map.nodes.size());
+        }
+        map.edges.push_back({std::min(prev, node), std::max(prev, node), (pts[b] - pts[a]).norm()});
+        sets.unite(prev, node);
+        prev = node;
+        a = b;
+      }
+      ++map.stats.voxel_links;
+    }
+  }
+
   void finish() {
     const std::size_t n = map.nodes.size();
     sets.grow(n);
@@ -275,8 +376,13 @@ Roadmap build_roadmap(const FreeSpace& space, std::span<const Vec3> guards, cons
       const std::size_t now = b.unconnected_guards().size();
       stalled = now < left ? 0 : stalled + 1;
       left = now;
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
+          options.time_limit_s) {
+        break;
+      }
     }
     map.stats.rounds = round - 1;
+    if (options.voxel_links) b.connect_through_voxels();
   }
   b.finish();
   map.stats.build_ms =

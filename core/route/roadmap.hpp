@@ -7,8 +7,14 @@
 //   while some guard is outside the start's component, the node budget allows and the last
 //   max_stalled_rounds rounds connected some guard:
 //     add a batch of samples and connect the new nodes the same way
-// Guards still outside the start's component when the budget runs out are reported as
-// unreachable in the result; that is an expected outcome, not an error.
+// With reachable free space (FreeSpace::reachable()), guards still outside the start's
+// component when sampling stops are joined through the voxel graph: a breadth-first search
+// over reachable voxels from the voxels of the start's component, whose path (voxel centres,
+// shortened where FreeSpace::segment_free allows) becomes nodes and edges. Face-adjacent
+// reachable voxels form a box that is clear as a whole, so those edges are free by
+// construction and every guard in reachable space gets connected. Guards still outside
+// (no reachable space, or not in it) are reported as unreachable in the result; that is an
+// expected outcome, not an error.
 //
 // Sampling. Half of each batch (options.near_fraction) is drawn near guards that are not yet
 // connected, the rest uniformly in the workspace. Guards sit near the surface, which is where
@@ -47,6 +53,8 @@ struct RoadmapOptions {
   // a guard in a pocket with no way out (or only a passage below the sampling resolution)
   // would otherwise spend the whole node budget, and every extra node slows the shortest paths.
   std::size_t max_stalled_rounds = 12;
+  double time_limit_s = kInf;  // no further growth round starts after this (seconds)
+  bool voxel_links = true;     // join leftover guards through reachable voxels (see above)
 
   // Throws ParameterError("roadmap.<field>") for a value out of range.
   void validate() const;
@@ -65,6 +73,7 @@ struct RoadmapStats {
   std::size_t edge_checks = 0;   // FreeSpace::segment_free calls (each casts rays and queries
                                  // the distance field)
   std::size_t point_checks = 0;  // FreeSpace::is_free calls while sampling
+  std::size_t voxel_links = 0;   // guards joined through the voxel graph
   double build_ms = 0.0;
 };
 

@@ -1,0 +1,45 @@
+// Independent check of a plan's guards: for each guard of plan.json, the mesh's generalized
+// winding number (signed solid angle / 4 pi; > 0.5 = inside a solid) at its position.
+// Prints one line: "guards G inside I unreachable U lost_area A" (lost_area: area seen only by
+// unreachable guards, i.e. seen_area summed over them).
+// Usage: guard_winding MESH PLAN.json [--scale S]
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "io/mesh_loader.hpp"
+
+using namespace sightline;
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: guard_winding MESH PLAN.json\n");
+    return 2;
+  }
+  std::ifstream in(argv[2]);
+  const auto plan = nlohmann::json::parse(in);
+  io::LoadOptions lo;
+  lo.scale = plan["input"]["scale"].get<double>();
+  const Mesh mesh = io::load_mesh(argv[1], lo).mesh;
+  std::size_t inside = 0, guards = 0;
+  for (const auto& g : plan["guards"]) {
+    const Vec3 p(g["position"][0].get<double>(), g["position"][1].get<double>(),
+                 g["position"][2].get<double>());
+    double sum = 0.0;
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+      const Vec3 a = mesh.corner(t, 0) - p, b = mesh.corner(t, 1) - p, c = mesh.corner(t, 2) - p;
+      const double la = a.norm(), lb = b.norm(), lc = c.norm();
+      sum += 2.0 * std::atan2(a.dot(b.cross(c)),
+                              la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
+    }
+    inside += std::abs(sum / (4.0 * kPi)) > 0.5;
+    ++guards;
+  }
+  double lost = 0.0;
+  for (const auto& u : plan["unreachable_guards"]) lost += u["seen_area"].get<double>();
+  std::printf("guards %zu inside %zu unreachable %zu lost_area %.6g\n", guards, inside,
+              plan["unreachable_guards"].size(), lost);
+  return 0;
+}

@@ -1,0 +1,213 @@
+// Plans in reachable free space, with answers known by construction: sealed and open rooms,
+// interpenetrating and open shells (checked with an independent winding number), a flight band
+// above a panel field, and a guard only the voxel graph can connect.
+#include <catch2/catch.hpp>
+
+#include "core/geometry/ray_caster.hpp"
+#include "core/planner.hpp"
+#include "core/route/roadmap.hpp"
+#include "tests/scenes.hpp"
+#include "tests/winding_number.hpp"
+
+using namespace sightline;
+
+namespace {
+
+// Every plan: no path segment crosses a triangle or leaves the workspace, the clearance holds
+// at samples every clearance / 4 along it, every guard is on the path (reached), and no guard
+// sits inside a solid (winding number <= 0.5).
+void check_plan(const Mesh& mesh, const Plan& plan) {
+  const RayCaster rc(mesh);
+  for (std::size_t i = 0; i + 1 < plan.path.size(); ++i) {
+    const Vec3 a = plan.path[i], b = plan.path[i + 1];
+    REQUIRE_FALSE(rc.occluded(a, b));
+    REQUIRE(plan.workspace.contains(a));
+    if (plan.clearance > 0) {
+      const int steps = std::max(1, static_cast<int>((b - a).norm() / (plan.clearance / 4)));
+      for (int s = 0; s <= steps; ++s) {
+        const Vec3 p = a + (b - a) * (static_cast<double>(s) / steps);
+        REQUIRE(rc.distance_to_surface(p) >= plan.clearance * (1 - 1e-6));
+      }
+    }
+  }
+  std::vector<std::uint8_t> on_path(plan.guards.guards.size(), 0);
+  for (auto g : plan.path_guard)
+    if (g >= 0) on_path[static_cast<std::size_t>(g)] = 1;
+  for (std::size_t g = 0; g < plan.guards.guards.size(); ++g) {
+    INFO("guard " << g << " at " << plan.guards.guards[g].position.transpose());
+    CHECK(on_path[g]);
+    CHECK(test::winding_number(mesh, plan.guards.guards[g].position) <= 0.5);
+  }
+  CHECK(plan.unreachable_guards.empty());
+}
+
+double area_of(const Mesh& mesh, std::uint32_t object) {
+  double a = 0;
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+    if (mesh.object_ids[t] == object) a += mesh.areas[t];
+  return a;
+}
+
+// Area of the patches of one object that the plan covers.
+double covered_area_of(const Mesh& mesh, const Plan& plan, std::uint32_t object) {
+  double a = 0;
+  for (std::size_t i = 0; i < plan.patches.count(); ++i) {
+    const auto& p = plan.patches.patches[i];
+    if (mesh.object_ids[p.triangle] == object && plan.guards.covered[i]) a += p.area;
+  }
+  return a;
+}
+
+// A 1 m room whose walls face inwards, with a square hole of side w in its +x wall and a cube
+// floating inside (object 1), and a cube outside (object 2).
+Mesh room_scene(double w) {
+  RawMesh room = test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), w);
+  for (auto& t : room.triangles) std::swap(t[1], t[2]);
+  test::append(room, test::box_raw({0.4, 0.4, 0.3}, {0.6, 0.6, 0.5}));
+  test::append(room, test::box_raw({1.3, 0.3, 0}, {1.6, 0.6, 0.3}));
+  return build_mesh(room);
+}
+
+}  // namespace
+
+TEST_CASE("winding number helper: 1 inside a closed box, 0 outside, 2 in an overlap",
+          "[reachable]") {
+  RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Ones());
+  const Mesh one = build_mesh(raw);
+  CHECK(test::winding_number(one, Vec3::Constant(0.5)) == Approx(1.0));
+  CHECK(std::abs(test::winding_number(one, Vec3::Constant(1.5))) < 1e-9);
+  test::append(raw, test::box_raw(Vec3::Constant(0.5), Vec3::Constant(1.5)));
+  CHECK(test::winding_number(build_mesh(raw), Vec3::Constant(0.75)) == Approx(2.0));
+}
+
+TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its inside unreachable",
+          "[reachable][planner]") {
+  const Mesh mesh = room_scene(0.001);
+  PlanOptions o;
+  o.sensor.max_range = 1.0;
+  o.patch_size = 0.1;
+  o.clearance = 0.005;
+  o.workspace = Aabb{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
+  o.max_voxels = 32'000'000;  // 5 mm voxels: 400 x 280 x 280
+  const Plan plan = plan_inspection(mesh, o);
+  CHECK_FALSE(plan.free_space.coarsened);
+  CHECK(plan.free_space.voxel_size == Approx(0.005));
+  for (const auto& g : plan.guards.guards) {
+    CHECK_FALSE(((g.position.array() > 0.0).all() && (g.position.array() < 1.0).all()));
+  }
+  // The room's walls (facing in) and the inner cube are unreachable, but for the odd patch a
+  // guard outside sees through the 1 mm hole (a sight line may pass where a robot cannot; each
+  // patch is at most 0.1 x 0.1); the outside cube is seen.
+  const double inner = area_of(mesh, 0) + area_of(mesh, 1);
+  CHECK(plan.guards.unreachable_area >= inner - 0.05);
+  CHECK(covered_area_of(mesh, plan, 2) >= 0.95 * area_of(mesh, 2));
+  check_plan(mesh, plan);
+}
+
+TEST_CASE("a doorway wider than twice the clearance and a start inside: the inside is inspected",
+          "[reachable][planner]") {
+  const Mesh mesh = room_scene(0.2);
+  PlanOptions o;
+  o.sensor.max_range = 1.0;
+  o.patch_size = 0.1;
+  o.clearance = 0.02;
+  o.workspace = Aabb{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
+  o.start = Vec3(0.2, 0.5, 0.5);
+  o.guards.coverage_target = 0.99;
+  const Plan plan = plan_inspection(mesh, o);
+  CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * area_of(mesh, 0));  // the room's walls
+  CHECK(covered_area_of(mesh, plan, 1) >= 0.9 * area_of(mesh, 1));  // the inner cube
+  CHECK(plan.start == *o.start);
+  check_plan(mesh, plan);
+}
+
+TEST_CASE("interpenetrating closed shells and an open box: no guard inside a solid",
+          "[reachable][planner]") {
+  PlanOptions o;
+  o.sensor.max_range = 1.5;
+  o.patch_size = 0.1;
+  SECTION("two interpenetrating boxes (the faces of each inside the other are unreachable)") {
+    RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Ones());
+    test::append(raw, test::box_raw({0.5, 0.3, 0.3}, {1.5, 0.7, 0.7}));
+    const Mesh mesh = build_mesh(raw);
+    const Plan plan = plan_inspection(mesh, o);
+    REQUIRE(plan.guards.guards.size() > 3);
+    // Inside faces: box 2's faces at x in (0.5, 1) and box 1's +x face inside box 2.
+    CHECK(plan.guards.unreachable_area > 0.4 * 0.4 * 2 + 4 * 0.5 * 0.4 - 0.05);
+    CHECK(plan.guards.fraction_of_reachable() >= 0.99);
+    check_plan(mesh, plan);
+  }
+  SECTION("a box with its top face missing") {
+    RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Ones());
+    raw.triangles.erase(raw.triangles.begin() + 2, raw.triangles.begin() + 4);  // +z face
+    raw.object_ids.resize(raw.triangles.size());
+    const Mesh mesh = build_mesh(raw);
+    REQUIRE_FALSE(mesh.closed);
+    const Plan plan = plan_inspection(mesh, o);
+    REQUIRE(plan.guards.guards.size() > 3);
+    check_plan(mesh, plan);
+  }
+}
+
+TEST_CASE("a flight band 3-6 m above a tilted panel field covers it", "[reachable][planner]") {
+  // 4 x 3 panels of 2 m x 1 m, tilted 25 degrees about x, their top sides facing up and south.
+  RawMesh raw;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const double x0 = 3.0 * i, y0 = 2.5 * j;
+      const double c = std::cos(deg_to_rad(25)), s = std::sin(deg_to_rad(25));
+      const auto base = static_cast<std::uint32_t>(raw.vertices.size());
+      raw.vertices.push_back({x0, y0, 0.5});
+      raw.vertices.push_back({x0 + 2, y0, 0.5});
+      raw.vertices.push_back({x0 + 2, y0 + c, 0.5 + s});
+      raw.vertices.push_back({x0, y0 + c, 0.5 + s});
+      raw.triangles.push_back({base, base + 1, base + 2});
+      raw.triangles.push_back({base, base + 2, base + 3});
+    }
+  }
+  const Mesh mesh = build_mesh(raw);
+  PlanOptions o;
+  o.sensor.max_range = 8.0;
+  o.sensor.max_incidence_deg = 60;
+  o.patch_size = 0.25;
+  o.workspace = Aabb{Vec3(-2, -2, 3), Vec3(13, 9, 6)};  // the field lies below the box
+  const Plan plan = plan_inspection(mesh, o);
+  CHECK(plan.guards.fraction() >= 0.95);
+  for (const auto& g : plan.guards.guards) {
+    CHECK(g.position.z() >= 3.0);
+    CHECK(g.position.z() <= 6.0);
+  }
+  check_plan(mesh, plan);
+}
+
+TEST_CASE("a guard the sampled roadmap misses is joined through the voxel graph",
+          "[reachable][roadmap]") {
+  // A closed room with a 0.2 m doorway; the guard inside, the start outside. Without samples
+  // (node budget 2) the direct edge is blocked by the wall, so only the voxel graph connects.
+  const Mesh mesh = room_scene(0.2);
+  const RayCaster rc(mesh);
+  const Aabb ws{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
+  ReachableOptions ro;
+  const ReachableSpace reach(mesh, ws, 0.02, ro);
+  const FreeSpace space(rc, mesh, ws, 0.02, &reach);
+  const Vec3 guard(0.2, 0.8, 0.7), start(1.7, 1.1, 1.1);
+  REQUIRE(space.is_free(guard));
+  REQUIRE(space.is_free(start));
+  RoadmapOptions o;
+  o.max_nodes = 2;
+  o.voxel_links = false;
+  const std::vector<Vec3> guards{guard};
+  CHECK(build_roadmap(space, guards, start, o).unreachable_guards.size() == 1);
+  o.voxel_links = true;
+  const Roadmap map = build_roadmap(space, guards, start, o);
+  CHECK(map.unreachable_guards.empty());
+  CHECK(map.stats.voxel_links == 1);
+  for (const auto& e : map.edges) {
+    const Vec3 a = map.nodes[e.a], b = map.nodes[e.b];
+    REQUIRE_FALSE(rc.occluded(a, b));
+    const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.005));
+    for (int s = 0; s <= steps; ++s) {
+      REQUIRE(rc.distance_to_surface(a + (b - a) * (static_cast<double>(s) / steps)) >= 0.02);
+    }
+  }
+}
