@@ -1,6 +1,7 @@
 #include "core/guards/guard_selection.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 #include "core/guards/unreachable_patches.hpp"
 
@@ -71,7 +72,12 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   const SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
   GuardOptions o = options;
   if (o.classify_unreachable && space.reachable() && o.known_unreachable.empty()) {
-    o.known_unreachable = classify_unreachable_patches(kernel, space, o.seed);
+    // The pass counts against the time limit: at most half of it, the loop gets the rest.
+    const auto t0 = std::chrono::steady_clock::now();
+    o.known_unreachable =
+        classify_unreachable_patches(kernel, space, o.seed, 64, 0.5 * o.time_limit_s);
+    o.time_limit_s -= std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    o.time_limit_s = std::max(o.time_limit_s, 1e-3);
   }
   auto loop = run_covering_loop(ws, o, progress);
   GuardResult result;

@@ -8,6 +8,8 @@
 // their spacing may be classified unreachable; the loop clears the mark if some guard sees it
 // after all, so the classification only decides which patches are picked as round targets.
 #include <cstdint>
+#include <limits>
+#include <limits>
 #include <vector>
 
 #include "core/free_space/free_space.hpp"
@@ -18,10 +20,10 @@ namespace sightline {
 // Per patch: 1 when no ray finds usable space; empty (none known) when every free voxel is
 // reachable and every patch lies in the workspace. Parallel; deterministic for a seed (ray j of
 // patch i comes from Rng::for_item(seed, purpose, i)). Without a ReachableSpace every patch
-// with any usable ray counts as reachable.
-std::vector<std::uint8_t> classify_unreachable_patches(const VisibilityKernel& kernel,
-                                                       const FreeSpace& space,
-                                                       std::uint64_t seed,
-                                                       std::size_t rays = 64);
+// with any usable ray counts as reachable. Patches not reached within `time_limit_s` seconds
+// stay 0 (the loop handles them as before), so the pass cannot eat a run's time limit.
+std::vector<std::uint8_t> classify_unreachable_patches(
+    const VisibilityKernel& kernel, const FreeSpace& space, std::uint64_t seed,
+    std::size_t rays = 64, double time_limit_s = std::numeric_limits<double>::infinity());
 
 }  // namespace sightline
