@@ -14,8 +14,13 @@ if [[ "${SIGHTLINE_SKIP_ASAN:-0}" == 1 ]]; then
   exit 0
 fi
 ASAN_BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
+# -O1 -g1 (line tables only), as the sanitizer docs advise: reports keep file:line stacks, and
+# the build takes about half the compiler time of -O2 -g (measured per file: cmd_info.cpp 48.9 ->
+# 28.2 s, test_batch.cpp 62.6 -> 29.4 s, planner.cpp 11.5 -> 6.4 s of user time), which keeps CI
+# inside its 30 minutes.
 SIGHTLINE_SKIP_APT=1 BUILD_DIR="$ASAN_BUILD_DIR" scripts/setup.sh \
-  -DSIGHTLINE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSIGHTLINE_BUILD_BENCHMARKS=OFF
+  -DSIGHTLINE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSIGHTLINE_BUILD_BENCHMARKS=OFF \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 # Any report fails the test that triggered it (child CLI processes inherit these).
 # Suppressions cover third-party code only; see the file for why each entry is there.
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
