@@ -14,12 +14,21 @@ option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(SIGHTLINE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SIGHTLINE_BUILD_BENCHMARKS "Build the benchmark programs and generators" ON)
 option(SIGHTLINE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan+UBSan)" OFF)
+option(SIGHTLINE_TSAN "Build with ThreadSanitizer (docs/hardening.md; not with the options above)" OFF)
 
 include(cmake/SightlineWarnings.cmake)
 
 if(SIGHTLINE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SIGHTLINE_TSAN)
+  if(SIGHTLINE_SANITIZE OR SIGHTLINE_FUZZ)
+    message(FATAL_ERROR "SIGHTLINE_TSAN cannot be combined with SIGHTLINE_SANITIZE or SIGHTLINE_FUZZ")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 if(SIGHTLINE_FUZZ)
@@ -64,4 +73,8 @@ endif()
 if(SIGHTLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(SIGHTLINE_TSAN)
+  add_subdirectory(tests/tsan)
 endif()

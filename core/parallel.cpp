@@ -10,6 +10,21 @@
 #include <algorithm>
 #include <atomic>
 
+// ThreadSanitizer sees only instrumented code, and Debian's libtbb is not: the hand-off of a
+// task to a worker and the caller's wait for it happen inside libtbb, so without help TSan
+// reports every parallel_for as racing with the code before and after it (docs/hardening.md).
+// These annotations state what TBB guarantees, and no more: the caller's writes happen before
+// every task starts, every task's writes happen before the call returns. Tasks stay unordered
+// among themselves, so a race between two items is still reported.
+#if defined(__SANITIZE_THREAD__)
+#include <sanitizer/tsan_interface.h>
+#define SIGHTLINE_TSAN_RELEASE(addr) __tsan_release(addr)
+#define SIGHTLINE_TSAN_ACQUIRE(addr) __tsan_acquire(addr)
+#else
+#define SIGHTLINE_TSAN_RELEASE(addr) ((void)(addr))
+#define SIGHTLINE_TSAN_ACQUIRE(addr) ((void)(addr))
+#endif
+
 namespace sightline {
 
 void parallel_for_ranges(std::size_t n, std::size_t grain,
@@ -20,8 +35,15 @@ void parallel_for_ranges(std::size_t n, std::size_t grain,
     body(0, n);
     return;
   }
+  int start = 0, done = 0;  // addresses only: the synchronisation objects for TSan
+  SIGHTLINE_TSAN_RELEASE(&start);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      SIGHTLINE_TSAN_ACQUIRE(&start);
+                      body(r.begin(), r.end());
+                      SIGHTLINE_TSAN_RELEASE(&done);
+                    });
+  SIGHTLINE_TSAN_ACQUIRE(&done);
 }
 
 struct ThreadLimit::Impl {
@@ -47,15 +69,20 @@ void run_concurrently(std::size_t n, std::size_t concurrency,
                             std::max(workers, hardware_threads()));
   tbb::task_arena arena(static_cast<int>(workers));
   std::atomic<std::size_t> next{0};
+  int start = 0, done = 0;  // for TSan, as in parallel_for_ranges
+  SIGHTLINE_TSAN_RELEASE(&start);
   arena.execute([&] {
     tbb::task_group group;
     for (std::size_t w = 0; w < workers; ++w) {
       group.run([&] {
+        SIGHTLINE_TSAN_ACQUIRE(&start);
         for (std::size_t i = next++; i < n; i = next++) body(i);
+        SIGHTLINE_TSAN_RELEASE(&done);
       });
     }
     group.wait();
   });
+  SIGHTLINE_TSAN_ACQUIRE(&done);
 }
 
 std::size_t hardware_threads() {
