@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/gltf_precheck.hpp"
 
 namespace sightline::io {
 namespace {
@@ -290,6 +291,8 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
     check_off(path, head, file_size, max_triangles);
   } else if (ext == ".stl") {
     check_stl(path, head, file_size, max_triangles);
+  } else if (ext == ".gltf" || ext == ".glb") {
+    precheck_gltf(path, head, file_size, ext == ".glb");
   } else if (lower(head.substr(0, 3)) == "ply") {  // assimp takes "Ply" too (fuzzing found it)
     check_ply(path, head, file_size, max_triangles);
   }

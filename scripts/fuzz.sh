@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan+UBSan) into ./build-fuzz and runs each mesh format's
 # fuzzer for SECONDS (default 60) from the seed corpus in tests/fuzz_corpus/FORMAT.
-# Usage: scripts/fuzz.sh [SECONDS] [FORMAT...]   (formats: stl obj ply off; default all)
+# Usage: scripts/fuzz.sh [SECONDS] [FORMAT...]
+#   formats: stl obj ply off (text; seeds in tests/fuzz_corpus/FORMAT) and gltf glb fbx 3mf dae
+#   (binary / container formats; seeded from the assimp-testmodels files with that extension,
+#   up to 64 KiB, copied to build-fuzz/seeds/FORMAT). Default: all.
 # New corpus entries go to build-fuzz/corpus/FORMAT (not committed); crashes to
 # build-fuzz/crashes/FORMAT. Copy a fixed crasher to tests/data/crashers/ so the regular suite
-# (test_crashers.cpp) keeps loading it. Environment: FUZZ_JOBS (parallel fuzzers, default 1).
+# (test_crashers.cpp) keeps loading it. Environment: FUZZ_ARGS, extra libFuzzer flags (e.g.
+# "-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1" to keep fuzzing for the whole
+# time after a finding, collecting every crash file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_FORMAT=${1:-60}
 shift || true
 FORMATS=("$@")
-((${#FORMATS[@]})) || FORMATS=(stl obj ply off)
+((${#FORMATS[@]})) || FORMATS=(stl obj ply off gltf glb fbx 3mf dae)
+MODELS=${ASSIMP_MODELS:-/usr/share/assimp/models}  # Debian assimp-testmodels
 
 BUILD=build-fuzz
 # Fuzzer-only tree: tests, renderer output and benchmarks are not needed, only the targets.
@@ -29,10 +35,22 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_su
 status=0
 for f in "${FORMATS[@]}"; do
   mkdir -p "$BUILD/corpus/$f" "$BUILD/crashes/$f"
+  seeds=("tests/fuzz_corpus/$f")
+  if [[ ! -d "tests/fuzz_corpus/$f" ]]; then
+    # Real files from assimp's own test models; larger ones would only slow every mutation.
+    seeds=("$BUILD/seeds/$f")
+    rm -rf "$BUILD/seeds/$f" && mkdir -p "$BUILD/seeds/$f"
+    n=0
+    while IFS= read -r -d '' m; do
+      cp "$m" "$BUILD/seeds/$f/seed-$((n++)).$f"
+    done < <(find "$MODELS" -type f -iname "*.$f" -size -65537c -print0 | sort -z)
+    ((n)) || { echo "fuzz: no $f seed under $MODELS (install assimp-testmodels)" >&2; exit 1; }
+    echo "fuzz: $f: $n seeds from $MODELS" >&2
+  fi
   echo "fuzz: $f for ${SECONDS_PER_FORMAT}s" >&2
   # -rss_limit_mb: an input that needs more than this is a finding (allocation from a header).
   "$BUILD/fuzz/fuzz_mesh_$f" -max_total_time="$SECONDS_PER_FORMAT" -rss_limit_mb=2048 \
-    -timeout=20 -max_len=65536 -print_final_stats=1 \
-    -artifact_prefix="$BUILD/crashes/$f/" "$BUILD/corpus/$f" "tests/fuzz_corpus/$f" || status=1
+    -timeout=20 -max_len=65536 -print_final_stats=1 ${FUZZ_ARGS:-} \
+    -artifact_prefix="$BUILD/crashes/$f/" "$BUILD/corpus/$f" "${seeds[@]}" || status=1
 done
 exit $status

@@ -8,6 +8,7 @@
 #include "core/planner.hpp"
 #include "fuzz/tiny_plan.hpp"
 #include "io/mesh_loader.hpp"
+#include "tests/temp_dir.hpp"
 
 using namespace sightline;
 namespace fs = std::filesystem;
@@ -32,4 +33,78 @@ TEST_CASE("every fuzzing crasher loads and plans, or is an InputError", "[io][fu
     const PlanOptions o = fuzz::tiny_plan_options(loaded.mesh);  // as the fuzzer plans
     CHECK_NOTHROW(plan_inspection(loaded.mesh, o));
   }
+}
+
+// The fuzzing finds of the binary / container formats (docs/hardening.md): assimp 5.2 crashes on
+// each of them, so the precheck must refuse them with a reason, not let them through.
+TEST_CASE("binary-format crashers are refused with the reason", "[io][fuzz]") {
+  const fs::path dir = fs::path(SIGHTLINE_SOURCE_DIR) / "tests/data/crashers";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // glTF 2.0 skin used by a node, without inverseBindMatrices: null dereference in assimp.
+      {"gltf_skin_without_inverse_bind_matrices.gltf", "skin 0 has no inverseBindMatrices"},
+      // The same with a non-UTF-8 byte in the key (assimp's JSON reader takes it).
+      {"gltf_skin_key_not_utf8.gltf", "skin 0 has no inverseBindMatrices"},
+  };
+  for (const auto& [file, reason] : cases) {
+    INFO(file);
+    try {
+      (void)io::load_mesh(dir / file, io::LoadOptions{});
+      FAIL("loaded");
+    } catch (const InputError& e) {
+      CHECK(e.reason().find(reason) != std::string::npos);
+    }
+  }
+}
+
+namespace {
+
+// A GLB container: 12-byte header (magic, version 2, total length), then one JSON chunk.
+// `declared_total` / `declared_json` override the true lengths (0 = true value).
+std::string glb(const std::string& json, std::uint32_t declared_total = 0,
+                std::uint32_t declared_json = 0) {
+  std::string padded = json;
+  while (padded.size() % 4 != 0) padded += ' ';
+  auto u32 = [](std::uint32_t v) {
+    std::string b(4, '\0');
+    for (int i = 0; i < 4; ++i) b[static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xFF);
+    return b;
+  };
+  const auto total = static_cast<std::uint32_t>(20 + padded.size());
+  return "glTF" + u32(2) + u32(declared_total ? declared_total : total) +
+         u32(declared_json ? declared_json : static_cast<std::uint32_t>(padded.size())) + "JSON" +
+         padded;
+}
+
+std::string refusal(const fs::path& file) {
+  try {
+    (void)io::load_mesh(file, io::LoadOptions{});
+  } catch (const InputError& e) {
+    return e.reason();
+  }
+  return "(loaded)";
+}
+
+}  // namespace
+
+TEST_CASE("glTF and GLB precheck: header lengths, nesting, skins", "[io][fuzz]") {
+  test::TempDir t;
+  const std::string skinned =
+      R"({"asset":{"version":"2.0"},"nodes":[{"skin":0}],"skins":[{"joints":[0]}]})";
+  // The JSON chunk of a GLB is checked like a .gltf file.
+  CHECK(refusal(t.write("skin.glb", glb(skinned))).find("skin 0 has no inverseBindMatrices") !=
+        std::string::npos);
+  CHECK(refusal(t.write("skin.gltf", skinned)).find("skin 0 has no inverseBindMatrices") !=
+        std::string::npos);
+  // An unused skin, or one with its matrices, is not refused by the precheck (whatever assimp
+  // then says about this tiny file, it is not the skin message).
+  const std::string unused = R"({"asset":{"version":"2.0"},"nodes":[{}],"skins":[{"joints":[0]}]})";
+  CHECK(refusal(t.write("unused.gltf", unused)).find("inverseBindMatrices") == std::string::npos);
+  // Lengths that do not fit the file.
+  CHECK(refusal(t.write("long.glb", glb(unused, 1000000))).find("truncated") != std::string::npos);
+  CHECK(refusal(t.write("chunk.glb", glb(unused, 0, 4096))).find("JSON chunk declares 4096") !=
+        std::string::npos);
+  // 65 levels of nesting are refused, 64 are not (by the precheck).
+  auto nested = [](int levels) { return std::string(levels, '[') + std::string(levels, ']'); };
+  CHECK(refusal(t.write("deep.gltf", nested(65))).find("nests 65 levels") != std::string::npos);
+  CHECK(refusal(t.write("ok.gltf", nested(64))).find("nests") == std::string::npos);
 }
