@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/mesh_loader.hpp"
+#include "tests/winding_number.hpp"  // the tests' independent checker
 
 using namespace sightline;
 
@@ -27,14 +28,7 @@ int main(int argc, char** argv) {
   for (const auto& g : plan["guards"]) {
     const Vec3 p(g["position"][0].get<double>(), g["position"][1].get<double>(),
                  g["position"][2].get<double>());
-    double sum = 0.0;
-    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-      const Vec3 a = mesh.corner(t, 0) - p, b = mesh.corner(t, 1) - p, c = mesh.corner(t, 2) - p;
-      const double la = a.norm(), lb = b.norm(), lc = c.norm();
-      sum += 2.0 * std::atan2(a.dot(b.cross(c)),
-                              la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
-    }
-    inside += std::abs(sum / (4.0 * kPi)) > 0.5;
+    inside += std::abs(test::winding_number(mesh, p)) > 0.5;
     ++guards;
   }
   double lost = 0.0;

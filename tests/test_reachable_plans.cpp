@@ -80,14 +80,20 @@ TEST_CASE("winding number helper: 1 inside a closed box, 0 outside, 2 in an over
   CHECK(test::winding_number(build_mesh(raw), Vec3::Constant(0.75)) == Approx(2.0));
 }
 
-TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its inside unreachable",
-          "[reachable][planner]") {
-  const Mesh mesh = room_scene(0.001);
+// The room scenes' plan options: range 1 m, 0.1 m patches, a workspace around the room.
+PlanOptions room_options(double clearance) {
   PlanOptions o;
   o.sensor.max_range = 1.0;
   o.patch_size = 0.1;
-  o.clearance = 0.005;
+  o.clearance = clearance;
   o.workspace = Aabb{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
+  return o;
+}
+
+TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its inside unreachable",
+          "[reachable][planner]") {
+  const Mesh mesh = room_scene(0.001);
+  PlanOptions o = room_options(0.005);
   o.max_voxels = 32'000'000;  // 5 mm voxels: 400 x 280 x 280
   const Plan plan = plan_inspection(mesh, o);
   CHECK_FALSE(plan.free_space.coarsened);
@@ -107,11 +113,7 @@ TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its insi
 TEST_CASE("a doorway wider than twice the clearance and a start inside: the inside is inspected",
           "[reachable][planner]") {
   const Mesh mesh = room_scene(0.2);
-  PlanOptions o;
-  o.sensor.max_range = 1.0;
-  o.patch_size = 0.1;
-  o.clearance = 0.02;
-  o.workspace = Aabb{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
+  PlanOptions o = room_options(0.02);
   o.start = Vec3(0.2, 0.5, 0.5);
   o.guards.coverage_target = 0.99;
   const Plan plan = plan_inspection(mesh, o);
