@@ -2,7 +2,7 @@
 // winding number (signed solid angle / 4 pi; > 0.5 = inside a solid) at its position.
 // Prints one line: "guards G inside I unreachable U lost_area A" (lost_area: area seen only by
 // unreachable guards, i.e. seen_area summed over them).
-// Usage: guard_winding MESH PLAN.json [--scale S]
+// Usage: guard_winding MESH PLAN.json [--list]   (--list: one line per guard inside)
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -16,9 +16,10 @@ using namespace sightline;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: guard_winding MESH PLAN.json\n");
+    std::fprintf(stderr, "usage: guard_winding MESH PLAN.json [--list]\n");
     return 2;
   }
+  const bool list = argc > 3 && std::string(argv[3]) == "--list";
   std::ifstream in(argv[2]);
   const auto plan = nlohmann::json::parse(in);
   io::LoadOptions lo;
@@ -28,7 +29,11 @@ int main(int argc, char** argv) {
   for (const auto& g : plan["guards"]) {
     const Vec3 p(g["position"][0].get<double>(), g["position"][1].get<double>(),
                  g["position"][2].get<double>());
-    inside += std::abs(test::winding_number(mesh, p)) > 0.5;
+    const double w = test::winding_number(mesh, p);
+    if (std::abs(w) > 0.5) {
+      ++inside;
+      if (list) std::printf("inside: guard %zu at %g,%g,%g winding %.3f\n", guards, p.x(), p.y(), p.z(), w);
+    }
     ++guards;
   }
   double lost = 0.0;
