@@ -19,8 +19,9 @@ bool sees_target(const CameraModel& camera, const Orientation& o, const Vec3& to
   return Frustum({Vec3::Zero(), o}, camera).contains_offset(to_target);
 }
 
-// The grid of orientations around the aim at the target, aim first.
-std::vector<Orientation> grid(const CameraModel& camera, const Vec3& to_target) {
+}  // namespace
+
+std::vector<Orientation> orientation_grid(const CameraModel& camera, const Vec3& to_target) {
   const Orientation aim = orientation_towards(to_target);
   const double half_h = camera.fov_h_deg / 2.0, half_v = camera.fov_v_deg / 2.0;
   std::vector<Orientation> out;
@@ -33,10 +34,21 @@ std::vector<Orientation> grid(const CameraModel& camera, const Vec3& to_target) 
   return out;
 }
 
-}  // namespace
+std::vector<Orientation> orientation_refinements(const CameraModel& camera,
+                                                 const Orientation& centre) {
+  const double step_h = camera.fov_h_deg / 8.0, step_v = camera.fov_v_deg / 8.0;
+  std::vector<Orientation> out;
+  for (int t = -1; t <= 1; ++t) {
+    for (int s = -1; s <= 1; ++s) {
+      if ((s == 0 && t == 0) || (camera.fixed_yaw_deg && s != 0)) continue;
+      out.push_back(clamped(camera, centre.yaw_deg + s * step_h, centre.pitch_deg + t * step_v));
+    }
+  }
+  return out;
+}
 
 bool can_view(const CameraModel& camera, const Vec3& to_target) {
-  for (const Orientation& o : grid(camera, to_target))
+  for (const Orientation& o : orientation_grid(camera, to_target))
     if (sees_target(camera, o, to_target)) return true;
   return false;
 }
@@ -54,17 +66,21 @@ std::optional<Orientation> best_orientation(const CameraModel& camera, const Vec
       if (view.contains_offset(offsets[i])) score += weights[i];
     if (score > best_score) best_score = score, best = o;
   };
-  for (const Orientation& o : grid(camera, to_target)) consider(o);
+  for (const Orientation& o : orientation_grid(camera, to_target)) consider(o);
   if (!best) return best;
-  const Orientation centre = *best;
-  const double step_h = camera.fov_h_deg / 8.0, step_v = camera.fov_v_deg / 8.0;
-  for (int t = -1; t <= 1; ++t) {
-    for (int s = -1; s <= 1; ++s) {
-      if ((s == 0 && t == 0) || (camera.fixed_yaw_deg && s != 0)) continue;
-      consider(clamped(camera, centre.yaw_deg + s * step_h, centre.pitch_deg + t * step_v));
-    }
-  }
+  for (const Orientation& o : orientation_refinements(camera, *best)) consider(o);
   return best;
+}
+
+void patch_offsets(const PatchSet& patches, const Vec3& position,
+                   std::span<const std::uint32_t> ids, std::vector<Vec3>& offsets,
+                   std::vector<double>& weights) {
+  offsets.clear();
+  weights.clear();
+  for (auto id : ids) {
+    offsets.push_back(patches.patches[id].centre - position);
+    weights.push_back(patches.patches[id].area);
+  }
 }
 
 std::optional<Orientation> aim_at_patches(const CameraModel& camera, const PatchSet& patches,
@@ -72,12 +88,7 @@ std::optional<Orientation> aim_at_patches(const CameraModel& camera, const Patch
                                           std::vector<std::uint32_t>& ids, double& area) {
   thread_local std::vector<Vec3> offsets;
   thread_local std::vector<double> weights;
-  offsets.clear();
-  weights.clear();
-  for (auto id : ids) {
-    offsets.push_back(patches.patches[id].centre - position);
-    weights.push_back(patches.patches[id].area);
-  }
+  patch_offsets(patches, position, ids, offsets, weights);
   const auto view =
       best_orientation(camera, patches.patches[target].centre - position, offsets, weights);
   if (!view) return view;

@@ -21,6 +21,13 @@
 
 namespace sightline {
 
+// The orientations tried first, in order: the aim at the target, then the grid around it
+// (pitch clamped, a fixed yaw kept).
+std::vector<Orientation> orientation_grid(const CameraModel& camera, const Vec3& to_target);
+// The refinement step around `centre` (the best of the grid), in order, without centre itself.
+std::vector<Orientation> orientation_refinements(const CameraModel& camera,
+                                                 const Orientation& centre);
+
 // Can some orientation within the gimbal limits see the point at offset `to_target` (target
 // minus position)?
 bool can_view(const CameraModel& camera, const Vec3& to_target);
@@ -30,6 +37,11 @@ bool can_view(const CameraModel& camera, const Vec3& to_target);
 std::optional<Orientation> best_orientation(const CameraModel& camera, const Vec3& to_target,
                                             std::span<const Vec3> offsets,
                                             std::span<const double> weights);
+
+// Offsets (centre minus position) and areas of patches `ids`, replacing both vectors' contents.
+void patch_offsets(const PatchSet& patches, const Vec3& position,
+                   std::span<const std::uint32_t> ids, std::vector<Vec3>& offsets,
+                   std::vector<double>& weights);
 
 // The same over patches: `ids` (ascending) are the patches seen from `position` in every
 // direction that count (e.g. the unguarded ones), weighed by area; `target` must be kept in view.

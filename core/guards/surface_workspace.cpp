@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/camera/orientation_choice.hpp"
+#include "core/camera/view_bound.hpp"
 #include "core/geometry/ray_box.hpp"
 #include "core/guards/score_estimate.hpp"
 #include "core/guards/view_region.hpp"
@@ -193,6 +194,13 @@ std::size_t SurfaceWorkspace::choose_exact(std::span<Pose> cands, std::uint32_t 
   for (std::size_t c : order) {
     if (best < nc && (bound[c] < best_score || (bound[c] == best_score && c > best))) continue;
     if (!std::binary_search(culled[c].begin(), culled[c].end(), target)) continue;
+    if (camera_ && best < nc) {
+      // A camera holds far less than all of its cull set in view: a tighter bound (no rays),
+      // taken only for the candidates the loose one cannot rule out.
+      const double tight =
+          view_area_bound(*camera_, kernel_.patches(), cands[c].position, target, culled[c]);
+      if (tight < best_score || (tight == best_score && c > best)) continue;
+    }
     kernel_.unoccluded_from(cands[c].position, culled[c], visible[c]);
     counters.tests += culled[c].size();
     ++counters.candidates_scored;

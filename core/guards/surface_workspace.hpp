@@ -92,7 +92,9 @@ class SurfaceWorkspace {
   // With a camera, scoring is exact (the estimates know no orientation): a candidate's score is
   // that of its best orientation (aim_at_patches over the unguarded patches it sees in every
   // direction: occlusion does not depend on where the camera looks), written into the
-  // candidate; patches beyond the FOV's spread from the target are dropped first.
+  // candidate; patches beyond the FOV's spread from the target are dropped first, and a
+  // candidate the cull bound keeps is cast only if the most area a frustum the choice can
+  // return may hold (core/camera/view_bound.hpp) can still win.
   std::size_t choose(std::span<Pose> cands, std::uint32_t target, const PatchMask& guarded,
                      std::vector<std::uint32_t>& seen, double& score,
                      LoopCounters& counters) const;
