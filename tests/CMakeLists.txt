@@ -16,11 +16,12 @@ catch_discover_tests(sightline_tests PROPERTIES TIMEOUT 300)
 
 # The batch recipes of docs/batch.md run as written (tests/recipes/): Slurm on a one-node
 # localhost cluster (root + slurm-wlm + munge) and GNU parallel. Exit 77 = skipped (says why).
-# Label `recipe`: scripts/test.sh leaves them out of the sanitizer pass (about 45 s of Slurm).
+# Label `recipe`: scripts/test.sh leaves them out of the sanitizer pass (about 60 s of Slurm).
 foreach(recipe slurm_batch parallel_batch)
   add_test(NAME recipe_${recipe}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recipes/${recipe}.sh $<TARGET_FILE:sightline>
                    ${PROJECT_SOURCE_DIR})
+  # RESOURCE_LOCK: one recipe test at a time (each runs several batches at once).
   set_tests_properties(recipe_${recipe} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240
-                       LABELS recipe)
+                       LABELS recipe RESOURCE_LOCK batch_recipe)
 endforeach()

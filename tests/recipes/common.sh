@@ -1,8 +1,10 @@
 # Shared by the batch recipe tests (sourced): the 9-input folder, the one-machine reference
 # batch and the summary checks. Every helper fails the test through `fail`.
 # Needs: SIGHTLINE (the CLI), WORK (a scratch folder), TIME_LIMIT.
-# TIME_LIMIT is 10 s in both tests: a cube takes 0.3 s of CPU, but up to 3 s of wall time was
-# seen with both tests and a loaded 2-core machine (process start-up), and 3 s was too tight.
+# TIME_LIMIT: a cube plan takes 0.3 s of CPU and about 1 s of wall time, but on the shared
+# 2-core machine (load 15, the reference batch and the recipe at once) cubes took up to 9 s, so
+# the comparisons use 20 s (10 s was too tight once). The heavy input runs to the limit whatever
+# it is; the tests keep the number of its runs small.
 
 fail() {
   echo "FAIL: $*" >&2

@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # The GNU parallel recipe of docs/batch.md, run as written (the lines between its markers) over
-# 9 inputs (one broken, one past the time limit), compared with a one-machine batch; then run
-# again, which must reuse every finished input. Usage: parallel_batch.sh SIGHTLINE SOURCE_DIR
+# 9 inputs (one broken, one past the time limit), compared with a one-machine batch. Usage: parallel_batch.sh SIGHTLINE SOURCE_DIR
 # Exit 77 (CTest SKIP_RETURN_CODE) when GNU parallel is not installed.
 set -euo pipefail
 SIGHTLINE=$(realpath "$1")
@@ -16,7 +15,7 @@ fi
 recipe=$(sed -n '/^<!-- begin parallel recipe -->$/,/^<!-- end parallel recipe -->$/p' \
   "$SRC/docs/batch.md" | sed '1,2d;$d' | sed '$d')
 [[ "$recipe" == *"--time-limit 600"* ]] || fail "the doc's parallel recipe lost its --time-limit 600"
-export TIME_LIMIT=10
+export TIME_LIMIT=20
 # The only change: the time limit, so the heavy input is killed in seconds.
 recipe=${recipe//--time-limit 600/--time-limit $TIME_LIMIT}
 
@@ -41,11 +40,5 @@ for k in 1 2 3 4; do
 done
 # index.html of the merge links into the shard folders.
 grep -q 'shard-4/' out/index.html || fail "out/index.html does not link into the shards"
-
-run_recipe
-note "rerun done"
-same_as_reference out/summary.csv
-for name in m0-cube.obj m1-cube.obj m3-cube.obj m5-cube.obj m6-cube.obj m7-cube.obj m8-cube.obj; do
-  [[ "$(skipped_of out/summary.csv "$name")" == true ]] || fail "$name was planned again on the rerun"
-done
-echo "parallel recipe: 9 rows as the one-machine batch; the rerun reused all 7 finished inputs"
+# (Resuming is checked by slurm_batch.sh; a rerun here would cost another time limit.)
+echo "parallel recipe: 9 rows as the one-machine batch"

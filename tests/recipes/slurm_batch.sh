@@ -40,7 +40,7 @@ export PATH="$(dirname "$SIGHTLINE"):$PATH:/usr/sbin"  # the jobs inherit it (sb
 
 # One input at a time per shard, so the cancel below lands while m4 runs (for the whole
 # TIME_LIMIT) with m1 done and m7 not started.
-export TIME_LIMIT=10 JOBS=1
+export TIME_LIMIT=20 JOBS=1
 make_models
 start_reference
 
@@ -80,7 +80,9 @@ for k in 1 2 3; do
 done
 
 # 2. Cancel shard 2 while m4 runs (m1 done, m7 not started), then resubmit only that shard.
-export OUT=out2
+# TIME_LIMIT 10 here (both submissions of this round must agree, it is a plan argument): m4 still
+# runs far longer than the cancel takes, and fewer processes compete than in step 1.
+export OUT=out2 TIME_LIMIT=10
 jobid=$(submit_shards --array=1-3)
 for _ in $(seq 300); do
   [[ -f out2/shard-2/m4-heavy.obj/plan.log ]] &&
