@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/collada_precheck.hpp"
 #include "io/gltf_precheck.hpp"
 
 namespace sightline::io {
@@ -293,6 +294,8 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
     check_stl(path, head, file_size, max_triangles);
   } else if (ext == ".gltf" || ext == ".glb") {
     precheck_gltf(path, head, file_size, ext == ".glb");
+  } else if (ext == ".dae") {
+    precheck_collada(path);
   } else if (lower(head.substr(0, 3)) == "ply") {  // assimp takes "Ply" too (fuzzing found it)
     check_ply(path, head, file_size, max_triangles);
   }

@@ -44,6 +44,8 @@ TEST_CASE("binary-format crashers are refused with the reason", "[io][fuzz]") {
       {"gltf_skin_without_inverse_bind_matrices.gltf", "skin 0 has no inverseBindMatrices"},
       // The same with a non-UTF-8 byte in the key (assimp's JSON reader takes it).
       {"gltf_skin_key_not_utf8.gltf", "skin 0 has no inverseBindMatrices"},
+      // COLLADA <p> list with a non-numeric byte: assimp loops forever, growing memory.
+      {"dae_p_list_not_a_number.dae", "<p> holds a character that is not part of a number"},
   };
   for (const auto& [file, reason] : cases) {
     INFO(file);
@@ -107,4 +109,17 @@ TEST_CASE("glTF and GLB precheck: header lengths, nesting, skins", "[io][fuzz]")
   auto nested = [](int levels) { return std::string(levels, '[') + std::string(levels, ']'); };
   CHECK(refusal(t.write("deep.gltf", nested(65))).find("nests 65 levels") != std::string::npos);
   CHECK(refusal(t.write("ok.gltf", nested(64))).find("nests") == std::string::npos);
+}
+
+TEST_CASE("COLLADA precheck: integer lists hold only numbers", "[io][fuzz]") {
+  test::TempDir t;
+  auto dae = [](const std::string& p) {
+    return "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\">\n<param name=\"X\"/>\n"
+           "<triangles count=\"1\">\n<p>" + p + "</p>\n</triangles>\n</COLLADA>\n";
+  };
+  CHECK(refusal(t.write("bad.dae", dae("0 1 x 2"))) ==
+        "line 5: <p> holds a character that is not part of a number (byte 120)");
+  // Numbers, signs and white space pass the precheck (assimp then judges the tiny file).
+  CHECK(refusal(t.write("good.dae", dae("0 1\n-2\t+3"))).find("holds a character") ==
+        std::string::npos);
 }
