@@ -26,3 +26,8 @@ foreach(recipe slurm_batch parallel_batch)
   set_tests_properties(recipe_${recipe} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240
                        LABELS recipe RUN_SERIAL TRUE)
 endforeach()
+
+# catch_discover_tests splits names on ';' (a CMake list separator): a name with one silently
+# merges the cases after it into one entry that runs nothing. Fail loudly instead.
+add_test(NAME test_names_have_no_semicolon
+         COMMAND sh -c "! \"$1\" --list-test-names-only | grep -n ';'" sh $<TARGET_FILE:sightline_tests>)

@@ -194,7 +194,7 @@ TEST_CASE("the best orientation beats aiming at the target when area lies to one
   CHECK_FALSE(Frustum({Vec3::Zero(), {0, 0}}, cam).contains_offset(offsets[0]));
 }
 
-TEST_CASE("optics give the FOV and the GSD range; the shipped camera files load", "[camera][gsd]") {
+TEST_CASE("optics give the FOV and the GSD range, the shipped camera files load", "[camera][gsd]") {
   // DJI Phantom 4 Pro: 13.2 x 8.8 mm, 8.8 mm, 5472 x 3648 px. Pixel pitch 13.2 / 5472 mm; GSD at
   // D metres = D * 1000 * pitch / f mm: 27.4 mm at 100 m (DJI: 2.74 cm/px). 1 mm/px at 3.648 m.
   const Optics o = io::read_camera_file(kSource / "scenes/camera_phantom4pro.toml");
@@ -256,7 +256,7 @@ TEST_CASE("bad camera parameters are rejected with the flag's name", "[camera]")
   CHECK(err("--fov 60,40 --guards greedy").find("--guards") != std::string::npos);
 }
 
-TEST_CASE("a narrow camera on a cube reaches the target; each guard sees its round's patch",
+TEST_CASE("a narrow camera on a cube reaches the target, each guard sees its round's patch",
           "[camera][guards]") {
   SensorConstraints s;
   s.max_incidence_deg = 60;

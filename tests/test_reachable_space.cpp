@@ -125,7 +125,7 @@ TEST_CASE("rasterised voxels are exactly those near the surface", "[free_space]"
       }
 }
 
-TEST_CASE("a box with a hole smaller than the clearance is sealed; a doorway lets the robot in",
+TEST_CASE("a box with a hole smaller than the clearance is sealed, a doorway lets the robot in",
           "[free_space]") {
   const Aabb ws{Vec3::Constant(-0.5), Vec3::Constant(1.5)};
   const Vec3 inside(0.5, 0.5, 0.5), outside(1.3, 0.5, 0.5);

@@ -136,7 +136,7 @@ TEST_CASE("every view frames the whole scene inside the model area", "[render][c
   CHECK_THROWS_AS(parse_view("diagonal"), ParameterError);
 }
 
-TEST_CASE("a fully seen cube shows no not-seen pixel; one unseen face does", "[render]") {
+TEST_CASE("a fully seen cube shows no not-seen pixel, one unseen face does", "[render]") {
   const Mesh cube = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
   RenderScene scene;
   scene.mesh = &cube;

@@ -79,7 +79,7 @@ test::CliResult cli_in(const fs::path& dir, const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("plan draws its views and report; render redraws the same bytes", "[report][cli]") {
+TEST_CASE("plan draws its views and report, render redraws the same bytes", "[report][cli]") {
   test::TempDir tmp;
   tmp.write("cube.obj", kCubeObj);
   auto r = cli_in(tmp.path(), "plan cube.obj -o out --coverage 1 --max-incidence 90 --size 320x240");

@@ -122,7 +122,7 @@ TEST_CASE("patch counts follow the area on slivers and CAD-like strips", "[patch
   }
 }
 
-TEST_CASE("the default patch size grows to fit the budget; an explicit one over it fails", "[patches]") {
+TEST_CASE("the default patch size grows to fit the budget, an explicit one over it fails", "[patches]") {
   const Mesh cube = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
   std::string warning;
   // Default size diag / 100 = 0.0173 m: 12 * 2^11 = 24,576 patches (area 0.5 / 2048 < s^2).
