@@ -27,7 +27,8 @@ foreach(recipe slurm_batch parallel_batch)
                        LABELS recipe RUN_SERIAL TRUE)
 endforeach()
 
-# catch_discover_tests splits names on ';' (a CMake list separator): a name with one silently
-# merges the cases after it into one entry that runs nothing. Fail loudly instead.
-add_test(NAME test_names_have_no_semicolon
-         COMMAND sh -c "! \"$1\" --list-test-names-only | grep -n ';'" sh $<TARGET_FILE:sightline_tests>)
+# catch_discover_tests hands the names to CMake as a list: a ';' splits a name, and a '[' or ']'
+# (CMake's bracket grouping) makes ';' stop separating, so the cases after it merge into one
+# ctest entry that runs nothing (this happened: about 60 cases went silently unrun). Fail loudly.
+add_test(NAME test_names_are_cmake_list_safe
+         COMMAND sh -c "! \"$1\" --list-test-names-only | grep -n '[][;]'" sh $<TARGET_FILE:sightline_tests>)

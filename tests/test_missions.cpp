@@ -661,7 +661,7 @@ TEST_CASE("planar plans aim guards at the wall pieces they covered first", "[mis
   CHECK(photos == plan["tour"].size());
 }
 
-TEST_CASE("origin validation: the closed ranges [-90, 90] and [-180, 180], finite numbers",
+TEST_CASE("origin validation: latitude within -90..90, longitude within -180..180, finite numbers",
           "[missions]") {
   for (const io::GeoPoint ok : {io::GeoPoint{90, 180, 0}, io::GeoPoint{-90, -180, -400}, io::GeoPoint{0, 0, 9000}}) {
     CHECK_NOTHROW(io::validate_geo_point(ok, "--origin"));

@@ -228,7 +228,7 @@ TEST_CASE("sector plans are the same on 1 and 2 threads", "[planar][sector][dete
   }
 }
 
-TEST_CASE("sector angles outside (0, 360] name --fov", "[planar][sector]") {
+TEST_CASE("sector angles outside 0 < H <= 360 degrees name --fov", "[planar][sector]") {
   for (double bad : {0.0, -10.0, 360.5, std::nan("")}) {
     PlanarGuardOptions opt;
     opt.sector = PlanarSector{bad, std::nullopt};
