@@ -55,6 +55,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Missions: exact WGS84 <-> local ENU conversion (Debian libgeographiclib-dev).
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+# Guard lower bound: the LP relaxation of set cover (Debian coinor-libclp-dev).
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 
 # Version string baked into outputs (plan.json "version").
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sightline_version.hpp @ONLY)

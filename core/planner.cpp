@@ -186,6 +186,11 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   }
   plan.timings.guards_ms = ms_since(t);
   if (options.connect) connect_guards(space, kernel, options, remaining_s, plan);
+  if (options.guard_bound) {
+    GuardBoundOptions bo;
+    bo.seed = options.guards.seed;
+    plan.guard_bound = compute_guard_bound(kernel, space, plan.guards, bo);
+  }
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

@@ -10,6 +10,7 @@
 
 #include "core/free_space/reachable_space.hpp"
 #include "core/guards/greedy_guards.hpp"
+#include "core/guards/guard_bound.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/route/roadmap.hpp"
 #include "core/geometry/mesh.hpp"
@@ -49,6 +50,7 @@ struct PlanOptions {
   // Called as each stage starts ("free space", "guards", "roadmap", "tour"), for progress
   // reports; may be empty.
   std::function<void(const char* stage)> on_stage;
+  bool guard_bound = false;     // compute Plan::guard_bound (witness and pool LP bounds; the CLI does)
 
   void validate() const;  // throws ParameterError naming the flag
 };
@@ -91,6 +93,7 @@ struct Plan {
   std::vector<std::int64_t> path_guard;
   double path_length = 0.0;
   TourStats tour_stats;
+  GuardBound guard_bound;        // lower bounds on the guard count (core/guards/guard_bound.hpp)
   RoadmapStats roadmap;
   PlanTimings timings;
   // e.g. the default patch size grown to fit the budget, the voxel grid coarsened to fit its

@@ -142,6 +142,17 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   j["tour_stats"] = {{"mst_preorder_length", plan.tour_stats.mst_preorder_length},
                      {"improved_length", plan.tour_stats.improved_length},
                      {"lower_bound", plan.tour_stats.lower_bound}};
+  const GuardBound& gb = plan.guard_bound;
+  j["guard_bound"] = {{"lower", gb.lower},
+                      {"method", gb.method},
+                      {"witness", gb.witness},
+                      {"lp_pool", gb.lp_pool},
+                      {"lp_value", gb.lp_value},
+                      {"pool", gb.pool},
+                      {"gap", gb.lower ? json(static_cast<double>(g.guards.size()) /
+                                              static_cast<double>(gb.lower))
+                                       : json(nullptr)},
+                      {"ms", gb.ms}};
   j["seed"] = options.guards.seed;
   j["guard_stats"] = {{"rounds", g.rounds},
                       {"candidates_scored", g.candidates_scored},

@@ -10,6 +10,8 @@ PACKAGES=(
   libembree-dev libassimp-dev libtbb-dev libeigen3-dev libosmesa6-dev
   libnanoflann-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libtomlplusplus-dev
   libpng-dev libstb-dev catch2 assimp-testmodels chromium
+  # The LP relaxation of set cover (guard lower bound).
+  coinor-libclp-dev
   # Hardening: libFuzzer and the sanitizer runtimes for scripts/fuzz.sh (clang), GNU time for
   # benchmarks/memory.sh (peak RSS).
   clang libclang-rt-14-dev time

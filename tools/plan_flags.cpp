@@ -47,6 +47,8 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
       ->check(CLI::IsMember({"estimate", "exact"}));
   sub.add_option("--pool", f.pool, "Greedy: approximate grid pool size");
   sub.add_flag("--no-prune", f.no_prune, "Keep redundant guards");
+  sub.add_flag("--no-guard-bound", f.no_guard_bound,
+               "Skip the lower bound on the guard count (witness and pool LP)");
   sub.add_option("--start", f.start,
                  "Path start X,Y,Z; only space reachable from it is inspected (default: from "
                  "outside, the free workspace-boundary point nearest the model's min corner)");
@@ -105,6 +107,7 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
       f.sampling == "rejection" ? CandidateSampling::Rejection : CandidateSampling::RayShooting;
   o.guards.scoring = f.scoring == "exact" ? CandidateScoring::Exact : CandidateScoring::Estimate;
   o.guards.prune = !f.no_prune;
+  o.guard_bound = !f.no_guard_bound;
   o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
   o.greedy_pool = f.pool;
   // PlanOptions reads 0 as "default"; a 0 the user typed is a mistake, not a request for it.

@@ -36,6 +36,7 @@ struct PlanFlags {
   std::string scoring = "estimate";
   std::size_t pool = 20'000;
   bool no_prune = false;
+  bool no_guard_bound = false;
   bool no_render = false;
   std::string views = "iso,top,front,side";
   std::string size = "1600x1200";

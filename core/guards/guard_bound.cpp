@@ -1,0 +1,77 @@
+#include "core/guards/guard_bound.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "core/guards/cover_lp.hpp"
+#include "core/guards/surface_workspace.hpp"
+#include "core/guards/witness_bound.hpp"
+#include "core/parallel.hpp"
+#include "core/random.hpp"
+
+namespace sightline {
+namespace {
+constexpr std::uint64_t kBoundPurpose = 0xb0d;
+}
+
+GuardBound compute_guard_bound(const VisibilityKernel& kernel, const FreeSpace& space,
+                               const GuardResult& result, const GuardBoundOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GuardBound b;
+  const PatchSet& patches = kernel.patches();
+  const std::size_t n = patches.count();
+  std::vector<std::uint32_t> covered;
+  for (std::size_t i = 0; i < n && i < result.covered.size(); ++i)
+    if (result.covered[i]) covered.push_back(static_cast<std::uint32_t>(i));
+  if (covered.empty()) {
+    b.method = "none";
+    return b;
+  }
+  // The pool: the plan's guards, then candidates drawn for evenly spread covered patches.
+  std::vector<Vec3> pool;
+  for (const auto& g : result.guards) pool.push_back(g.position);
+  const std::size_t targets = std::min(options.pool_patches, covered.size());
+  const std::size_t m = targets * options.draws_per_patch;
+  std::vector<Vec3> drawn(m);
+  std::vector<std::uint8_t> ok(m, 0);
+  parallel_for(m, [&](std::size_t k) {
+    const std::uint32_t p = covered[(k / options.draws_per_patch) * covered.size() / targets];
+    Rng rng = Rng::for_item(options.seed, kBoundPurpose, k);
+    ok[k] = draw_candidate(kernel, space, p, CandidateSampling::RayShooting, rng, drawn[k]);
+  });
+  for (std::size_t k = 0; k < m; ++k)
+    if (ok[k]) pool.push_back(drawn[k]);
+  b.pool = pool.size();
+  const auto sets = kernel.visible_from_each(pool);
+
+  const CoverLp lp = solve_cover_lp(sets, result.covered, options.max_lp_rows);
+  b.lp_solved = lp.solved;
+  b.lp_value = lp.value;
+  b.lp_pool = cover_lp_bound(lp);
+
+  // Witness candidates: covered patches seen by the fewest pool members first (small view
+  // regions: corners, pits, slot bottoms), ties by id.
+  std::vector<std::uint32_t> seen_by(n, 0);
+  for (const auto& s : sets)
+    for (auto id : s) ++seen_by[id];
+  std::vector<std::uint32_t> order = covered;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t x, std::uint32_t y) { return seen_by[x] < seen_by[y]; });
+  const std::size_t by_view = witness_set(patches, kernel.constraints(), space.workspace(), order).size();
+  // Occlusion does not enter the certificate, so also try patches spread evenly over the
+  // surface (ids follow a Morton curve): the larger set is kept, both are valid.
+  std::vector<std::uint32_t> spread;
+  const std::size_t stride = std::max<std::size_t>(1, covered.size() / WitnessOptions{}.max_tested);
+  for (std::size_t k = 0; k < covered.size(); k += stride) spread.push_back(covered[k]);
+  const std::size_t by_place =
+      witness_set(patches, kernel.constraints(), space.workspace(), spread).size();
+  b.witness = std::max(by_view, by_place);
+
+  b.lower = std::max(b.witness, b.lp_pool);
+  b.method = b.lp_pool > b.witness ? "lp_pool" : "witness";
+  b.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return b;
+}
+
+}  // namespace sightline

@@ -1,0 +1,41 @@
+#pragma once
+// A lower bound on the number of guards a plan needs, reported next to its guard count:
+// the larger of
+//   - the witness bound (core/guards/witness_bound.hpp): any viewpoints inside the workspace
+//     that see every patch the plan covers number at least this many;
+//   - the LP relaxation of set cover (core/guards/cover_lp.hpp) over a candidate pool (the
+//     plan's guards plus candidates drawn as the guard loop draws them): any cover of the same
+//     patches drawn from THAT POOL needs at least this many. It is relative to the pool and is
+//     never a bound on all placements.
+#include <cstdint>
+#include <string>
+
+#include "core/free_space/free_space.hpp"
+#include "core/geometry/visibility.hpp"
+#include "core/guards/guard_selection.hpp"
+
+namespace sightline {
+
+struct GuardBoundOptions {
+  std::size_t pool_patches = 250;  // patches the extra candidates are drawn for
+  std::size_t draws_per_patch = 4;
+  std::size_t max_lp_rows = 3'000;  // the most constraining rows kept (fewer rows: still a bound)
+  std::uint64_t seed = 1;
+};
+
+struct GuardBound {
+  std::size_t lower = 0;        // max(witness, lp_pool)
+  std::string method;           // "witness", "lp_pool" or "none" (no covered surface)
+  std::size_t witness = 0;      // valid for any placement inside the workspace
+  std::size_t lp_pool = 0;      // valid for covers drawn from the pool only
+  double lp_value = 0.0;        // the LP optimum before rounding up
+  bool lp_solved = false;
+  std::size_t pool = 0;         // candidates in the pool (the plan's guards included)
+  double ms = 0.0;
+};
+
+// Bounds for covering exactly the patches `result` covers (result.covered).
+GuardBound compute_guard_bound(const VisibilityKernel& kernel, const FreeSpace& space,
+                               const GuardResult& result, const GuardBoundOptions& options = {});
+
+}  // namespace sightline
