@@ -59,6 +59,7 @@ render::Report plan_report(const json& plan, const std::vector<render::View>& vi
   }
   const auto cov = [&](const char* k) { return field(plan, {"coverage", k}); };
   const std::size_t guards = field(plan, {"guards"}).size();
+  const auto gb = [&](const char* k) { return field(plan, {"guard_bound", k}); };
   const std::size_t unreachable_guards = field(plan, {"unreachable_guards"}).size();
   r.metrics = {
       {"status", text(field(plan, {"status"}))},
@@ -69,7 +70,26 @@ render::Report plan_report(const json& plan, const std::vector<render::View>& vi
       {"coverage target (of reachable)", percent(cov("target"))},
       {"unreachable surface", number(cov("unreachable_area"), "%.4g", " m²") + "  (" +
                                   text(cov("unreachable_patches")) + " patches)"},
+      {"coverage as audited (independent samples)",
+       field(plan, {"audit", "coverage"}).is_number()
+           ? percent(field(plan, {"audit", "coverage"})) + " ± " +
+                 percent(field(plan, {"audit", "standard_error"})) + "  (planned " +
+                 percent(cov("fraction")) + ")"
+           : "—"},
       {"guards", std::to_string(guards)},
+      {"guard lower bound", gb("lower").is_number() && gb("lower").get<double>() > 0
+                                ? text(gb("lower")) + " (" + text(gb("method")) + "; witness " +
+                                      text(gb("witness")) + ", pool LP " + text(gb("lp_pool")) +
+                                      " over " + text(gb("pool")) + " candidates)"
+                                : "—"},
+      {"guard gap (guards / bound)", number(gb("gap"), "%.3f")},
+      {"tour gap (length / Held–Karp)",
+       field(plan, {"tour_stats", "lower_bound"}).is_number() &&
+               field(plan, {"tour_stats", "lower_bound"}).get<double>() > 0
+           ? number(json(field(plan, {"tour_stats", "improved_length"}).get<double>() /
+                         field(plan, {"tour_stats", "lower_bound"}).get<double>()),
+                    "%.3f")
+           : "—"},
       {"unreachable guards (dropped)", std::to_string(unreachable_guards)},
       {"path length", number(field(plan, {"path_length"}), "%.3f", " m") +
                           (field(plan, {"closed"}) == true ? " (closed tour)" : " (open path)")},
