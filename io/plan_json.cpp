@@ -151,8 +151,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"pool", gb.pool},
                       {"gap", gb.lower ? json(static_cast<double>(g.guards.size()) /
                                               static_cast<double>(gb.lower))
-                                       : json(nullptr)},
-                      {"ms", gb.ms}};
+                                       : json(nullptr)}};
   j["seed"] = options.guards.seed;
   j["guard_stats"] = {{"rounds", g.rounds},
                       {"candidates_scored", g.candidates_scored},
@@ -166,6 +165,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"guards", plan.timings.guards_ms},
                      {"roadmap", plan.timings.roadmap_ms},
                      {"tour", plan.timings.tour_ms},
+                     {"guard_bound", plan.guard_bound.ms},
                      {"total", source.load_ms + plan.timings.total_ms}};
   return j;
 }

@@ -17,8 +17,10 @@
 namespace sightline {
 
 struct GuardBoundOptions {
-  std::size_t pool_patches = 250;  // patches the extra candidates are drawn for
-  std::size_t draws_per_patch = 4;
+  // Extra candidates: draws_per_patch for each of pool_patches evenly spread covered patches.
+  // Their visible sets are the cost (each sees every patch in range), so the pool stays small.
+  std::size_t pool_patches = 100;
+  std::size_t draws_per_patch = 2;
   std::size_t max_lp_rows = 3'000;  // the most constraining rows kept (fewer rows: still a bound)
   std::uint64_t seed = 1;
 };
