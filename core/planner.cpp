@@ -189,7 +189,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   if (options.guard_bound) {
     GuardBoundOptions bo;
     bo.seed = options.guards.seed;
-    plan.guard_bound = compute_guard_bound(kernel, space, plan.guards, bo);
+    plan.guard_bound = compute_guard_bound(mesh, kernel, space, plan.guards, bo);
   }
   plan.timings.total_ms = ms_since(t0);
   return plan;

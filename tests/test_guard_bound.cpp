@@ -88,7 +88,7 @@ TEST_CASE("witness and LP bounds never exceed the brute-force optimum of a small
     std::vector<std::uint32_t> order;
     for (std::uint32_t e = 0; e < must.size(); ++e)
       if (must[e]) order.push_back(e);
-    const auto w = witness_set(patches, in.sensor, in.box, order);
+    const auto w = witness_set(in.mesh, patches, in.sensor, in.box, order);
     CHECK(w.size() <= opt);
     // Disjoint view regions need distinct pool members: the LP sees that too.
     CHECK(static_cast<double>(w.size()) <= lp.value + 1e-6);
@@ -117,12 +117,12 @@ TEST_CASE("view regions: opposite faces are disjoint, a face and itself are not"
   Aabb box;
   box.min = Vec3(-10, -10, -10);
   box.max = Vec3(10, 10, 10);
-  const Patch top{Vec3(0, 0, 1), Vec3(0, 0, 1), 0.1, 0}, bottom{Vec3(0, 0, -1), Vec3(0, 0, -1), 0.1, 0};
-  const Patch side{Vec3(1, 0, 0), Vec3(1, 0, 0), 0.1, 0};
-  CHECK(view_regions_disjoint(top, bottom, 0.2, s, box));
-  CHECK_FALSE(view_regions_disjoint(top, top, 0.2, s, box));
+  const Patch top{Vec3(0, 0, 1), Vec3(0, 0, 1), 0.1, 0, 0}, bottom{Vec3(0, 0, -1), Vec3(0, 0, -1), 0.1, 0, 0};
+  const Patch side{Vec3(1, 0, 0), Vec3(1, 0, 0), 0.1, 0, 0};
+  CHECK(view_regions_disjoint(top, 0.2, bottom, 0.2, s, box));
+  CHECK_FALSE(view_regions_disjoint(top, 0.2, top, 0.2, s, box));
   // At 60 degrees one viewpoint sees both the top and a side (along (1, 0, 1)).
-  CHECK_FALSE(view_regions_disjoint(top, side, 0.2, s, box));
+  CHECK_FALSE(view_regions_disjoint(top, 0.2, side, 0.2, s, box));
 }
 
 TEST_CASE("guard bound of a plan's guards is at most its guard count", "[bound]") {
@@ -134,7 +134,7 @@ TEST_CASE("guard bound of a plan's guards is at most its guard count", "[bound]"
   GuardOptions go;
   go.coverage_target = 1.0;
   const GuardResult g = select_guards(kernel, space, go);
-  const GuardBound b = compute_guard_bound(kernel, space, g);
+  const GuardBound b = compute_guard_bound(in.mesh, kernel, space, g);
   CHECK(b.lp_solved);
   CHECK(b.lower <= g.guards.size());
   CHECK(b.lower == std::max(b.witness, b.lp_pool));

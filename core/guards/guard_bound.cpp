@@ -15,7 +15,7 @@ namespace {
 constexpr std::uint64_t kBoundPurpose = 0xb0d;
 }
 
-GuardBound compute_guard_bound(const VisibilityKernel& kernel, const FreeSpace& space,
+GuardBound compute_guard_bound(const Mesh& mesh, const VisibilityKernel& kernel, const FreeSpace& space,
                                const GuardResult& result, const GuardBoundOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   GuardBound b;
@@ -58,14 +58,14 @@ GuardBound compute_guard_bound(const VisibilityKernel& kernel, const FreeSpace& 
   std::vector<std::uint32_t> order = covered;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::uint32_t x, std::uint32_t y) { return seen_by[x] < seen_by[y]; });
-  const std::size_t by_view = witness_set(patches, kernel.constraints(), space.workspace(), order).size();
+  const std::size_t by_view = witness_set(mesh, patches, kernel.constraints(), space.workspace(), order).size();
   // Occlusion does not enter the certificate, so also try patches spread evenly over the
   // surface (ids follow a Morton curve): the larger set is kept, both are valid.
   std::vector<std::uint32_t> spread;
   const std::size_t stride = std::max<std::size_t>(1, covered.size() / WitnessOptions{}.max_tested);
   for (std::size_t k = 0; k < covered.size(); k += stride) spread.push_back(covered[k]);
   const std::size_t by_place =
-      witness_set(patches, kernel.constraints(), space.workspace(), spread).size();
+      witness_set(mesh, patches, kernel.constraints(), space.workspace(), spread).size();
   b.witness = std::max(by_view, by_place);
 
   b.lower = std::max(b.witness, b.lp_pool);

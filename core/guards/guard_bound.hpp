@@ -37,7 +37,7 @@ struct GuardBound {
 };
 
 // Bounds for covering exactly the patches `result` covers (result.covered).
-GuardBound compute_guard_bound(const VisibilityKernel& kernel, const FreeSpace& space,
+GuardBound compute_guard_bound(const Mesh& mesh, const VisibilityKernel& kernel, const FreeSpace& space,
                                const GuardResult& result, const GuardBoundOptions& options = {});
 
 }  // namespace sightline

@@ -1,7 +1,9 @@
 #include "core/guards/witness_bound.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <unordered_map>
 
 namespace sightline {
 namespace {
@@ -27,7 +29,7 @@ double support(const Patch& p, double radius, const SensorConstraints& s, double
 
 }  // namespace
 
-bool view_regions_disjoint(const Patch& a, const Patch& b, double radius,
+bool view_regions_disjoint(const Patch& a, double ra, const Patch& b, double rb,
                            const SensorConstraints& s, const Aabb& box) {
   const double reach = std::min(s.max_range, box.diagonal());
   auto separates = [&](Vec3 d) {
@@ -35,7 +37,7 @@ bool view_regions_disjoint(const Patch& a, const Patch& b, double radius,
     if (!(len > 1e-12)) return false;
     d /= len;
     // max over A of d.v < min over B of d.v, with a margin for round-off.
-    const double gap = support(a, radius, s, reach, box, d) + support(b, radius, s, reach, box, -d);
+    const double gap = support(a, ra, s, reach, box, d) + support(b, rb, s, reach, box, -d);
     return gap < -1e-9 * (1.0 + reach);
   };
   const Vec3 ab = (b.centre - a.centre).normalized();
@@ -49,19 +51,27 @@ bool view_regions_disjoint(const Patch& a, const Patch& b, double radius,
   return false;
 }
 
-std::vector<std::uint32_t> witness_set(const PatchSet& patches, const SensorConstraints& sensor,
+std::vector<std::uint32_t> witness_set(const Mesh& mesh, const PatchSet& patches,
+                                       const SensorConstraints& sensor,
                                        const Aabb& workspace, std::span<const std::uint32_t> order,
                                        const WitnessOptions& options) {
   std::vector<std::uint32_t> chosen;
-  // Every point of a patch is within its edge bound of the centroid.
-  const double radius = patches.patch_size;
+  std::vector<double> chosen_radius;
+  std::unordered_map<std::uint32_t, std::vector<std::array<Vec3, 3>>> pieces;  // by triangle
   const std::size_t tested = std::min(order.size(), options.max_tested);
   for (std::size_t k = 0; k < tested && chosen.size() < options.max_witnesses; ++k) {
     const Patch& p = patches.patches[order[k]];
-    const bool ok = std::all_of(chosen.begin(), chosen.end(), [&](std::uint32_t w) {
-      return view_regions_disjoint(patches.patches[w], p, radius, sensor, workspace);
-    });
-    if (ok) chosen.push_back(order[k]);
+    // The patch's exact radius about its centre (pieces may be longer than the patch size).
+    auto [it, added] = pieces.try_emplace(p.triangle);
+    if (added) it->second = triangle_pieces(mesh, p.triangle, patches.patch_size);
+    double radius = 0.0;
+    for (const Vec3& c : it->second.at(p.piece)) radius = std::max(radius, (c - p.centre).norm());
+    radius *= 1.0 + 1e-9;
+    bool ok = true;
+    for (std::size_t w = 0; w < chosen.size() && ok; ++w)
+      ok = view_regions_disjoint(patches.patches[chosen[w]], chosen_radius[w], p, radius, sensor,
+                                 workspace);
+    if (ok) chosen.push_back(order[k]), chosen_radius.push_back(radius);
   }
   return chosen;
 }
