@@ -6,6 +6,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "core/camera/frustum.hpp"
 #include "core/error.hpp"
 #include "core/guards/view_region.hpp"
 #include "core/parallel.hpp"
@@ -16,28 +17,11 @@ namespace {
 
 constexpr std::uint64_t kCoverabilityPurpose = 0xc0ab1e;
 
-// The camera frame of core/camera/frame.hpp (forward, right, up; roll 0) and the frustum's
-// half-angle tangents. TODO(issue 13): use core/camera's Frustum once it is on main.
-struct ViewFrustum {
-  Vec3 f, r, u;
-  double th, tv;
-  bool contains(const Vec3& d) const {  // d = point - apex
-    const double z = d.dot(f);
-    return z > 0 && std::abs(d.dot(r)) <= th * z && std::abs(d.dot(u)) <= tv * z;
-  }
-};
-
-ViewFrustum make_frustum(const AuditViewpoint& v, const AuditOptions& o) {
-  const double y = deg_to_rad(v.yaw_deg), p = deg_to_rad(v.pitch_deg);
-  ViewFrustum fr;
-  fr.f = Vec3(std::cos(p) * std::cos(y), std::cos(p) * std::sin(y), std::sin(p));
-  fr.r = Vec3(std::sin(y), -std::cos(y), 0.0);
-  fr.u = fr.r.cross(fr.f);
-  fr.th = std::tan(deg_to_rad(o.fov_h_deg / 2));
-  fr.tv = std::tan(deg_to_rad(o.fov_v_deg / 2));
-  return fr;
+// An oriented viewpoint's camera frustum (core/camera), from the audit's full FOV angles.
+Frustum frustum_of(const AuditViewpoint& v, const AuditOptions& o) {
+  return Frustum(Pose{v.position, {v.yaw_deg, v.pitch_deg}}, std::tan(deg_to_rad(o.fov_h_deg / 2)),
+                 std::tan(deg_to_rad(o.fov_v_deg / 2)));
 }
-
 
 struct DisjointSets {
   std::vector<std::uint32_t> parent;
@@ -137,14 +121,14 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
 
   // A viewpoint inside a closed solid sees nothing (no sensor can be there).
   std::vector<AuditViewpoint> views;
-  std::vector<ViewFrustum> frusta;
+  std::vector<Frustum> frusta;
   for (const auto& v : viewpoints) {
     if (space.inside_solid(v.position)) {
       ++r.viewpoints_inside_solid;
       continue;
     }
     views.push_back(v);
-    frusta.push_back(make_frustum(v, options));
+    frusta.push_back(frustum_of(v, options));
   }
   const SensorConstraints& s = options.sensor;
   const double max2 = s.max_range * s.max_range, min2 = s.min_range * s.min_range;
@@ -161,7 +145,7 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
       double c = q.normal.dot(d);
       if (s.two_sided) c = std::abs(c);
       if (!(c > 0) || c * c < cos2 * d2) continue;
-      if (views[v].oriented && !frusta[v].contains(-d)) continue;
+      if (views[v].oriented && !frusta[v].contains_offset(-d)) continue;
       const Vec3 from = q.position + (q.normal.dot(d) >= 0 ? eps : -eps) * q.normal;
       ++cast;
       if (!caster.occluded(from, views[v].position)) {
