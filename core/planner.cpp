@@ -1,8 +1,10 @@
 #include "core/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 
+#include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/parallel.hpp"
@@ -77,6 +79,29 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
       plan.guards.fraction() < options.guards.coverage_target * (1 - 1e-12)) {
     plan.guards.status = CoverageStatus::Partial;
   }
+}
+
+// The plan-time bound's cost: the extra candidates' rays (a floor for tiny scenes) and the LP's
+// rows (CLP's time grows with rows x columns; the most constraining rows are kept).
+constexpr std::size_t kMinBoundRays = 20'000;
+constexpr std::size_t kBoundLpRows = 1'000;
+
+// The plan's guards (posed, with a camera) audited on independent samples; the planner's own
+// caster and free space are reused.
+PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace& space,
+                     const PlanOptions& options, const Plan& plan) {
+  const auto t = std::chrono::steady_clock::now();
+  AuditOptions ao;
+  ao.sensor = options.sensor;
+  ao.samples = options.audit_samples;
+  ao.seed = options.guards.seed;
+  ao.coverability_draws = 0;
+  if (plan.camera) ao.fov_h_deg = plan.camera->fov_h_deg, ao.fov_v_deg = plan.camera->fov_v_deg;
+  std::vector<AuditViewpoint> views;
+  for (const auto& g : plan.guards.guards)
+    views.push_back({g.position, plan.camera.has_value(), g.view.yaw_deg, g.view.pitch_deg});
+  const AuditResult r = audit_coverage(mesh, caster, space, views, ao);
+  return {r.coverage, r.standard_error, r.samples, r.rays, ms_since(t)};
 }
 
 }  // namespace
@@ -189,8 +214,14 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   if (options.guard_bound) {
     GuardBoundOptions bo;
     bo.seed = options.guards.seed;
+    // The bound's extra candidates cast at most a tenth of the guard loop's rays (and a floor
+    // for tiny scenes), so it stays a small part of the plan's time; deterministic, unlike a
+    // time budget.
+    bo.ray_budget = std::max<std::size_t>(kMinBoundRays, plan.guards.rays / 10);
+    bo.max_lp_rows = kBoundLpRows;
     plan.guard_bound = compute_guard_bound(mesh, kernel, space, plan.guards, bo);
   }
+  if (options.audit_samples > 0) plan.audit = audit_plan(mesh, caster, space, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

@@ -51,6 +51,10 @@ struct PlanOptions {
   // reports; may be empty.
   std::function<void(const char* stage)> on_stage;
   bool guard_bound = false;     // compute Plan::guard_bound (witness and pool LP bounds; the CLI does)
+  // Audit the plan's coverage on independent surface samples (Plan::audit); 0 = no audit. The
+  // CLI asks for kDefaultAuditSamples.
+  std::size_t audit_samples = 0;
+  static constexpr std::size_t kDefaultAuditSamples = 20'000;
 
   void validate() const;  // throws ParameterError naming the flag
 };
@@ -66,6 +70,15 @@ inline double default_clearance(double patch_size) { return 0.25 * patch_size; }
 struct PlanTimings {
   double bvh_ms = 0, patches_ms = 0, free_space_ms = 0, guards_ms = 0, roadmap_ms = 0,
          tour_ms = 0, total_ms = 0;
+};
+
+// The plan's coverage measured again by core/audit (its own samples and plain rays).
+struct PlanAudit {
+  double coverage = 0.0;        // fraction of the surface area
+  double standard_error = 0.0;  // binomial
+  std::size_t samples = 0;      // 0: not audited
+  std::size_t rays = 0;
+  double ms = 0.0;
 };
 
 struct TourStats {
@@ -94,6 +107,7 @@ struct Plan {
   double path_length = 0.0;
   TourStats tour_stats;
   GuardBound guard_bound;        // lower bounds on the guard count (core/guards/guard_bound.hpp)
+  PlanAudit audit;               // with PlanOptions::audit_samples
   RoadmapStats roadmap;
   PlanTimings timings;
   // e.g. the default patch size grown to fit the budget, the voxel grid coarsened to fit its

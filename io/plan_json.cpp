@@ -149,15 +149,30 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"lp_pool", gb.lp_pool},
                       {"lp_value", gb.lp_value},
                       {"pool", gb.pool},
+                      {"rays", gb.rays},
                       {"gap", gb.lower ? json(static_cast<double>(g.guards.size()) /
                                               static_cast<double>(gb.lower))
                                        : json(nullptr)}};
+  if (plan.audit.samples > 0) {
+    j["audit"] = {{"coverage", plan.audit.coverage},
+                  {"standard_error", plan.audit.standard_error},
+                  {"samples", plan.audit.samples},
+                  {"rays", plan.audit.rays}};
+  }
   j["seed"] = options.guards.seed;
   j["guard_stats"] = {{"rounds", g.rounds},
                       {"candidates_scored", g.candidates_scored},
                       {"draws", g.draws},
                       {"rays", g.rays},
                       {"pruned", g.pruned}};
+  if (g.resolve.pool > 0) {
+    j["guard_stats"]["resolve"] = {{"pool", g.resolve.pool},
+                                   {"before", g.resolve.before},
+                                   {"after", g.resolve.after},
+                                   {"used", g.resolve.used},
+                                   {"rays", g.resolve.rays},
+                                   {"ms", g.resolve.ms}};
+  }
   j["timings_ms"] = {{"load", source.load_ms},
                      {"bvh", plan.timings.bvh_ms},
                      {"patches", plan.timings.patches_ms},
@@ -166,6 +181,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"roadmap", plan.timings.roadmap_ms},
                      {"tour", plan.timings.tour_ms},
                      {"guard_bound", plan.guard_bound.ms},
+                     {"audit", plan.audit.ms},
                      {"total", source.load_ms + plan.timings.total_ms}};
   return j;
 }

@@ -133,17 +133,15 @@ TEST_CASE("audit: of the planner's own plan agrees with the planner within 1%", 
     po.sensor.max_incidence_deg = c.incidence;
     po.margin = c.margin;
     po.connect = false;
+    po.audit_samples = 50'000;  // the planner's own audit (camera plans: posed viewpoints)
     const Plan plan = plan_inspection(mesh, po);
-    std::vector<AuditViewpoint> views;
-    for (const auto& g : plan.guards.guards) views.push_back({g.position, false, 0, 0});
-    AuditOptions o;
-    o.samples = 50'000;
-    o.sensor = po.sensor;
-    o.coverability_draws = 0;
-    const RayCaster caster(mesh);
-    const FreeSpace space(caster, mesh, plan.workspace, 0.0);
-    const AuditResult r = audit_coverage(mesh, caster, space, views, o);
-    CHECK(std::abs(r.coverage - plan.guards.fraction()) <= 0.01);
+    REQUIRE(plan.audit.samples == 50'000);
+    CHECK(std::abs(plan.audit.coverage - plan.guards.fraction()) <= 0.01);
+    if (c.mesh.filename() == "two_cubes.obj") {
+      po.guards.camera = CameraModel{};  // 84 x 62
+      const Plan posed = plan_inspection(mesh, po);
+      CHECK(std::abs(posed.audit.coverage - posed.guards.fraction()) <= 0.01);
+    }
   }
 }
 

@@ -125,7 +125,7 @@ TEST_CASE("view regions: opposite faces are disjoint, a face and itself are not"
   CHECK_FALSE(view_regions_disjoint(top, 0.2, side, 0.2, s, box));
 }
 
-TEST_CASE("guard bound of a plan's guards is at most its guard count", "[bound]") {
+TEST_CASE("guard bound of a plan's guards is at most its guard count, within its ray budget", "[bound]") {
   const Instance in = two_boxes(45.0);
   const RayCaster caster(in.mesh);
   const PatchSet patches = make_patches(in.mesh, 0.25);
@@ -140,4 +140,19 @@ TEST_CASE("guard bound of a plan's guards is at most its guard count", "[bound]"
   CHECK(b.lower == std::max(b.witness, b.lp_pool));
   CHECK(b.pool >= g.guards.size());
   CHECK(b.witness >= 4);
+  // The ray budget caps the extra candidates; the bound stays valid.
+  GuardBoundOptions bo;
+  bo.ray_budget = 0;  // the plan's guards only: their own sets, no rays
+  const GuardBound none = compute_guard_bound(in.mesh, kernel, space, g, bo);
+  CHECK(none.rays == 0);
+  CHECK(none.pool == g.guards.size());
+  CHECK(none.lower <= g.guards.size());
+  bo.ray_budget = 500;
+  const GuardBound some = compute_guard_bound(in.mesh, kernel, space, g, bo);
+  CHECK(some.rays <= 500);
+  CHECK(some.pool > g.guards.size());
+  CHECK(b.pool >= some.pool);
+  // A larger pool can only lower the pool LP's optimum (a superset of columns).
+  CHECK(b.lp_value <= some.lp_value + 1e-6);
+  CHECK(some.lp_value <= none.lp_value + 1e-6);
 }

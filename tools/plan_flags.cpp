@@ -47,8 +47,16 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
       ->check(CLI::IsMember({"estimate", "exact"}));
   sub.add_option("--pool", f.pool, "Greedy: approximate grid pool size");
   sub.add_flag("--no-prune", f.no_prune, "Keep redundant guards");
+  sub.add_flag("--resolve", f.resolve,
+               "Randomized, no camera: re-solve the cover over the runners-up the loop scored "
+               "(greedy + redundancy elimination); the loop's guards stay if it finds no fewer");
+  sub.add_option("--resolve-per-round", f.resolve_per_round,
+                 "Runners-up kept per round for --resolve")
+      ->check(CLI::PositiveNumber);
   sub.add_flag("--no-guard-bound", f.no_guard_bound,
                "Skip the lower bound on the guard count (witness and pool LP)");
+  sub.add_option("--audit-points", f.audit_points,
+                 "Surface samples of the plan's own coverage audit (plan.json audit; 0 = none)");
   sub.add_option("--start", f.start,
                  "Path start X,Y,Z; only space reachable from it is inspected (default: from "
                  "outside, the free workspace-boundary point nearest the model's min corner)");
@@ -107,7 +115,10 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
       f.sampling == "rejection" ? CandidateSampling::Rejection : CandidateSampling::RayShooting;
   o.guards.scoring = f.scoring == "exact" ? CandidateScoring::Exact : CandidateScoring::Estimate;
   o.guards.prune = !f.no_prune;
+  o.guards.resolve = f.resolve;
+  o.guards.resolve_per_round = f.resolve_per_round;
   o.guard_bound = !f.no_guard_bound;
+  o.audit_samples = f.audit_points;
   o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
   o.greedy_pool = f.pool;
   // PlanOptions reads 0 as "default"; a 0 the user typed is a mistake, not a request for it.

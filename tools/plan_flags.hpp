@@ -36,7 +36,10 @@ struct PlanFlags {
   std::string scoring = "estimate";
   std::size_t pool = 20'000;
   bool no_prune = false;
+  bool resolve = false;
+  std::size_t resolve_per_round = ResolveOptions{}.per_round;
   bool no_guard_bound = false;
+  std::size_t audit_points = PlanOptions::kDefaultAuditSamples;
   bool no_render = false;
   std::string views = "iso,top,front,side";
   std::string size = "1600x1200";

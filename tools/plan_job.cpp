@@ -5,9 +5,7 @@
 #include <memory>
 #include <sstream>
 
-#include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
-#include "core/geometry/ray_caster.hpp"
 #include "io/atomic_file.hpp"
 #include "io/path_export.hpp"
 #include "io/plan_json.hpp"
@@ -66,22 +64,6 @@ std::string effective_config(const PlanJob& job, const Plan& plan) {
   return s.str();
 }
 
-// The plan's coverage measured again by the independent audit (core/audit), so the report can
-// show it next to the planner's own figure.
-nlohmann::ordered_json audit_of_plan(const Mesh& mesh, const Plan& plan, const PlanOptions& o) {
-  AuditOptions ao;
-  ao.sensor = o.sensor;
-  ao.samples = 20'000;
-  ao.seed = o.guards.seed;
-  ao.coverability_draws = 0;
-  std::vector<AuditViewpoint> views;
-  for (const auto& g : plan.guards.guards) views.push_back({g.position, false, 0.0, 0.0});
-  const RayCaster caster(mesh);
-  const FreeSpace space(caster, mesh, plan.workspace, o.clearance);
-  const AuditResult r = audit_coverage(mesh, caster, space, views, ao);
-  return {{"coverage", r.coverage}, {"standard_error", r.standard_error}, {"samples", r.samples}};
-}
-
 PlanJobOutcome run_plan_job(const PlanJob& job) {
   if (io::is_planar_file(job.mesh)) return run_planar_plan_job(job);
   const auto t0 = std::chrono::steady_clock::now();
@@ -134,7 +116,6 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   if (ec) throw InputError(job.outdir.string(), "cannot create the output folder: " + ec.message());
   auto json =
       io::plan_to_json(loaded.mesh, plan, job.options, {job.mesh, job.load.scale, loaded.load_ms});
-  json["audit"] = audit_of_plan(loaded.mesh, plan, job.options);
   io::write_file_atomically(job.outdir / "guards.csv", io::guards_to_csv(plan));
   io::write_file_atomically(job.outdir / "path.csv", io::path_to_csv(plan));
   io::write_file_atomically(job.outdir / "path.ply", io::path_to_ply(plan));

@@ -28,22 +28,42 @@ GuardBound compute_guard_bound(const Mesh& mesh, const VisibilityKernel& kernel,
     b.method = "none";
     return b;
   }
-  // The pool: the plan's guards, then candidates drawn for evenly spread covered patches.
-  std::vector<Vec3> pool;
-  for (const auto& g : result.guards) pool.push_back(g.position);
+  // The pool: the plan's guards (their visible sets are known), then candidates drawn for
+  // evenly spread covered patches, taken in draw order while their rays fit the budget.
+  std::vector<std::vector<std::uint32_t>> sets;
+  for (const auto& g : result.guards) sets.push_back(g.seen);
   const std::size_t targets = std::min(options.pool_patches, covered.size());
   const std::size_t m = targets * options.draws_per_patch;
-  std::vector<Vec3> drawn(m);
-  std::vector<std::uint8_t> ok(m, 0);
-  parallel_for(m, [&](std::size_t k) {
-    const std::uint32_t p = covered[(k / options.draws_per_patch) * covered.size() / targets];
-    Rng rng = Rng::for_item(options.seed, kBoundPurpose, k);
-    ok[k] = draw_candidate(kernel, space, p, CandidateSampling::RayShooting, rng, drawn[k]);
-  });
-  for (std::size_t k = 0; k < m; ++k)
-    if (ok[k]) pool.push_back(drawn[k]);
-  b.pool = pool.size();
-  const auto sets = kernel.visible_from_each(pool);
+  constexpr std::size_t kBatch = 32;  // culled sets held at once
+  std::size_t budget = options.ray_budget;
+  std::vector<Vec3> drawn(kBatch);
+  std::vector<std::uint8_t> ok(kBatch);
+  std::vector<std::vector<std::uint32_t>> culled(kBatch), seen(kBatch);
+  for (std::size_t first = 0; first < m && budget > 0; first += kBatch) {
+    const std::size_t count = std::min(m, first + kBatch) - first;
+    parallel_for(count, [&](std::size_t i) {
+      const std::size_t k = first + i;
+      const std::uint32_t p = covered[(k / options.draws_per_patch) * covered.size() / targets];
+      Rng rng = Rng::for_item(options.seed, kBoundPurpose, k);
+      ok[i] = draw_candidate(kernel, space, p, CandidateSampling::RayShooting, rng, drawn[i]);
+      culled[i].clear();
+      if (ok[i]) kernel.candidates_from(drawn[i], culled[i]);
+    });
+    std::size_t take = 0;  // the prefix of this batch that fits
+    for (; take < count; ++take) {
+      if (!ok[take]) continue;
+      if (culled[take].size() > budget) break;
+      budget -= culled[take].size();
+      b.rays += culled[take].size();
+    }
+    parallel_for(take, [&](std::size_t i) {
+      if (ok[i]) kernel.unoccluded_from(drawn[i], culled[i], seen[i]);
+    });
+    for (std::size_t i = 0; i < take; ++i)
+      if (ok[i]) sets.push_back(std::move(seen[i]));
+    if (take < count) break;
+  }
+  b.pool = sets.size();
 
   const CoverLp lp = solve_cover_lp(sets, result.covered, options.max_lp_rows);
   b.lp_solved = lp.solved;

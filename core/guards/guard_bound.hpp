@@ -22,6 +22,10 @@ struct GuardBoundOptions {
   std::size_t pool_patches = 100;
   std::size_t draws_per_patch = 2;
   std::size_t max_lp_rows = 3'000;  // the most constraining rows kept (fewer rows: still a bound)
+  // Occlusion rays the extra candidates may cast (their visible sets are the bound's main
+  // cost): candidates are taken in draw order while their culled sets fit. The plan's guards
+  // reuse their own visible sets and cost nothing. SIZE_MAX = no budget.
+  std::size_t ray_budget = SIZE_MAX;
   std::uint64_t seed = 1;
 };
 
@@ -33,10 +37,12 @@ struct GuardBound {
   double lp_value = 0.0;        // the LP optimum before rounding up
   bool lp_solved = false;
   std::size_t pool = 0;         // candidates in the pool (the plan's guards included)
+  std::size_t rays = 0;         // occlusion rays cast for the extra candidates
   double ms = 0.0;
 };
 
-// Bounds for covering exactly the patches `result` covers (result.covered).
+// Bounds for covering exactly the patches `result` covers (result.covered). result.guards'
+// `seen` must be their visible sets (as finish_guards leaves them).
 GuardBound compute_guard_bound(const Mesh& mesh, const VisibilityKernel& kernel, const FreeSpace& space,
                                const GuardResult& result, const GuardBoundOptions& options = {});
 

@@ -18,7 +18,7 @@
 namespace sightline {
 
 struct WitnessOptions {
-  std::size_t max_tested = 4'000;     // candidate patches examined, in the given order
+  std::size_t max_tested = 1'000;     // candidate patches examined, in the given order
   std::size_t max_witnesses = 1'000;
 };
 
