@@ -2,9 +2,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <queue>
 
 #include "core/error.hpp"
+#include "core/guards/set_cover.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
@@ -58,48 +58,29 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
     else result.unreachable[i] = 1;
   }
 
-  // Lazy greedy: stale gains are upper bounds, so a popped gain that is still exact is the max.
-  std::vector<std::uint8_t> covered(n, 0);
-  auto gain = [&](std::size_t c) {
-    double a = 0.0;
-    for (auto id : sets[c])
-      if (!covered[id]) a += patches[id].area;
-    return a;
-  };
-  using Entry = std::pair<double, std::size_t>;
-  auto cmp = [](const Entry& a, const Entry& b) {
-    return a.first < b.first || (a.first == b.first && a.second > b.second);
-  };
-  std::priority_queue<Entry, std::vector<Entry>, decltype(cmp)> heap(cmp);
-  for (std::size_t c = 0; c < pool.size(); ++c) heap.push({gain(c), c});
-  double covered_area = 0.0;
+  std::vector<double> area(n);
+  for (std::size_t i = 0; i < n; ++i) area[i] = patches[i].area;
   result.status = CoverageStatus::Complete;
-  while (!heap.empty() && covered_area < options.coverage_target * coverable_area * (1 - 1e-12)) {
-    if (result.guards.size() >= options.max_guards) {
-      result.status = CoverageStatus::MaxGuards;
-      break;
-    }
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
-        options.time_limit_s) {
-      result.status = CoverageStatus::TimeLimit;
-      break;
-    }
-    auto [g, c] = heap.top();
-    heap.pop();
-    const double exact = gain(c);
-    if (exact <= 0.0) continue;
-    if (!heap.empty() && exact < heap.top().first) {
-      heap.push({exact, c});
-      continue;
-    }
+  const SetCoverResult cover = greedy_set_cover(
+      sets, area, options.coverage_target * coverable_area * (1 - 1e-12), [&](std::size_t taken) {
+        if (taken >= options.max_guards) {
+          result.status = CoverageStatus::MaxGuards;
+          return false;
+        }
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+            options.time_limit_s) {
+          result.status = CoverageStatus::TimeLimit;
+          return false;
+        }
+        return true;
+      });
+  for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
     Guard guard;
-    guard.position = pool[c];
-    guard.new_area = exact;
-    for (auto id : sets[c]) covered[id] = 1;
-    covered_area += exact;
+    guard.position = pool[cover.chosen[k]];
+    guard.new_area = cover.gain[k];
     result.guards.push_back(std::move(guard));
-    ++result.rounds;
   }
+  result.rounds = cover.chosen.size();
   const CoverageStatus stop = result.status;
   finish_guards(kernel, options.prune, result);
   if (stop == CoverageStatus::Complete &&

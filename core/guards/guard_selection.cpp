@@ -69,7 +69,7 @@ std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uin
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress) {
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
-  const SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
+  SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
   GuardOptions o = options;
   if (o.classify_unreachable && space.reachable() && o.known_unreachable.empty()) {
     // The pass counts against the time limit: at most half of it, the loop gets the rest.
@@ -79,6 +79,9 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     o.time_limit_s -= std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     o.time_limit_s = std::max(o.time_limit_s, 1e-3);
   }
+  std::vector<ScoredCandidate> scored;
+  const bool resolve = options.resolve && !camera;
+  if (resolve) ws.record_scores(&scored);
   auto loop = run_covering_loop(ws, o, progress);
   GuardResult result;
   result.total_area = kernel.patches().total_area;
@@ -97,6 +100,12 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   }
   const CoverageStatus stop = result.status;
   finish_guards(kernel, options.prune, result, camera);
+  if (resolve) {
+    ResolveOptions ro;
+    ro.per_round = options.resolve_per_round;
+    ro.coverage_target = options.coverage_target;
+    result.resolve = resolve_cover(kernel, scored, ro, result);
+  }
   if (stop == CoverageStatus::Complete && result.fraction() < options.coverage_target * (1 - 1e-12)) {
     result.status = CoverageStatus::Partial;
   }

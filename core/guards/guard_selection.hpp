@@ -13,6 +13,7 @@
 #include "core/camera/camera_model.hpp"
 #include "core/camera/frame.hpp"
 #include "core/free_space/free_space.hpp"
+#include "core/guards/cover_resolve.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/surface_workspace.hpp"
 #include "core/random.hpp"
@@ -30,6 +31,10 @@ struct GuardOptions : CoveringOptions {
   // With reachable free space: classify the patches no reachable viewpoint sees before the
   // loop (core/guards/unreachable_patches.hpp) instead of one per round after failed draws.
   bool classify_unreachable = true;
+  // Re-solve the cover over the runners-up the loop scored (core/guards/cover_resolve.hpp);
+  // omnidirectional only. The loop's guards stay when it finds no fewer.
+  bool resolve = false;
+  std::size_t resolve_per_round = ResolveOptions{}.per_round;
 };
 
 struct Guard {
@@ -55,6 +60,7 @@ struct GuardResult {
   std::size_t draws = 0;
   std::size_t rays = 0;
   std::size_t pruned = 0;
+  ResolveStats resolve;  // the cover re-solve (pool 0: not run)
   double fraction() const { return total_area > 0 ? covered_area / total_area : 0.0; }
   double fraction_of_reachable() const {
     const double r = total_area - unreachable_area;

@@ -101,8 +101,12 @@ std::size_t SurfaceWorkspace::choose(std::span<Pose> poses, std::uint32_t target
     for (auto id : culled[c]) a += area_[id];
     bound[c] = a;
   });
-  if (camera_ || scoring_ == CandidateScoring::Exact)
-    return choose_exact(poses, target, culled, bound, seen, score, counters);
+  std::vector<double> scores(record_ ? nc : 0, 0.0);
+  if (camera_ || scoring_ == CandidateScoring::Exact) {
+    const std::size_t best = choose_exact(poses, target, culled, bound, seen, score, counters, scores);
+    record(poses, scores);
+    return best;
+  }
 
   // Candidates that can see the target, in decreasing bound order (ties to the lower index).
   std::vector<std::size_t> order;
@@ -174,14 +178,28 @@ std::size_t SurfaceWorkspace::choose(std::span<Pose> poses, std::uint32_t target
     }
   }
   if (best < nc) score = best_score;
+  if (record_) {
+    for (std::size_t c = 0; c < nc; ++c)
+      if (estimated[c]) scores[c] = est[c].value;
+    if (best < nc) scores[best] = best_score;
+    record(poses, scores);
+  }
   return best;
+}
+
+void SurfaceWorkspace::record(std::span<const Pose> cands, std::span<const double> scores) const {
+  if (!record_) return;
+  const std::uint32_t round = record_->empty() ? 0 : record_->back().round + 1;
+  for (std::size_t c = 0; c < cands.size(); ++c)
+    record_->push_back({cands[c].position, round, scores[c]});
 }
 
 std::size_t SurfaceWorkspace::choose_exact(std::span<Pose> cands, std::uint32_t target,
                                            const std::vector<std::vector<std::uint32_t>>& culled,
                                            const std::vector<double>& bound,
                                            std::vector<std::uint32_t>& seen, double& score,
-                                           LoopCounters& counters) const {
+                                           LoopCounters& counters,
+                                           std::vector<double>& scores) const {
   const std::size_t nc = cands.size();
   std::vector<std::vector<std::uint32_t>> visible(nc);
   std::vector<std::size_t> order(nc);
@@ -214,6 +232,7 @@ std::size_t SurfaceWorkspace::choose_exact(std::span<Pose> cands, std::uint32_t 
     } else {
       for (auto id : visible[c]) a += area_[id];
     }
+    if (!scores.empty()) scores[c] = a;
     if (a > best_score || (a == best_score && c < best)) best_score = a, best = c;
   }
   if (best < nc) {

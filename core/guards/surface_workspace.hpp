@@ -9,6 +9,7 @@
 #include "core/camera/camera_model.hpp"
 #include "core/camera/frame.hpp"
 #include "core/free_space/free_space.hpp"
+#include "core/guards/cover_resolve.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/view_region.hpp"
@@ -73,6 +74,10 @@ class SurfaceWorkspace {
                    CandidateScoring scoring = CandidateScoring::Estimate, std::uint64_t seed = 1,
                    const CameraModel* camera = nullptr);
 
+  // Every choose() appends each candidate with its score (core/guards/cover_resolve.hpp) to
+  // `out` (nullptr: no record). Rounds are numbered by choose() calls.
+  void record_scores(std::vector<ScoredCandidate>* out) { record_ = out; }
+
   std::size_t element_count() const { return kernel_.patches().count(); }
   double measure(std::uint32_t id) const { return kernel_.patches().patches[id].area; }
   double total_measure() const { return kernel_.patches().total_area; }
@@ -103,7 +108,8 @@ class SurfaceWorkspace {
   std::size_t choose_exact(std::span<Pose> cands, std::uint32_t target,
                            const std::vector<std::vector<std::uint32_t>>& culled,
                            const std::vector<double>& bound, std::vector<std::uint32_t>& seen,
-                           double& score, LoopCounters& counters) const;
+                           double& score, LoopCounters& counters,
+                           std::vector<double>& scores) const;
 
   const VisibilityKernel& kernel_;
   const FreeSpace& space_;
@@ -111,6 +117,10 @@ class SurfaceWorkspace {
   CandidateScoring scoring_;
   std::uint64_t seed_;
   const CameraModel* camera_;
+  // Appends the round's candidates with their scores (0: never scored past the bound).
+  void record(std::span<const Pose> cands, std::span<const double> scores) const;
+
+  std::vector<ScoredCandidate>* record_ = nullptr;
   std::vector<double> area_;  // per patch, contiguous (the sampling pass reads it by id)
 };
 

@@ -1,0 +1,85 @@
+#include "core/guards/cover_resolve.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/guards/guard_selection.hpp"
+#include "core/guards/set_cover.hpp"
+
+namespace sightline {
+
+ResolveStats resolve_cover(const VisibilityKernel& kernel, std::span<const ScoredCandidate> scored,
+                           const ResolveOptions& options, GuardResult& result) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ResolveStats st;
+  st.before = result.guards.size();
+  // Per round, the best-scored candidates that are not that round's winner (a candidate at a
+  // guard's exact position is the winner; the guards are in the pool already).
+  std::vector<Vec3> kept;
+  std::vector<std::size_t> round_ids;
+  auto is_guard = [&](const Vec3& p) {
+    return std::any_of(result.guards.begin(), result.guards.end(),
+                       [&](const Guard& g) { return g.position == p; });
+  };
+  for (std::size_t b = 0; b < scored.size();) {
+    std::size_t e = b;
+    while (e < scored.size() && scored[e].round == scored[b].round) ++e;
+    round_ids.clear();
+    for (std::size_t c = b; c < e; ++c)
+      if (scored[c].score > 0.0) round_ids.push_back(c);
+    std::stable_sort(round_ids.begin(), round_ids.end(),
+                     [&](std::size_t x, std::size_t y) { return scored[x].score > scored[y].score; });
+    std::size_t taken = 0;
+    for (std::size_t c : round_ids) {
+      if (taken >= options.per_round) break;
+      if (is_guard(scored[c].position)) continue;
+      kept.push_back(scored[c].position);
+      ++taken;
+    }
+    b = e;
+  }
+  auto sets = kernel.visible_from_each(kept, nullptr, &st.rays);
+  for (const auto& g : result.guards) sets.push_back(g.seen);  // the fallback is in the pool
+  st.pool = sets.size();
+
+  const auto& patches = kernel.patches().patches;
+  const std::size_t n = patches.size();
+  std::vector<double> area(n);
+  for (std::size_t i = 0; i < n; ++i) area[i] = patches[i].area;
+  // The loop's own stopping rule: the target share of the area not given up as unreachable
+  // (and no less than one patch of it, so a target of 1 is met exactly).
+  const double reachable = result.total_area - result.unreachable_area;
+  const double stop = std::min(options.coverage_target * reachable * (1 - 1e-12), result.covered_area);
+  const SetCoverResult cover = greedy_set_cover(sets, area, stop);
+  std::vector<std::size_t> chosen = cover.chosen;
+  const auto keep = redundant_guard_filter(
+      chosen.size(), n, [&](std::size_t g) -> const auto& { return sets[chosen[g]]; },
+      [&](std::size_t g) { return cover.gain[g]; });
+  std::vector<std::size_t> final_sets;
+  for (std::size_t g = 0; g < chosen.size(); ++g)
+    if (keep[g]) final_sets.push_back(chosen[g]);
+  st.after = final_sets.size();
+  if (cover.covered >= stop && st.after < st.before) {
+    st.used = true;
+    const std::size_t guards_from = kept.size();
+    std::vector<Guard> guards;
+    for (std::size_t j : final_sets) {
+      Guard g;
+      if (j < guards_from) {
+        g.position = kept[j];
+        g.seen = std::move(sets[j]);
+      } else {
+        g = result.guards[j - guards_from];
+      }
+      guards.push_back(std::move(g));
+    }
+    result.guards = std::move(guards);
+    result.unreachable_area = tally_coverage(
+        result.guards, n, [&](std::uint32_t id) { return area[id]; }, &Guard::new_area,
+        &Guard::seen_area, result.covered, result.covered_area, result.unreachable);
+  }
+  st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
+}  // namespace sightline
