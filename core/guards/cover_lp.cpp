@@ -3,7 +3,6 @@
 #include <ClpSimplex.hpp>
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "core/random.hpp"
 
@@ -13,53 +12,55 @@ CoverLp solve_cover_lp(std::span<const std::vector<std::uint32_t>> sets,
                        std::span<const std::uint8_t> must_cover, std::size_t max_rows) {
   CoverLp out;
   out.columns = sets.size();
-  // Per element, the sets covering it (ascending, as sets are visited in order).
-  std::vector<std::vector<std::uint32_t>> by_element(must_cover.size());
+  const std::size_t n = must_cover.size();
+  // Per element, how many sets cover it and a hash of which (sets are visited in order), in
+  // flat arrays: the pool's sets can hold millions of ids.
+  std::vector<std::uint32_t> count(n, 0);
+  std::vector<std::uint64_t> hash(n, 0);
   for (std::size_t j = 0; j < sets.size(); ++j)
     for (auto e : sets[j])
-      if (must_cover[e]) by_element[e].push_back(static_cast<std::uint32_t>(j));
-  // Elements covered by the same sets give the same constraint: keep one.
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> seen_rows;
-  std::vector<const std::vector<std::uint32_t>*> rows;
-  for (std::size_t e = 0; e < must_cover.size(); ++e) {
+      if (must_cover[e]) ++count[e], hash[e] = hash_combine(hash[e], j);
+  std::vector<std::uint32_t> elements;
+  for (std::size_t e = 0; e < n; ++e) {
     if (!must_cover[e]) continue;
-    const auto& r = by_element[e];
-    if (r.empty()) return out;  // infeasible
-    std::uint64_t h = r.size();
-    for (auto j : r) h = hash_combine(h, j);
-    auto& bucket = seen_rows[h];
-    const bool dup = std::any_of(bucket.begin(), bucket.end(),
-                                 [&](std::uint32_t other) { return by_element[other] == r; });
-    if (dup) continue;
-    bucket.push_back(static_cast<std::uint32_t>(e));
-    rows.push_back(&r);
+    if (count[e] == 0) return out;  // infeasible
+    elements.push_back(static_cast<std::uint32_t>(e));
   }
-  if (rows.size() > max_rows) {
-    std::stable_sort(rows.begin(), rows.end(),
-                     [](const auto* a, const auto* b) { return a->size() < b->size(); });
-    rows.resize(max_rows);
+  // Elements covered by the same sets give the same constraint: keep one per (count, hash).
+  // A hash collision would drop a distinct row, which can only lower the optimum (still a
+  // bound). The most constraining rows (fewest covering sets) come first.
+  std::sort(elements.begin(), elements.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return count[a] != count[b] ? count[a] < count[b]
+                                : hash[a] != hash[b] ? hash[a] < hash[b] : a < b;
+  });
+  std::vector<std::int32_t> row_of(n, -1);
+  std::size_t rows = 0;
+  for (std::size_t k = 0; k < elements.size() && rows < max_rows; ++k) {
+    const std::uint32_t e = elements[k];
+    if (k > 0 && count[elements[k - 1]] == count[e] && hash[elements[k - 1]] == hash[e]) continue;
+    row_of[e] = static_cast<std::int32_t>(rows++);
   }
-  out.rows = rows.size();
+  out.rows = rows;
   out.x.assign(sets.size(), 0.0);
-  if (rows.empty()) {
+  if (rows == 0) {
     out.solved = true;
     return out;
   }
-  // Column-major matrix.
+  // Column-major matrix over the kept rows.
   std::vector<CoinBigIndex> start(sets.size() + 1, 0);
-  for (const auto* r : rows)
-    for (auto j : *r) ++start[j + 1];
-  for (std::size_t j = 0; j < sets.size(); ++j) start[j + 1] += start[j];
-  std::vector<int> index(static_cast<std::size_t>(start.back()));
-  std::vector<double> value(index.size(), 1.0);
-  std::vector<CoinBigIndex> fill(start.begin(), start.end() - 1);
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    for (auto j : *rows[i]) index[static_cast<std::size_t>(fill[j]++)] = static_cast<int>(i);
+  std::vector<int> index;
+  for (std::size_t j = 0; j < sets.size(); ++j) {
+    for (auto e : sets[j])
+      if (row_of[e] >= 0) index.push_back(row_of[e]);
+    std::sort(index.begin() + start[j], index.end());
+    start[j + 1] = static_cast<CoinBigIndex>(index.size());
+  }
+  const std::vector<double> value(index.size(), 1.0);
   const std::vector<double> col_lo(sets.size(), 0.0), col_hi(sets.size(), 1.0),
-      obj(sets.size(), 1.0), row_lo(rows.size(), 1.0), row_hi(rows.size(), COIN_DBL_MAX);
+      obj(sets.size(), 1.0), row_lo(rows, 1.0), row_hi(rows, COIN_DBL_MAX);
   ClpSimplex model;
   model.setLogLevel(0);
-  model.loadProblem(static_cast<int>(sets.size()), static_cast<int>(rows.size()), start.data(),
+  model.loadProblem(static_cast<int>(sets.size()), static_cast<int>(rows), start.data(),
                     index.data(), value.data(), col_lo.data(), col_hi.data(), obj.data(),
                     row_lo.data(), row_hi.data());
   model.dual();
