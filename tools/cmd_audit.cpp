@@ -1,5 +1,6 @@
 // `sightline audit MESH --viewpoints FILE` and `sightline audit PLAN.json`: coverage measured
 // independently of the planner (core/audit/coverage_audit.hpp), for any set of viewpoints.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -8,6 +9,8 @@
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
+#include "core/free_space/reachable_space.hpp"
+#include "core/geometry/patches.hpp"
 #include "core/planner.hpp"
 #include "io/plan_reader.hpp"
 #include "io/viewpoints_file.hpp"
@@ -122,10 +125,17 @@ int run_audit(const AuditFlags& f) {
   }
   options.validate();
   const RayCaster caster(mesh);
-  // Coverability looks for viewpoints where the planner would: the bounding box grown by the
-  // default margin, off solids, `clearance` from the surface.
+  // Coverability looks for viewpoints where the planner would: reachable free space (the
+  // planner's voxels: connected to the outside, `clearance` from the surface) in the bounding
+  // box grown by the default margin.
   const Aabb box = mesh.bbox.grown(default_margin(mesh, options.sensor));
-  const FreeSpace space(caster, mesh, box, clearance);
+  ReachableOptions ro;
+  ro.fallback_voxel_size = default_clearance(default_patch_size(mesh, options.sensor.max_range));
+  if (std::isfinite(options.sensor.max_range))
+    ro.region = mesh.bbox.grown(1.05 * options.sensor.max_range + 2.0 * clearance);
+  const ReachableSpace reachable(mesh, box, clearance, ro);
+  if (!reachable.warning().empty()) std::cerr << "warning: " << reachable.warning() << "\n";
+  const FreeSpace space(caster, mesh, box, clearance, &reachable);
   const AuditResult r = audit_coverage(mesh, caster, space, views, options);
 
   if (f.json_out) {

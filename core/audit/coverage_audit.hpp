@@ -83,7 +83,8 @@ struct AuditResult {
 double binomial_standard_error(double p, std::size_t n);
 
 // `space` (built on the same caster) tells which viewpoints are inside solids and where
-// viewpoints may be for coverability. Deterministic for a seed whatever the thread count.
+// viewpoints may be for coverability (with a ReachableSpace, as `sightline audit` builds it,
+// only where the robot can get to). Deterministic for a seed whatever the thread count.
 AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const FreeSpace& space,
                            std::span<const AuditViewpoint> viewpoints, const AuditOptions& options);
 
