@@ -293,7 +293,8 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   t.write("in/b.obj", cube_obj(1.0));
   t.write("in/heavy.stl", sheet_stl(250));
   // The heavy job scores 200,000 candidates in its first round: far past 4 s on any machine,
-  // and guard selection checks its own limit only between rounds, so the batch must kill it.
+  // so the batch kills it; on a slow machine (sanitizers) the plan may instead stop itself at
+  // its share of the limit before its first guard, which is a timeout too, not "no surface".
   const auto manifest =
       t.write("jobs.csv", "path,candidates\nin/a.obj,\nin/b.obj,\nin/heavy.stl,200000\n");
   const fs::path out = t.path() / "out";

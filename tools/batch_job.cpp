@@ -70,7 +70,12 @@ void fill_from_plan(io::BatchRow& row, const nlohmann::json& plan) {
   row.guards = plan.at("guards").size();
   row.unreachable_guards = plan.value("unreachable_guards", nlohmann::json::array()).size();
   row.path_length = plan.value("path_length", 0.0);
-  if (row.guards == 0) {
+  if (row.guards == 0 && row.plan_status == "time_limit") {
+    // The plan stopped itself at its share of the limit before placing a guard (a slow machine
+    // or a huge first round): that is the job running out of time, not an unseeable surface.
+    row.status = "timeout";
+    row.error = "time limit reached before the first guard was placed";
+  } else if (row.guards == 0) {
     row.status = "failed";
     row.error = "no reachable surface: no guard position sees any of it";
   }
