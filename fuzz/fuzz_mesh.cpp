@@ -10,7 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -21,39 +21,45 @@
 
 namespace {
 
-// One temp file per process, reused for every input: libFuzzer runs inputs back to back.
-const std::string& temp_path() {
-  static const std::string path = [] {
+// One scratch file per input, removed as soon as the input is loaded: the loaders need the
+// file only while load_mesh runs, and with -fork=1 every job is a new process, so a file kept
+// per process was left behind by each. A process that dies inside the load (a finding) cannot
+// remove its file: scripts/fuzz.sh points TMPDIR at a folder of its own and removes it.
+class ScratchFile {
+ public:
+  ScratchFile(const std::uint8_t* data, std::size_t size) {
     std::string tmpl =
         (std::filesystem::temp_directory_path() / "sightline-fuzz-XXXXXX" SIGHTLINE_FUZZ_EXT)
             .string();
     const int fd = ::mkstemps(tmpl.data(), static_cast<int>(sizeof(SIGHTLINE_FUZZ_EXT) - 1));
     if (fd < 0) std::abort();  // cannot fuzz at all without a scratch file
+    path_ = tmpl;
+    for (std::size_t done = 0; done < size;) {
+      const ssize_t n = ::write(fd, data + done, size - done);
+      if (n <= 0) std::abort();
+      done += static_cast<std::size_t>(n);
+    }
     ::close(fd);
-    return tmpl;
-  }();
-  return path;
-}
+  }
+  ~ScratchFile() { ::unlink(path_.c_str()); }
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  const std::string& path() const { return path_; }
 
-void write_all(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) std::abort();
-  if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();
-  std::fclose(f);
-}
+ private:
+  std::string path_;
+};
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string& path = temp_path();
-  write_all(path, data, size);
-
   sightline::io::LoadOptions load;
   // Small models only: the fuzzer looks for bugs, not for slow inputs.
   load.max_triangles = 5000;
   sightline::io::LoadedMesh loaded;
   try {
-    loaded = sightline::io::load_mesh(path, load);
+    const ScratchFile file(data, size);
+    loaded = sightline::io::load_mesh(file.path(), load);
   } catch (const sightline::Error&) {
     return 0;  // a clean rejection is the expected outcome for most inputs
   }

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "io/collada_precheck.hpp"
 #include "io/gltf_precheck.hpp"
+#include "io/zip_precheck.hpp"
 
 namespace sightline::io {
 namespace {
@@ -286,6 +287,7 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
   f.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(f.gcount()));
   const std::string ext = lower(path.extension().string());
+  if (ZipCheck zip; zip_check_for(path, zip)) precheck_zip(path, zip);
   if (ext == ".obj") {
     check_obj(path);
   } else if (ext == ".off") {

@@ -1,10 +1,12 @@
 #include "io/mesh_formats.hpp"
 
 #include <assimp/Importer.hpp>
+#include <assimp/importerdesc.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <sstream>
 #include <string_view>
 
 namespace sightline::io {
@@ -21,22 +23,29 @@ bool ends_with(std::string_view s, std::string_view suffix) {
 
 }  // namespace
 
-std::vector<std::string> mesh_file_extensions() {
+const std::vector<std::vector<std::string>>& importer_extension_lists() {
   // Built once: constructing an Importer registers every reader, which is not free.
-  static const std::vector<std::string> list = [] {
+  static const std::vector<std::vector<std::string>> lists = [] {
     Assimp::Importer importer;
-    std::string joined;  // "*.3ds;*.obj;..."
-    importer.GetExtensionList(joined);
-    std::vector<std::string> out{"geojson", "wkt"};
-    std::size_t start = 0;
-    while (start <= joined.size()) {
-      std::size_t end = joined.find(';', start);
-      if (end == std::string::npos) end = joined.size();
-      std::string item = joined.substr(start, end - start);
-      if (item.rfind("*.", 0) == 0) item = item.substr(2);
-      if (!item.empty()) out.push_back(lower(item));
-      start = end + 1;
+    std::vector<std::vector<std::string>> out;
+    for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
+      const aiImporterDesc* desc = importer.GetImporterInfo(i);
+      std::vector<std::string> exts;
+      std::istringstream words(desc != nullptr && desc->mFileExtensions != nullptr
+                                   ? desc->mFileExtensions
+                                   : "");
+      for (std::string w; words >> w;) exts.push_back(lower(w));  // "3mf", "mesh.xml", ...
+      out.push_back(std::move(exts));
     }
+    return out;
+  }();
+  return lists;
+}
+
+std::vector<std::string> mesh_file_extensions() {
+  static const std::vector<std::string> list = [] {
+    std::vector<std::string> out{"geojson", "wkt"};
+    for (const auto& exts : importer_extension_lists()) out.insert(out.end(), exts.begin(), exts.end());
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;

@@ -6,6 +6,10 @@
 
 namespace sightline::io {
 
+// The extensions each of assimp's importers claims (aiImporterDesc::mFileExtensions), lower
+// case, without the dot, one list per importer in assimp's order.
+const std::vector<std::vector<std::string>>& importer_extension_lists();
+
 // Every extension assimp's importers register (Assimp::Importer::GetExtensionList), lower case,
 // without the dot ("obj", "mesh.xml"), plus the planar "geojson" and "wkt"; sorted.
 std::vector<std::string> mesh_file_extensions();

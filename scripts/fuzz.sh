@@ -48,9 +48,14 @@ for f in "${FORMATS[@]}"; do
     echo "fuzz: $f: $n seeds from $MODELS" >&2
   fi
   echo "fuzz: $f for ${SECONDS_PER_FORMAT}s" >&2
+  # The target removes each input's scratch file after loading it; a job process that dies
+  # inside a load (a finding) cannot, so the scratch files live in a folder removed afterwards.
+  scratch="$BUILD/tmp/$f"
+  rm -rf "$scratch" && mkdir -p "$scratch"
   # -rss_limit_mb: an input that needs more than this is a finding (allocation from a header).
-  "$BUILD/fuzz/fuzz_mesh_$f" -max_total_time="$SECONDS_PER_FORMAT" -rss_limit_mb=2048 \
+  TMPDIR="$PWD/$scratch" "$BUILD/fuzz/fuzz_mesh_$f" -max_total_time="$SECONDS_PER_FORMAT" -rss_limit_mb=2048 \
     -timeout=20 -max_len=65536 -print_final_stats=1 ${FUZZ_ARGS:-} \
     -artifact_prefix="$BUILD/crashes/$f/" "$BUILD/corpus/$f" "${seeds[@]}" || status=1
+  rm -rf "$scratch"
 done
 exit $status

@@ -20,6 +20,8 @@ PACKAGES=(
   # Batch recipes run for real (tests/recipes/): a one-node Slurm (scripts/slurm-local.sh) and
   # GNU parallel.
   slurm-wlm munge parallel
+  # The zip (3MF) precheck: minizip (the zip reader assimp uses) and zlib's CRC-32.
+  libminizip-dev zlib1g-dev
 )
 
 if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then
