@@ -185,3 +185,53 @@ TEST_CASE("estimated scoring: same plan on 1 and 2 threads, fewer rays, about as
   const double brute = test::brute_force_coverage(sc.mesh, sc.rc, positions, sc.sensor);
   CHECK(brute == Approx(a.fraction()).margin(0.01));
 }
+
+namespace {
+
+// Ten unit elements; every candidate sees all that the mask leaves open. Records whether
+// choose() was ever offered element `watch` unmasked.
+struct SeeAllWorkspace {
+  using Candidate = int;
+  std::uint32_t watch = 0;
+  mutable bool offered = false;
+  std::size_t element_count() const { return 10; }
+  double measure(std::uint32_t) const { return 1.0; }
+  double total_measure() const { return 10.0; }
+  std::uint64_t stream() const { return 0; }
+  bool draw(std::uint32_t target, Rng&, int& out) const {
+    out = static_cast<int>(target);
+    return true;
+  }
+  std::size_t choose(std::span<int>, std::uint32_t, const PatchMask& guarded,
+                     std::vector<std::uint32_t>& seen, double& score, LoopCounters&) const {
+    seen.clear();
+    for (std::uint32_t id = 0; id < 10; ++id)
+      if (!guarded.test(id)) seen.push_back(id);
+    offered = offered || !guarded.test(watch);
+    score = static_cast<double>(seen.size());
+    return 0;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("known unreachable elements are never offered to choose() and stay unreachable",
+          "[guards][estimate]") {
+  SeeAllWorkspace ws;
+  ws.watch = 3;
+  CoveringOptions o;
+  o.known_unreachable.assign(10, 0);
+  o.known_unreachable[3] = 1;
+  const auto out = run_covering_loop(ws, o);
+  CHECK_FALSE(ws.offered);
+  REQUIRE(out.guards.size() == 1);
+  CHECK(out.new_measure[0] == 9.0);
+  CHECK(out.unreachable[3] == 1);
+  CHECK(std::count(out.unreachable.begin(), out.unreachable.end(), 1) == 1);
+  // Without the mark the same guard sees all ten.
+  SeeAllWorkspace free_ws;
+  free_ws.watch = 3;
+  const auto all = run_covering_loop(free_ws, CoveringOptions{});
+  CHECK(free_ws.offered);
+  CHECK(all.new_measure[0] == 10.0);
+}

@@ -64,8 +64,9 @@ struct CoveringOptions {
   std::uint64_t seed = 1;
   bool prune = true;  // drop guards whose elements are all seen by other guards
   // Elements known to be unreachable before the loop starts (empty = none; e.g. no reachable
-  // viewpoint in their sensor cone): never picked as round targets, counted as unreachable
-  // until some guard sees them.
+  // viewpoint in their sensor cone): never picked as round targets and left out of choose()'s
+  // scores and visible sets (as if guarded), so they stay unreachable in the outcome; a final
+  // tally over full visible sets (tally_coverage) clears those some guard sees.
   std::vector<std::uint8_t> known_unreachable;
 
   // Throws ParameterError naming the flag (--coverage, --candidates, --max-guards, ...).
@@ -128,6 +129,9 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
     out.unreachable[i] = 1;
     unreachable += ws.measure(static_cast<std::uint32_t>(i));
     open.remove(static_cast<std::uint32_t>(i));
+    // Out of choose() too: no rays or score for them (most are hidden inside the model). One a
+    // guard sees after all is found by the caller's final tally, not here.
+    guarded.set(static_cast<std::uint32_t>(i));
   }
 
   for (std::uint64_t round = 0;; ++round) {

@@ -154,13 +154,12 @@ std::size_t SurfaceWorkspace::choose(std::span<Pose> poses, std::uint32_t target
   std::vector<std::uint32_t> visible;
   for (std::size_t r = 0; r < ranked.size(); ++r) {
     const std::size_t c = ranked[r];
-    if (best < nc) {
-      // Stop at three verified, or when c's estimate is clearly below the leader's.
-      const AreaEstimate& lead = est[ranked[0]];
-      if (verified >= 3 || est[c].value + 2.0 * est[c].sigma < lead.value - 2.0 * lead.sigma ||
-          bound[c] < best_score)
-        break;
-    }
+    // Past the first verified, c is cast only if one standard error above its estimate beats
+    // the best exact score (a close call), at most three in all: a full exact set costs as
+    // much as tens of estimates at full range.
+    if (best < nc && (verified >= 3 || est[c].value + est[c].sigma <= best_score ||
+                      bound[c] < best_score))
+      break;
     if (est[c].exact) {
       visible = std::move(exact[c]);
     } else {

@@ -53,8 +53,9 @@ bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,
 enum class CandidateScoring {
   // Estimate, then verify: every candidate's new area is estimated from a stratified sample
   // of its cull set (core/guards/score_estimate.hpp, kEstimateSamples rays); the exact visible
-  // set is computed for the best estimate, and for up to two more whose estimates are within
-  // two standard errors of it; the best exact score wins.
+  // set is computed for the best estimate, then, in estimate order, for up to two more whose
+  // estimate plus one standard error still beats the best exact score so far (close calls);
+  // the best exact score wins.
   Estimate,
   // Exact visible sets, computed lazily in decreasing cull-bound order (the reference).
   Exact,
