@@ -15,6 +15,7 @@ option(SIGHTLINE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SIGHTLINE_BUILD_BENCHMARKS "Build the benchmark programs and generators" ON)
 option(SIGHTLINE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan+UBSan)" OFF)
 option(SIGHTLINE_TSAN "Build with ThreadSanitizer (docs/hardening.md; not with the options above)" OFF)
+option(SIGHTLINE_PYTHON "Build the Python module in python/ (pybind11-dev, python3-dev, python3-numpy)" ON)
 
 include(cmake/SightlineWarnings.cmake)
 
@@ -79,4 +80,11 @@ endif()
 
 if(SIGHTLINE_TSAN)
   add_subdirectory(tests/tsan)
+endif()
+# Not under the sanitizers: an ASan-built extension only loads into a python started with the
+# ASan runtime in LD_PRELOAD, and then the interpreter's own allocations drown the reports
+# (leak checks on CPython's arenas). The Release suite tests the module; the libraries it
+# wraps run under the sanitizers through the Catch2 suite.
+if(SIGHTLINE_PYTHON AND NOT SIGHTLINE_SANITIZE AND NOT SIGHTLINE_FUZZ AND NOT SIGHTLINE_TSAN)
+  add_subdirectory(python)
 endif()

@@ -204,14 +204,17 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     g.pool_size = options.greedy_pool;
     g.max_guards = options.guards.max_guards;
     g.time_limit_s = guard_limit_s;
+    g.should_stop = options.guards.should_stop;
     g.prune = options.guards.prune;
     plan.guards = select_guards_greedy(kernel, space, g);
   } else {
     plan.guards = select_guards(kernel, space, guard_options, progress);
   }
   plan.timings.guards_ms = ms_since(t);
-  if (options.connect) connect_guards(space, kernel, options, remaining_s, plan);
-  if (options.guard_bound) {
+  // A stopped run ends here: the caller asked to be done, not for the path, bound or audit.
+  const bool stopped = plan.guards.status == CoverageStatus::Stopped;
+  if (options.connect && !stopped) connect_guards(space, kernel, options, remaining_s, plan);
+  if (options.guard_bound && !stopped) {
     GuardBoundOptions bo;
     bo.seed = options.guards.seed;
     // The bound's extra candidates cast at most a tenth of the guard loop's rays (and a floor
@@ -221,7 +224,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     bo.max_lp_rows = kBoundLpRows;
     plan.guard_bound = compute_guard_bound(mesh, kernel, space, plan.guards, bo);
   }
-  if (options.audit_samples > 0) plan.audit = audit_plan(mesh, caster, space, options, plan);
+  if (options.audit_samples > 0 && !stopped) plan.audit = audit_plan(mesh, caster, space, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

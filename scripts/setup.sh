@@ -22,6 +22,8 @@ PACKAGES=(
   slurm-wlm munge parallel
   # The zip (3MF) precheck: minizip (the zip reader assimp uses) and zlib's CRC-32.
   libminizip-dev zlib1g-dev
+  # The Python module (python/) and its tests, for Debian's python3.
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then

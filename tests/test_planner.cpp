@@ -141,3 +141,29 @@ TEST_CASE("a start in blocked space is rejected with the flag's name", "[planner
   o.start = Vec3(0.5, 0.5, 50.0);  // outside the workspace
   CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("--start"));
 }
+
+TEST_CASE("should_stop ends guard selection with status stopped, the guards so far and no path",
+          "[planner]") {
+  const Mesh mesh = build_mesh(cluttered());
+  PlanOptions o;
+  o.sensor.max_incidence_deg = 60;
+  o.sensor.max_range = 3.0;
+  o.margin = 1.5;
+  o.patch_size = 0.1;
+  o.guards.prune = false;  // so the count is exactly the rounds run before the stop
+  for (GuardMethod method : {GuardMethod::Randomized, GuardMethod::Greedy}) {
+    o.method = method;
+    o.greedy_pool = 500;
+    int asked = 0;
+    o.guards.should_stop = [&asked] { return ++asked == 3; };  // two rounds, then stop
+    const Plan plan = plan_inspection(mesh, o);
+    CHECK(asked == 3);
+    CHECK(plan.guards.status == CoverageStatus::Stopped);
+    CHECK(std::string(to_string(plan.guards.status)) == "stopped");
+    // Randomized rounds always add a guard; greedy rounds can re-queue a stale gain instead.
+    if (method == GuardMethod::Randomized) CHECK(plan.guards.guards.size() == 2);
+    else CHECK(plan.guards.guards.size() <= 2);
+    CHECK(plan.path.empty());
+    CHECK(plan.tour.empty());
+  }
+}

@@ -13,7 +13,7 @@
 #include "tools/commands.hpp"
 #include "tools/locate_mesh.hpp"
 #include "tools/plan_replay.hpp"
-#include "tools/run_pictures.hpp"
+#include "render/run_pictures.hpp"
 
 namespace sightline::cli {
 namespace {
@@ -40,7 +40,7 @@ std::string outputs_prefix(const fs::path& plan_file, const fs::path& outdir) {
 }
 
 int run_render(const RenderFlags& f) {
-  RunPictureOptions options;
+  render::RunPictureOptions options;
   options.pictures.views = render::parse_views(f.views);
   render::parse_size(f.size, options.pictures.width, options.pictures.height);
   options.pictures.colour_by = render::parse_colour_by(f.colour_by);
@@ -59,7 +59,7 @@ int run_render(const RenderFlags& f) {
   fs::create_directories(outdir, ec);
   if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
   options.outputs_prefix = outputs_prefix(plan_file, outdir);
-  const auto ms = write_run_pictures(loaded.mesh, plan, stored.json, options, outdir);
+  const auto ms = render::write_run_pictures(loaded.mesh, plan, stored.json, options, outdir);
   std::cout << "report: " << (outdir / "report.html").string() << " (render " << ms.value_or(0.0)
             << " ms)\n";
   return kExitOk;

@@ -1,8 +1,6 @@
 #pragma once
-// One planning job: load a mesh, plan, write every output into a folder. Shared by
-// `sightline plan` and `sightline batch`. Each file is written atomically; plan.json is written
-// last (after the view_<name>.png pictures and report.html), so its presence means the job
-// finished.
+// One planning job: load a mesh, plan, write every output into a folder
+// (render/plan_folder.hpp). Shared by `sightline plan` and `sightline batch`.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -44,8 +42,5 @@ struct PlanJobOutcome {
 // Throws InputError for bad files, ParameterError for bad options; expected outcomes are in
 // the outcome's status.
 PlanJobOutcome run_plan_job(const PlanJob& job);
-
-// The configuration actually used, as TOML that `--config` reads back.
-std::string effective_config(const PlanJob& job, const Plan& plan);
 
 }  // namespace sightline::cli

@@ -10,6 +10,7 @@ const char* to_string(CoverageStatus status) {
     case CoverageStatus::Partial: return "partial";
     case CoverageStatus::TimeLimit: return "time_limit";
     case CoverageStatus::MaxGuards: return "max_guards";
+    case CoverageStatus::Stopped: return "stopped";
   }
   return "unknown";
 }

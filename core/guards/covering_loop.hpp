@@ -51,6 +51,7 @@ enum class CoverageStatus {
   Partial,    // met on the reachable surface, but unreachable surface keeps the total below it
   TimeLimit,  // stopped by the time limit
   MaxGuards,  // stopped by the guard limit
+  Stopped,    // stopped by the caller (CoveringOptions::should_stop: Ctrl-C, a GUI's cancel)
 };
 const char* to_string(CoverageStatus status);
 
@@ -68,6 +69,9 @@ struct CoveringOptions {
   // scores and visible sets (as if guarded), so they stay unreachable in the outcome; a final
   // tally over full visible sets (tally_coverage) clears those some guard sees.
   std::vector<std::uint8_t> known_unreachable;
+  // Asked once per round, where the time limit is checked, on the calling thread: true ends
+  // the run with status Stopped and the guards chosen so far. Empty: never stops.
+  std::function<bool()> should_stop;
 
   // Throws ParameterError naming the flag (--coverage, --candidates, --max-guards, ...).
   void validate() const;
@@ -143,6 +147,10 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
     }
     if (elapsed() > options.time_limit_s) {
       out.status = CoverageStatus::TimeLimit;
+      break;
+    }
+    if (options.should_stop && options.should_stop()) {
+      out.status = CoverageStatus::Stopped;
       break;
     }
     ++out.rounds;

@@ -72,6 +72,10 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
           result.status = CoverageStatus::TimeLimit;
           return false;
         }
+        if (options.should_stop && options.should_stop()) {
+          result.status = CoverageStatus::Stopped;
+          return false;
+        }
         return true;
       });
   for (std::size_t k = 0; k < cover.chosen.size(); ++k) {

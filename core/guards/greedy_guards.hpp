@@ -10,6 +10,7 @@ struct GreedyOptions {
   std::size_t pool_size = 20'000;  // approximate number of grid points
   std::size_t max_guards = std::numeric_limits<std::size_t>::max();
   double time_limit_s = std::numeric_limits<double>::infinity();
+  std::function<bool()> should_stop;  // as CoveringOptions::should_stop
   bool prune = true;
 };
 

@@ -100,7 +100,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   }
   const CoverageStatus stop = result.status;
   finish_guards(kernel, options.prune, result, camera);
-  if (resolve) {
+  if (resolve && stop != CoverageStatus::Stopped) {
     ResolveOptions ro;
     ro.per_round = options.resolve_per_round;
     ro.coverage_target = options.coverage_target;

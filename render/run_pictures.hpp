@@ -11,10 +11,10 @@
 #include "core/planner.hpp"
 #include "render/plan_views.hpp"
 
-namespace sightline::cli {
+namespace sightline::render {
 
 struct RunPictureOptions {
-  render::PictureOptions pictures;
+  PictureOptions pictures;
   // Where the plan's other outputs are, relative to `outdir` ("" = the same folder).
   std::string outputs_prefix;
   // true: a missing OpenGL driver is a warning (the plan is still useful); false: an error.
@@ -29,4 +29,4 @@ std::optional<double> write_run_pictures(const Mesh& mesh, const Plan& plan,
                                          const RunPictureOptions& options,
                                          const std::filesystem::path& outdir);
 
-}  // namespace sightline::cli
+}  // namespace sightline::render

@@ -1,9 +1,9 @@
-#include "tools/plan_report.hpp"
+#include "render/plan_report.hpp"
 
 #include <cstdio>
 #include <filesystem>
 
-namespace sightline::cli {
+namespace sightline::render {
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -50,12 +50,12 @@ std::string plan_title(const json& plan) {
   return name.empty() ? m.get<std::string>() : name;
 }
 
-render::Report plan_report(const json& plan, const std::vector<render::View>& views,
+Report plan_report(const json& plan, const std::vector<View>& views,
                            const std::vector<std::string>& files, const std::string& outputs_prefix) {
-  render::Report r;
+  Report r;
   r.title = plan_title(plan);
   for (std::size_t i = 0; i < files.size() && i < views.size(); ++i) {
-    r.images.push_back({files[i], render::view_name(views[i]) + " view"});
+    r.images.push_back({files[i], view_name(views[i]) + " view"});
   }
   const auto cov = [&](const char* k) { return field(plan, {"coverage", k}); };
   const std::size_t guards = field(plan, {"guards"}).size();
@@ -146,4 +146,4 @@ render::Report plan_report(const json& plan, const std::vector<render::View>& vi
   return r;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::render

@@ -1,0 +1,262 @@
+// sightline.plan(): the `sightline plan` command as a function. Keywords are the command's
+// flags (keywords.hpp); planning runs without the GIL; a progress callable is called with it,
+// at most four times a second; Ctrl-C (or the callable returning False) stops guard selection
+// through PlanOptions' should_stop hook.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <chrono>
+#include <optional>
+#include <thread>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "errors.hpp"
+#include "core/error.hpp"
+#include "io/planar_file.hpp"
+#include "io/plan_json.hpp"
+#include "keywords.hpp"
+#include "mesh.hpp"
+#include "plan_handle.hpp"
+#include "tools/plan_flags.hpp"
+
+namespace sightline::python {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Progress {
+  std::size_t guards;
+  double covered_area;
+  double reachable_area;
+  double elapsed_s;
+  double coverage() const { return reachable_area > 0 ? covered_area / reachable_area : 0.0; }
+};
+
+// The Python side of one planning run, touched only by the thread that called plan().
+class PlanRun {
+ public:
+  PlanRun(py::object callback) : callback_(std::move(callback)), caller_(std::this_thread::get_id()) {}
+
+  // should_stop: Ctrl-C seen (signal handlers run, with the GIL, at most every 50 ms) or the
+  // callback asked to stop or raised.
+  bool should_stop() {
+    if (stop_) return true;
+    if (std::this_thread::get_id() != caller_) return false;
+    const auto now = Clock::now();
+    if (now - last_signal_check_ < std::chrono::milliseconds(50)) return false;
+    last_signal_check_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) fail();
+    return stop_;
+  }
+
+  void progress(const GuardProgress& p) {
+    if (stop_ || callback_.is_none() || std::this_thread::get_id() != caller_) return;
+    const auto now = Clock::now();
+    if (called_ && now - last_call_ < std::chrono::milliseconds(250)) return;
+    called_ = true;
+    last_call_ = now;
+    py::gil_scoped_acquire gil;
+    try {
+      const py::object r = callback_(Progress{p.guards, p.covered, p.reachable, p.elapsed_s});
+      if (!r.is_none() && !r.cast<bool>()) stop_ = true;  // False: stop, status "stopped"
+    } catch (py::error_already_set& e) {
+      error_.emplace(std::move(e));  // raised by plan() once the core has returned
+      stop_ = true;
+    }
+  }
+
+  // Re-raises what stopped the run (KeyboardInterrupt, the callback's exception), if anything.
+  void raise_pending() {
+    if (error_) {
+      error_->restore();
+      error_.reset();
+      throw py::error_already_set();
+    }
+  }
+
+ private:
+  void fail() {
+    error_.emplace();  // takes the pending Python error
+    stop_ = true;
+  }
+
+  py::object callback_;
+  std::thread::id caller_;
+  Clock::time_point last_call_{}, last_signal_check_{};
+  bool called_ = false;
+  bool stop_ = false;
+  std::optional<py::error_already_set> error_;
+};
+
+py::array_t<bool> flags(const std::vector<std::uint8_t>& v) {
+  return column<bool>(v.size(), [&](std::size_t i) { return v[i] != 0; });
+}
+
+PlanHandle run_plan(const py::object& mesh_or_path, const py::object& progress,
+                    const py::kwargs& kwargs) {
+  CLI::App app{"plan"};
+  cli::PlanFlags f;
+  add_plan_flags(app, f);
+  parse_arguments(app, to_arguments(app, kwargs, "plan"));
+
+  PlanHandle h;
+  h.options = cli::to_plan_options(f);
+  // The checks `sightline plan` makes before planning (tools/cmd_plan.cpp), so a typo in a
+  // picture keyword does not cost a planning run.
+  h.folder.render = !f.no_render;
+  h.folder.pictures.views = render::parse_views(f.views);
+  render::parse_size(f.size, h.folder.pictures.width, h.folder.pictures.height);
+  h.folder.pictures.colour_by = render::parse_colour_by(f.colour_by);
+  if (f.exterior) {
+    throw ParameterError("--exterior", "applies to planar files (GeoJSON, WKT) only; a mesh is "
+                                       "always inspected from outside");
+  }
+  if (!py::isinstance<MeshHandle>(mesh_or_path) &&
+      io::is_planar_file(mesh_or_path.cast<std::filesystem::path>().string())) {
+    throw py::value_error(py::str(mesh_or_path).cast<std::string>() +
+                          ": floor plans (GeoJSON, WKT) are planned by the sightline CLI only; "
+                          "the Python module plans meshes");
+  }
+  h.mesh = mesh_argument(mesh_or_path, kwargs);
+  h.folder.mesh = h.mesh.source;
+  h.folder.scale = h.mesh.scale;
+  h.folder.load_ms = h.mesh.load_ms;
+
+  PlanRun run(progress);
+  h.options.guards.should_stop = [&run] { return run.should_stop(); };
+  const GuardProgressCallback on_progress = [&run](const GuardProgress& p) { run.progress(p); };
+  {
+    py::gil_scoped_release release;
+    h.plan = plan_inspection(*h.mesh.mesh, h.options, on_progress);
+  }
+  h.options.guards.should_stop = nullptr;  // `run` ends here
+  run.raise_pending();
+  // A Ctrl-C during the stages after guard selection (roadmap, tour) is raised now.
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  for (const auto& w : h.plan.warnings) {
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
+  }
+  return h;
+}
+
+}  // namespace
+
+void register_plan(py::module_& m) {
+  py::class_<Progress>(m, "Progress", "Where a running plan stands (the progress callable's argument).")
+      .def_readonly("guards", &Progress::guards, "guards chosen so far")
+      .def_readonly("covered_area", &Progress::covered_area, "m^2 seen by them")
+      .def_readonly("reachable_area", &Progress::reachable_area, "m^2 not given up as unreachable")
+      .def_readonly("elapsed_s", &Progress::elapsed_s, "seconds in guard selection")
+      .def_property_readonly("coverage", &Progress::coverage, "covered / reachable")
+      .def("__repr__", [](const Progress& p) {
+        return "<sightline.Progress " + std::to_string(p.guards) + " guards, " +
+               std::to_string(100.0 * p.coverage()) + "% of reachable>";
+      });
+
+  py::class_<PlanHandle>(m, "Plan", "The result of plan(): guards, path, coverage and status.")
+      .def_property_readonly("status", [](const PlanHandle& h) { return std::string(to_string(h.plan.guards.status)); },
+                             "complete, partial, time_limit, max_guards or stopped (progress "
+                             "returned False, or Ctrl-C)")
+      .def_property_readonly("guards", [](const PlanHandle& h) {
+        const auto& g = h.plan.guards.guards;
+        return points(g.size(), [&](std::size_t i) { return g[i].position; });
+      }, "N x 3 guard positions, metres, in guard order")
+      .def_property_readonly("yaw", [](const PlanHandle& h) -> py::object {
+        if (!h.plan.camera) return py::none();
+        const auto& g = h.plan.guards.guards;
+        return column<double>(g.size(), [&](std::size_t i) { return g[i].view.yaw_deg; });
+      }, "per guard, camera yaw in degrees from +x towards +y; None without a camera")
+      .def_property_readonly("pitch", [](const PlanHandle& h) -> py::object {
+        if (!h.plan.camera) return py::none();
+        const auto& g = h.plan.guards.guards;
+        return column<double>(g.size(), [&](std::size_t i) { return g[i].view.pitch_deg; });
+      }, "per guard, camera pitch in degrees from the horizontal; None without a camera")
+      .def_property_readonly("guard_new_area", [](const PlanHandle& h) {
+        const auto& g = h.plan.guards.guards;
+        return column<double>(g.size(), [&](std::size_t i) { return g[i].new_area; });
+      }, "per guard, m^2 it saw first (in guard order)")
+      .def_property_readonly("unreachable_guards", [](const PlanHandle& h) {
+        const auto& g = h.plan.unreachable_guards;
+        return points(g.size(), [&](std::size_t i) { return g[i].position; });
+      }, "K x 3 guards no collision-free path reaches (dropped from guards)")
+      .def_property_readonly("tour", [](const PlanHandle& h) {
+        const auto& t = h.plan.tour;
+        return column<std::int64_t>(t.size(), [&](std::size_t i) { return static_cast<std::int64_t>(t[i]); });
+      }, "guard indices in visiting order")
+      .def_property_readonly("path", [](const PlanHandle& h) {
+        const auto& p = h.plan.path;
+        return points(p.size(), [&](std::size_t i) { return p[i]; });
+      }, "M x 3 polyline from the start through every guard, metres")
+      .def_property_readonly("path_guard", [](const PlanHandle& h) {
+        const auto& p = h.plan.path_guard;
+        return column<std::int64_t>(p.size(), [&](std::size_t i) { return p[i]; });
+      }, "per path point, the guard index there or -1")
+      .def_property_readonly("path_length", [](const PlanHandle& h) { return h.plan.path_length; })
+      .def_property_readonly("closed", [](const PlanHandle& h) { return h.plan.closed; })
+      .def_property_readonly("coverage", [](const PlanHandle& h) { return h.plan.guards.fraction(); },
+                             "fraction of the surface area seen")
+      .def_property_readonly("coverage_of_reachable",
+                             [](const PlanHandle& h) { return h.plan.guards.fraction_of_reachable(); })
+      .def_property_readonly("patch_seen", [](const PlanHandle& h) { return flags(h.plan.guards.covered); },
+                             "per patch: seen by some guard")
+      .def_property_readonly("patch_unreachable", [](const PlanHandle& h) { return flags(h.plan.guards.unreachable); },
+                             "per patch: no viewpoint found")
+      .def_property_readonly("patch_area", [](const PlanHandle& h) {
+        const auto& p = h.plan.patches.patches;
+        return column<double>(p.size(), [&](std::size_t i) { return p[i].area; });
+      }, "per patch, m^2")
+      .def_property_readonly("patch_centre", [](const PlanHandle& h) {
+        const auto& p = h.plan.patches.patches;
+        return points(p.size(), [&](std::size_t i) { return p[i].centre; });
+      }, "per patch, its centroid")
+      .def_property_readonly("patch_triangle", [](const PlanHandle& h) {
+        const auto& p = h.plan.patches.patches;
+        return column<std::uint32_t>(p.size(), [&](std::size_t i) { return p[i].triangle; });
+      }, "per patch, the mesh triangle it is part of")
+      .def_property_readonly("patch_size", [](const PlanHandle& h) { return h.plan.patches.patch_size; })
+      .def_property_readonly("workspace", [](const PlanHandle& h) {
+        return points(2, [&](std::size_t i) { return i ? h.plan.workspace.max : h.plan.workspace.min; });
+      }, "2 x 3: the workspace box's min and max corners")
+      .def_property_readonly("timings", [](const PlanHandle& h) {
+        const PlanTimings& t = h.plan.timings;
+        py::dict d;
+        d["load"] = h.mesh.load_ms;
+        d["bvh"] = t.bvh_ms;
+        d["patches"] = t.patches_ms;
+        d["guards"] = t.guards_ms;
+        d["roadmap"] = t.roadmap_ms;
+        d["tour"] = t.tour_ms;
+        d["total"] = h.mesh.load_ms + t.total_ms;
+        return d;
+      }, "milliseconds per stage, as plan.json's timings_ms")
+      .def_property_readonly("warnings", [](const PlanHandle& h) { return h.plan.warnings; })
+      .def_property_readonly("mesh", [](const PlanHandle& h) { return h.mesh; })
+      .def("to_json", [](const PlanHandle& h) {
+        return io::json_text(io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
+                                              {h.folder.mesh, h.folder.scale, h.folder.load_ms}));
+      }, "plan.json's text (docs/plan-schema.md), without the pictures' timing")
+      .def("write", [](const PlanHandle& h, const std::filesystem::path& outdir,
+                       std::optional<bool> render) {
+        render::PlanFolderOptions folder = h.folder;
+        if (render) folder.render = *render;
+        py::gil_scoped_release release;
+        render::write_plan_folder(*h.mesh.mesh, h.plan, h.options, folder, outdir);
+      }, py::arg("outdir"), py::arg("render") = py::none(),
+         R"(Writes the CLI's output folder: guards.csv, path.csv, path.ply, path.gltf,
+config.toml, view_<name>.png and report.html (render=True; default: unless no_render=True was
+given to plan()), plan.json last. The same files `sightline plan MESH -o OUTDIR` writes.)")
+      .def("__repr__", [](const PlanHandle& h) {
+        return "<sightline.Plan " + std::string(to_string(h.plan.guards.status)) + ", " +
+               std::to_string(h.plan.guards.guards.size()) + " guards, coverage " +
+               std::string(py::str(py::float_(h.plan.guards.fraction()))) + ", path " +
+               std::string(py::str(py::float_(h.plan.path_length))) + " m>";
+      });
+
+  m.def("plan", &run_plan, py::arg("mesh"), py::kw_only(), py::arg("progress") = py::none(),
+        plan_docstring().c_str());
+}
+
+}  // namespace sightline::python

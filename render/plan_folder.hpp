@@ -1,0 +1,37 @@
+#pragma once
+// A plan's output folder, the same from every front end (`sightline plan`, `sightline batch`,
+// the Python module's Plan.write): guards.csv, path.csv, path.ply, path.gltf, config.toml, the
+// view_<name>.png pictures and report.html, then plan.json last, so its presence means the folder
+// is complete. Each file is written atomically.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/geometry/mesh.hpp"
+#include "core/planner.hpp"
+#include "render/plan_views.hpp"
+
+namespace sightline::render {
+
+// What a folder records besides the plan: where the mesh came from and how pictures are drawn.
+struct PlanFolderOptions {
+  std::string mesh;       // the mesh as the user gave it (plan.json input.mesh)
+  double scale = 1.0;     // metres per model unit applied at load
+  double load_ms = 0.0;
+  bool render = true;     // the pictures and report.html
+  PictureOptions pictures;
+};
+
+// The configuration actually used, as TOML that `sightline plan --config` reads back.
+std::string effective_config(const PlanOptions& options, const Plan& plan,
+                             const PlanFolderOptions& folder);
+
+// Creates `outdir` and writes every file above into it. A missing OpenGL driver is a warning on
+// stderr (no pictures, the report still written). Returns the pictures' time in ms, nullopt when
+// none were drawn. Throws InputError when the folder or a file cannot be written.
+std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
+                                        const PlanOptions& options,
+                                        const PlanFolderOptions& folder,
+                                        const std::filesystem::path& outdir);
+
+}  // namespace sightline::render
