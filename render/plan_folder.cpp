@@ -30,8 +30,8 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
     << "seed = " << o.guards.seed << "\n"
     << "scale = " << folder.scale << "\n"
     << "guards = \"" << (o.method == GuardMethod::Greedy ? "greedy" : "randomized") << "\"\n"
-    << "sampling = \""
-    << (o.guards.sampling == CandidateSampling::Rejection ? "rejection" : "rays") << "\"\n"
+    << "sampling = \"" << (o.guards.sampling == CandidateSampling::Rejection ? "rejection" : "rays")
+    << "\"\n"
     << "start = [" << plan.start.x() << ", " << plan.start.y() << ", " << plan.start.z() << "]\n"
     << "closed = " << (o.closed ? "true" : "false") << "\n";
   if (const auto& cam = o.guards.camera) {
@@ -40,7 +40,8 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
       << "pitch_range = [" << cam->pitch_min_deg << ", " << cam->pitch_max_deg << "]\n";
     if (cam->fixed_yaw_deg) s << "yaw = \"fixed:" << *cam->fixed_yaw_deg << "\"\n";
   }
-  if (o.guards.max_guards != GuardOptions{}.max_guards) s << "max_guards = " << o.guards.max_guards << "\n";
+  if (o.guards.max_guards != GuardOptions{}.max_guards)
+    s << "max_guards = " << o.guards.max_guards << "\n";
   if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
   if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
   if (o.guards.scoring == CandidateScoring::Exact) s << "scoring = \"exact\"\n";
@@ -54,7 +55,8 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
     }
     s << "\"\n";
   }
-  if (folder.pictures.width != pictures_default.width || folder.pictures.height != pictures_default.height) {
+  if (folder.pictures.width != pictures_default.width ||
+      folder.pictures.height != pictures_default.height) {
     s << "size = \"" << folder.pictures.width << "x" << folder.pictures.height << "\"\n";
   }
   if (folder.pictures.colour_by == ColourBy::Count) s << "colour_by = \"count\"\n";
@@ -62,8 +64,7 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
 }
 
 std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
-                                        const PlanOptions& options,
-                                        const PlanFolderOptions& folder,
+                                        const PlanOptions& options, const PlanFolderOptions& folder,
                                         const std::filesystem::path& outdir) {
   std::error_code ec;
   std::filesystem::create_directories(outdir, ec);

@@ -15,10 +15,10 @@ namespace sightline::render {
 
 // What a folder records besides the plan: where the mesh came from and how pictures are drawn.
 struct PlanFolderOptions {
-  std::string mesh;       // the mesh as the user gave it (plan.json input.mesh)
-  double scale = 1.0;     // metres per model unit applied at load
+  std::string mesh;    // the mesh as the user gave it (plan.json input.mesh)
+  double scale = 1.0;  // metres per model unit applied at load
   double load_ms = 0.0;
-  bool render = true;     // the pictures and report.html
+  bool render = true;  // the pictures and report.html
   PictureOptions pictures;
 };
 
@@ -30,8 +30,7 @@ std::string effective_config(const PlanOptions& options, const Plan& plan,
 // stderr (no pictures, the report still written). Returns the pictures' time in ms, nullopt when
 // none were drawn. Throws InputError when the folder or a file cannot be written.
 std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
-                                        const PlanOptions& options,
-                                        const PlanFolderOptions& folder,
+                                        const PlanOptions& options, const PlanFolderOptions& folder,
                                         const std::filesystem::path& outdir);
 
 }  // namespace sightline::render

@@ -42,7 +42,9 @@ VisibilityRequest visibility_request(const VisibilityFlags& f) {
       throw ParameterError("--fov", "needs --look-at X,Y,Z or both --yaw and --pitch");
     }
   } else if (f.look_at || f.yaw || f.pitch) {
-    throw ParameterError(f.look_at ? "--look-at" : f.yaw ? "--yaw" : "--pitch",
+    throw ParameterError(f.look_at ? "--look-at"
+                         : f.yaw   ? "--yaw"
+                                   : "--pitch",
                          "needs --fov or --camera");
   }
   return r;
@@ -52,9 +54,9 @@ VisibilityReport visibility_of(const Mesh& mesh, const VisibilityRequest& reques
   VisibilityReport out;
   const RayCaster caster(mesh);
   std::string patch_warning;
-  out.patches = request.patch_size
-                    ? make_patches(mesh, *request.patch_size)
-                    : make_patches_within_budget(mesh, 0.0, request.sensor.max_range, patch_warning);
+  out.patches = request.patch_size ? make_patches(mesh, *request.patch_size)
+                                   : make_patches_within_budget(mesh, 0.0, request.sensor.max_range,
+                                                                patch_warning);
   if (!patch_warning.empty()) out.warnings.push_back(patch_warning);
   const VisibilityKernel kernel(caster, out.patches, request.sensor);
   if (request.pose) {

@@ -31,8 +31,9 @@ std::vector<AuditViewpoint> viewpoints_of(const py::handle& obj) {
   }
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a || a.ndim() != 2 || (a.shape(1) != 3 && a.shape(1) != 5)) {
-    throw py::value_error("viewpoints: expected an N x 3 (x, y, z) or N x 5 (x, y, z, yaw, "
-                          "pitch) array, or a CSV / plan.json path");
+    throw py::value_error(
+        "viewpoints: expected an N x 3 (x, y, z) or N x 5 (x, y, z, yaw, "
+        "pitch) array, or a CSV / plan.json path");
   }
   const auto v = a.unchecked<2>();
   std::vector<AuditViewpoint> out(static_cast<std::size_t>(v.shape(0)));
@@ -44,7 +45,8 @@ std::vector<AuditViewpoint> viewpoints_of(const py::handle& obj) {
   return out;
 }
 
-AuditRun run_audit(const py::object& target, const py::object& viewpoints, const py::kwargs& kwargs) {
+AuditRun run_audit(const py::object& target, const py::object& viewpoints,
+                   const py::kwargs& kwargs) {
   // The flags of `sightline audit` (tools/cmd_audit.cpp) that apply to a call.
   CLI::App app{"audit"};
   AuditOptions options;
@@ -54,8 +56,10 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints, const
   cli::MeshFlags mesh_flags;
   app.add_option("--points", options.samples, "Surface samples (default 100000)");
   app.add_option("--seed", options.seed, "Sampling seed");
-  app.add_option("--fov", fov, "Camera frustum H,V for oriented viewpoints (default 84,62, or the plan's)");
-  app.add_option("--clearance", clearance, "Distance viewpoints keep from surfaces, for coverability");
+  app.add_option("--fov", fov,
+                 "Camera frustum H,V for oriented viewpoints (default 84,62, or the plan's)");
+  app.add_option("--clearance", clearance,
+                 "Distance viewpoints keep from surfaces, for coverability");
   sensor.add_to(app);
   mesh_flags.add_to(app);
   parse_arguments(app, to_arguments(app, kwargs, "audit"));
@@ -71,7 +75,8 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints, const
         throw_parameter_error(k, "invalid " + k + ": comes from the plan when auditing a Plan");
       }
     }
-    if (!viewpoints.is_none()) throw py::type_error("audit(plan): the viewpoints are the plan's guards");
+    if (!viewpoints.is_none())
+      throw py::type_error("audit(plan): the viewpoints are the plan's guards");
     const PlanHandle& plan = target.cast<const PlanHandle&>();
     mesh = plan.mesh;
     options.sensor = plan.plan.sensor;
@@ -83,11 +88,13 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints, const
     for (const Guard& g : plan.plan.guards.guards) {
       AuditViewpoint v;
       v.position = g.position;
-      if (plan.plan.camera) v.oriented = true, v.yaw_deg = g.view.yaw_deg, v.pitch_deg = g.view.pitch_deg;
+      if (plan.plan.camera)
+        v.oriented = true, v.yaw_deg = g.view.yaw_deg, v.pitch_deg = g.view.pitch_deg;
       views.push_back(v);
     }
   } else {
-    if (viewpoints.is_none()) throw py::type_error("audit(mesh, viewpoints): viewpoints are needed");
+    if (viewpoints.is_none())
+      throw py::type_error("audit(mesh, viewpoints): viewpoints are needed");
     options.sensor = sensor.constraints();
     mesh = mesh_argument(target, kwargs);
     views = viewpoints_of(viewpoints);
@@ -112,50 +119,76 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints, const
 }  // namespace
 
 void register_audit(py::module_& m) {
-  py::class_<AuditRun>(m, "Audit", "Coverage measured on stratified surface samples with plain rays (audit()).")
-      .def_property_readonly("coverage", [](const AuditRun& a) { return a.result.coverage; },
-                             "fraction of the surface area seen by some viewpoint")
-      .def_property_readonly("standard_error", [](const AuditRun& a) { return a.result.standard_error; },
-                             "binomial standard error of coverage")
-      .def_property_readonly("coverable", [](const AuditRun& a) { return a.result.coverable; },
-                             "fraction seen, or seeable from some free viewpoint found")
-      .def_property_readonly("coverable_standard_error", [](const AuditRun& a) { return a.result.coverable_standard_error; })
-      .def_property_readonly("coverable_estimated", [](const AuditRun& a) { return a.result.coverable_estimated; })
+  py::class_<AuditRun>(m, "Audit",
+                       "Coverage measured on stratified surface samples with plain rays (audit()).")
+      .def_property_readonly(
+          "coverage", [](const AuditRun& a) { return a.result.coverage; },
+          "fraction of the surface area seen by some viewpoint")
+      .def_property_readonly(
+          "standard_error", [](const AuditRun& a) { return a.result.standard_error; },
+          "binomial standard error of coverage")
+      .def_property_readonly(
+          "coverable", [](const AuditRun& a) { return a.result.coverable; },
+          "fraction seen, or seeable from some free viewpoint found")
+      .def_property_readonly("coverable_standard_error",
+                             [](const AuditRun& a) { return a.result.coverable_standard_error; })
+      .def_property_readonly("coverable_estimated",
+                             [](const AuditRun& a) { return a.result.coverable_estimated; })
       .def_property_readonly("samples", [](const AuditRun& a) { return a.result.samples; })
       .def_property_readonly("viewpoints", [](const AuditRun& a) { return a.result.viewpoints; })
-      .def_property_readonly("viewpoints_inside_solid", [](const AuditRun& a) { return a.result.viewpoints_inside_solid; })
+      .def_property_readonly("viewpoints_inside_solid",
+                             [](const AuditRun& a) { return a.result.viewpoints_inside_solid; })
       .def_property_readonly("rays", [](const AuditRun& a) { return a.result.rays; })
-      .def_property_readonly("covered_area", [](const AuditRun& a) { return a.result.coverage * a.surface_area; }, "m^2")
-      .def_property_readonly("sample_points", [](const AuditRun& a) {
-        const auto& p = a.result.points;
-        return points(p.size(), [&](std::size_t i) { return p[i].position; });
-      }, "S x 3 surface sample positions")
-      .def_property_readonly("sample_state", [](const AuditRun& a) {
-        const auto& s = a.result.state;
-        return column<std::uint8_t>(s.size(), [&](std::size_t i) { return static_cast<std::uint8_t>(s[i]); });
-      }, "per sample: 0 covered, 1 uncovered, 2 not coverable")
-      .def_property_readonly("objects", [](const AuditRun& a) {
-        py::list out;
-        for (const auto& o : a.result.objects) {
-          py::dict d;
-          d["name"] = o.name, d["area"] = o.area, d["samples"] = o.samples;
-          d["coverage"] = o.coverage, d["coverable"] = o.coverable;
-          out.append(d);
-        }
-        return out;
-      }, "per object: name, area, samples, coverage, coverable")
-      .def_property_readonly("gaps", [](const AuditRun& a) {
-        py::list out;
-        for (const auto& g : a.result.gaps) {
-          py::dict d;
-          d["centroid"] = std::vector<double>{g.centroid.x(), g.centroid.y(), g.centroid.z()};
-          d["area"] = g.area, d["samples"] = g.samples, d["not_coverable"] = g.not_coverable;
-          d["nearest_viewpoint"] = g.nearest_viewpoint == SIZE_MAX ? py::object(py::none()) : py::object(py::int_(g.nearest_viewpoint));
-          d["nearest_distance"] = std::isfinite(g.nearest_distance) ? py::object(py::float_(g.nearest_distance)) : py::object(py::none());
-          out.append(d);
-        }
-        return out;
-      }, "uncovered clusters, largest first")
+      .def_property_readonly(
+          "covered_area", [](const AuditRun& a) { return a.result.coverage * a.surface_area; },
+          "m^2")
+      .def_property_readonly(
+          "sample_points",
+          [](const AuditRun& a) {
+            const auto& p = a.result.points;
+            return points(p.size(), [&](std::size_t i) { return p[i].position; });
+          },
+          "S x 3 surface sample positions")
+      .def_property_readonly(
+          "sample_state",
+          [](const AuditRun& a) {
+            const auto& s = a.result.state;
+            return column<std::uint8_t>(
+                s.size(), [&](std::size_t i) { return static_cast<std::uint8_t>(s[i]); });
+          },
+          "per sample: 0 covered, 1 uncovered, 2 not coverable")
+      .def_property_readonly(
+          "objects",
+          [](const AuditRun& a) {
+            py::list out;
+            for (const auto& o : a.result.objects) {
+              py::dict d;
+              d["name"] = o.name, d["area"] = o.area, d["samples"] = o.samples;
+              d["coverage"] = o.coverage, d["coverable"] = o.coverable;
+              out.append(d);
+            }
+            return out;
+          },
+          "per object: name, area, samples, coverage, coverable")
+      .def_property_readonly(
+          "gaps",
+          [](const AuditRun& a) {
+            py::list out;
+            for (const auto& g : a.result.gaps) {
+              py::dict d;
+              d["centroid"] = std::vector<double>{g.centroid.x(), g.centroid.y(), g.centroid.z()};
+              d["area"] = g.area, d["samples"] = g.samples, d["not_coverable"] = g.not_coverable;
+              d["nearest_viewpoint"] = g.nearest_viewpoint == SIZE_MAX
+                                           ? py::object(py::none())
+                                           : py::object(py::int_(g.nearest_viewpoint));
+              d["nearest_distance"] = std::isfinite(g.nearest_distance)
+                                          ? py::object(py::float_(g.nearest_distance))
+                                          : py::object(py::none());
+              out.append(d);
+            }
+            return out;
+          },
+          "uncovered clusters, largest first")
       .def("__repr__", [](const AuditRun& a) {
         return "<sightline.Audit coverage " + std::string(py::str(py::float_(a.result.coverage))) +
                " +- " + std::string(py::str(py::float_(a.result.standard_error))) + ", " +

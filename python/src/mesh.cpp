@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "io/mesh_loader.hpp"
 #include "errors.hpp"
+#include "io/mesh_loader.hpp"
 #include "keywords.hpp"
 #include "tools/cli_util.hpp"
 
@@ -35,7 +35,8 @@ py::array view(const T* data, std::size_t count, std::size_t cols, py::handle ow
 
 MeshHandle from_arrays(const py::object& vertices_in, const py::object& triangles_in,
                        std::size_t max_triangles) {
-  const auto vertices = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(vertices_in);
+  const auto vertices =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(vertices_in);
   if (!vertices || vertices.ndim() != 2 || vertices.shape(1) != 3) {
     throw py::value_error("vertices: expected an N x 3 array of numbers");
   }
@@ -47,11 +48,13 @@ MeshHandle from_arrays(const py::object& vertices_in, const py::object& triangle
     throw py::type_error("triangles: expected integer vertex indices, got dtype " +
                          std::string(py::str(tri_any.dtype())));
   }
-  const auto triangles = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(tri_any);
+  const auto triangles =
+      py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(tri_any);
   RawMesh raw;
   const auto v = vertices.unchecked<2>();
   raw.vertices.resize(static_cast<std::size_t>(v.shape(0)));
-  for (py::ssize_t i = 0; i < v.shape(0); ++i) raw.vertices[static_cast<std::size_t>(i)] = {v(i, 0), v(i, 1), v(i, 2)};
+  for (py::ssize_t i = 0; i < v.shape(0); ++i)
+    raw.vertices[static_cast<std::size_t>(i)] = {v(i, 0), v(i, 1), v(i, 2)};
   const auto t = triangles.unchecked<2>();
   raw.triangles.resize(static_cast<std::size_t>(t.shape(0)));
   for (py::ssize_t i = 0; i < t.shape(0); ++i) {
@@ -62,7 +65,8 @@ MeshHandle from_arrays(const py::object& vertices_in, const py::object& triangle
         throw GeometryError("vertex index " + std::to_string(id) + " out of range",
                             static_cast<std::size_t>(i));
       }
-      raw.triangles[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(id);
+      raw.triangles[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] =
+          static_cast<std::uint32_t>(id);
     }
   }
   MeshBuildOptions o;
@@ -129,65 +133,92 @@ read-only views into the mesh, not copies.)")
 vertex indices, e.g. trimesh's mesh.vertices / mesh.faces or Open3D's np.asarray(mesh.vertices)
 / np.asarray(mesh.triangles). Raises GeometryError naming the triangle for NaN coordinates or
 out-of-range indices, and when no valid triangle is left.)")
-      .def_property_readonly("vertices", [](py::object self) {
-        const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
-        return view(mesh.vertices.data()->data(), mesh.vertices.size(), 3, self);
-      }, "N x 3 float64 vertex positions, metres (read-only view)")
-      .def_property_readonly("triangles", [](py::object self) {
-        const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
-        return view(mesh.triangles.data()->data(), mesh.triangles.size(), 3, self);
-      }, "M x 3 uint32 vertex indices, counter-clockwise seen from outside (read-only view)")
-      .def_property_readonly("normals", [](py::object self) {
-        const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
-        return view(mesh.normals.data()->data(), mesh.normals.size(), 3, self);
-      }, "M x 3 unit normal per triangle (read-only view)")
-      .def_property_readonly("areas", [](py::object self) {
-        const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
-        return view(mesh.areas.data(), mesh.areas.size(), 1, self);
-      }, "area per triangle, m^2 (read-only view)")
-      .def_property_readonly("object_ids", [](py::object self) {
-        const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
-        return view(mesh.object_ids.data(), mesh.object_ids.size(), 1, self);
-      }, "source object (node instance) of each triangle (read-only view)")
+      .def_property_readonly(
+          "vertices",
+          [](py::object self) {
+            const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
+            return view(mesh.vertices.data()->data(), mesh.vertices.size(), 3, self);
+          },
+          "N x 3 float64 vertex positions, metres (read-only view)")
+      .def_property_readonly(
+          "triangles",
+          [](py::object self) {
+            const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
+            return view(mesh.triangles.data()->data(), mesh.triangles.size(), 3, self);
+          },
+          "M x 3 uint32 vertex indices, counter-clockwise seen from outside (read-only view)")
+      .def_property_readonly(
+          "normals",
+          [](py::object self) {
+            const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
+            return view(mesh.normals.data()->data(), mesh.normals.size(), 3, self);
+          },
+          "M x 3 unit normal per triangle (read-only view)")
+      .def_property_readonly(
+          "areas",
+          [](py::object self) {
+            const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
+            return view(mesh.areas.data(), mesh.areas.size(), 1, self);
+          },
+          "area per triangle, m^2 (read-only view)")
+      .def_property_readonly(
+          "object_ids",
+          [](py::object self) {
+            const Mesh& mesh = *self.cast<const MeshHandle&>().mesh;
+            return view(mesh.object_ids.data(), mesh.object_ids.size(), 1, self);
+          },
+          "source object (node instance) of each triangle (read-only view)")
       .def_property_readonly("object_names",
                              [](const MeshHandle& h) { return h.mesh->object_names; })
-      .def_property_readonly("area", [](const MeshHandle& h) { return h.mesh->surface_area; },
-                             "surface area, m^2")
-      .def_property_readonly("bbox", [](const MeshHandle& h) {
-        py::array_t<double> box({2, 3});
-        auto b = box.mutable_unchecked<2>();
-        for (int k = 0; k < 3; ++k) {
-          b(0, k) = h.mesh->bbox.min[k];
-          b(1, k) = h.mesh->bbox.max[k];
-        }
-        return box;
-      }, "2 x 3 array: the bounding box's min and max corners, metres")
-      .def_property_readonly("closed", [](const MeshHandle& h) { return h.mesh->closed; },
-                             "every edge shared by exactly two oppositely oriented triangles")
-      .def_property_readonly("source", [](const MeshHandle& h) -> py::object {
-        return h.source.empty() ? py::object(py::none()) : py::object(py::str(h.source));
-      }, "the file it was loaded from, or None")
-      .def_property_readonly("scale", [](const MeshHandle& h) { return h.scale; },
-                             "metres per file unit applied at load")
+      .def_property_readonly(
+          "area", [](const MeshHandle& h) { return h.mesh->surface_area; }, "surface area, m^2")
+      .def_property_readonly(
+          "bbox",
+          [](const MeshHandle& h) {
+            py::array_t<double> box({2, 3});
+            auto b = box.mutable_unchecked<2>();
+            for (int k = 0; k < 3; ++k) {
+              b(0, k) = h.mesh->bbox.min[k];
+              b(1, k) = h.mesh->bbox.max[k];
+            }
+            return box;
+          },
+          "2 x 3 array: the bounding box's min and max corners, metres")
+      .def_property_readonly(
+          "closed", [](const MeshHandle& h) { return h.mesh->closed; },
+          "every edge shared by exactly two oppositely oriented triangles")
+      .def_property_readonly(
+          "source",
+          [](const MeshHandle& h) -> py::object {
+            return h.source.empty() ? py::object(py::none()) : py::object(py::str(h.source));
+          },
+          "the file it was loaded from, or None")
+      .def_property_readonly(
+          "scale", [](const MeshHandle& h) { return h.scale; },
+          "metres per file unit applied at load")
       .def_property_readonly("warnings", [](const MeshHandle& h) { return h.warnings; })
       .def_property_readonly("degenerate_dropped",
                              [](const MeshHandle& h) { return h.mesh->degenerate_dropped; })
       .def_property_readonly("vertices_welded",
                              [](const MeshHandle& h) { return h.mesh->vertices_welded; })
-      .def("__len__", [](const MeshHandle& h) { return h.mesh->triangle_count(); },
-           "the number of triangles")
+      .def(
+          "__len__", [](const MeshHandle& h) { return h.mesh->triangle_count(); },
+          "the number of triangles")
       .def("__repr__", [](const MeshHandle& h) {
         return "<sightline.Mesh " + std::to_string(h.mesh->vertices.size()) + " vertices, " +
                std::to_string(h.mesh->triangle_count()) + " triangles, area " +
                std::string(py::str(py::float_(h.mesh->surface_area))) + " m^2" +
-               (h.mesh->closed ? ", closed" : "") +
-               (h.source.empty() ? "" : ", from " + h.source) + ">";
+               (h.mesh->closed ? ", closed" : "") + (h.source.empty() ? "" : ", from " + h.source) +
+               ">";
       });
 
-  m.def("load_mesh", [](const std::filesystem::path& path, const py::kwargs& kwargs) {
-    return load_mesh_file(path, kwargs);
-  }, py::arg("path"),
-        R"(load_mesh(path, *, scale=None, units=None, max_triangles=None) -> Mesh
+  m.def(
+      "load_mesh",
+      [](const std::filesystem::path& path, const py::kwargs& kwargs) {
+        return load_mesh_file(path, kwargs);
+      },
+      py::arg("path"),
+      R"(load_mesh(path, *, scale=None, units=None, max_triangles=None) -> Mesh
 
 Loads any format assimp reads (OBJ, STL, PLY, glTF, FBX, ...). scale multiplies coordinates
 (file units to metres); units is one of mm, cm, m, in, ft (not with scale). Raises MeshError

@@ -16,8 +16,8 @@ namespace py = pybind11;
 
 struct MeshHandle {
   std::shared_ptr<const Mesh> mesh;
-  std::string source;    // the path as given ("" for arrays): plan.json's input.mesh
-  double scale = 1.0;    // metres per file unit applied at load
+  std::string source;  // the path as given ("" for arrays): plan.json's input.mesh
+  double scale = 1.0;  // metres per file unit applied at load
   double load_ms = 0.0;
   std::vector<std::string> warnings;
 };

@@ -33,7 +33,8 @@ Keywords:
 )";
     for (const CLI::Option* o : app.get_options()) {
       if (o->get_lnames().empty() || o->get_lnames().front() == "help") continue;
-      d += "  " + keyword_of(o->get_lnames().front()) + ": " + with_keywords(o->get_description()) + "\n";
+      d += "  " + keyword_of(o->get_lnames().front()) + ": " + with_keywords(o->get_description()) +
+           "\n";
     }
     return d;
   }();
@@ -44,18 +45,22 @@ Keywords:
 
 PYBIND11_MODULE(sightline, m) {
   using namespace sightline::python;
-  m.doc() = "Sightline: inspection path planning over 3D meshes (guards that see the surface, "
-            "joined into a short collision-free path).";
+  m.doc() =
+      "Sightline: inspection path planning over 3D meshes (guards that see the surface, "
+      "joined into a short collision-free path).";
   m.attr("__version__") = SIGHTLINE_VERSION;
   register_errors(m);
   register_mesh(m);
   register_plan(m);
   register_visibility(m);
   register_audit(m);
-  m.def("plan_keywords", [] {
-    CLI::App app;
-    sightline::cli::PlanFlags f;
-    add_plan_flags(app, f);
-    return keywords_of(app);
-  }, "The keywords plan() accepts besides progress: the flags of `sightline plan`.");
+  m.def(
+      "plan_keywords",
+      [] {
+        CLI::App app;
+        sightline::cli::PlanFlags f;
+        add_plan_flags(app, f);
+        return keywords_of(app);
+      },
+      "The keywords plan() accepts besides progress: the flags of `sightline plan`.");
 }

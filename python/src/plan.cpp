@@ -12,10 +12,10 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
-#include "errors.hpp"
 #include "core/error.hpp"
-#include "io/planar_file.hpp"
+#include "errors.hpp"
 #include "io/plan_json.hpp"
+#include "io/planar_file.hpp"
 #include "keywords.hpp"
 #include "mesh.hpp"
 #include "plan_handle.hpp"
@@ -37,7 +37,8 @@ struct Progress {
 // The Python side of one planning run, touched only by the thread that called plan().
 class PlanRun {
  public:
-  PlanRun(py::object callback) : callback_(std::move(callback)), caller_(std::this_thread::get_id()) {}
+  PlanRun(py::object callback)
+      : callback_(std::move(callback)), caller_(std::this_thread::get_id()) {}
 
   // should_stop: Ctrl-C seen (signal handlers run, with the GIL, at most every 50 ms) or the
   // callback asked to stop or raised.
@@ -111,8 +112,9 @@ PlanHandle run_plan(const py::object& mesh_or_path, const py::object& progress,
   render::parse_size(f.size, h.folder.pictures.width, h.folder.pictures.height);
   h.folder.pictures.colour_by = render::parse_colour_by(f.colour_by);
   if (f.exterior) {
-    throw ParameterError("--exterior", "applies to planar files (GeoJSON, WKT) only; a mesh is "
-                                       "always inspected from outside");
+    throw ParameterError("--exterior",
+                         "applies to planar files (GeoJSON, WKT) only; a mesh is "
+                         "always inspected from outside");
   }
   if (!py::isinstance<MeshHandle>(mesh_or_path) &&
       io::is_planar_file(mesh_or_path.cast<std::filesystem::path>().string())) {
@@ -145,7 +147,8 @@ PlanHandle run_plan(const py::object& mesh_or_path, const py::object& progress,
 }  // namespace
 
 void register_plan(py::module_& m) {
-  py::class_<Progress>(m, "Progress", "Where a running plan stands (the progress callable's argument).")
+  py::class_<Progress>(m, "Progress",
+                       "Where a running plan stands (the progress callable's argument).")
       .def_readonly("guards", &Progress::guards, "guards chosen so far")
       .def_readonly("covered_area", &Progress::covered_area, "m^2 seen by them")
       .def_readonly("reachable_area", &Progress::reachable_area, "m^2 not given up as unreachable")
@@ -157,95 +160,149 @@ void register_plan(py::module_& m) {
       });
 
   py::class_<PlanHandle>(m, "Plan", "The result of plan(): guards, path, coverage and status.")
-      .def_property_readonly("status", [](const PlanHandle& h) { return std::string(to_string(h.plan.guards.status)); },
-                             "complete, partial, time_limit, max_guards or stopped (progress "
-                             "returned False, or Ctrl-C)")
-      .def_property_readonly("guards", [](const PlanHandle& h) {
-        const auto& g = h.plan.guards.guards;
-        return points(g.size(), [&](std::size_t i) { return g[i].position; });
-      }, "N x 3 guard positions, metres, in guard order")
-      .def_property_readonly("yaw", [](const PlanHandle& h) -> py::object {
-        if (!h.plan.camera) return py::none();
-        const auto& g = h.plan.guards.guards;
-        return column<double>(g.size(), [&](std::size_t i) { return g[i].view.yaw_deg; });
-      }, "per guard, camera yaw in degrees from +x towards +y; None without a camera")
-      .def_property_readonly("pitch", [](const PlanHandle& h) -> py::object {
-        if (!h.plan.camera) return py::none();
-        const auto& g = h.plan.guards.guards;
-        return column<double>(g.size(), [&](std::size_t i) { return g[i].view.pitch_deg; });
-      }, "per guard, camera pitch in degrees from the horizontal; None without a camera")
-      .def_property_readonly("guard_new_area", [](const PlanHandle& h) {
-        const auto& g = h.plan.guards.guards;
-        return column<double>(g.size(), [&](std::size_t i) { return g[i].new_area; });
-      }, "per guard, m^2 it saw first (in guard order)")
-      .def_property_readonly("unreachable_guards", [](const PlanHandle& h) {
-        const auto& g = h.plan.unreachable_guards;
-        return points(g.size(), [&](std::size_t i) { return g[i].position; });
-      }, "K x 3 guards no collision-free path reaches (dropped from guards)")
-      .def_property_readonly("tour", [](const PlanHandle& h) {
-        const auto& t = h.plan.tour;
-        return column<std::int64_t>(t.size(), [&](std::size_t i) { return static_cast<std::int64_t>(t[i]); });
-      }, "guard indices in visiting order")
-      .def_property_readonly("path", [](const PlanHandle& h) {
-        const auto& p = h.plan.path;
-        return points(p.size(), [&](std::size_t i) { return p[i]; });
-      }, "M x 3 polyline from the start through every guard, metres")
-      .def_property_readonly("path_guard", [](const PlanHandle& h) {
-        const auto& p = h.plan.path_guard;
-        return column<std::int64_t>(p.size(), [&](std::size_t i) { return p[i]; });
-      }, "per path point, the guard index there or -1")
+      .def_property_readonly(
+          "status",
+          [](const PlanHandle& h) { return std::string(to_string(h.plan.guards.status)); },
+          "complete, partial, time_limit, max_guards or stopped (progress "
+          "returned False, or Ctrl-C)")
+      .def_property_readonly(
+          "guards",
+          [](const PlanHandle& h) {
+            const auto& g = h.plan.guards.guards;
+            return points(g.size(), [&](std::size_t i) { return g[i].position; });
+          },
+          "N x 3 guard positions, metres, in guard order")
+      .def_property_readonly(
+          "yaw",
+          [](const PlanHandle& h) -> py::object {
+            if (!h.plan.camera) return py::none();
+            const auto& g = h.plan.guards.guards;
+            return column<double>(g.size(), [&](std::size_t i) { return g[i].view.yaw_deg; });
+          },
+          "per guard, camera yaw in degrees from +x towards +y; None without a camera")
+      .def_property_readonly(
+          "pitch",
+          [](const PlanHandle& h) -> py::object {
+            if (!h.plan.camera) return py::none();
+            const auto& g = h.plan.guards.guards;
+            return column<double>(g.size(), [&](std::size_t i) { return g[i].view.pitch_deg; });
+          },
+          "per guard, camera pitch in degrees from the horizontal; None without a camera")
+      .def_property_readonly(
+          "guard_new_area",
+          [](const PlanHandle& h) {
+            const auto& g = h.plan.guards.guards;
+            return column<double>(g.size(), [&](std::size_t i) { return g[i].new_area; });
+          },
+          "per guard, m^2 it saw first (in guard order)")
+      .def_property_readonly(
+          "unreachable_guards",
+          [](const PlanHandle& h) {
+            const auto& g = h.plan.unreachable_guards;
+            return points(g.size(), [&](std::size_t i) { return g[i].position; });
+          },
+          "K x 3 guards no collision-free path reaches (dropped from guards)")
+      .def_property_readonly(
+          "tour",
+          [](const PlanHandle& h) {
+            const auto& t = h.plan.tour;
+            return column<std::int64_t>(
+                t.size(), [&](std::size_t i) { return static_cast<std::int64_t>(t[i]); });
+          },
+          "guard indices in visiting order")
+      .def_property_readonly(
+          "path",
+          [](const PlanHandle& h) {
+            const auto& p = h.plan.path;
+            return points(p.size(), [&](std::size_t i) { return p[i]; });
+          },
+          "M x 3 polyline from the start through every guard, metres")
+      .def_property_readonly(
+          "path_guard",
+          [](const PlanHandle& h) {
+            const auto& p = h.plan.path_guard;
+            return column<std::int64_t>(p.size(), [&](std::size_t i) { return p[i]; });
+          },
+          "per path point, the guard index there or -1")
       .def_property_readonly("path_length", [](const PlanHandle& h) { return h.plan.path_length; })
       .def_property_readonly("closed", [](const PlanHandle& h) { return h.plan.closed; })
-      .def_property_readonly("coverage", [](const PlanHandle& h) { return h.plan.guards.fraction(); },
-                             "fraction of the surface area seen")
-      .def_property_readonly("coverage_of_reachable",
-                             [](const PlanHandle& h) { return h.plan.guards.fraction_of_reachable(); })
-      .def_property_readonly("patch_seen", [](const PlanHandle& h) { return flags(h.plan.guards.covered); },
-                             "per patch: seen by some guard")
-      .def_property_readonly("patch_unreachable", [](const PlanHandle& h) { return flags(h.plan.guards.unreachable); },
-                             "per patch: no viewpoint found")
-      .def_property_readonly("patch_area", [](const PlanHandle& h) {
-        const auto& p = h.plan.patches.patches;
-        return column<double>(p.size(), [&](std::size_t i) { return p[i].area; });
-      }, "per patch, m^2")
-      .def_property_readonly("patch_centre", [](const PlanHandle& h) {
-        const auto& p = h.plan.patches.patches;
-        return points(p.size(), [&](std::size_t i) { return p[i].centre; });
-      }, "per patch, its centroid")
-      .def_property_readonly("patch_triangle", [](const PlanHandle& h) {
-        const auto& p = h.plan.patches.patches;
-        return column<std::uint32_t>(p.size(), [&](std::size_t i) { return p[i].triangle; });
-      }, "per patch, the mesh triangle it is part of")
-      .def_property_readonly("patch_size", [](const PlanHandle& h) { return h.plan.patches.patch_size; })
-      .def_property_readonly("workspace", [](const PlanHandle& h) {
-        return points(2, [&](std::size_t i) { return i ? h.plan.workspace.max : h.plan.workspace.min; });
-      }, "2 x 3: the workspace box's min and max corners")
-      .def_property_readonly("timings", [](const PlanHandle& h) {
-        const PlanTimings& t = h.plan.timings;
-        py::dict d;
-        d["load"] = h.mesh.load_ms;
-        d["bvh"] = t.bvh_ms;
-        d["patches"] = t.patches_ms;
-        d["guards"] = t.guards_ms;
-        d["roadmap"] = t.roadmap_ms;
-        d["tour"] = t.tour_ms;
-        d["total"] = h.mesh.load_ms + t.total_ms;
-        return d;
-      }, "milliseconds per stage, as plan.json's timings_ms")
+      .def_property_readonly(
+          "coverage", [](const PlanHandle& h) { return h.plan.guards.fraction(); },
+          "fraction of the surface area seen")
+      .def_property_readonly(
+          "coverage_of_reachable",
+          [](const PlanHandle& h) { return h.plan.guards.fraction_of_reachable(); })
+      .def_property_readonly(
+          "patch_seen", [](const PlanHandle& h) { return flags(h.plan.guards.covered); },
+          "per patch: seen by some guard")
+      .def_property_readonly(
+          "patch_unreachable", [](const PlanHandle& h) { return flags(h.plan.guards.unreachable); },
+          "per patch: no viewpoint found")
+      .def_property_readonly(
+          "patch_area",
+          [](const PlanHandle& h) {
+            const auto& p = h.plan.patches.patches;
+            return column<double>(p.size(), [&](std::size_t i) { return p[i].area; });
+          },
+          "per patch, m^2")
+      .def_property_readonly(
+          "patch_centre",
+          [](const PlanHandle& h) {
+            const auto& p = h.plan.patches.patches;
+            return points(p.size(), [&](std::size_t i) { return p[i].centre; });
+          },
+          "per patch, its centroid")
+      .def_property_readonly(
+          "patch_triangle",
+          [](const PlanHandle& h) {
+            const auto& p = h.plan.patches.patches;
+            return column<std::uint32_t>(p.size(), [&](std::size_t i) { return p[i].triangle; });
+          },
+          "per patch, the mesh triangle it is part of")
+      .def_property_readonly("patch_size",
+                             [](const PlanHandle& h) { return h.plan.patches.patch_size; })
+      .def_property_readonly(
+          "workspace",
+          [](const PlanHandle& h) {
+            return points(
+                2, [&](std::size_t i) { return i ? h.plan.workspace.max : h.plan.workspace.min; });
+          },
+          "2 x 3: the workspace box's min and max corners")
+      .def_property_readonly(
+          "timings",
+          [](const PlanHandle& h) {
+            const PlanTimings& t = h.plan.timings;
+            py::dict d;
+            d["load"] = h.mesh.load_ms;
+            d["bvh"] = t.bvh_ms;
+            d["patches"] = t.patches_ms;
+            d["guards"] = t.guards_ms;
+            d["roadmap"] = t.roadmap_ms;
+            d["tour"] = t.tour_ms;
+            d["total"] = h.mesh.load_ms + t.total_ms;
+            return d;
+          },
+          "milliseconds per stage, as plan.json's timings_ms")
       .def_property_readonly("warnings", [](const PlanHandle& h) { return h.plan.warnings; })
       .def_property_readonly("mesh", [](const PlanHandle& h) { return h.mesh; })
-      .def("to_json", [](const PlanHandle& h) {
-        return io::json_text(io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
-                                              {h.folder.mesh, h.folder.scale, h.folder.load_ms}));
-      }, "plan.json's text (docs/plan-schema.md), without the pictures' timing")
-      .def("write", [](const PlanHandle& h, const std::filesystem::path& outdir,
-                       std::optional<bool> render) {
-        render::PlanFolderOptions folder = h.folder;
-        if (render) folder.render = *render;
-        py::gil_scoped_release release;
-        render::write_plan_folder(*h.mesh.mesh, h.plan, h.options, folder, outdir);
-      }, py::arg("outdir"), py::arg("render") = py::none(),
-         R"(Writes the CLI's output folder: guards.csv, path.csv, path.ply, path.gltf,
+      .def(
+          "to_json",
+          [](const PlanHandle& h) {
+            return io::json_text(
+                io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
+                                 {h.folder.mesh, h.folder.scale, h.folder.load_ms}));
+          },
+          "plan.json's text (docs/plan-schema.md), without the pictures' timing")
+      .def(
+          "write",
+          [](const PlanHandle& h, const std::filesystem::path& outdir, std::optional<bool> render) {
+            render::PlanFolderOptions folder = h.folder;
+            if (render) folder.render = *render;
+            py::gil_scoped_release release;
+            render::write_plan_folder(*h.mesh.mesh, h.plan, h.options, folder, outdir);
+          },
+          py::arg("outdir"), py::arg("render") = py::none(),
+          R"(Writes the CLI's output folder: guards.csv, path.csv, path.ply, path.gltf,
 config.toml, view_<name>.png and report.html (render=True; default: unless no_render=True was
 given to plan()), plan.json last. The same files `sightline plan MESH -o OUTDIR` writes.)")
       .def("__repr__", [](const PlanHandle& h) {

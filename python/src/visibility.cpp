@@ -1,4 +1,5 @@
-// sightline.visibility(): the `sightline visibility` command as a function (tools/visibility_query.hpp).
+// sightline.visibility(): the `sightline visibility` command as a function
+// (tools/visibility_query.hpp).
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -44,34 +45,55 @@ VisibilityResult run_visibility(const py::object& mesh_or_path, const py::object
 
 void register_visibility(py::module_& m) {
   py::class_<VisibilityResult>(m, "Visibility", "What one viewpoint sees (visibility()).")
-      .def_property_readonly("seen_area", [](const VisibilityResult& v) { return v.report.seen_area; }, "m^2")
-      .def_property_readonly("total_area", [](const VisibilityResult& v) { return v.report.patches.total_area; }, "m^2")
-      .def_property_readonly("fraction", [](const VisibilityResult& v) { return v.report.fraction; },
-                             "of the surface area")
+      .def_property_readonly(
+          "seen_area", [](const VisibilityResult& v) { return v.report.seen_area; }, "m^2")
+      .def_property_readonly(
+          "total_area", [](const VisibilityResult& v) { return v.report.patches.total_area; },
+          "m^2")
+      .def_property_readonly(
+          "fraction", [](const VisibilityResult& v) { return v.report.fraction; },
+          "of the surface area")
       .def_property_readonly("rays", [](const VisibilityResult& v) { return v.report.rays; })
-      .def_property_readonly("patch_size", [](const VisibilityResult& v) { return v.report.patches.patch_size; })
-      .def_property_readonly("patch_seen", [](const VisibilityResult& v) {
-        py::array_t<bool> a = column<bool>(v.report.patches.count(), [](std::size_t) { return false; });
-        auto w = a.mutable_unchecked<1>();
-        for (auto id : v.report.seen) w(static_cast<py::ssize_t>(id)) = true;
-        return a;
-      }, "per patch: seen from the viewpoint")
-      .def_property_readonly("patch_area", [](const VisibilityResult& v) {
-        const auto& p = v.report.patches.patches;
-        return column<double>(p.size(), [&](std::size_t i) { return p[i].area; });
-      }, "per patch, m^2")
-      .def_property_readonly("patch_triangle", [](const VisibilityResult& v) {
-        const auto& p = v.report.patches.patches;
-        return column<std::uint32_t>(p.size(), [&](std::size_t i) { return p[i].triangle; });
-      }, "per patch, the mesh triangle it is part of")
-      .def_property_readonly("yaw", [](const VisibilityResult& v) -> py::object {
-        if (!v.request.pose) return py::none();
-        return py::float_(v.request.pose->view.yaw_deg);
-      }, "the camera's yaw in degrees, None without a camera")
-      .def_property_readonly("pitch", [](const VisibilityResult& v) -> py::object {
-        if (!v.request.pose) return py::none();
-        return py::float_(v.request.pose->view.pitch_deg);
-      }, "the camera's pitch in degrees, None without a camera")
+      .def_property_readonly("patch_size",
+                             [](const VisibilityResult& v) { return v.report.patches.patch_size; })
+      .def_property_readonly(
+          "patch_seen",
+          [](const VisibilityResult& v) {
+            py::array_t<bool> a =
+                column<bool>(v.report.patches.count(), [](std::size_t) { return false; });
+            auto w = a.mutable_unchecked<1>();
+            for (auto id : v.report.seen) w(static_cast<py::ssize_t>(id)) = true;
+            return a;
+          },
+          "per patch: seen from the viewpoint")
+      .def_property_readonly(
+          "patch_area",
+          [](const VisibilityResult& v) {
+            const auto& p = v.report.patches.patches;
+            return column<double>(p.size(), [&](std::size_t i) { return p[i].area; });
+          },
+          "per patch, m^2")
+      .def_property_readonly(
+          "patch_triangle",
+          [](const VisibilityResult& v) {
+            const auto& p = v.report.patches.patches;
+            return column<std::uint32_t>(p.size(), [&](std::size_t i) { return p[i].triangle; });
+          },
+          "per patch, the mesh triangle it is part of")
+      .def_property_readonly(
+          "yaw",
+          [](const VisibilityResult& v) -> py::object {
+            if (!v.request.pose) return py::none();
+            return py::float_(v.request.pose->view.yaw_deg);
+          },
+          "the camera's yaw in degrees, None without a camera")
+      .def_property_readonly(
+          "pitch",
+          [](const VisibilityResult& v) -> py::object {
+            if (!v.request.pose) return py::none();
+            return py::float_(v.request.pose->view.pitch_deg);
+          },
+          "the camera's pitch in degrees, None without a camera")
       .def("__repr__", [](const VisibilityResult& v) {
         return "<sightline.Visibility " + std::to_string(v.report.seen.size()) + " of " +
                std::to_string(v.report.patches.count()) + " patches, fraction " +
