@@ -9,11 +9,11 @@
 #include "core/error.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/plan_reader.hpp"
+#include "render/run_pictures.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/locate_mesh.hpp"
 #include "tools/plan_replay.hpp"
-#include "render/run_pictures.hpp"
 
 namespace sightline::cli {
 namespace {
