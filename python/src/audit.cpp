@@ -80,7 +80,7 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
     const PlanHandle& plan = target.cast<const PlanHandle&>();
     mesh = plan.mesh;
     options.sensor = plan.plan.sensor;
-    keep_clearance = plan.options.clearance;
+    keep_clearance = plan.plan.clearance;  // the one used (options may say "default")
     if (plan.plan.camera) {
       options.fov_h_deg = plan.plan.camera->fov_h_deg;
       options.fov_v_deg = plan.plan.camera->fov_v_deg;
