@@ -224,7 +224,8 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     bo.max_lp_rows = kBoundLpRows;
     plan.guard_bound = compute_guard_bound(mesh, kernel, space, plan.guards, bo);
   }
-  if (options.audit_samples > 0 && !stopped) plan.audit = audit_plan(mesh, caster, space, options, plan);
+  if (options.audit_samples > 0 && !stopped)
+    plan.audit = audit_plan(mesh, caster, space, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

@@ -111,6 +111,16 @@ class Plan:
     @property
     def timings(self) -> dict[str, float]: ...
     @property
+    def free_space(self) -> dict[str, Any]: ...
+    @property
+    def guard_bound(self) -> dict[str, Any]: ...
+    @property
+    def audit(self) -> Optional[dict[str, Any]]: ...
+    @property
+    def tour_stats(self) -> dict[str, float]: ...
+    @property
+    def guard_stats(self) -> dict[str, Any]: ...
+    @property
     def warnings(self) -> list[str]: ...
     @property
     def mesh(self) -> Mesh: ...
@@ -152,6 +162,10 @@ def plan(
     scoring: Optional[Literal["estimate", "exact"]] = None,
     pool: Optional[int] = None,
     no_prune: bool = False,
+    resolve: bool = False,
+    resolve_per_round: Optional[int] = None,
+    no_guard_bound: bool = False,
+    audit_points: Optional[int] = None,
     start: Optional[Vec3Like] = None,
     closed: bool = False,
     exterior: bool = False,

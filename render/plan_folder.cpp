@@ -46,6 +46,16 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
   if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
   if (o.guards.scoring == CandidateScoring::Exact) s << "scoring = \"exact\"\n";
   if (!o.guards.prune) s << "no_prune = true\n";
+  if (o.guards.resolve) {
+    s << "resolve = true\n";
+    if (o.guards.resolve_per_round != GuardOptions{}.resolve_per_round)
+      s << "resolve_per_round = " << o.guards.resolve_per_round << "\n";
+  }
+  if (!o.guard_bound) s << "no_guard_bound = true\n";
+  if (o.audit_samples != PlanOptions::kDefaultAuditSamples)
+    s << "audit_points = " << o.audit_samples << "\n";
+  if (o.voxel_size > 0) s << "voxel_size = " << o.voxel_size << "\n";
+  if (o.max_voxels != PlanOptions{}.max_voxels) s << "max_voxels = " << o.max_voxels << "\n";
   if (!folder.render) s << "no_render = true\n";
   const PictureOptions pictures_default;
   if (folder.pictures.views != pictures_default.views) {

@@ -142,7 +142,7 @@ TEST_CASE("a start in blocked space is rejected with the flag's name", "[planner
   CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("--start"));
 }
 
-TEST_CASE("should_stop ends guard selection with status stopped, the guards so far and no path",
+TEST_CASE("should_stop ends guard selection with status stopped: guards so far, no path or bound",
           "[planner]") {
   const Mesh mesh = build_mesh(cluttered());
   PlanOptions o;
@@ -151,6 +151,8 @@ TEST_CASE("should_stop ends guard selection with status stopped, the guards so f
   o.margin = 1.5;
   o.patch_size = 0.1;
   o.guards.prune = false;  // so the count is exactly the rounds run before the stop
+  o.guard_bound = true;    // asked for, skipped: the caller wants to be done
+  o.audit_samples = 1000;
   for (GuardMethod method : {GuardMethod::Randomized, GuardMethod::Greedy}) {
     o.method = method;
     o.greedy_pool = 500;
@@ -165,5 +167,7 @@ TEST_CASE("should_stop ends guard selection with status stopped, the guards so f
     else CHECK(plan.guards.guards.size() <= 2);
     CHECK(plan.path.empty());
     CHECK(plan.tour.empty());
+    CHECK(plan.guard_bound.lower == 0);
+    CHECK(plan.audit.samples == 0);
   }
 }

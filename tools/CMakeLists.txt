@@ -1,11 +1,12 @@
-# The flags of `plan` and `visibility` (definitions, parsing, checks; visibility's computation),
-# a library of their own so the Python module (python/) takes its keywords from the same
-# definitions and gives the same errors.
+# The flags of `plan` and `visibility` (definitions, parsing, checks) and the visibility and
+# audit computations, a library of their own so the Python module (python/) takes its keywords
+# from the same definitions and gives the same errors and numbers.
 set(SIGHTLINE_FLAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/plan_flags.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_flags.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli_util.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/visibility_query.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/visibility_query.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/audit_query.cpp)
 add_library(sightline_flags STATIC ${SIGHTLINE_FLAG_SOURCES})
 target_link_libraries(sightline_flags PUBLIC sightline_core sightline_io CLI11::CLI11)
 sightline_target_warnings(sightline_flags)

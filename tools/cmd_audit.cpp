@@ -9,15 +9,13 @@
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
-#include "core/free_space/reachable_space.hpp"
-#include "core/geometry/patches.hpp"
-#include "core/planner.hpp"
 #include "io/plan_reader.hpp"
 #include "io/viewpoints_file.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/plan_views.hpp"
 #include "render/png_writer.hpp"
 #include "render/render_scene.hpp"
+#include "tools/audit_query.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/locate_mesh.hpp"
@@ -124,19 +122,9 @@ int run_audit(const AuditFlags& f) {
     options.fov_h_deg = v[0], options.fov_v_deg = v[1];
   }
   options.validate();
-  const RayCaster caster(mesh);
-  // Coverability looks for viewpoints where the planner would: reachable free space (the
-  // planner's voxels: connected to the outside, `clearance` from the surface) in the bounding
-  // box grown by the default margin.
-  const Aabb box = mesh.bbox.grown(default_margin(mesh, options.sensor));
-  ReachableOptions ro;
-  ro.fallback_voxel_size = default_clearance(default_patch_size(mesh, options.sensor.max_range));
-  if (std::isfinite(options.sensor.max_range))
-    ro.region = mesh.bbox.grown(1.05 * options.sensor.max_range + 2.0 * clearance);
-  const ReachableSpace reachable(mesh, box, clearance, ro);
-  if (!reachable.warning().empty()) std::cerr << "warning: " << reachable.warning() << "\n";
-  const FreeSpace space(caster, mesh, box, clearance, &reachable);
-  const AuditResult r = audit_coverage(mesh, caster, space, views, options);
+  std::string warning;
+  const AuditResult r = audit_viewpoints(mesh, views, options, clearance, warning);
+  if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
 
   if (f.json_out) {
     json j;

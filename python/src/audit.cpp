@@ -7,12 +7,12 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "core/audit/coverage_audit.hpp"
-#include "core/planner.hpp"
 #include "errors.hpp"
 #include "io/viewpoints_file.hpp"
 #include "keywords.hpp"
 #include "mesh.hpp"
 #include "plan_handle.hpp"
+#include "tools/audit_query.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/sensor_flags.hpp"
 
@@ -106,13 +106,13 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
   options.validate();
   AuditRun run;
   run.surface_area = mesh.mesh->surface_area;
-  py::gil_scoped_release release;
-  const Mesh& m = *mesh.mesh;
-  const RayCaster caster(m);
-  // Coverability looks where the planner would (as `sightline audit` does): the bounding box
-  // grown by the default margin, off solids, `clearance` from the surface.
-  const FreeSpace space(caster, m, m.bbox.grown(default_margin(m, options.sensor)), keep_clearance);
-  run.result = audit_coverage(m, caster, space, views, options);
+  std::string warning;
+  {
+    py::gil_scoped_release release;
+    run.result = cli::audit_viewpoints(*mesh.mesh, views, options, keep_clearance, warning);
+  }
+  if (!warning.empty() && PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 2) != 0)
+    throw py::error_already_set();
   return run;
 }
 

@@ -92,6 +92,15 @@ class PlanRun {
   std::optional<py::error_already_set> error_;
 };
 
+// One section of plan.json (docs/plan-schema.md) as Python values, so the fields and their
+// names have one source; None when the plan has no such section.
+py::object plan_json_section(const PlanHandle& h, const char* key) {
+  const auto j = io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
+                                  {h.folder.mesh, h.folder.scale, h.folder.load_ms});
+  if (!j.contains(key)) return py::none();
+  return py::module_::import("json").attr("loads")(j[key].dump());
+}
+
 py::array_t<bool> flags(const std::vector<std::uint8_t>& v) {
   return column<bool>(v.size(), [&](std::size_t i) { return v[i] != 0; });
 }
@@ -269,20 +278,27 @@ void register_plan(py::module_& m) {
           },
           "2 x 3: the workspace box's min and max corners")
       .def_property_readonly(
-          "timings",
-          [](const PlanHandle& h) {
-            const PlanTimings& t = h.plan.timings;
-            py::dict d;
-            d["load"] = h.mesh.load_ms;
-            d["bvh"] = t.bvh_ms;
-            d["patches"] = t.patches_ms;
-            d["guards"] = t.guards_ms;
-            d["roadmap"] = t.roadmap_ms;
-            d["tour"] = t.tour_ms;
-            d["total"] = h.mesh.load_ms + t.total_ms;
-            return d;
-          },
-          "milliseconds per stage, as plan.json's timings_ms")
+          "timings", [](const PlanHandle& h) { return plan_json_section(h, "timings_ms"); },
+          "milliseconds per stage: plan.json's timings_ms (load, bvh, patches, free_space, "
+          "guards, roadmap, tour, guard_bound, audit, total)")
+      .def_property_readonly(
+          "free_space", [](const PlanHandle& h) { return plan_json_section(h, "free_space"); },
+          "the reachable voxels: plan.json's free_space (voxel_size, reachable_volume, voxels, "
+          "dims, reachable_voxels, blocked_voxels, coarsened)")
+      .def_property_readonly(
+          "guard_bound", [](const PlanHandle& h) { return plan_json_section(h, "guard_bound"); },
+          "lower bounds on the guard count: plan.json's guard_bound (lower, method, witness, "
+          "lp_pool, lp_value, pool, rays, gap); lower 0 with no_guard_bound=True")
+      .def_property_readonly(
+          "audit", [](const PlanHandle& h) { return plan_json_section(h, "audit"); },
+          "the plan's coverage on independent samples: plan.json's audit (coverage, "
+          "standard_error, samples, rays); None with audit_points=0 or a stopped plan")
+      .def_property_readonly(
+          "tour_stats", [](const PlanHandle& h) { return plan_json_section(h, "tour_stats"); },
+          "plan.json's tour_stats (mst_preorder_length, improved_length, lower_bound)")
+      .def_property_readonly(
+          "guard_stats", [](const PlanHandle& h) { return plan_json_section(h, "guard_stats"); },
+          "plan.json's guard_stats (rounds, candidates_scored, draws, rays, pruned, resolve)")
       .def_property_readonly("warnings", [](const PlanHandle& h) { return h.plan.warnings; })
       .def_property_readonly("mesh", [](const PlanHandle& h) { return h.mesh; })
       .def(

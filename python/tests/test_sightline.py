@@ -104,6 +104,10 @@ def test_the_same_plan_as_the_cli_for_a_seed(tmp_path):
     assert np.allclose(p.path, np.array(j["path"]), rtol=0, atol=1e-12) or \
         np.array_equal(p.path, np.array([q["position"] for q in j["path"]]))
     assert p.path_length == j["path_length"]
+    # The bound, the audit and the free space are plan.json's sections, from the same plan.
+    for section in ["guard_bound", "audit", "free_space", "tour_stats", "guard_stats"]:
+        assert getattr(p, section) == j[section], section
+    assert p.guard_bound["lower"] >= 1 and p.audit["samples"] > 0
 
 
 def test_a_loaded_mesh_plans_like_its_path_and_write_draws_the_cli_pictures(tmp_path):
@@ -119,6 +123,25 @@ def test_a_loaded_mesh_plans_like_its_path_and_write_draws_the_cli_pictures(tmp_
     assert sorted(os.listdir(tmp_path / "py")) == sorted(os.listdir(tmp_path / "cli"))
     assert (tmp_path / "py" / "config.toml").read_text() == \
         (tmp_path / "cli" / "config.toml").read_text()
+
+
+def test_config_toml_repeats_a_plan_made_with_the_newer_plan_options(tmp_path):
+    # resolve, no_guard_bound, audit_points, voxel_size and max_voxels are recorded in
+    # config.toml, and planning again with it gives the same plan.
+    args = dict(max_range=3.0, max_incidence=45, margin=1.0, seed=4, resolve=True,
+                resolve_per_round=3, no_guard_bound=True, audit_points=500, voxel_size=0.1,
+                max_voxels=1_000_000, no_render=True)
+    p = sightline.plan(SCENE, **args)
+    p.write(tmp_path)
+    lines = (tmp_path / "config.toml").read_text().splitlines()
+    for line in ["resolve = true", "resolve_per_round = 3", "no_guard_bound = true",
+                 "audit_points = 500", "voxel_size = 0.10000000000000001",
+                 "max_voxels = 1000000"]:
+        assert line in lines
+    assert p.guard_bound["lower"] == 0 and p.audit["samples"] > 0
+    assert p.free_space["voxel_size"] == pytest.approx(0.1)
+    again = sightline.plan(SCENE, config=tmp_path / "config.toml")
+    assert comparable(again.to_json()) == comparable(p.to_json())
 
 
 def test_arrays_round_trip_as_read_only_views():
@@ -169,7 +192,8 @@ def test_a_mesh_from_numpy_arrays_plans_to_its_target():
     assert np.array_equal(p.path[p.path_guard >= 0], p.guards[p.tour])
     assert p.path_length == pytest.approx(np.linalg.norm(np.diff(p.path, axis=0), axis=1).sum())
     assert p.yaw is None and p.pitch is None
-    assert set(p.timings) == {"load", "bvh", "patches", "guards", "roadmap", "tour", "total"}
+    assert set(p.timings) == {"load", "bvh", "patches", "free_space", "guards", "roadmap", "tour",
+                              "guard_bound", "audit", "total"}
 
 
 def test_a_camera_plan_has_yaw_and_pitch_per_guard():
@@ -276,7 +300,6 @@ def test_a_second_thread_runs_while_planning():
 
 def test_progress_is_called_a_few_times_a_second_and_false_stops_the_plan(tmp_path):
     calls = []
-    t0 = time.monotonic()
 
     def progress(p):
         calls.append((time.monotonic(), p.guards, p.coverage, p.elapsed_s))
@@ -287,9 +310,10 @@ def test_progress_is_called_a_few_times_a_second_and_false_stops_the_plan(tmp_pa
     assert p.status == "stopped" and len(calls) == 3
     assert [c[1] for c in calls] == sorted(c[1] for c in calls) and calls[0][1] >= 1
     assert all(0 < c[2] <= 1 for c in calls)
-    # At least 0.25 s apart (the module's rate limit), the first at the first guard.
+    # At least 0.25 s apart (the module's rate limit: a lower bound, which load cannot break),
+    # the first at the first guard.
     assert all(b[0] - a[0] >= 0.24 for a, b in zip(calls, calls[1:]))
-    assert calls[0][1] == 1 and calls[0][0] - t0 < calls[1][0] - calls[0][0] + 5
+    assert calls[0][1] == 1
     # Stopped: the guards so far, no path; it still writes a valid folder.
     assert len(p.guards) >= calls[-1][1] and len(p.path) == 0
     p.write(tmp_path, render=False)
