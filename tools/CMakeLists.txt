@@ -1,14 +1,17 @@
-# The flags of `plan` and `visibility` (definitions, parsing, checks) and the visibility and
-# audit computations, a library of their own so the Python module (python/) takes its keywords
-# from the same definitions and gives the same errors and numbers.
+# The flags of `plan` and `visibility` (definitions, parsing, checks), the visibility and audit
+# computations and the floor-plan job: a library of their own so the Python module (python/)
+# takes its keywords from the same definitions and gives the same errors and numbers.
 set(SIGHTLINE_FLAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/plan_flags.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_flags.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli_util.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/visibility_query.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/audit_query.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/audit_query.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/planar_plan_job.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/planar_views.cpp)
 add_library(sightline_flags STATIC ${SIGHTLINE_FLAG_SOURCES})
-target_link_libraries(sightline_flags PUBLIC sightline_core sightline_io CLI11::CLI11)
+target_link_libraries(sightline_flags PUBLIC sightline_core sightline_io sightline_render
+  CLI11::CLI11)
 sightline_target_warnings(sightline_flags)
 
 file(GLOB SIGHTLINE_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

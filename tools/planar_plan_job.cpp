@@ -57,6 +57,7 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   p.guards.time_limit_s = o.guards.time_limit_s;
   p.guards.seed = o.guards.seed;
   p.guards.prune = o.guards.prune;
+  p.guards.should_stop = o.guards.should_stop;
   p.guards.clearance = std::max(0.0, o.clearance);  // < 0 (automatic) is 0 in 2D
   p.guards.sector = job.sector;
   p.piece_length = o.patch_size;
@@ -99,64 +100,74 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
   return s.str();
 }
 
-PlanJobOutcome run_planar_plan_job(const PlanJob& job) {
-  const auto t0 = std::chrono::steady_clock::now();
+PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCallback& progress) {
   job.options.validate();
-  const PlanarPlanOptions options = planar_plan_options(job);
-
-  io::PlanarPlanSource source;
-  source.path = job.mesh;
-  source.scale = job.load.scale;
-  source.exterior = job.exterior;
+  PlanarJobResult r;
+  r.options = planar_plan_options(job);
+  r.source.path = job.mesh;
+  r.source.scale = job.load.scale;
+  r.source.exterior = job.exterior;
   auto t = std::chrono::steady_clock::now();
   const std::vector<PlanarPolygon> polys = load_polygons(job);
   PlanarWorkspace ws = [&] {
     try {
       if (!job.exterior) return PlanarWorkspace::interior(polys);
-      source.margin = job.options.margin >= 0 ? job.options.margin
-                                              : PlanarWorkspace::default_margin(polys);
-      return PlanarWorkspace::exterior(polys, source.margin);
+      r.source.margin =
+          job.options.margin >= 0 ? job.options.margin : PlanarWorkspace::default_margin(polys);
+      return PlanarWorkspace::exterior(polys, r.source.margin);
     } catch (const GeometryError& e) {
       throw InputError(job.mesh, e.what());
     }
   }();
-  source.load_ms = ms_since(t);
+  r.source.load_ms = ms_since(t);
   t = std::chrono::steady_clock::now();
-  const PlanarScene scene(std::move(ws));
-  source.grid_ms = ms_since(t);
+  r.scene = std::make_unique<const PlanarScene>(std::move(ws));
+  r.source.grid_ms = ms_since(t);
+  r.plan = plan_planar_inspection(*r.scene, r.options, progress);
+  r.lifted = io::lift_planar_plan(r.scene->workspace(), r.plan, r.source);
+  r.json = io::planar_plan_to_json(r.scene->workspace(), r.plan, r.lifted, job.options, r.source);
+  return r;
+}
 
+void write_planar_folder(const PlanJob& job, const PlanarJobResult& r,
+                         const std::filesystem::path& outdir, bool render) {
+  std::error_code ec;
+  std::filesystem::create_directories(outdir, ec);
+  if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
+  io::write_file_atomically(outdir / "guards.csv", io::planar_guards_csv(r.plan, r.lifted));
+  io::write_file_atomically(outdir / "path.csv", io::planar_path_csv(r.plan, r.lifted));
+  io::write_file_atomically(outdir / "path.ply", io::path_to_ply(r.lifted));
+  io::write_file_atomically(outdir / "path.gltf", io::path_to_gltf(r.lifted));
+  PlanJob recorded = job;
+  recorded.render = render;  // config.toml's no_render
+  io::write_file_atomically(outdir / "config.toml",
+                            planar_effective_config(recorded, r.plan, r.source));
+  if (render) {
+    try {
+      write_planar_views(
+          outdir, *r.scene, r.plan, r.lifted,
+          {job.mesh, job.exterior, r.options.sensor.max_incidence_deg, r.options.sensor.max_range});
+    } catch (const render::RenderError& e) {
+      // The plan stands without its pictures (e.g. no OpenGL on this machine).
+      std::fprintf(stderr, "warning: %s: no pictures: %s\n", outdir.string().c_str(), e.what());
+    }
+  }
+  io::write_file_atomically(outdir / "plan.json", io::json_text(r.json));
+}
+
+PlanJobOutcome run_planar_plan_job(const PlanJob& job) {
+  const auto t0 = std::chrono::steady_clock::now();
   PlanarGuardProgressCallback progress;
   if (job.show_progress) {
     progress = [](const PlanarGuardProgress& p) {
       std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
-                   p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0,
-                   p.elapsed_s);
+                   p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0, p.elapsed_s);
     };
   }
-  const PlanarPlan plan = plan_planar_inspection(scene, options, progress);
+  const PlanarJobResult r = plan_planar_job(job, progress);
   if (job.show_progress) std::fprintf(stderr, "\n");
-
-  std::error_code ec;
-  std::filesystem::create_directories(job.outdir, ec);
-  if (ec) throw InputError(job.outdir.string(), "cannot create the output folder: " + ec.message());
-  const Plan lifted = io::lift_planar_plan(scene.workspace(), plan, source);
-  const auto json = io::planar_plan_to_json(scene.workspace(), plan, lifted, job.options, source);
-  io::write_file_atomically(job.outdir / "guards.csv", io::planar_guards_csv(plan, lifted));
-  io::write_file_atomically(job.outdir / "path.csv", io::planar_path_csv(plan, lifted));
-  io::write_file_atomically(job.outdir / "path.ply", io::path_to_ply(lifted));
-  io::write_file_atomically(job.outdir / "path.gltf", io::path_to_gltf(lifted));
-  io::write_file_atomically(job.outdir / "config.toml", planar_effective_config(job, plan, source));
-  if (job.render) {
-    try {
-      write_planar_views(job.outdir, scene, plan, lifted,
-                         {job.mesh, job.exterior, options.sensor.max_incidence_deg,
-                          options.sensor.max_range});
-    } catch (const render::RenderError& e) {
-      // The plan stands without its pictures (e.g. no OpenGL on this machine).
-      std::fprintf(stderr, "warning: %s: no pictures: %s\n", job.outdir.string().c_str(), e.what());
-    }
-  }
-  io::write_file_atomically(job.outdir / "plan.json", io::json_text(json));
+  write_planar_folder(job, r, job.outdir, job.render);
+  const PlanarPlan& plan = r.plan;
 
   PlanJobOutcome out;
   out.status = to_string(plan.guards.status);

@@ -13,6 +13,8 @@
 // --pitch-range (PlanJob::sector carries the floor plan's --fov H and --yaw). --two-sided is
 // ignored (a wall has one free side), --patch-size is the piece length, --margin sizes the exterior rectangle (ignored in interior
 // mode), --scale / --units scale the coordinates, and --start's z is ignored.
+#include <filesystem>
+#include <memory>
 #include <string>
 
 #include "core/planar/planner.hpp"
@@ -23,6 +25,23 @@
 namespace sightline::cli {
 
 PlanJobOutcome run_planar_plan_job(const PlanJob& job);
+
+// A planned floor plan and what its folder is written from.
+struct PlanarJobResult {
+  std::unique_ptr<const PlanarScene> scene;  // on the heap: its grid refers to its workspace
+  PlanarPlanOptions options;
+  PlanarPlan plan;
+  io::PlanarPlanSource source;
+  Plan lifted;                  // the plan at z = 0 (io::lift_planar_plan)
+  nlohmann::ordered_json json;  // plan.json
+};
+
+// The two halves of run_planar_plan_job (the Python module calls them apart): loading and
+// planning (job.outdir and job.render unused; job.options.guards.should_stop is passed on),
+// then writing the folder into `outdir` (pictures when `render`).
+PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCallback& progress);
+void write_planar_folder(const PlanJob& job, const PlanarJobResult& r,
+                         const std::filesystem::path& outdir, bool render);
 
 // The planner options a job asks for. Throws ParameterError for the 3D-only options above.
 PlanarPlanOptions planar_plan_options(const PlanJob& job);

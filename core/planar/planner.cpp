@@ -211,7 +211,9 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
   t = std::chrono::steady_clock::now();
   plan.guards = select_planar_guards(kernel, options.guards, progress);
   plan.timings.guards_ms = ms_since(t);
-  if (options.connect) connect_planar_guards(scene, kernel, options, plan);
+  // A stopped run (CoveringOptions::should_stop) ends here, as in 3D.
+  if (options.connect && plan.guards.status != CoverageStatus::Stopped)
+    connect_planar_guards(scene, kernel, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

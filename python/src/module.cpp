@@ -16,10 +16,11 @@ const std::string& plan_docstring() {
     CLI::App app;
     cli::PlanFlags f;
     add_plan_flags(app, f);
-    std::string d = R"(plan(mesh, *, progress=None, **options) -> Plan
+    std::string d = R"(plan(mesh, *, progress=None, **options) -> Plan | FloorPlan
 
 Plans guards and the inspection path for `mesh` (a Mesh, or a path to load) like
-`sightline plan`. Every flag of `sightline plan` is a keyword (--max-range -> max_range), with
+`sightline plan`; a floor plan path (.geojson, .wkt) gives a FloorPlan (the planar planner;
+fov=H is its sector, yaw="fixed:DEG" its heading). Every flag of `sightline plan` is a keyword (--max-range -> max_range), with
 the same defaults, checks and messages: ParameterError (a ValueError) names the keyword,
 MeshError (an OSError) a file that cannot be used. True gives a flag, sequences are
 comma-separated values (fov=(84, 62), start=(0, 0, 1), size=(800, 600)).
@@ -52,6 +53,7 @@ PYBIND11_MODULE(sightline, m) {
   register_errors(m);
   register_mesh(m);
   register_plan(m);
+  register_floor_plan(m);
   register_visibility(m);
   register_audit(m);
   m.def(

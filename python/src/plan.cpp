@@ -14,103 +14,39 @@
 #include "bindings.hpp"
 #include "core/error.hpp"
 #include "errors.hpp"
+#include "floor_plan.hpp"
 #include "io/plan_json.hpp"
 #include "io/planar_file.hpp"
 #include "keywords.hpp"
 #include "mesh.hpp"
 #include "plan_handle.hpp"
+#include "plan_run.hpp"
 #include "tools/plan_flags.hpp"
 
 namespace sightline::python {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-struct Progress {
-  std::size_t guards;
-  double covered_area;
-  double reachable_area;
-  double elapsed_s;
-  double coverage() const { return reachable_area > 0 ? covered_area / reachable_area : 0.0; }
-};
-
-// The Python side of one planning run, touched only by the thread that called plan().
-class PlanRun {
- public:
-  PlanRun(py::object callback)
-      : callback_(std::move(callback)), caller_(std::this_thread::get_id()) {}
-
-  // should_stop: Ctrl-C seen (signal handlers run, with the GIL, at most every 50 ms) or the
-  // callback asked to stop or raised.
-  bool should_stop() {
-    if (stop_) return true;
-    if (std::this_thread::get_id() != caller_) return false;
-    const auto now = Clock::now();
-    if (now - last_signal_check_ < std::chrono::milliseconds(50)) return false;
-    last_signal_check_ = now;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) fail();
-    return stop_;
-  }
-
-  void progress(const GuardProgress& p) {
-    if (stop_ || callback_.is_none() || std::this_thread::get_id() != caller_) return;
-    const auto now = Clock::now();
-    if (called_ && now - last_call_ < std::chrono::milliseconds(250)) return;
-    called_ = true;
-    last_call_ = now;
-    py::gil_scoped_acquire gil;
-    try {
-      const py::object r = callback_(Progress{p.guards, p.covered, p.reachable, p.elapsed_s});
-      if (!r.is_none() && !r.cast<bool>()) stop_ = true;  // False: stop, status "stopped"
-    } catch (py::error_already_set& e) {
-      error_.emplace(std::move(e));  // raised by plan() once the core has returned
-      stop_ = true;
-    }
-  }
-
-  // Re-raises what stopped the run (KeyboardInterrupt, the callback's exception), if anything.
-  void raise_pending() {
-    if (error_) {
-      error_->restore();
-      error_.reset();
-      throw py::error_already_set();
-    }
-  }
-
- private:
-  void fail() {
-    error_.emplace();  // takes the pending Python error
-    stop_ = true;
-  }
-
-  py::object callback_;
-  std::thread::id caller_;
-  Clock::time_point last_call_{}, last_signal_check_{};
-  bool called_ = false;
-  bool stop_ = false;
-  std::optional<py::error_already_set> error_;
-};
-
-// One section of plan.json (docs/plan-schema.md) as Python values, so the fields and their
-// names have one source; None when the plan has no such section.
+// One section of the plan's plan.json (docs/plan-schema.md).
 py::object plan_json_section(const PlanHandle& h, const char* key) {
-  const auto j = io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
-                                  {h.folder.mesh, h.folder.scale, h.folder.load_ms});
-  if (!j.contains(key)) return py::none();
-  return py::module_::import("json").attr("loads")(j[key].dump());
+  return json_section(io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
+                                       {h.folder.mesh, h.folder.scale, h.folder.load_ms}),
+                      key);
 }
 
 py::array_t<bool> flags(const std::vector<std::uint8_t>& v) {
   return column<bool>(v.size(), [&](std::size_t i) { return v[i] != 0; });
 }
 
-PlanHandle run_plan(const py::object& mesh_or_path, const py::object& progress,
+py::object run_plan(const py::object& mesh_or_path, const py::object& progress,
                     const py::kwargs& kwargs) {
   CLI::App app{"plan"};
   cli::PlanFlags f;
   add_plan_flags(app, f);
   parse_arguments(app, to_arguments(app, kwargs, "plan"));
+  if (!py::isinstance<MeshHandle>(mesh_or_path)) {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(mesh_or_path));
+    if (io::is_planar_file(path)) return plan_floor(path, f, progress);
+  }
 
   PlanHandle h;
   h.options = cli::to_plan_options(f);
@@ -124,12 +60,6 @@ PlanHandle run_plan(const py::object& mesh_or_path, const py::object& progress,
     throw ParameterError("--exterior",
                          "applies to planar files (GeoJSON, WKT) only; a mesh is "
                          "always inspected from outside");
-  }
-  if (!py::isinstance<MeshHandle>(mesh_or_path) &&
-      io::is_planar_file(mesh_or_path.cast<std::filesystem::path>().string())) {
-    throw py::value_error(py::str(mesh_or_path).cast<std::string>() +
-                          ": floor plans (GeoJSON, WKT) are planned by the sightline CLI only; "
-                          "the Python module plans meshes");
   }
   h.mesh = mesh_argument(mesh_or_path, kwargs);
   h.folder.mesh = h.mesh.source;
@@ -150,7 +80,7 @@ PlanHandle run_plan(const py::object& mesh_or_path, const py::object& progress,
   for (const auto& w : h.plan.warnings) {
     if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
   }
-  return h;
+  return py::cast(std::move(h));
 }
 
 }  // namespace

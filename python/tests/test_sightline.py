@@ -144,6 +144,39 @@ def test_config_toml_repeats_a_plan_made_with_the_newer_plan_options(tmp_path):
     assert comparable(again.to_json()) == comparable(p.to_json())
 
 
+def test_a_floor_plan_plans_like_the_cli_with_a_sector(tmp_path):
+    floor = SOURCE / "scenes" / "hilbert2.geojson"
+    r = run_cli("plan", floor, "-o", tmp_path / "cli", "--fov", 90, "--seed", 3, "--threads", 2,
+                "--no-render")
+    assert r.returncode == 0, r.stderr
+    p = sightline.plan(floor, fov=90, seed=3, threads=2, no_render=True)
+    assert isinstance(p, sightline.FloorPlan) and p.mode == "interior"
+    p.write(tmp_path / "py")
+    assert sorted(os.listdir(tmp_path / "py")) == PLAN_FILES
+    for name in PLAN_FILES:
+        if name != "plan.json":
+            assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+    j = json.loads((tmp_path / "cli" / "plan.json").read_text())
+    assert comparable((tmp_path / "py" / "plan.json").read_text()) == comparable(json.dumps(j))
+    # The arrays are plan.json's numbers: z = 0, a heading per guard inside the sector's range.
+    assert np.array_equal(p.guards, np.array([g["position"] for g in j["guards"]]))
+    assert (p.guards[:, 2] == 0).all() and p.status == j["status"]
+    assert np.array_equal(p.heading, np.array([g["heading_deg"] for g in j["guards"]]))
+    assert ((p.heading > -180) & (p.heading <= 180)).all()
+    assert p.coverage_of_reachable >= 0.99 - 1e-12
+    assert np.array_equal(p.path[p.path_guard >= 0], p.guards[p.tour])
+    # Omnidirectional: no headings; 3D-only keywords are refused naming the keyword.
+    assert sightline.plan(floor, seed=3, coverage=0.5).heading is None
+    with pytest.raises(sightline.ParameterError) as e:
+        sightline.plan(floor, guards="greedy")
+    assert e.value.keyword == "guards"
+    # progress returning False at the first guard stops it there: one guard, no path.
+    calls = []
+    stopped = sightline.plan(floor, seed=3, progress=lambda q: calls.append(q.guards) or False)
+    assert stopped.status == "stopped" and calls == [1]
+    assert len(stopped.guards) == 1 and len(stopped.path) == 0
+
+
 def test_arrays_round_trip_as_read_only_views():
     v, t = two_boxes()
     m = sightline.Mesh.from_arrays(v, t)
@@ -341,7 +374,7 @@ def test_ctrl_c_interrupts_a_plan():
 def test_the_stubs_list_every_plan_keyword():
     stub = (SOURCE / "python" / "sightline.pyi").read_text()
     body = stub[stub.index("def plan("):]
-    body = body[:body.index(") -> Plan")]
+    body = body[:body.index(") -> Union[Plan, FloorPlan]")]
     names = [l.strip().split(":")[0] for l in body.splitlines()[1:] if ":" in l]
     assert names[:2] == ["mesh", "progress"]
     assert names[2:] == sightline.plan_keywords()

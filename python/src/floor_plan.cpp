@@ -1,0 +1,148 @@
+// sightline.plan() on a floor plan: the planar job of `sightline plan FILE.geojson` (the same
+// checks, plan and folder), with the GIL released and the 3D plan's progress and stop rules.
+#include "floor_plan.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <memory>
+#include <optional>
+
+#include "arrays.hpp"
+#include "io/plan_json.hpp"
+#include "plan_handle.hpp"
+#include "plan_run.hpp"
+#include "tools/planar_plan_job.hpp"
+
+namespace sightline::python {
+namespace {
+
+// sightline.FloorPlan's C++ side. Shared: the scene is not copyable.
+struct FloorPlanHandle {
+  cli::PlanJob job;
+  std::shared_ptr<const cli::PlanarJobResult> result;
+  const PlanarPlan& plan() const { return result->plan; }
+  const Plan& lifted() const { return result->lifted; }
+};
+
+}  // namespace
+
+py::object plan_floor(const std::string& path, const cli::PlanFlags& f,
+                      const py::object& progress) {
+  FloorPlanHandle h;
+  h.job.mesh = path;
+  h.job.options = cli::to_plan_options(f, true);
+  h.job.sector = f.camera.sector();
+  h.job.load = f.mesh_flags.load_options();
+  h.job.render = !f.no_render;
+  h.job.exterior = f.exterior;
+  PlanRun run(progress);
+  h.job.options.guards.should_stop = [&run] { return run.should_stop(); };
+  const PlanarGuardProgressCallback on_progress = [&run](const CoverProgress& p) {
+    run.progress(p);
+  };
+  {
+    py::gil_scoped_release release;
+    h.result =
+        std::make_shared<const cli::PlanarJobResult>(cli::plan_planar_job(h.job, on_progress));
+  }
+  h.job.options.guards.should_stop = nullptr;  // `run` ends here
+  run.raise_pending();
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C after the guards
+  return py::cast(std::move(h));
+}
+
+void register_floor_plan(py::module_& m) {
+  py::class_<FloorPlanHandle>(
+      m, "FloorPlan",
+      "plan() of a floor plan (GeoJSON, WKT): guards and path at z = 0, lengths of wall where "
+      "a Plan has areas (docs/plan-schema.md, planar plans).")
+      .def_property_readonly(
+          "status",
+          [](const FloorPlanHandle& h) { return std::string(to_string(h.plan().guards.status)); },
+          "complete, partial, time_limit, max_guards or stopped")
+      .def_property_readonly(
+          "mode", [](const FloorPlanHandle& h) { return h.job.exterior ? "exterior" : "interior"; },
+          "interior (inside the rooms) or exterior (around the shapes)")
+      .def_property_readonly(
+          "guards",
+          [](const FloorPlanHandle& h) {
+            const auto& g = h.lifted().guards.guards;
+            return points(g.size(), [&](std::size_t i) { return g[i].position; });
+          },
+          "N x 3 guard positions (z = 0), metres, in guard order")
+      .def_property_readonly(
+          "heading",
+          [](const FloorPlanHandle& h) -> py::object {
+            if (!h.plan().sector) return py::none();
+            const auto& g = h.plan().guards.guards;
+            return column<double>(g.size(), [&](std::size_t i) { return g[i].heading_deg; });
+          },
+          "per guard, the sector's heading in degrees from +x towards +y; None without fov")
+      .def_property_readonly(
+          "unreachable_guards",
+          [](const FloorPlanHandle& h) {
+            const auto& g = h.lifted().unreachable_guards;
+            return points(g.size(), [&](std::size_t i) { return g[i].position; });
+          },
+          "K x 3 guards the start has no path to (dropped from guards)")
+      .def_property_readonly(
+          "tour",
+          [](const FloorPlanHandle& h) {
+            const auto& t = h.plan().tour;
+            return column<std::int64_t>(
+                t.size(), [&](std::size_t i) { return static_cast<std::int64_t>(t[i]); });
+          },
+          "guard indices in visiting order")
+      .def_property_readonly(
+          "path",
+          [](const FloorPlanHandle& h) {
+            const auto& p = h.lifted().path;
+            return points(p.size(), [&](std::size_t i) { return p[i]; });
+          },
+          "M x 3 polyline (z = 0) from the start through every guard, metres")
+      .def_property_readonly(
+          "path_guard",
+          [](const FloorPlanHandle& h) {
+            const auto& p = h.plan().path_guard;
+            return column<std::int64_t>(p.size(), [&](std::size_t i) { return p[i]; });
+          },
+          "per path point, the guard index there or -1")
+      .def_property_readonly("path_length",
+                             [](const FloorPlanHandle& h) { return h.plan().path_length; })
+      .def_property_readonly("closed", [](const FloorPlanHandle& h) { return h.plan().closed; })
+      .def_property_readonly(
+          "coverage", [](const FloorPlanHandle& h) { return h.plan().guards.fraction(); },
+          "fraction of the wall length seen")
+      .def_property_readonly(
+          "coverage_of_reachable",
+          [](const FloorPlanHandle& h) { return h.plan().guards.fraction_of_reachable(); })
+      .def_property_readonly(
+          "timings",
+          [](const FloorPlanHandle& h) { return json_section(h.result->json, "timings_ms"); },
+          "milliseconds per stage: plan.json's timings_ms")
+      .def(
+          "to_json", [](const FloorPlanHandle& h) { return io::json_text(h.result->json); },
+          "plan.json's text (docs/plan-schema.md, read in 2D)")
+      .def(
+          "write",
+          [](const FloorPlanHandle& h, const std::filesystem::path& outdir,
+             std::optional<bool> render) {
+            const bool draw = render.value_or(h.job.render);
+            py::gil_scoped_release release;
+            cli::write_planar_folder(h.job, *h.result, outdir, draw);
+          },
+          py::arg("outdir"), py::arg("render") = py::none(),
+          R"(Writes the CLI's output folder: guards.csv, path.csv, path.ply, path.gltf,
+config.toml, view_top.png and view_iso.png (render=True; default: unless no_render=True was
+given to plan()), plan.json last. The same files `sightline plan FILE -o OUTDIR` writes.)")
+      .def("__repr__", [](const FloorPlanHandle& h) {
+        return "<sightline.FloorPlan " + std::string(to_string(h.plan().guards.status)) + ", " +
+               std::to_string(h.plan().guards.guards.size()) + " guards, coverage " +
+               std::string(py::str(py::float_(h.plan().guards.fraction()))) + ", path " +
+               std::string(py::str(py::float_(h.plan().path_length))) + " m>";
+      });
+}
+
+}  // namespace sightline::python
