@@ -1,5 +1,7 @@
 #include "errors.hpp"
 
+#include <pybind11/eval.h>
+
 #include "core/error.hpp"
 #include "keywords.hpp"
 #include "render/render_error.hpp"

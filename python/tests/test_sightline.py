@@ -141,7 +141,14 @@ def test_config_toml_repeats_a_plan_made_with_the_newer_plan_options(tmp_path):
     assert p.guard_bound["lower"] == 0 and p.audit["samples"] > 0
     assert p.free_space["voxel_size"] == pytest.approx(0.1)
     again = sightline.plan(SCENE, config=tmp_path / "config.toml")
-    assert comparable(again.to_json()) == comparable(p.to_json())
+    assert again.guard_stats["resolve"]["pool"] > 0  # the re-solve ran again
+
+    def same(j):  # but for the re-solve's time, and the workspace now given as a box
+        j = comparable(j)
+        j["guard_stats"]["resolve"].pop("ms")
+        j["workspace"].pop("margin")
+        return j
+    assert same(again.to_json()) == same(p.to_json())
 
 
 def test_a_floor_plan_plans_like_the_cli_with_a_sector(tmp_path):
