@@ -111,7 +111,7 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
     py::gil_scoped_release release;
     run.result = cli::audit_viewpoints(*mesh.mesh, views, options, keep_clearance, warning);
   }
-  if (!warning.empty() && PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 2) != 0)
+  if (!warning.empty() && PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0)
     throw py::error_already_set();
   return run;
 }

@@ -98,7 +98,7 @@ MeshHandle load_mesh_file(const std::filesystem::path& path, const py::dict& kwa
     h.mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
   }
   for (const auto& w : h.warnings) {
-    if (PyErr_WarnEx(PyExc_UserWarning, (h.source + ": " + w).c_str(), 2) != 0) {
+    if (PyErr_WarnEx(PyExc_UserWarning, (h.source + ": " + w).c_str(), 1) != 0) {
       throw py::error_already_set();
     }
   }

@@ -78,7 +78,7 @@ py::object run_plan(const py::object& mesh_or_path, const py::object& progress,
   // A Ctrl-C during the stages after guard selection (roadmap, tour) is raised now.
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   for (const auto& w : h.plan.warnings) {
-    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
   }
   return py::cast(std::move(h));
 }

@@ -36,7 +36,7 @@ VisibilityResult run_visibility(const py::object& mesh_or_path, const py::object
     out.report = cli::visibility_of(*mesh.mesh, out.request);
   }
   for (const auto& w : out.report.warnings) {
-    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
   }
   return out;
 }
