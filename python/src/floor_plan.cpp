@@ -13,6 +13,7 @@
 #include "io/plan_json.hpp"
 #include "plan_handle.hpp"
 #include "plan_run.hpp"
+#include "route_properties.hpp"
 #include "tools/planar_plan_job.hpp"
 
 namespace sightline::python {
@@ -54,24 +55,14 @@ py::object plan_floor(const std::string& path, const cli::PlanFlags& f,
 }
 
 void register_floor_plan(py::module_& m) {
-  py::class_<FloorPlanHandle>(
+  py::class_<FloorPlanHandle> cls(
       m, "FloorPlan",
       "plan() of a floor plan (GeoJSON, WKT): guards and path at z = 0, lengths of wall where "
-      "a Plan has areas (docs/plan-schema.md, planar plans).")
-      .def_property_readonly(
-          "status",
-          [](const FloorPlanHandle& h) { return std::string(to_string(h.plan().guards.status)); },
-          "complete, partial, time_limit, max_guards or stopped")
-      .def_property_readonly(
-          "mode", [](const FloorPlanHandle& h) { return h.job.exterior ? "exterior" : "interior"; },
-          "interior (inside the rooms) or exterior (around the shapes)")
-      .def_property_readonly(
-          "guards",
-          [](const FloorPlanHandle& h) {
-            const auto& g = h.lifted().guards.guards;
-            return points(g.size(), [&](std::size_t i) { return g[i].position; });
-          },
-          "N x 3 guard positions (z = 0), metres, in guard order")
+      "a Plan has areas (docs/plan-schema.md, planar plans).");
+  def_route_properties(cls, [](const FloorPlanHandle& h) -> const Plan& { return h.lifted(); });
+  cls.def_property_readonly(
+         "mode", [](const FloorPlanHandle& h) { return h.job.exterior ? "exterior" : "interior"; },
+         "interior (inside the rooms) or exterior (around the shapes)")
       .def_property_readonly(
           "heading",
           [](const FloorPlanHandle& h) -> py::object {
@@ -80,44 +71,6 @@ void register_floor_plan(py::module_& m) {
             return column<double>(g.size(), [&](std::size_t i) { return g[i].heading_deg; });
           },
           "per guard, the sector's heading in degrees from +x towards +y; None without fov")
-      .def_property_readonly(
-          "unreachable_guards",
-          [](const FloorPlanHandle& h) {
-            const auto& g = h.lifted().unreachable_guards;
-            return points(g.size(), [&](std::size_t i) { return g[i].position; });
-          },
-          "K x 3 guards the start has no path to (dropped from guards)")
-      .def_property_readonly(
-          "tour",
-          [](const FloorPlanHandle& h) {
-            const auto& t = h.plan().tour;
-            return column<std::int64_t>(
-                t.size(), [&](std::size_t i) { return static_cast<std::int64_t>(t[i]); });
-          },
-          "guard indices in visiting order")
-      .def_property_readonly(
-          "path",
-          [](const FloorPlanHandle& h) {
-            const auto& p = h.lifted().path;
-            return points(p.size(), [&](std::size_t i) { return p[i]; });
-          },
-          "M x 3 polyline (z = 0) from the start through every guard, metres")
-      .def_property_readonly(
-          "path_guard",
-          [](const FloorPlanHandle& h) {
-            const auto& p = h.plan().path_guard;
-            return column<std::int64_t>(p.size(), [&](std::size_t i) { return p[i]; });
-          },
-          "per path point, the guard index there or -1")
-      .def_property_readonly("path_length",
-                             [](const FloorPlanHandle& h) { return h.plan().path_length; })
-      .def_property_readonly("closed", [](const FloorPlanHandle& h) { return h.plan().closed; })
-      .def_property_readonly(
-          "coverage", [](const FloorPlanHandle& h) { return h.plan().guards.fraction(); },
-          "fraction of the wall length seen")
-      .def_property_readonly(
-          "coverage_of_reachable",
-          [](const FloorPlanHandle& h) { return h.plan().guards.fraction_of_reachable(); })
       .def_property_readonly(
           "timings",
           [](const FloorPlanHandle& h) { return json_section(h.result->json, "timings_ms"); },

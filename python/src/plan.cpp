@@ -21,6 +21,7 @@
 #include "mesh.hpp"
 #include "plan_handle.hpp"
 #include "plan_run.hpp"
+#include "route_properties.hpp"
 #include "tools/plan_flags.hpp"
 
 namespace sightline::python {
@@ -98,27 +99,16 @@ void register_plan(py::module_& m) {
                std::to_string(100.0 * p.coverage()) + "% of reachable>";
       });
 
-  py::class_<PlanHandle>(m, "Plan", "The result of plan(): guards, path, coverage and status.")
-      .def_property_readonly(
-          "status",
-          [](const PlanHandle& h) { return std::string(to_string(h.plan.guards.status)); },
-          "complete, partial, time_limit, max_guards or stopped (progress "
-          "returned False, or Ctrl-C)")
-      .def_property_readonly(
-          "guards",
-          [](const PlanHandle& h) {
-            const auto& g = h.plan.guards.guards;
-            return points(g.size(), [&](std::size_t i) { return g[i].position; });
-          },
-          "N x 3 guard positions, metres, in guard order")
-      .def_property_readonly(
-          "yaw",
-          [](const PlanHandle& h) -> py::object {
-            if (!h.plan.camera) return py::none();
-            const auto& g = h.plan.guards.guards;
-            return column<double>(g.size(), [&](std::size_t i) { return g[i].view.yaw_deg; });
-          },
-          "per guard, camera yaw in degrees from +x towards +y; None without a camera")
+  py::class_<PlanHandle> cls(m, "Plan", "The result of plan(): guards, path, coverage and status.");
+  def_route_properties(cls, [](const PlanHandle& h) -> const Plan& { return h.plan; });
+  cls.def_property_readonly(
+         "yaw",
+         [](const PlanHandle& h) -> py::object {
+           if (!h.plan.camera) return py::none();
+           const auto& g = h.plan.guards.guards;
+           return column<double>(g.size(), [&](std::size_t i) { return g[i].view.yaw_deg; });
+         },
+         "per guard, camera yaw in degrees from +x towards +y; None without a camera")
       .def_property_readonly(
           "pitch",
           [](const PlanHandle& h) -> py::object {
@@ -134,43 +124,6 @@ void register_plan(py::module_& m) {
             return column<double>(g.size(), [&](std::size_t i) { return g[i].new_area; });
           },
           "per guard, m^2 it saw first (in guard order)")
-      .def_property_readonly(
-          "unreachable_guards",
-          [](const PlanHandle& h) {
-            const auto& g = h.plan.unreachable_guards;
-            return points(g.size(), [&](std::size_t i) { return g[i].position; });
-          },
-          "K x 3 guards no collision-free path reaches (dropped from guards)")
-      .def_property_readonly(
-          "tour",
-          [](const PlanHandle& h) {
-            const auto& t = h.plan.tour;
-            return column<std::int64_t>(
-                t.size(), [&](std::size_t i) { return static_cast<std::int64_t>(t[i]); });
-          },
-          "guard indices in visiting order")
-      .def_property_readonly(
-          "path",
-          [](const PlanHandle& h) {
-            const auto& p = h.plan.path;
-            return points(p.size(), [&](std::size_t i) { return p[i]; });
-          },
-          "M x 3 polyline from the start through every guard, metres")
-      .def_property_readonly(
-          "path_guard",
-          [](const PlanHandle& h) {
-            const auto& p = h.plan.path_guard;
-            return column<std::int64_t>(p.size(), [&](std::size_t i) { return p[i]; });
-          },
-          "per path point, the guard index there or -1")
-      .def_property_readonly("path_length", [](const PlanHandle& h) { return h.plan.path_length; })
-      .def_property_readonly("closed", [](const PlanHandle& h) { return h.plan.closed; })
-      .def_property_readonly(
-          "coverage", [](const PlanHandle& h) { return h.plan.guards.fraction(); },
-          "fraction of the surface area seen")
-      .def_property_readonly(
-          "coverage_of_reachable",
-          [](const PlanHandle& h) { return h.plan.guards.fraction_of_reachable(); })
       .def_property_readonly(
           "patch_seen", [](const PlanHandle& h) { return flags(h.plan.guards.covered); },
           "per patch: seen by some guard")
