@@ -177,6 +177,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   ro.fallback_voxel_size = default_clearance(plan.patches.patch_size);
   ro.max_voxels = options.max_voxels;
   ro.start = options.start;
+  ro.block_enclosed = !options.enter_enclosed;
   // Beyond the range from every surface a viewpoint sees nothing and no surface is near: the
   // voxels only need to cover the model's box grown by the range.
   if (std::isfinite(options.sensor.max_range)) {

@@ -38,6 +38,9 @@ struct PlanOptions {
   // voxel budget beyond which the default grid is coarsened (with a warning in Plan::warnings).
   double voxel_size = 0.0;
   std::size_t max_voxels = ReachableOptions{}.max_voxels;
+  // A robot from outside may enter space the surface encloses through gaps wider than it
+  // (off by default: see core/free_space/enclosed_space.hpp; --enter-enclosed).
+  bool enter_enclosed = false;
   std::size_t threads = 0;      // 0 = all hardware threads
   // Path: an open path from `start` or a closed tour back to it. The start defines the inside:
   // the reachable space is what can be reached from it (a room, a tank, a duct). Default: the

@@ -74,6 +74,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"voxels", fs.voxels},
                      {"dims", json::array({fs.dims[0], fs.dims[1], fs.dims[2]})},
                      {"reachable_voxels", fs.reachable_voxels},
+                     {"enclosed_voxels", fs.enclosed_voxels},
                      {"blocked_voxels", fs.blocked_voxels},
                      {"coarsened", fs.coarsened}};
   j["warnings"] = plan.warnings;

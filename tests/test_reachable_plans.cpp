@@ -123,6 +123,29 @@ TEST_CASE("a doorway wider than twice the clearance and a start inside: the insi
   check_plan(mesh, plan);
 }
 
+TEST_CASE("a body with a gap wider than the robot: from outside no guard enters, with "
+          "enter_enclosed the inside is inspected",
+          "[reachable][planner]") {
+  // An outward-facing 1 m box with a 0.3 m opening (one open object) and a cube inside it.
+  RawMesh raw = test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.3);
+  test::append(raw, test::box_raw({0.3, 0.3, 0.2}, {0.6, 0.6, 0.5}));
+  const Mesh mesh = build_mesh(raw);
+  PlanOptions o = room_options(0.02);
+  const Plan plan = plan_inspection(mesh, o);
+  CHECK(plan.free_space.enclosed_voxels > 0);
+  for (const auto& g : plan.guards.guards) {
+    CHECK_FALSE(((g.position.array() > 0.0).all() && (g.position.array() < 1.0).all()));
+  }
+  CHECK(covered_area_of(mesh, plan, 1) < 0.5 * area_of(mesh, 1));  // seen only through the gap
+  check_plan(mesh, plan);
+  o.enter_enclosed = true;
+  o.guards.coverage_target = 0.99;
+  const Plan in = plan_inspection(mesh, o);
+  CHECK(in.free_space.enclosed_voxels == 0);
+  CHECK(covered_area_of(mesh, in, 1) >= 0.9 * area_of(mesh, 1));
+  CHECK(in.unreachable_guards.empty());
+}
+
 TEST_CASE("interpenetrating closed shells and an open box: no guard inside a solid",
           "[reachable][planner]") {
   PlanOptions o;
@@ -190,6 +213,7 @@ TEST_CASE("a guard the sampled roadmap misses is joined through the voxel graph"
   const RayCaster rc(mesh);
   const Aabb ws{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
   ReachableOptions ro;
+  ro.block_enclosed = false;  // from outside, the room is entered only with the rule off
   const ReachableSpace reach(mesh, ws, 0.02, ro);
   const FreeSpace space(rc, mesh, ws, 0.02, &reach);
   const Vec3 guard(0.2, 0.8, 0.7), start(1.7, 1.1, 1.1);

@@ -9,8 +9,10 @@
 #include "core/free_space/reachable_space.hpp"
 #include "core/free_space/surface_raster.hpp"
 #include "core/free_space/triangle_box.hpp"
+#include "core/geometry/winding_number.hpp"
 #include "core/random.hpp"
 #include "tests/scenes.hpp"
+#include "tests/winding_number.hpp"
 
 using namespace sightline;
 
@@ -235,4 +237,82 @@ TEST_CASE("reachable intervals along rays agree with point queries", "[free_spac
   }
   CHECK(in > total / 10);
   CHECK(in < total);
+}
+
+TEST_CASE("fast winding number agrees with the exact sum on open and closed meshes",
+          "[free_space]") {
+  // An open box (hole of 0.4 m) with a closed cube inside: exact sums are the brute force.
+  RawMesh raw = test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.4);
+  test::append(raw, test::box_raw({0.3, 0.3, 0.3}, {0.5, 0.5, 0.5}));
+  const Mesh mesh = build_mesh(raw);
+  const WindingNumber fast(mesh);
+  Rng rng = Rng::for_item(5, 11, 0);
+  double worst = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 p(rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5));
+    worst = std::max(worst, std::abs(fast.at(p) - test::winding_number(mesh, p)));
+  }
+  CHECK(worst < 0.01);
+  CHECK(fast.area() == Approx(mesh.surface_area));
+  // Only the closed cube: an integer everywhere off its surface.
+  std::vector<std::uint8_t> cube(mesh.triangle_count(), 0);
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) cube[t] = mesh.object_ids[t] == 1;
+  const WindingNumber solid(mesh, cube);
+  CHECK(solid.at({0.4, 0.4, 0.4}) == Approx(1.0));
+  CHECK(std::abs(solid.at({0.8, 0.4, 0.4})) < 1e-6);
+  CHECK(std::abs(solid.at({9.0, -4.0, 3.0})) < 1e-9);
+}
+
+TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the winding rule for any "
+          "robot from outside, a start inside opens it",
+          "[free_space]") {
+  // A 1 m box with a 0.1 m square opening in its +x wall (one open object: no face behind it).
+  const Mesh mesh = build_mesh(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.1));
+  REQUIRE_FALSE(mesh.closed);
+  const Aabb ws{Vec3::Constant(-0.3), Vec3::Constant(1.3)};
+  const Vec3 inside(0.5, 0.5, 0.5), outside(1.2, 0.5, 0.5);
+  ReachableOptions o;
+  o.max_voxels = 1u << 21;
+  SECTION("robot wider than the slit (clearance 0.06): sealed whatever the rule") {
+    o.block_enclosed = false;
+    const ReachableSpace space(mesh, ws, 0.06, o);
+    CHECK(space.contains(outside));
+    CHECK_FALSE(space.contains(inside));
+    CHECK(space.stats().enclosed_voxels == 0);
+  }
+  SECTION("narrower robot (clearance 0.01): with --enter-enclosed it gets in") {
+    o.block_enclosed = false;
+    const ReachableSpace space(mesh, ws, 0.01, o);
+    CHECK(space.contains(outside));
+    CHECK(space.contains(inside));
+  }
+  SECTION("narrower robot, default rule: the inside (winding about 0.99) stays blocked") {
+    const ReachableSpace space(mesh, ws, 0.01, o);
+    CHECK(space.contains(outside));
+    CHECK_FALSE(space.contains(inside));
+    CHECK_FALSE(space.contains(Vec3(0.9, 0.5, 0.5)));  // just inside the slit
+    CHECK(space.stats().enclosed_voxels > 0);
+    // Every reachable voxel reads <= 0.5 by the exact sum (a sample of them).
+    const VoxelGrid& r = space.reachable();
+    std::size_t checked = 0;
+    for (std::int64_t z = 0; z < r.dims()[2]; z += 7)
+      for (std::int64_t y = 0; y < r.dims()[1]; y += 7)
+        for (std::int64_t x = 0; x < r.dims()[0]; x += 7)
+          if (r.test({x, y, z}) && ++checked)
+            REQUIRE(std::abs(test::winding_number(mesh, r.centre({x, y, z}))) <= 0.5);
+    CHECK(checked > 100);
+  }
+  SECTION("a start inside asks for the interior: the rule is off, the slit joins both sides") {
+    o.start = inside;
+    const ReachableSpace space(mesh, ws, 0.01, o);
+    CHECK(space.contains(inside));
+    CHECK(space.contains(outside));
+    CHECK(space.stats().enclosed_voxels == 0);
+  }
+  SECTION("a closed mesh has nothing to block (no winding evaluation)") {
+    const Mesh box = build_mesh(test::box_raw(Vec3::Zero(), Vec3::Ones()));
+    const ReachableSpace space(box, ws, 0.01, o);
+    CHECK(space.stats().enclosed_voxels == 0);
+    CHECK_FALSE(space.contains(inside));
+  }
 }

@@ -31,6 +31,9 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
   sub.add_option("--max-voxels", f.max_voxels,
                  "Voxel budget of the reachable free space; a default grid above it is coarsened "
                  "with a warning");
+  sub.add_flag("--enter-enclosed", f.enter_enclosed,
+               "A robot from outside may enter space the surface encloses (winding number > "
+               "0.5) through gaps wider than it; default: such space is blocked");
   sub.add_flag("--quiet", f.quiet, "No progress lines on stderr");
   sub.add_option("--seed", f.seed, "Random seed");
   sub.add_option("--threads", f.threads, "Worker threads (0 = all)");
@@ -134,6 +137,7 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   }
   o.voxel_size = f.voxel_size;
   o.max_voxels = f.max_voxels;
+  o.enter_enclosed = f.enter_enclosed;
   o.threads = f.threads;
   if (f.start) o.start = parse_vec3(*f.start, "--start");
   o.closed = f.closed;

@@ -26,6 +26,7 @@ struct PlanFlags {
   std::optional<double> clearance;
   double voxel_size = 0.0;
   std::size_t max_voxels = ReachableOptions{}.max_voxels;
+  bool enter_enclosed = false;
   bool quiet = false;
   std::uint64_t seed = 1;
   std::size_t threads = 0;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/free_space/enclosed_space.hpp"
 #include "core/free_space/flood_fill.hpp"
 #include "core/free_space/surface_raster.hpp"
 #include "core/geometry/ray_box.hpp"
@@ -138,6 +139,13 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
     seeds = boundary_seeds(blocked_, mesh.bbox.min, start_);
   }
   reachable_ = flood_fill(blocked_, seeds);
+  if (options.block_enclosed) {
+    stats_.enclosed_voxels = block_enclosed(mesh, options.start, reachable_, blocked_);
+    if (stats_.enclosed_voxels > 0) {
+      if (!options.start) start_.reset(), seeds = boundary_seeds(blocked_, mesh.bbox.min, start_);
+      reachable_ = flood_fill(blocked_, seeds);
+    }
+  }
   // Outside the grid: reachable when the flood touches a grid face inside the workspace.
   const VoxelIndex& n = blocked_.dims();
   for (int axis = 0; axis < 3 && !outside_reachable_; ++axis) {
@@ -221,8 +229,7 @@ void ReachableSpace::walk_grid(const Vec3& origin, const Vec3& direction, double
     if (reachable_.test(v)) {
       if (!out.empty() && out.back().second >= t) out.back().second = t_exit;
       else out.emplace_back(t, t_exit);
-    } else if (first_only && !out.empty()) {
-      return;
+      if (first_only) return;
     }
     if (t_next[axis] > tb) break;
     t = t_exit;

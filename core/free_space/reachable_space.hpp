@@ -7,6 +7,8 @@
 //   reachable = 6-connected flood fill of the unblocked voxels from the start's voxel, or,
 //               without a start (the robot comes from outside), from every unblocked voxel on
 //               the workspace boundary
+//   enclosed  = (block_enclosed, a start outside) flooded voxels the surface encloses by
+//               winding number, even behind gaps wider than the robot: blocked, and flooded again
 // A hole narrower than the clearance (plus up to one voxel) seals; a wider passage lets the
 // flood through. Every point of a reachable voxel is at least `clearance` from the surface
 // (Euclidean), and two face-adjacent reachable voxels form a box that is clear as a whole, so
@@ -31,13 +33,16 @@ namespace sightline {
 struct ReachableOptions {
   double voxel_size = 0.0;           // metres; 0 = automatic (see above)
   double fallback_voxel_size = 0.0;  // metres; used when voxel_size and clearance are both 0
-  std::size_t max_voxels = std::size_t{1} << 22;  // 512 KB per bit grid
+  std::size_t max_voxels = std::size_t{1} << 20;  // 128 KB per bit grid
   std::optional<Vec3> start;         // none: the flood comes from the workspace boundary
   // Where voxels matter (e.g. the model's box grown by the sensor range): the grid covers only
   // workspace and this box (and the start). Space of the workspace outside the grid has no
   // surface within reach, so it is free; it counts as reachable when the flood reaches the
   // grid's faces that border it. None = the whole workspace.
   std::optional<Aabb> region;
+  // A robot that starts outside does not enter space the surface encloses (|generalized
+  // winding number| > 0.5), even through gaps wider than it; see enclosed_space.hpp.
+  bool block_enclosed = true;
   // Throws ParameterError("--voxel-size" / "--max-voxels") for a value out of range.
   void validate() const;
 };
@@ -49,6 +54,7 @@ struct ReachableStats {
   std::size_t voxels = 0;
   std::size_t blocked_voxels = 0;
   std::size_t reachable_voxels = 0;
+  std::size_t enclosed_voxels = 0;    // blocked as enclosed by the surface (block_enclosed)
   double reachable_volume = 0.0;  // m^3
   bool coarsened = false;
   double build_ms = 0.0;
@@ -69,7 +75,8 @@ class ReachableSpace {
   bool contains(const Vec3& p) const;
   // The parts of the ray origin + t * direction, t in [t_near, t_far], that run through
   // reachable voxels, as sorted disjoint intervals (adjacent voxels merged). `direction` need
-  // not be unit; t is in its units. With first_only, stops after the first interval.
+  // not be unit; t is in its units. With first_only, stops at the first reachable voxel: out
+  // then holds one interval, the start of the first part (enough to ask "does it meet any?").
   void reachable_intervals(const Vec3& origin, const Vec3& direction, double t_near,
                            double t_far, std::vector<RayInterval>& out,
                            bool first_only = false) const;

@@ -1,0 +1,27 @@
+#pragma once
+// Space the surface encloses, by generalized winding number: the rule that keeps a robot coming
+// from outside out of a body whose skin has gaps (scans, CAD exports), even gaps wider than it.
+//
+// A robot that starts outside (no start, or a start where |winding| <= 0.5) must not enter
+// space where |winding| > 0.5: the inside of a body as the surface's orientation sees it,
+// whether or not the surface is closed. A start where |winding| > 0.5 (inside a room, a tank, a
+// duct) asks for that interior: the rule is off and only the clearance seals openings.
+// |winding| is used, so bodies wound inwards count too.
+#include <cstddef>
+#include <optional>
+
+#include "core/free_space/voxel_grid.hpp"
+#include "core/geometry/mesh.hpp"
+
+namespace sightline {
+
+// Adds to `blocked` every voxel of `reachable` whose centre has |winding| > 0.5 (see above),
+// and returns how many. `reachable` is the flood from the start (when given) or from the grid
+// boundary. Closed objects are integer-valued and constant on each flooded region, so only the
+// open objects' triangles are evaluated per voxel: closed ones count once, at the start (or as 0
+// when the grid box holds the whole mesh, so the boundary lies outside every closed object).
+// Returns 0 at once when the start is inside or no object is open. Parallel over voxel rows.
+std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
+                           const VoxelGrid& reachable, VoxelGrid& blocked);
+
+}  // namespace sightline

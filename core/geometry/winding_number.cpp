@@ -1,0 +1,95 @@
+#include "core/geometry/winding_number.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace sightline {
+
+double triangle_solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 x = a - p, y = b - p, z = c - p;
+  const double lx = x.norm(), ly = y.norm(), lz = z.norm();
+  const double det = x.dot(y.cross(z));
+  const double den = lx * ly * lz + x.dot(y) * lz + y.dot(z) * lx + z.dot(x) * ly;
+  return 2.0 * std::atan2(det, den);
+}
+
+WindingNumber::WindingNumber(const Mesh& mesh, std::span<const std::uint8_t> include,
+                             double accuracy)
+    : accuracy_(accuracy) {
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    if (!include.empty() && !include[t]) continue;
+    tris_.push_back({mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)});
+    for (const Vec3& v : tris_.back()) box_.add(v);
+  }
+  if (tris_.empty()) return;
+  nodes_.reserve(tris_.size() / 2 + 1);
+  nodes_.emplace_back();
+  build(0, 0, static_cast<std::uint32_t>(tris_.size()));
+  for (const auto& t : tris_) area_ += 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
+}
+
+void WindingNumber::build(std::uint32_t id, std::uint32_t first, std::uint32_t count) {
+  Node node;
+  node.first = first;
+  node.count = count;
+  double area = 0.0;
+  Vec3 weighted = Vec3::Zero();
+  Aabb centroids;
+  for (std::uint32_t i = first; i < first + count; ++i) {
+    const auto& t = tris_[i];
+    const Vec3 n2 = (t[1] - t[0]).cross(t[2] - t[0]);
+    const Vec3 g = (t[0] + t[1] + t[2]) / 3.0;
+    node.normal_area += 0.5 * n2;
+    area += 0.5 * n2.norm();
+    weighted += 0.5 * n2.norm() * g;
+    centroids.add(g);
+  }
+  node.centre = area > 0.0 ? Vec3(weighted / area) : centroids.centre();
+  for (std::uint32_t i = first; i < first + count; ++i)
+    for (const Vec3& v : tris_[i]) node.radius = std::max(node.radius, (v - node.centre).norm());
+  constexpr std::uint32_t kLeaf = 8;
+  if (count <= kLeaf) {
+    nodes_[id] = node;
+    return;
+  }
+  // Median split along the longest axis of the centroids; children sit side by side.
+  int axis = 0;
+  centroids.extent().maxCoeff(&axis);
+  const std::uint32_t half = count / 2;
+  const auto key = [axis](const std::array<Vec3, 3>& t) { return t[0][axis] + t[1][axis] + t[2][axis]; };
+  std::nth_element(tris_.begin() + first, tris_.begin() + first + half,
+                   tris_.begin() + first + count,
+                   [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  node.count = 0;
+  node.left = static_cast<std::uint32_t>(nodes_.size());
+  nodes_.resize(nodes_.size() + 2);
+  nodes_[id] = node;
+  build(node.left, first, half);
+  build(node.left + 1, first + half, count - half);
+}
+
+double WindingNumber::at(const Vec3& p) const {
+  if (tris_.empty()) return 0.0;
+  double sum = 0.0;
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    const Vec3 d = n.centre - p;
+    const double r2 = d.squaredNorm();
+    if (r2 > accuracy_ * accuracy_ * n.radius * n.radius) {
+      sum += n.normal_area.dot(d) / (r2 * std::sqrt(r2));
+    } else if (n.count > 0) {
+      for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
+        sum += triangle_solid_angle(p, tris_[i][0], tris_[i][1], tris_[i][2]);
+    } else {
+      stack[top++] = n.left;
+      stack[top++] = n.left + 1;
+    }
+  }
+  return sum / (4.0 * kPi);
+}
+
+}  // namespace sightline
