@@ -7,6 +7,7 @@
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
 #include "core/free_space/free_space.hpp"
+#include "core/guards/hand_back.hpp"
 #include "core/parallel.hpp"
 #include "core/geometry/ray_caster.hpp"
 #include "core/route/inspection_path.hpp"
@@ -22,7 +23,9 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 
 // Roadmap, shortest-paths graph, tour and the final polyline. Guards the roadmap cannot reach
-// leave the plan (their surface becomes unreachable).
+// leave the plan; the surface only they saw goes back to the loop (up to kHandBackRounds times)
+// and becomes unreachable only when no reachable candidate sees it.
+constexpr int kHandBackRounds = 2;
 void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
                     const PlanOptions& options, const std::function<double()>& remaining_s,
                     Plan& plan) {
@@ -37,7 +40,19 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   // Half of what the time limit leaves; the voxel links after sampling are quick.
   ro.time_limit_s = std::max(0.0, 0.5 * remaining_s());
   if (options.on_stage) options.on_stage("roadmap");
-  const Roadmap roadmap = build_roadmap(space, positions, plan.start, ro);
+  Roadmap roadmap = build_roadmap(space, positions, plan.start, ro);
+  // Guards no path reaches give their surface back to the loop, whose candidates must then join
+  // the start's component (bounded retries; core/guards/hand_back.hpp).
+  std::vector<Guard> dropped;
+  for (int retry = 0; retry < kHandBackRounds && !roadmap.unreachable_guards.empty(); ++retry) {
+    GuardOptions go = options.guards;
+    go.time_limit_s = std::max(1e-3, 0.5 * remaining_s());
+    const auto joins = [&](const Vec3& p) { return joins_start(space, roadmap, p); };
+    hand_back_surface(kernel, space, go, roadmap.unreachable_guards, joins, plan.guards, dropped);
+    positions.clear();
+    for (const auto& g : plan.guards.guards) positions.push_back(g.position);
+    roadmap = build_roadmap(space, positions, plan.start, ro);
+  }
   plan.roadmap = roadmap.stats;
   // Shortest paths use the roadmap's guard numbering; keep it until the tour is built.
   const ShortestPaths paths = compute_shortest_paths(roadmap);
@@ -75,6 +90,7 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   for (auto g : path.guard) plan.path_guard.push_back(g < 0 ? -1 : new_id[g]);
   plan.path_length = path.path_length;
   plan.unreachable_guards = drop_guards(kernel.patches(), roadmap.unreachable_guards, plan.guards);
+  plan.unreachable_guards.insert(plan.unreachable_guards.begin(), dropped.begin(), dropped.end());
   if (plan.guards.status == CoverageStatus::Complete &&
       plan.guards.fraction() < options.guards.coverage_target * (1 - 1e-12)) {
     plan.guards.status = CoverageStatus::Partial;

@@ -4,9 +4,11 @@
 #include <catch2/catch.hpp>
 
 #include "core/geometry/ray_caster.hpp"
+#include "core/guards/hand_back.hpp"
 #include "core/planner.hpp"
 #include "core/route/roadmap.hpp"
 #include "tests/scenes.hpp"
+#include "tests/setup.hpp"
 #include "tests/winding_number.hpp"
 
 using namespace sightline;
@@ -236,4 +238,58 @@ TEST_CASE("a guard the sampled roadmap misses is joined through the voxel graph"
       REQUIRE(rc.distance_to_surface(a + (b - a) * (static_cast<double>(s) / steps)) >= 0.02);
     }
   }
+}
+
+TEST_CASE("a dropped guard gives its surface back: other candidates cover it where allowed",
+          "[reachable][guards]") {
+  // A 1 m cube; the guards on its -x side are dropped as if no path reached them.
+  SensorConstraints s;
+  s.max_range = 4.0;
+  s.max_incidence_deg = 80.0;
+  test::Setup t(test::box_raw(Vec3::Zero(), Vec3::Ones()), s, 0.25, 3.0, 0.05);
+  GuardOptions go;
+  go.seed = 3;
+  GuardResult r = select_guards(t.kernel, t.space, go);
+  const double full = r.covered_area;
+  std::vector<std::uint32_t> dropped;
+  for (std::uint32_t g = 0; g < r.guards.size(); ++g)
+    if (r.guards[g].position.x() < 0.0) dropped.push_back(g);
+  REQUIRE_FALSE(dropped.empty());  // the -x face is seen only from x < 0
+  auto x_face_covered = [&](const GuardResult& res) {
+    double a = 0;
+    for (std::size_t i = 0; i < t.patches.count(); ++i)
+      if (res.covered[i] && t.patches.patches[i].centre.x() < 1e-9) a += t.patches.patches[i].area;
+    return a;
+  };
+  SECTION("reachable candidates see it (x > -0.5): coverage comes back") {
+    std::vector<Guard> removed;
+    const auto accept = [](const Vec3& p) { return p.x() > -0.5; };
+    const std::size_t added = hand_back_surface(t.kernel, t.space, go, dropped, accept, r, removed);
+    CHECK(added > 0);
+    CHECK(removed.size() == dropped.size());
+    CHECK(r.covered_area >= 0.98 * full);
+    CHECK(x_face_covered(r) >= 0.95);
+    for (const auto& g : r.guards) CHECK(g.position.x() > -0.5);
+  }
+  SECTION("no allowed candidate sees the -x face (x >= 0.01): exactly it becomes unreachable") {
+    std::vector<Guard> removed;
+    const auto accept = [](const Vec3& p) { return p.x() >= 0.01; };
+    hand_back_surface(t.kernel, t.space, go, dropped, accept, r, removed);
+    CHECK(x_face_covered(r) == 0.0);
+    CHECK(r.unreachable_area == Approx(1.0).margin(1e-9));
+    CHECK(r.covered_area >= 0.98 * (full - 1.0));
+  }
+}
+
+TEST_CASE("joins_start: a point in straight free sight of the start's component joins it",
+          "[reachable][roadmap]") {
+  const Mesh mesh = build_mesh(test::box_raw(Vec3::Zero(), Vec3::Ones()));
+  const RayCaster rc(mesh);
+  const FreeSpace space(rc, mesh, mesh.bbox.grown(3.0), 0.05);
+  RoadmapOptions o;
+  o.max_nodes = 1;  // the start alone
+  const Roadmap map = build_roadmap(space, {}, Vec3(3.5, 0.5, 0.5), o);
+  CHECK(joins_start(space, map, Vec3(2.0, 3.0, 0.5)));
+  CHECK_FALSE(joins_start(space, map, Vec3(-1.0, 0.5, 0.5)));  // behind the cube
+  CHECK_FALSE(joins_start(space, map, Vec3(0.5, 0.5, 0.5)));   // inside it
 }

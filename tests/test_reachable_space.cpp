@@ -246,14 +246,19 @@ TEST_CASE("fast winding number agrees with the exact sum on open and closed mesh
   test::append(raw, test::box_raw({0.3, 0.3, 0.3}, {0.5, 0.5, 0.5}));
   const Mesh mesh = build_mesh(raw);
   const WindingNumber fast(mesh);
+  const WindingNumber split(mesh, {}, 0.05);  // triangles cut into pieces of at most 5 cm
   Rng rng = Rng::for_item(5, 11, 0);
-  double worst = 0.0;
+  double worst = 0.0, worst_split = 0.0;
   for (int i = 0; i < 400; ++i) {
     const Vec3 p(rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5));
-    worst = std::max(worst, std::abs(fast.at(p) - test::winding_number(mesh, p)));
+    const double exact = test::winding_number(mesh, p);
+    worst = std::max(worst, std::abs(fast.at(p) - exact));
+    worst_split = std::max(worst_split, std::abs(split.at(p) - exact));
   }
   CHECK(worst < 0.01);
+  CHECK(worst_split < 0.01);
   CHECK(fast.area() == Approx(mesh.surface_area));
+  CHECK(split.area() == Approx(mesh.surface_area));
   // Only the closed cube: an integer everywhere off its surface.
   std::vector<std::uint8_t> cube(mesh.triangle_count(), 0);
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) cube[t] = mesh.object_ids[t] == 1;

@@ -34,7 +34,9 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
     any_open = true;
   }
   if (!any_open) return 0;
-  const WindingNumber winding(mesh, open);
+  // Pieces of at most two voxels, so that clusters near a voxel are small and far ones count
+  // by their dipole.
+  const WindingNumber winding(mesh, open, 2.0 * reachable.cell().maxCoeff());
   if (start && std::abs(closed_part + winding.at(*start)) > 0.5) return 0;
 
   // Only where |winding| can exceed 0.5 (when closed_part is 0): within the open part's box.

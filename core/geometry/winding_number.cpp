@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <vector>
 
 namespace sightline {
 
@@ -14,14 +15,49 @@ double triangle_solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return 2.0 * std::atan2(det, den);
 }
 
+namespace {
+
+double longest_edge(const std::array<Vec3, 3>& t) {
+  return std::max({(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()});
+}
+
+// Quarter splits (edge midpoints) needed to bring `edge` down to `max_edge`.
+int splits(double edge, double max_edge) {
+  if (!(max_edge > 0.0) || edge <= max_edge) return 0;
+  return std::min(12, static_cast<int>(std::ceil(std::log2(edge / max_edge))));
+}
+
+void split_into(const std::array<Vec3, 3>& t, int depth, std::vector<std::array<Vec3, 3>>& out) {
+  if (depth <= 0) {
+    out.push_back(t);
+    return;
+  }
+  const Vec3 ab = 0.5 * (t[0] + t[1]), bc = 0.5 * (t[1] + t[2]), ca = 0.5 * (t[2] + t[0]);
+  split_into({t[0], ab, ca}, depth - 1, out);
+  split_into({ab, t[1], bc}, depth - 1, out);
+  split_into({ca, bc, t[2]}, depth - 1, out);
+  split_into({ab, bc, ca}, depth - 1, out);
+}
+
+}  // namespace
+
 WindingNumber::WindingNumber(const Mesh& mesh, std::span<const std::uint8_t> include,
-                             double accuracy)
+                             double max_edge, std::size_t max_pieces, double accuracy)
     : accuracy_(accuracy) {
+  std::vector<std::array<Vec3, 3>> source;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     if (!include.empty() && !include[t]) continue;
-    tris_.push_back({mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)});
-    for (const Vec3& v : tris_.back()) box_.add(v);
+    source.push_back({mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)});
+    for (const Vec3& v : source.back()) box_.add(v);
   }
+  // Relax the edge bound until the pieces fit the budget (each split makes 4).
+  for (;;) {
+    double pieces = 0.0;
+    for (const auto& t : source) pieces += std::pow(4.0, splits(longest_edge(t), max_edge));
+    if (pieces <= static_cast<double>(std::max(max_pieces, source.size())) || !(max_edge > 0.0)) break;
+    max_edge *= 2.0;
+  }
+  for (const auto& t : source) split_into(t, splits(longest_edge(t), max_edge), tris_);
   if (tris_.empty()) return;
   nodes_.reserve(tris_.size() / 2 + 1);
   nodes_.emplace_back();

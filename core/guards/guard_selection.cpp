@@ -82,6 +82,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   std::vector<ScoredCandidate> scored;
   const bool resolve = options.resolve && !camera;
   if (resolve) ws.record_scores(&scored);
+  if (options.accept) ws.accept_only(options.accept);
   auto loop = run_covering_loop(ws, o, progress);
   GuardResult result;
   result.total_area = kernel.patches().total_area;

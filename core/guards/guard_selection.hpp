@@ -35,6 +35,8 @@ struct GuardOptions : CoveringOptions {
   // omnidirectional only. The loop's guards stay when it finds no fewer.
   bool resolve = false;
   std::size_t resolve_per_round = ResolveOptions{}.per_round;
+  // Candidates must also pass this (thread-safe; empty: none), e.g. "a path reaches it".
+  std::function<bool(const Vec3&)> accept;
 };
 
 struct Guard {

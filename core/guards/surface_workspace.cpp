@@ -71,6 +71,7 @@ SurfaceWorkspace::SurfaceWorkspace(const VisibilityKernel& kernel, const FreeSpa
 
 bool SurfaceWorkspace::draw(std::uint32_t target, Rng& rng, Pose& out) const {
   if (!draw_candidate(kernel_, space_, target, sampling_, rng, out.position)) return false;
+  if (accept_ && !accept_(out.position)) return false;
   return !camera_ ||
          can_view(*camera_, kernel_.patches().patches[target].centre - out.position);
 }

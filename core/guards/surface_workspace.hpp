@@ -3,6 +3,7 @@
 // patches, measured by area; a candidate is a free viewpoint drawn in the sphere-cone region
 // that sees the round's patch; choose() scores candidates lazily by the unguarded area they see.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -78,6 +79,8 @@ class SurfaceWorkspace {
   // Every choose() appends each candidate with its score (core/guards/cover_resolve.hpp) to
   // `out` (nullptr: no record). Rounds are numbered by choose() calls.
   void record_scores(std::vector<ScoredCandidate>* out) { record_ = out; }
+  // Draws must also pass `accept` (thread-safe; empty: no filter), e.g. "a path reaches it".
+  void accept_only(std::function<bool(const Vec3&)> accept) { accept_ = std::move(accept); }
 
   std::size_t element_count() const { return kernel_.patches().count(); }
   double measure(std::uint32_t id) const { return kernel_.patches().patches[id].area; }
@@ -122,6 +125,7 @@ class SurfaceWorkspace {
   void record(std::span<const Pose> cands, std::span<const double> scores) const;
 
   std::vector<ScoredCandidate>* record_ = nullptr;
+  std::function<bool(const Vec3&)> accept_;
   std::vector<double> area_;  // per patch, contiguous (the sampling pass reads it by id)
 };
 

@@ -390,4 +390,16 @@ Roadmap build_roadmap(const FreeSpace& space, std::span<const Vec3> guards, cons
   return map;
 }
 
+bool joins_start(const FreeSpace& space, const Roadmap& map, const Vec3& p, std::size_t tries) {
+  if (!map.start_free || !space.is_free(p)) return false;
+  std::vector<std::pair<double, std::uint32_t>> near;
+  for (std::uint32_t v = 0; v < map.nodes.size(); ++v)
+    if (map.component[v] == 0) near.emplace_back((map.nodes[v] - p).squaredNorm(), v);
+  const std::size_t k = std::min(tries, near.size());
+  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+  for (std::size_t i = 0; i < k; ++i)
+    if (space.segment_free(p, map.nodes[near[i].second])) return true;
+  return false;
+}
+
 }  // namespace sightline

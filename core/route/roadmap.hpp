@@ -108,4 +108,8 @@ struct Roadmap {
 Roadmap build_roadmap(const FreeSpace& space, std::span<const Vec3> guards, const Vec3& start,
                       const RoadmapOptions& options = {});
 
+// p joins the start's component by one straight free move (FreeSpace::segment_free) to one of
+// its `tries` nearest nodes there: a point a path is sure to reach. Thread-safe.
+bool joins_start(const FreeSpace& space, const Roadmap& map, const Vec3& p, std::size_t tries = 8);
+
 }  // namespace sightline
