@@ -2,6 +2,7 @@
 // plain BFS, and sealed / open boxes whose answers are known.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <deque>
 
 #include "core/error.hpp"
@@ -278,18 +279,18 @@ TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the windi
   const Vec3 inside(0.5, 0.5, 0.5), outside(1.2, 0.5, 0.5);
   ReachableOptions o;
   o.max_voxels = 1u << 21;
+  // {outside reached, inside reached, something blocked as enclosed}
+  auto reaches = [&](double clearance) {
+    const ReachableSpace s(mesh, ws, clearance, o);
+    return std::array<bool, 3>{s.contains(outside), s.contains(inside), s.stats().enclosed_voxels > 0};
+  };
   SECTION("robot wider than the slit (clearance 0.06): sealed whatever the rule") {
     o.block_enclosed = false;
-    const ReachableSpace space(mesh, ws, 0.06, o);
-    CHECK(space.contains(outside));
-    CHECK_FALSE(space.contains(inside));
-    CHECK(space.stats().enclosed_voxels == 0);
+    CHECK(reaches(0.06) == std::array<bool, 3>{true, false, false});
   }
   SECTION("narrower robot (clearance 0.01): with --enter-enclosed it gets in") {
     o.block_enclosed = false;
-    const ReachableSpace space(mesh, ws, 0.01, o);
-    CHECK(space.contains(outside));
-    CHECK(space.contains(inside));
+    CHECK(reaches(0.01) == std::array<bool, 3>{true, true, false});
   }
   SECTION("narrower robot, default rule: the inside (winding about 0.99) stays blocked") {
     const ReachableSpace space(mesh, ws, 0.01, o);
@@ -309,10 +310,7 @@ TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the windi
   }
   SECTION("a start inside asks for the interior: the rule is off, the slit joins both sides") {
     o.start = inside;
-    const ReachableSpace space(mesh, ws, 0.01, o);
-    CHECK(space.contains(inside));
-    CHECK(space.contains(outside));
-    CHECK(space.stats().enclosed_voxels == 0);
+    CHECK(reaches(0.01) == std::array<bool, 3>{true, true, false});
   }
   SECTION("a closed mesh has nothing to block (no winding evaluation)") {
     const Mesh box = build_mesh(test::box_raw(Vec3::Zero(), Vec3::Ones()));

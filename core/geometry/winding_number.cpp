@@ -17,26 +17,23 @@ double triangle_solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const V
 
 namespace {
 
-double longest_edge(const std::array<Vec3, 3>& t) {
-  return std::max({(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()});
-}
-
-// Quarter splits (edge midpoints) needed to bring `edge` down to `max_edge`.
-int splits(double edge, double max_edge) {
-  if (!(max_edge > 0.0) || edge <= max_edge) return 0;
-  return std::min(12, static_cast<int>(std::ceil(std::log2(edge / max_edge))));
-}
-
-void split_into(const std::array<Vec3, 3>& t, int depth, std::vector<std::array<Vec3, 3>>& out) {
-  if (depth <= 0) {
+// Halves t at the midpoint of its longest edge until every edge is at most max_edge (a long
+// thin triangle makes about 2 L / max_edge pieces, not (L / max_edge)^2). Returns false, with
+// `out` partly filled, once it holds more than `budget` pieces.
+bool bisect_into(const std::array<Vec3, 3>& t, double max_edge, std::size_t budget,
+                 std::vector<std::array<Vec3, 3>>& out) {
+  if (out.size() > budget) return false;
+  const double e[3] = {(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()};
+  const int k = e[0] >= e[1] ? (e[0] >= e[2] ? 0 : 2) : (e[1] >= e[2] ? 1 : 2);
+  if (!(max_edge > 0.0) || e[k] <= max_edge) {
     out.push_back(t);
-    return;
+    return true;
   }
-  const Vec3 ab = 0.5 * (t[0] + t[1]), bc = 0.5 * (t[1] + t[2]), ca = 0.5 * (t[2] + t[0]);
-  split_into({t[0], ab, ca}, depth - 1, out);
-  split_into({ab, t[1], bc}, depth - 1, out);
-  split_into({ca, bc, t[2]}, depth - 1, out);
-  split_into({ab, bc, ca}, depth - 1, out);
+  const Vec3& a = t[k];
+  const Vec3& b = t[(k + 1) % 3];
+  const Vec3& c = t[(k + 2) % 3];
+  const Vec3 m = 0.5 * (a + b);
+  return bisect_into({a, m, c}, max_edge, budget, out) && bisect_into({m, b, c}, max_edge, budget, out);
 }
 
 }  // namespace
@@ -50,14 +47,16 @@ WindingNumber::WindingNumber(const Mesh& mesh, std::span<const std::uint8_t> inc
     source.push_back({mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)});
     for (const Vec3& v : source.back()) box_.add(v);
   }
-  // Relax the edge bound until the pieces fit the budget (each split makes 4).
+  // Relax the edge bound until the pieces fit the budget.
+  const std::size_t budget = std::max(max_pieces, source.size());
   for (;;) {
-    double pieces = 0.0;
-    for (const auto& t : source) pieces += std::pow(4.0, splits(longest_edge(t), max_edge));
-    if (pieces <= static_cast<double>(std::max(max_pieces, source.size())) || !(max_edge > 0.0)) break;
+    tris_.clear();
+    bool fits = true;
+    for (const auto& t : source)
+      if (!(fits = bisect_into(t, max_edge, budget, tris_))) break;
+    if (fits) break;
     max_edge *= 2.0;
   }
-  for (const auto& t : source) split_into(t, splits(longest_edge(t), max_edge), tris_);
   if (tris_.empty()) return;
   nodes_.reserve(tris_.size() / 2 + 1);
   nodes_.emplace_back();

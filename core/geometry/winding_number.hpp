@@ -21,12 +21,12 @@ namespace sightline {
 class WindingNumber {
  public:
   // Over the triangles t of `mesh` with include[t] != 0 (every triangle when include is empty).
-  // Triangles longer than `max_edge` (metres; 0 = none) are split into congruent quarters until
-  // they fit (the solid angle adds up exactly): a large triangle near the query point would
-  // otherwise keep its whole cluster out of the far field. At most `max_pieces` pieces: the
-  // edge bound is relaxed to fit.
+  // Triangles with an edge longer than `max_edge` (metres; 0 = none) are halved at their longest
+  // edge until they fit (the solid angle adds up exactly): a large triangle near the query point
+  // would otherwise keep its whole cluster out of the far field. At most `max_pieces` pieces
+  // (or the triangle count): the edge bound is doubled until they fit.
   explicit WindingNumber(const Mesh& mesh, std::span<const std::uint8_t> include = {},
-                         double max_edge = 0.0, std::size_t max_pieces = std::size_t{1} << 22,
+                         double max_edge = 0.0, std::size_t max_pieces = std::size_t{1} << 18,
                          double accuracy = 2.0);
 
   double at(const Vec3& p) const;
