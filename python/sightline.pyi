@@ -182,6 +182,7 @@ def plan(
     clearance: Optional[float] = None,
     voxel_size: Optional[float] = None,
     max_voxels: Optional[int] = None,
+    enter_enclosed: bool = False,
     quiet: bool = False,
     seed: Optional[int] = None,
     threads: Optional[int] = None,
