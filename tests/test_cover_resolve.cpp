@@ -43,6 +43,7 @@ TEST_CASE("cover re-solve: no more guards, the target kept, exact sets, same on 
   test::Setup st(std::move(raw), s, 0.05, 3.0);
   GuardOptions o;
   o.seed = 5;
+  o.merge = false;  // the re-solve alone (the merge after it is tested in test_guard_merge)
   const GuardResult plain = select_guards(st.kernel, st.space, o);
   o.resolve = true;
   auto run = [&](std::size_t threads) {

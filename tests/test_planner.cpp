@@ -107,7 +107,10 @@ TEST_CASE("a sealed cavity gets no guard and its surface is unreachable, classif
   }
   CHECK(plan.guards.unreachable_area == Approx(24.0).epsilon(0.02));
   // Classified before the loop: no round is spent on a cavity patch.
-  CHECK(plan.guards.rounds == plan.guards.guards.size() + plan.guards.pruned);
+  // Every round placed one guard: kept, pruned as redundant, merged away (two became one) or
+  // dropped into the slack above the target.
+  CHECK(plan.guards.rounds == plan.guards.guards.size() + plan.guards.pruned +
+                                  plan.guards.merge.merges + plan.guards.merge.dropped);
   CHECK(plan.guards.fraction_of_reachable() >= 0.99);
   CHECK(plan.guards.status == CoverageStatus::Partial);
   for (const auto& g : plan.guards.guards) CHECK(g.position.x() > -1.1);

@@ -56,6 +56,13 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
   sub.add_option("--resolve-per-round", f.resolve_per_round,
                  "Runners-up kept per round for --resolve")
       ->check(CLI::PositiveNumber);
+  sub.add_option("--resolve-pool", f.resolve_pool,
+                 "Viewpoints drawn after the loop and added to the re-solve's pool (turns "
+                 "--resolve on): more finds fewer guards, at the cost of their visible sets");
+  sub.add_flag(
+      "--no-merge", f.no_merge,
+      "Randomized, no camera: keep the loop's guards (no pair merge; no guard dropped into "
+      "the coverage above the target)");
   sub.add_flag("--no-guard-bound", f.no_guard_bound,
                "Skip the lower bound on the guard count (witness and pool LP)");
   sub.add_option("--audit-points", f.audit_points,
@@ -120,6 +127,8 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.guards.prune = !f.no_prune;
   o.guards.resolve = f.resolve;
   o.guards.resolve_per_round = f.resolve_per_round;
+  o.guards.resolve_pool = f.resolve_pool;
+  o.guards.merge = !f.no_merge;
   o.guard_bound = !f.no_guard_bound;
   o.audit_samples = f.audit_points;
   o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;

@@ -39,6 +39,8 @@ struct PlanFlags {
   bool no_prune = false;
   bool resolve = false;
   std::size_t resolve_per_round = ResolveOptions{}.per_round;
+  std::size_t resolve_pool = 0;
+  bool no_merge = false;
   bool no_guard_bound = false;
   std::size_t audit_points = PlanOptions::kDefaultAuditSamples;
   bool no_render = false;

@@ -5,8 +5,39 @@
 
 #include "core/guards/guard_selection.hpp"
 #include "core/guards/set_cover.hpp"
+#include "core/guards/surface_workspace.hpp"
+#include "core/parallel.hpp"
+#include "core/random.hpp"
 
 namespace sightline {
+
+std::vector<ScoredCandidate> draw_pool(const VisibilityKernel& kernel, const FreeSpace& space,
+                                       std::span<const std::uint8_t> unreachable, std::size_t count,
+                                       std::uint64_t seed, std::uint32_t first) {
+  const auto& patches = kernel.patches().patches;
+  std::vector<double> cumulative(patches.size());
+  double total = 0.0;
+  for (std::size_t i = 0; i < patches.size(); ++i)
+    cumulative[i] = total += unreachable[i] ? 0.0 : patches[i].area;
+  std::vector<Vec3> drawn(count);
+  std::vector<std::uint8_t> ok(count, 0);
+  if (total > 0.0) {
+    parallel_for(count, [&](std::size_t i) {
+      Rng rng = Rng::for_item(seed, 0x9001'5ee5ull, i);
+      for (int attempt = 0; attempt < 8 && !ok[i]; ++attempt) {
+        const auto at =
+            std::upper_bound(cumulative.begin(), cumulative.end(), rng.uniform() * total);
+        const auto id = static_cast<std::uint32_t>(
+            std::min<std::size_t>(at - cumulative.begin(), patches.size() - 1));
+        ok[i] = draw_candidate(kernel, space, id, CandidateSampling::RayShooting, rng, drawn[i]);
+      }
+    });
+  }
+  std::vector<ScoredCandidate> pool;
+  for (std::size_t i = 0; i < count; ++i)
+    if (ok[i]) pool.push_back({drawn[i], first + static_cast<std::uint32_t>(i), 1.0});
+  return pool;
+}
 
 ResolveStats resolve_cover(const VisibilityKernel& kernel, std::span<const ScoredCandidate> scored,
                            const ResolveOptions& options, GuardResult& result) {
@@ -27,8 +58,9 @@ ResolveStats resolve_cover(const VisibilityKernel& kernel, std::span<const Score
     round_ids.clear();
     for (std::size_t c = b; c < e; ++c)
       if (scored[c].score > 0.0) round_ids.push_back(c);
-    std::stable_sort(round_ids.begin(), round_ids.end(),
-                     [&](std::size_t x, std::size_t y) { return scored[x].score > scored[y].score; });
+    std::stable_sort(round_ids.begin(), round_ids.end(), [&](std::size_t x, std::size_t y) {
+      return scored[x].score > scored[y].score;
+    });
     std::size_t taken = 0;
     for (std::size_t c : round_ids) {
       if (taken >= options.per_round) break;
@@ -49,7 +81,8 @@ ResolveStats resolve_cover(const VisibilityKernel& kernel, std::span<const Score
   // The loop's own stopping rule: the target share of the area not given up as unreachable
   // (and no less than one patch of it, so a target of 1 is met exactly).
   const double reachable = result.total_area - result.unreachable_area;
-  const double stop = std::min(options.coverage_target * reachable * (1 - 1e-12), result.covered_area);
+  const double stop =
+      std::min(options.coverage_target * reachable * (1 - 1e-12), result.covered_area);
   const SetCoverResult cover = greedy_set_cover(sets, area, stop);
   std::vector<std::size_t> chosen = cover.chosen;
   const auto keep = redundant_guard_filter(

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 
 namespace sightline {
@@ -36,6 +37,14 @@ struct ResolveStats {
   std::size_t rays = 0;     // occlusion rays of the runners-up's visible sets
   double ms = 0.0;
 };
+
+// `count` viewpoints for the re-solve's pool, each drawn as the loop draws a candidate around a
+// patch chosen with probability proportional to its area among those not in `unreachable`
+// (up to 8 tries per viewpoint; failed ones are left out). Numbered as rounds first, first+1,
+// ... with score 1. Deterministic for a seed whatever the thread count.
+std::vector<ScoredCandidate> draw_pool(const VisibilityKernel& kernel, const FreeSpace& space,
+                                       std::span<const std::uint8_t> unreachable,
+                                       std::size_t count, std::uint64_t seed, std::uint32_t first);
 
 // `scored` in the loop's order (round by round). Omnidirectional guards only (a camera's
 // orientation is chosen per round against its unguarded area). `result` must be finished

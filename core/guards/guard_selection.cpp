@@ -13,8 +13,7 @@ static void recompute_coverage(const PatchSet& set, GuardResult& result) {
   const auto& patches = set.patches;
   result.unreachable_area = tally_coverage(
       result.guards, patches.size(), [&](std::uint32_t id) { return patches[id].area; },
-      &Guard::new_area, &Guard::seen_area, result.covered, result.covered_area,
-      result.unreachable);
+      &Guard::new_area, &Guard::seen_area, result.covered, result.covered_area, result.unreachable);
   result.total_area = set.total_area;
 }
 
@@ -34,7 +33,8 @@ void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& resu
   }
   if (prune) {
     const auto keep = redundant_guard_filter(
-        result.guards.size(), n, [&](std::size_t g) -> const auto& { return result.guards[g].seen; },
+        result.guards.size(),
+        n, [&](std::size_t g) -> const auto& { return result.guards[g].seen; },
         [&](std::size_t g) { return result.guards[g].new_area; });
     result.pruned += keep_flagged(result.guards, keep);
   }
@@ -80,7 +80,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     o.time_limit_s = std::max(o.time_limit_s, 1e-3);
   }
   std::vector<ScoredCandidate> scored;
-  const bool resolve = options.resolve && !camera;
+  const bool resolve = (options.resolve || options.resolve_pool > 0) && !camera;
   if (resolve) ws.record_scores(&scored);
   if (options.accept) ws.accept_only(options.accept);
   auto loop = run_covering_loop(ws, o, progress);
@@ -105,9 +105,29 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     ResolveOptions ro;
     ro.per_round = options.resolve_per_round;
     ro.coverage_target = options.coverage_target;
+    if (options.resolve_pool > 0 && !options.accept) {
+      // Rounds after the loop's, so each sampled viewpoint is its own "round" of one.
+      const std::uint32_t first = scored.empty() ? 0 : scored.back().round + 1;
+      auto pool =
+          draw_pool(kernel, space, result.unreachable, options.resolve_pool, options.seed, first);
+      scored.insert(scored.end(), pool.begin(), pool.end());
+    }
     result.resolve = resolve_cover(kernel, scored, ro, result);
   }
-  if (stop == CoverageStatus::Complete && result.fraction() < options.coverage_target * (1 - 1e-12)) {
+  // Local search after the loop (not after a time limit: the user's clock has run out; not for
+  // a restricted re-run such as the hand-back's, whose draws must pass `accept`).
+  if (options.merge && !camera && !options.accept && stop == CoverageStatus::Complete &&
+      result.guards.size() > 1) {
+    MergeOptions mo;
+    mo.coverage_target = options.coverage_target;
+    mo.seed = options.seed;
+    // At most half the loop's rays again, so the merge costs a fraction of the loop.
+    mo.ray_budget = std::max<std::size_t>(result.rays / 2, 20'000);
+    result.merge = merge_guards(kernel, space, mo, result);
+    result.rays += result.merge.rays;
+  }
+  if (stop == CoverageStatus::Complete &&
+      result.fraction() < options.coverage_target * (1 - 1e-12)) {
     result.status = CoverageStatus::Partial;
   }
   return result;

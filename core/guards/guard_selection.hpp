@@ -13,11 +13,12 @@
 #include "core/camera/camera_model.hpp"
 #include "core/camera/frame.hpp"
 #include "core/free_space/free_space.hpp"
+#include "core/geometry/visibility.hpp"
 #include "core/guards/cover_resolve.hpp"
 #include "core/guards/covering_loop.hpp"
+#include "core/guards/guard_merge.hpp"
 #include "core/guards/surface_workspace.hpp"
 #include "core/random.hpp"
-#include "core/geometry/visibility.hpp"
 
 namespace sightline {
 
@@ -37,13 +38,19 @@ struct GuardOptions : CoveringOptions {
   std::size_t resolve_per_round = ResolveOptions{}.per_round;
   // Candidates must also pass this (thread-safe; empty: none), e.g. "a path reaches it".
   std::function<bool(const Vec3&)> accept;
+  // Viewpoints drawn after the loop (as its candidates are, around patches chosen by area)
+  // added to the re-solve's pool; > 0 turns the re-solve on (not with `accept`).
+  std::size_t resolve_pool = 0;
+  // Replace pairs of guards by one viewpoint and drop guards into the slack above the target
+  // (core/guards/guard_merge.hpp); omnidirectional only, not with `accept`.
+  bool merge = true;
 };
 
 struct Guard {
   Vec3 position;
-  Orientation view;  // where the camera looks (with a camera only)
-  double new_area = 0.0;   // area first guarded by this guard, in guard order
-  double seen_area = 0.0;  // all area this guard sees
+  Orientation view;                 // where the camera looks (with a camera only)
+  double new_area = 0.0;            // area first guarded by this guard, in guard order
+  double seen_area = 0.0;           // all area this guard sees
   std::vector<std::uint32_t> seen;  // ids of every patch it sees (ascending)
 };
 
@@ -63,6 +70,7 @@ struct GuardResult {
   std::size_t rays = 0;
   std::size_t pruned = 0;
   ResolveStats resolve;  // the cover re-solve (pool 0: not run)
+  MergeStats merge;      // the pair merge (before 0: not run)
   double fraction() const { return total_area > 0 ? covered_area / total_area : 0.0; }
   double fraction_of_reachable() const {
     const double r = total_area - unreachable_area;

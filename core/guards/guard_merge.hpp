@@ -1,0 +1,47 @@
+#pragma once
+// Fewer guards by local search (issue 14 part 4): two guards are replaced by one new viewpoint
+// that sees everything only they saw. The randomized loop places each guard for one round's
+// hard patch, so late guards often mop up a little area each that a single well-placed
+// viewpoint sees at once; greedy over a large pool finds those viewpoints, at 10-100x the cost.
+// Here the search is local and cheap: a new viewpoint is drawn where it sees one of the pair's
+// uniquely covered patches (as the loop draws), and it is tested only against the patches
+// that would be lost (rays stop at the first loss beyond the slack). Guards whose unique area
+// fits in the slack above the coverage target are simply dropped.
+#include <cstddef>
+#include <cstdint>
+
+#include "core/free_space/free_space.hpp"
+#include "core/geometry/visibility.hpp"
+
+namespace sightline {
+
+struct GuardResult;  // core/guards/guard_selection.hpp
+
+struct MergeOptions {
+  double coverage_target = 0.99;    // of the reachable area, as the loop's
+  std::size_t draws_per_pair = 32;  // new viewpoints tried for one pair of guards
+  std::size_t neighbours = 6;       // nearest other guards paired with each guard
+  std::size_t max_passes = 4;       // sweeps over the guards while one finds a merge
+  std::size_t ray_budget = 0;       // occlusion rays and draws; 0 = unlimited
+  std::uint64_t seed = 1;
+};
+
+struct MergeStats {
+  std::size_t before = 0;   // guards in (after the loop's pruning)
+  std::size_t after = 0;    // guards out
+  std::size_t merges = 0;   // pairs replaced by one viewpoint
+  std::size_t dropped = 0;  // guards dropped into the slack above the target
+  std::size_t pairs = 0;    // pairs tried
+  std::size_t rays = 0;     // occlusion rays cast (draws and tests)
+  bool budget_hit = false;  // stopped by ray_budget
+  double ms = 0.0;
+};
+
+// `result` must be finished (finish_guards: full visible sets and coverage); omnidirectional
+// guards only. Coverage never falls below min(target * reachable area, coverage before), and
+// no covered patch becomes unreachable. New viewpoints are free in `space` (the loop's draws).
+// Deterministic for a seed whatever the thread count.
+MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
+                        const MergeOptions& options, GuardResult& result);
+
+}  // namespace sightline
