@@ -195,6 +195,8 @@ def plan(
     no_prune: bool = False,
     resolve: bool = False,
     resolve_per_round: Optional[int] = None,
+    resolve_pool: Optional[int] = None,
+    no_merge: bool = False,
     no_guard_bound: bool = False,
     audit_points: Optional[int] = None,
     start: Optional[Vec3Like] = None,
