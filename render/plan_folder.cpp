@@ -51,6 +51,8 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
     if (o.guards.resolve_per_round != GuardOptions{}.resolve_per_round)
       s << "resolve_per_round = " << o.guards.resolve_per_round << "\n";
   }
+  if (o.guards.resolve_pool > 0) s << "resolve_pool = " << o.guards.resolve_pool << "\n";
+  if (!o.guards.merge) s << "no_merge = true\n";
   if (!o.guard_bound) s << "no_guard_bound = true\n";
   if (o.audit_samples != PlanOptions::kDefaultAuditSamples)
     s << "audit_points = " << o.audit_samples << "\n";
