@@ -33,6 +33,15 @@ inline void append(RawMesh& a, const RawMesh& b) {
   for (const auto& n : b.object_names) a.object_names.push_back(n);
 }
 
+// Three unit-ish boxes on the floor, 1 m apart: a small scene where the loop needs several
+// guards and their runners-up and merges have room to differ.
+inline RawMesh three_boxes_raw() {
+  RawMesh raw = box_raw({0, 0, 0}, {1, 1, 1});
+  append(raw, box_raw({2, 0.5, 0}, {3, 1.5, 1}));
+  append(raw, box_raw({0.5, 2, 0}, {1.5, 3, 1.5}));
+  return raw;
+}
+
 // A square in the plane z = z0 spanning [-h, h]^2, facing +z, split into n x n quads.
 inline RawMesh plane_raw(double h, double z0 = 0.0, int n = 1) {
   RawMesh raw;

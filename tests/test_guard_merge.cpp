@@ -92,10 +92,7 @@ TEST_CASE("merge and sampled re-solve pool: no more guards, target kept, same on
   SensorConstraints s;
   s.max_incidence_deg = 60;
   s.max_range = 2.5;
-  RawMesh raw = test::box_raw({0, 0, 0}, {1, 1, 1});
-  test::append(raw, test::box_raw({2, 0.5, 0}, {3, 1.5, 1}));
-  test::append(raw, test::box_raw({0.5, 2, 0}, {1.5, 3, 1.5}));
-  test::Setup st(std::move(raw), s, 0.05, 3.0);
+  test::Setup st(test::three_boxes_raw(), s, 0.05, 3.0);
   GuardOptions o;
   o.seed = 3;
   o.merge = false;
