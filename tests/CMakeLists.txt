@@ -22,7 +22,7 @@ foreach(recipe slurm_batch parallel_batch)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recipes/${recipe}.sh $<TARGET_FILE:sightline>
                    ${PROJECT_SOURCE_DIR})
   # RUN_SERIAL: each runs several batches at once (and a CPU-bound input until its time limit);
-  # beside other tests they made test_batch's 4 s time-limit case flaky on a 2-core machine.
+  # beside other tests they made test_batch's time-limit case flaky on a 2-core machine.
   set_tests_properties(recipe_${recipe} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240
                        LABELS recipe RUN_SERIAL TRUE)
 endforeach()

@@ -292,14 +292,16 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   t.write("in/a.obj", cube_obj());
   t.write("in/b.obj", cube_obj(1.0));
   t.write("in/heavy.stl", sheet_stl(250));
-  // The heavy job scores 200,000 candidates in its first round: far past 4 s on any machine,
+  // The heavy job scores 200,000 candidates in its first round: far past 8 s on any machine
+  // (over 25 s in Release here), while the two cubes need well under the limit even under
+  // sanitizers on a loaded 2-core machine (a 4 s limit was too tight there),
   // so the batch kills it; on a slow machine (sanitizers) the plan may instead stop itself at
   // its share of the limit before its first guard, which is a timeout too, not "no surface".
   const auto manifest =
       t.write("jobs.csv", "path,candidates\nin/a.obj,\nin/b.obj,\nin/heavy.stl,200000\n");
   const fs::path out = t.path() / "out";
   const auto start = std::chrono::steady_clock::now();
-  const auto r = run_cli(batch(out, shell_quote(manifest.string())) + " --time-limit 4", false);
+  const auto r = run_cli(batch(out, shell_quote(manifest.string())) + " --time-limit 8", false);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK(r.exit_code == 3);
   const auto s = statuses(read_json(out / "summary.json"));
@@ -309,7 +311,7 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   CHECK(wall < 30.0);
   const auto summary = read_json(out / "summary.json");
   for (const auto& row : summary["rows"]) {
-    CHECK(row["seconds"].get<double>() < 4 + 2.5);  // limit + SIGKILL grace + reaping
+    CHECK(row["seconds"].get<double>() < 8 + 2.5);  // limit + SIGKILL grace + reaping
   }
 }
 
