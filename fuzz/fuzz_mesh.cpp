@@ -3,6 +3,10 @@
 // (SIGHTLINE_FUZZ_EXT), so each format's importer and pre-checks are fuzzed by their own
 // binary with their own corpus; going through a real file exercises exactly what the CLI does.
 //
+// fuzz_mesh_3mfmodel (SIGHTLINE_FUZZ_3MF_MODEL) takes the bytes as the root model part's XML
+// and wraps them in an intact 3MF package (fuzz/zip_writer.hpp), so mutations reach assimp's
+// 3MF XML reader instead of failing the zip's CRC check.
+//
 // Contract checked: loading either succeeds or throws sightline::Error (InputError for bad
 // files); a loaded mesh always plans without throwing. Anything else — a crash, an ASan/UBSan
 // report, another exception type escaping — is a finding.
@@ -17,6 +21,7 @@
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "fuzz/tiny_plan.hpp"
+#include "fuzz/zip_writer.hpp"
 #include "io/mesh_loader.hpp"
 
 namespace {
@@ -58,7 +63,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   load.max_triangles = 5000;
   sightline::io::LoadedMesh loaded;
   try {
+#ifdef SIGHTLINE_FUZZ_3MF_MODEL
+    const std::string model(reinterpret_cast<const char*>(data), size);
+    const std::string package = sightline::fuzz::zip(sightline::fuzz::package_3mf_entries(model));
+    const ScratchFile file(reinterpret_cast<const std::uint8_t*>(package.data()), package.size());
+#else
     const ScratchFile file(data, size);
+#endif
     loaded = sightline::io::load_mesh(file.path(), load);
   } catch (const sightline::Error&) {
     return 0;  // a clean rejection is the expected outcome for most inputs

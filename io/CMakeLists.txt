@@ -4,7 +4,7 @@ file(GLOB SIGHTLINE_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 # CRC-32s with zlib; it parses 3MF relationships with pugixml.
 find_package(ZLIB REQUIRED)
 find_package(pugixml REQUIRED)
-pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
+pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET GLOBAL minizip)  # fuzz/ uses it too
 add_library(sightline_io STATIC ${SIGHTLINE_IO_SOURCES})
 target_link_libraries(sightline_io
   PUBLIC sightline_core nlohmann_json::nlohmann_json

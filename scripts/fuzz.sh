@@ -4,7 +4,10 @@
 # Usage: scripts/fuzz.sh [SECONDS] [FORMAT...]
 #   formats: stl obj ply off (text; seeds in tests/fuzz_corpus/FORMAT) and gltf glb fbx 3mf dae
 #   (binary / container formats; seeded from the assimp-testmodels files with that extension,
-#   up to 64 KiB, copied to build-fuzz/seeds/FORMAT). Default: all.
+#   up to 64 KiB, copied to build-fuzz/seeds/FORMAT), and 3mfmodel (the 3MF model part's XML,
+#   wrapped in an intact package by the target). The 3MF formats are seeded with the .3mf test
+#   models plus the small (<= 16 KiB) OBJ, PLY, STL, OFF, 3DS, X and COLLADA test models
+#   exported to 3MF by assimp (fuzz/seeds_3mf.cpp). Default: all.
 # New corpus entries go to build-fuzz/corpus/FORMAT (not committed); crashes to
 # build-fuzz/crashes/FORMAT. Copy a fixed crasher to tests/data/crashers/ so the regular suite
 # (test_crashers.cpp) keeps loading it. Environment: FUZZ_ARGS, extra libFuzzer flags (e.g.
@@ -15,7 +18,7 @@ cd "$(dirname "$0")/.."
 SECONDS_PER_FORMAT=${1:-60}
 shift || true
 FORMATS=("$@")
-((${#FORMATS[@]})) || FORMATS=(stl obj ply off gltf glb fbx 3mf dae)
+((${#FORMATS[@]})) || FORMATS=(stl obj ply off gltf glb fbx 3mf 3mfmodel dae)
 MODELS=${ASSIMP_MODELS:-/usr/share/assimp/models}  # Debian assimp-testmodels
 
 BUILD=build-fuzz
@@ -25,6 +28,7 @@ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSIGHTLINE_FUZZ=ON -DSIGHTLINE_BUILD_TESTS=OFF >/dev/null
 targets=()
 for f in "${FORMATS[@]}"; do targets+=("fuzz_mesh_$f"); done
+[[ " ${FORMATS[*]} " == *" 3mf"* ]] && targets+=(fuzz_seeds_3mf)
 cmake --build "$BUILD" --target "${targets[@]}"
 
 # Leaks are findings too; abort on the first UBSan report so it becomes a crash file.
@@ -36,7 +40,18 @@ status=0
 for f in "${FORMATS[@]}"; do
   mkdir -p "$BUILD/corpus/$f" "$BUILD/crashes/$f"
   seeds=("tests/fuzz_corpus/$f")
-  if [[ ! -d "tests/fuzz_corpus/$f" ]]; then
+  if [[ $f == 3mf || $f == 3mfmodel ]]; then
+    seeds=("$BUILD/seeds/$f")
+    rm -rf "$BUILD/seeds/3mf" "$BUILD/seeds/3mfmodel"
+    mapfile -d '' inputs < <(find "$MODELS" -type f \( -iname '*.3mf' -o \( -size -16385c \( \
+      -iname '*.obj' -o -iname '*.ply' -o -iname '*.stl' -o -iname '*.off' -o -iname '*.3ds' \
+      -o -iname '*.x' -o -iname '*.dae' \) \) \) -print0 | sort -z)
+    # Leak checks off: this is assimp's exporter, not code under test.
+    ASAN_OPTIONS=detect_leaks=0 "$BUILD/fuzz/fuzz_seeds_3mf" "$BUILD/seeds/3mf" \
+      "$BUILD/seeds/3mfmodel" "${inputs[@]}" 2>/dev/null >/dev/null
+    find "$BUILD/seeds/3mf" "$BUILD/seeds/3mfmodel" -type f -size +65536c -delete
+    echo "fuzz: $f: $(find "$BUILD/seeds/$f" -type f | wc -l) seeds (3MF test models and exports)" >&2
+  elif [[ ! -d "tests/fuzz_corpus/$f" ]]; then
     # Real files from assimp's own test models; larger ones would only slow every mutation.
     seeds=("$BUILD/seeds/$f")
     rm -rf "$BUILD/seeds/$f" && mkdir -p "$BUILD/seeds/$f"
