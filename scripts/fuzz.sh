@@ -42,14 +42,18 @@ for f in "${FORMATS[@]}"; do
   seeds=("tests/fuzz_corpus/$f")
   if [[ $f == 3mf || $f == 3mfmodel ]]; then
     seeds=("$BUILD/seeds/$f")
-    rm -rf "$BUILD/seeds/3mf" "$BUILD/seeds/3mfmodel"
-    mapfile -d '' inputs < <(find "$MODELS" -type f \( -iname '*.3mf' -o \( -size -16385c \( \
+    # Not models/invalid/: deliberately broken files (OutOfMemory.off takes GBs in assimp).
+    mapfile -d '' inputs < <(find "$MODELS" -type f -not -path '*/invalid/*' \( -iname '*.3mf' -o \( -size -16385c \( \
       -iname '*.obj' -o -iname '*.ply' -o -iname '*.stl' -o -iname '*.off' -o -iname '*.3ds' \
       -o -iname '*.x' -o -iname '*.dae' \) \) \) -print0 | sort -z)
+    # Both kinds are written; this run keeps its own (so 3mf and 3mfmodel may run at once).
     # Leak checks off: this is assimp's exporter, not code under test.
-    ASAN_OPTIONS=detect_leaks=0 "$BUILD/fuzz/fuzz_seeds_3mf" "$BUILD/seeds/3mf" \
-      "$BUILD/seeds/3mfmodel" "${inputs[@]}" 2>/dev/null >/dev/null
-    find "$BUILD/seeds/3mf" "$BUILD/seeds/3mfmodel" -type f -size +65536c -delete
+    tmp="$BUILD/seeds/.tmp-$f-$$"
+    rm -rf "$tmp" "$BUILD/seeds/$f"
+    ASAN_OPTIONS=detect_leaks=0 "$BUILD/fuzz/fuzz_seeds_3mf" "$tmp/3mf" "$tmp/3mfmodel" \
+      "${inputs[@]}" 2>/dev/null >/dev/null
+    mv "$tmp/$f" "$BUILD/seeds/$f" && rm -rf "$tmp"
+    find "$BUILD/seeds/$f" -type f -size +65536c -delete
     echo "fuzz: $f: $(find "$BUILD/seeds/$f" -type f | wc -l) seeds (3MF test models and exports)" >&2
   elif [[ ! -d "tests/fuzz_corpus/$f" ]]; then
     # Real files from assimp's own test models; larger ones would only slow every mutation.
