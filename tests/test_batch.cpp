@@ -1,6 +1,8 @@
 // `sightline batch`: one row per input with the right status, exit codes (0 all good, 3 some
 // failed, 2 usage), resume, shards + batch-merge, hostile names, manifests, time limits.
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/types.h>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -14,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 #include <vector>
 #include <sstream>
 
@@ -23,6 +26,7 @@
 #include "tests/cli_run.hpp"
 #include "tests/temp_dir.hpp"
 
+using sightline::test::CliResult;
 using sightline::test::run_cli;
 using sightline::test::shell_quote;
 using sightline::test::TempDir;
@@ -55,33 +59,6 @@ std::string cube_stl() {
     }
   }
   return s + "endsolid cube\n";
-}
-
-// A bumpy sheet of 2 n^2 triangles as binary STL: loading and preprocessing alone take
-// longer than a second, so it is the slow job.
-std::string sheet_stl(int n) {
-  std::string s(80, '\0');
-  auto put = [&s](const void* p, std::size_t k) { s.append(static_cast<const char*>(p), k); };
-  const std::uint32_t count = static_cast<std::uint32_t>(2 * n * n);
-  put(&count, 4);
-  auto vert = [n](int i, int j) {
-    return std::array<float, 3>{static_cast<float>(i) / n, static_cast<float>(j) / n,
-                                static_cast<float>(0.05 * std::sin(i * 0.7) * std::cos(j * 0.5))};
-  };
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const auto a = vert(i, j), b = vert(i + 1, j), c = vert(i + 1, j + 1), d = vert(i, j + 1);
-      const std::array<const std::array<float, 3>*, 6> tri{&a, &b, &c, &a, &c, &d};
-      for (int k = 0; k < 2; ++k) {
-        const float normal[3] = {0, 0, 0};
-        put(normal, sizeof normal);
-        for (int m = 0; m < 3; ++m) put(tri[3 * k + m]->data(), 12);
-        const std::uint16_t attr = 0;
-        put(&attr, 2);
-      }
-    }
-  }
-  return s;
 }
 
 nlohmann::json read_json(const fs::path& p) {
@@ -286,32 +263,68 @@ TEST_CASE("batch: manifests with unknown columns and missing inputs are usage er
             .exit_code == 2);
 }
 
+// A planar face with `corners` corners on a circle, as OBJ: assimp's ear clipping is quadratic
+// in the corner count, so loading it keeps a plan busy for seconds before any time check.
+std::string many_cornered_face_obj(int corners) {
+  std::ostringstream s;
+  s.precision(9);
+  for (int i = 0; i < corners; ++i) {
+    const double a = 6.283185307179586 * i / corners;
+    s << "v " << std::cos(a) << " " << std::sin(a) << " 0\n";
+  }
+  s << "f";
+  for (int i = 1; i <= corners; ++i) s << " " << i;
+  return s.str() + "\n";
+}
+
+// The pid of a running process one of whose arguments contains `needle`, or 0.
+pid_t find_process_with_argument(const std::string& needle) {
+  std::error_code ec;
+  for (fs::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(it->path() / "cmdline", std::ios::binary);
+    std::string arg;
+    while (std::getline(in, arg, '\0')) {
+      if (arg.find(needle) != std::string::npos) return static_cast<pid_t>(std::stol(name));
+    }
+  }
+  return 0;
+}
+
 TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
   t.write("in/a.obj", cube_obj());
   t.write("in/b.obj", cube_obj(1.0));
-  t.write("in/heavy.stl", sheet_stl(250));
-  // The heavy job scores 200,000 candidates in its first round: far past 8 s on any machine
-  // (over 25 s in Release here), while the two cubes need well under the limit even under
-  // sanitizers on a loaded 2-core machine (a 4 s limit was too tight there),
-  // so the batch kills it; on a slow machine (sanitizers) the plan may instead stop itself at
-  // its share of the limit before its first guard, which is a timeout too, not "no surface".
-  const auto manifest =
-      t.write("jobs.csv", "path,candidates\nin/a.obj,\nin/b.obj,\nin/heavy.stl,200000\n");
+  t.write("in/heavy.obj", many_cornered_face_obj(30000));
   const fs::path out = t.path() / "out";
-  const auto start = std::chrono::steady_clock::now();
-  const auto r = run_cli(batch(out, shell_quote(manifest.string())) + " --time-limit 8", false);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The heavy job is frozen (SIGSTOP) as soon as it runs, so it cannot finish however fast the
+  // machine is: only the batch's kill can end it. Its slow load gives the test time to find it.
+  CliResult r;
+  std::thread batch_thread([&] {
+    r = run_cli(batch(out, shell_quote((t.path() / "in").string())) + " --time-limit 8", false);
+  });
+  const std::string needle = (out / "heavy").string();
+  pid_t heavy = 0;
+  for (int i = 0; i < 20000 && heavy == 0; ++i) {
+    heavy = find_process_with_argument(needle);
+    if (heavy == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (heavy != 0) ::kill(heavy, SIGSTOP);
+  batch_thread.join();
+  REQUIRE(heavy != 0);
   CHECK(r.exit_code == 3);
-  const auto s = statuses(read_json(out / "summary.json"));
+  const auto summary = read_json(out / "summary.json");
+  const auto s = statuses(summary);
   CHECK(s.at("a.obj") == "ok");
   CHECK(s.at("b.obj") == "ok");
-  CHECK(s.at("heavy.stl") == "timeout");
-  CHECK(wall < 30.0);
-  const auto summary = read_json(out / "summary.json");
+  CHECK(s.at("heavy.obj") == "timeout");
   for (const auto& row : summary["rows"]) {
-    CHECK(row["seconds"].get<double>() < 8 + 2.5);  // limit + SIGKILL grace + reaping
+    if (row["status"] == "timeout") {
+      CHECK(row["error"].get<std::string>().find("killed after") != std::string::npos);
+      CHECK(row["seconds"].get<double>() >= 8.0);  // not before the limit
+    }
   }
 }
 
