@@ -34,7 +34,7 @@ std::optional<Vec3> vec_field(const json& j, const char* key) {
 }
 
 // A guard's view direction in the model frame: the camera's (issue 13 plans: `direction`, or
-// `yaw_deg`/`pitch_deg`), else towards the centroid of the surface it first covered.
+// `yaw_deg`/`pitch_deg`; floor plans with sectors: `heading_deg`), else towards the centroid of the surface it first covered.
 std::optional<Vec3> guard_view(const json& guard, const Vec3& position, ViewSource& source) {
   if (auto d = vec_field(guard, "direction"); d && d->norm() > 0.0) {
     source = ViewSource::Camera;
@@ -46,6 +46,12 @@ std::optional<Vec3> guard_view(const json& guard, const Vec3& position, ViewSour
     const double p = deg_to_rad(guard["pitch_deg"].get<double>());
     source = ViewSource::Camera;
     return Vec3(std::cos(p) * std::cos(y), std::cos(p) * std::sin(y), std::sin(p));
+  }
+  if (guard.contains("heading_deg") && guard["heading_deg"].is_number()) {
+    // A floor-plan sector guard: its heading in the plan's plane, level.
+    const double h = deg_to_rad(guard["heading_deg"].get<double>());
+    source = ViewSource::Camera;
+    return Vec3(std::cos(h), std::sin(h), 0.0);
   }
   if (auto c = vec_field(guard, "new_area_centroid"); c && (*c - position).norm() > 0.0) {
     source = ViewSource::FirstCoveredCentroid;

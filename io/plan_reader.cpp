@@ -50,7 +50,9 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     p.sensor.min_range = c.at("min_range").get<double>();
     p.sensor.max_incidence_deg = c.at("max_incidence_deg").get<double>();
     p.sensor.two_sided = c.at("two_sided").get<bool>();
-    if (c.contains("fov_h_deg")) {
+    // A floor plan's `fov_h_deg` is a sector (its guards carry `heading_deg`), not a camera.
+    const bool planar = j.contains("planar") && j.at("planar").is_boolean() && j.at("planar").get<bool>();
+    if (c.contains("fov_h_deg") && !planar) {
       field = "constraints (camera)";
       CameraModel m;
       m.fov_h_deg = c.at("fov_h_deg").get<double>();

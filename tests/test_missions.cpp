@@ -661,6 +661,28 @@ TEST_CASE("planar plans aim guards at the wall pieces they covered first", "[mis
   CHECK(photos == plan["tour"].size());
 }
 
+TEST_CASE("floor-plan sector guards look along their heading", "[missions]") {
+  test::TempDir dir;
+  const auto out = dir.path() / "h2";
+  // Heading 30 degrees from +x (east) towards +y (north) is compass 60 degrees.
+  REQUIRE(test::run_cli("plan " + test::shell_quote(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/hilbert2.geojson") +
+                            " -o " + test::shell_quote(out.string()) +
+                            " --no-render --fov 120 --yaw fixed:30 --export csv " + kOriginFlag,
+                        true).exit_code == 0);
+  const json plan = json::parse(read_text(out / "plan.json"));
+  REQUIRE(!plan["guards"].empty());
+  const auto lines = split(read_text(out / "mission.csv"), '\n');
+  std::size_t photos = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto c = split(lines[i], ',');
+    if (c.size() < 7 || c[6] != "1") continue;
+    ++photos;
+    CHECK(std::stod(c[4]) == Approx(60.0).margin(0.01));
+    CHECK(std::abs(std::stod(c[5])) < 0.01);
+  }
+  CHECK(photos == plan["tour"].size());
+}
+
 TEST_CASE("origin validation: latitude within -90..90, longitude within -180..180, finite numbers",
           "[missions]") {
   for (const io::GeoPoint ok : {io::GeoPoint{90, 180, 0}, io::GeoPoint{-90, -180, -400}, io::GeoPoint{0, 0, 9000}}) {
