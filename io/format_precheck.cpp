@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "io/collada_precheck.hpp"
+#include "io/fbx_precheck.hpp"
 #include "io/gltf_precheck.hpp"
 #include "io/zip_precheck.hpp"
 
@@ -288,6 +289,7 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
   head.resize(static_cast<std::size_t>(f.gcount()));
   const std::string ext = lower(path.extension().string());
   if (ZipCheck zip; zip_check_for(path, zip)) precheck_zip(path, zip);
+  if (fbx_check_for(path, head)) precheck_fbx(path);
   if (ext == ".obj") {
     check_obj(path);
   } else if (ext == ".off") {

@@ -10,7 +10,8 @@
 // mean a truncated or corrupt file, so we refuse it rather than plan on a partial surface.
 // 4. PLY headers without an end_header line (within the first 64 KiB), on which assimp's PLY
 // reader loops forever.
-// 5. glTF / GLB: see io/gltf_precheck.hpp. COLLADA: see io/collada_precheck.hpp. Zip containers
+// 5. glTF / GLB: see io/gltf_precheck.hpp. COLLADA: see io/collada_precheck.hpp. ASCII FBX
+// (embedded texture content): see io/fbx_precheck.hpp. Zip containers
 // (3MF, and any zip a zip-reading importer of assimp may open): see io/zip_precheck.hpp.
 #include <cstddef>
 #include <cstdint>

@@ -42,6 +42,19 @@ const std::vector<std::vector<std::string>>& importer_extension_lists() {
   return lists;
 }
 
+std::vector<std::size_t> importers_claiming(const std::filesystem::path& path) {
+  const std::string name = lower(path.filename().string());
+  const auto& lists = importer_extension_lists();
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < lists.size(); ++i) {
+    if (std::any_of(lists[i].begin(), lists[i].end(),
+                    [&](const std::string& ext) { return ends_with(name, "." + ext); })) {
+      out.push_back(i);
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> mesh_file_extensions() {
   static const std::vector<std::string> list = [] {
     std::vector<std::string> out{"geojson", "wkt"};

@@ -10,6 +10,12 @@ namespace sightline::io {
 // case, without the dot, one list per importer in assimp's order.
 const std::vector<std::vector<std::string>>& importer_extension_lists();
 
+// The importers (indices into importer_extension_lists()) that claim `path` by its name, as
+// Assimp::Importer::ReadFile decides: an importer claims a name that ends, case-insensitively,
+// with ".EXT" for one of its extensions. With exactly one claimant only that importer reads the
+// file; with none or several, every importer's signature check (CanRead) may run on it.
+std::vector<std::size_t> importers_claiming(const std::filesystem::path& path);
+
 // Every extension assimp's importers register (Assimp::Importer::GetExtensionList), lower case,
 // without the dot ("obj", "mesh.xml"), plus the planar "geojson" and "wkt"; sorted.
 std::vector<std::string> mesh_file_extensions();

@@ -181,30 +181,19 @@ bool zip_check_for(const std::filesystem::path& path, ZipCheck& check) {
   std::string name = path.filename().string();
   std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  // Like Assimp::Importer::ReadFile: an importer claims the name when it ends with ".EXT".
-  std::size_t claims = 0;
-  bool zip_reader = false;
-  for (const auto& exts : importer_extension_lists()) {
-    for (const auto& ext : exts) {
-      const std::string dotted = "." + ext;
-      if (name.size() < dotted.size() ||
-          name.compare(name.size() - dotted.size(), dotted.size(), dotted) != 0) {
-        continue;
-      }
-      ++claims;
-      zip_reader = zip_reader || std::any_of(exts.begin(), exts.end(), [](const std::string& e) {
-                     return std::find(kZipReaders.begin(), kZipReaders.end(), e) !=
-                            kZipReaders.end();
-                   });
-      break;
-    }
-  }
+  const std::vector<std::size_t> claims = importers_claiming(path);
+  const auto& lists = importer_extension_lists();
+  const bool zip_reader = std::any_of(claims.begin(), claims.end(), [&](std::size_t i) {
+    return std::any_of(lists[i].begin(), lists[i].end(), [](const std::string& e) {
+      return std::find(kZipReaders.begin(), kZipReaders.end(), e) != kZipReaders.end();
+    });
+  });
   const bool is_3mf = name.size() > 4 && name.compare(name.size() - 4, 4, ".3mf") == 0;
   check.zip_expected = is_3mf;
   // With one claimant, only that importer reads the file; with none or several, every
   // importer's CanRead may run, 3MF's (which opens the package) among them.
   check.package_3mf = is_3mf;
-  return claims != 1 || zip_reader;
+  return claims.size() != 1 || zip_reader;
 }
 
 }  // namespace sightline::io

@@ -52,6 +52,10 @@ TEST_CASE("binary-format crashers are refused with the reason", "[io][fuzz]") {
       // 3MF whose _rels/.rels names a part the package lacks: ai_assert in D3MFOpcPackage.cpp.
       {"3mf_root_part_missing.3mf", "root model part '/3D/missing.model' named by '_rels/.rels' "
                                     "is not in the package"},
+      // ASCII FBX whose embedded texture holds a non-base64 character: assimp frees the decoded
+      // buffer twice (abort). More FBX cases below.
+      {"fbx_content_not_base64.fbx", "line 10: the embedded content (Content) is not valid base64: "
+                                     "character 4 ('&', byte 38) is not a base64 character"},
   };
   for (const auto& [file, reason] : cases) {
     INFO(file);
@@ -128,4 +132,43 @@ TEST_CASE("COLLADA precheck: integer lists hold only numbers", "[io][fuzz]") {
   // Numbers, signs and white space pass the precheck (assimp then judges the tiny file).
   CHECK(refusal(t.write("good.dae", dae("0 1\n-2\t+3"))).find("holds a character") ==
         std::string::npos);
+}
+
+TEST_CASE("FBX precheck: embedded content must be base64", "[io][fuzz]") {
+  test::TempDir t;
+  // A Video connected to a texture, as in the minimised crasher: assimp decodes its Content.
+  auto fbx = [](const std::string& content) {
+    return "; FBX 7.5.0 project file\nObjects:  {\n\tVideo: 2, \"Video::v\", \"Clip\" {\n"
+           "\t\tContent: , " + content + "\n\t}\n\tTexture: 3, \"Texture::t\", \"\" {\n\t}\n}\n"
+           "Connections:  {\n\tC: \"OO\",2,3\n}\n";
+  };
+  const std::string defect = "line 4: the embedded content (Content) ";
+  // Each of these makes assimp 5.2's decoder yield a size other than the one it allocated
+  // (checked against raw assimp: double free), or read a token of length -2.
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"\"AAA\xb6\"", "character 4 (byte 182) is not a base64 character"},
+      {"\"AA=A\"", "character 3 ('=', byte 61) is not a base64 character"},
+      {"\"AAAAAAAA=\"", "it has '=' padding but 9 characters, not a multiple of 4"},
+      {"\"AAAAAAAA==\"", "it has '=' padding but 10 characters, not a multiple of 4"},
+      {"\"AAAAA\"", "its length, 5 characters, is one more than a multiple of 4"},
+      // Every token is decoded on its own, the second one too.
+      {"\"AAAA\",\"AAA&\"", "character 4 ('&', byte 38) is not a base64 character"},
+      {"\"AAAA\", 1", "holds a token that is not a quoted string"},
+  };
+  for (const auto& [content, reason] : refused) {
+    INFO(content);
+    CHECK(refusal(t.write("bad.fbx", fbx(content))) ==
+          defect + (reason.rfind("holds", 0) == 0 ? reason : "is not valid base64: " + reason));
+  }
+  // Standard and unpadded base64, and an empty token, pass the precheck (assimp then finds no
+  // mesh in this file, which is a different refusal).
+  for (const std::string content : {"\"AAAA\"", "\"AAAAAA==\"", "\"AAAAAAA=\"", "\"AAAAAA\"", "\"\"",
+                                    "\"AAAA\";\"AAA&\" (a comment)"}) {
+    INFO(content);
+    CHECK(refusal(t.write("good.fbx", fbx(content))).find("embedded content") == std::string::npos);
+  }
+  // Names: an unclaimed extension reaches FBX's signature check ("FBX" in the head), so it is
+  // checked; an .obj name is read by the OBJ importer only, so the FBX check does not apply.
+  CHECK(refusal(t.write("model.bin", fbx("\"AAA&\""))).find("embedded content") != std::string::npos);
+  CHECK(refusal(t.write("model.obj", fbx("\"AAA&\""))).find("embedded content") == std::string::npos);
 }
