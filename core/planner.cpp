@@ -199,14 +199,29 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   if (std::isfinite(options.sensor.max_range)) {
     ro.region = mesh.bbox.grown(1.05 * options.sensor.max_range + 2.0 * plan.clearance);
   }
+  // The stage stops at the run's deadline: a plan cannot place a guard before it is done.
+  ro.deadline = Deadline::after(t0, limit_s);
   if (options.on_stage) options.on_stage("free space");
   const ReachableSpace reachable(mesh, plan.workspace, plan.clearance, ro);
   plan.free_space = reachable.stats();
   if (!reachable.warning().empty()) plan.warnings.push_back(reachable.warning());
-  plan.start = reachable.start().value_or(mesh.bbox.min);
+  plan.start = reachable.start().value_or(options.start.value_or(mesh.bbox.min));
   const FreeSpace space(caster, mesh, plan.workspace, plan.clearance, &reachable);
   plan.timings.free_space_ms = ms_since(t);
   const VisibilityKernel kernel(caster, plan.patches, options.sensor);
+  if (plan.free_space.timed_out) {
+    // Out of time before the free space was known: no guard (none could be verified), the
+    // surface neither covered nor unreachable, status time_limit.
+    plan.warnings.push_back(
+        "free space: not finished within --time-limit; no guard was placed (raise --time-limit, "
+        "or lower --max-voxels for a coarser, faster grid)");
+    plan.guards.covered.assign(plan.patches.count(), 0);
+    plan.guards.unreachable.assign(plan.patches.count(), 0);
+    finish_guards(kernel, false, plan.guards);
+    plan.guards.status = CoverageStatus::TimeLimit;
+    plan.timings.total_ms = ms_since(t0);
+    return plan;
+  }
 
   t = std::chrono::steady_clock::now();
   if (options.on_stage) options.on_stage("guards");

@@ -76,7 +76,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"reachable_voxels", fs.reachable_voxels},
                      {"enclosed_voxels", fs.enclosed_voxels},
                      {"blocked_voxels", fs.blocked_voxels},
-                     {"coarsened", fs.coarsened}};
+                     {"coarsened", fs.coarsened},
+                     {"timed_out", fs.timed_out}};
   j["warnings"] = plan.warnings;
   j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};
   j["method"] = options.method == GuardMethod::Greedy ? "greedy" : "randomized";

@@ -293,3 +293,34 @@ TEST_CASE("joins_start: a point in straight free sight of the start's component 
   CHECK_FALSE(joins_start(space, map, Vec3(-1.0, 0.5, 0.5)));  // behind the cube
   CHECK_FALSE(joins_start(space, map, Vec3(0.5, 0.5, 0.5)));   // inside it
 }
+
+TEST_CASE("a time limit that has run out before the free space is built: status time_limit, "
+          "no guard, nothing claimed",
+          "[reachable][planner]") {
+  const Mesh mesh = build_mesh(test::box_raw(Vec3::Zero(), Vec3::Ones()));
+  PlanOptions o;
+  o.sensor.max_range = 3.0;
+  o.patch_size = 0.25;
+  // Below a clock tick: the deadline is the run's start, so the free-space stage stops at its
+  // first check on any machine.
+  o.guards.time_limit_s = 1e-12;
+  const Plan plan = plan_inspection(mesh, o);
+  CHECK(plan.free_space.timed_out);
+  CHECK(plan.guards.status == CoverageStatus::TimeLimit);
+  CHECK(plan.guards.guards.empty());
+  CHECK(plan.unreachable_guards.empty());
+  CHECK(plan.path.empty());
+  CHECK(plan.guards.covered_area == 0.0);
+  CHECK(plan.guards.unreachable_area == 0.0);  // not known to be unreachable either
+  CHECK(plan.guards.total_area == Approx(6.0));
+  CHECK(plan.guards.covered.size() == plan.patches.count());
+  CHECK(plan.free_space.reachable_voxels == 0);
+  REQUIRE_FALSE(plan.warnings.empty());
+  CHECK(plan.warnings.back().find("--time-limit") != std::string::npos);
+  // The same plan without the limit covers the cube.
+  o.guards.time_limit_s = std::numeric_limits<double>::infinity();
+  const Plan full = plan_inspection(mesh, o);
+  CHECK_FALSE(full.free_space.timed_out);
+  CHECK(full.guards.status == CoverageStatus::Complete);
+  CHECK_FALSE(full.guards.guards.empty());
+}

@@ -4,8 +4,11 @@
 
 #include <array>
 #include <deque>
+#include <limits>
+#include <optional>
 
 #include "core/error.hpp"
+#include "core/free_space/enclosed_space.hpp"
 #include "core/free_space/flood_fill.hpp"
 #include "core/free_space/reachable_space.hpp"
 #include "core/free_space/surface_raster.hpp"
@@ -126,6 +129,40 @@ TEST_CASE("rasterised voxels are exactly those near the surface", "[free_space]"
         INFO(c.transpose());
         REQUIRE(blocked.test(v) == (near_z && near_xy));
       }
+}
+
+TEST_CASE("rasterising random triangles marks exactly the voxels the overlap test accepts",
+          "[free_space]") {
+  // Long triangles askew to the axes, whose bounding boxes hold far more voxels than their
+  // planes cross: the per-row plane interval must not drop one.
+  const Aabb box{Vec3::Zero(), Vec3::Ones()};
+  for (std::uint64_t trial = 0; trial < 8; ++trial) {
+    Rng rng = Rng::for_item(11, 3, trial);
+    RawMesh raw;
+    for (int k = 0; k < 3; ++k) raw.vertices.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
+    if (trial == 7) for (auto& p : raw.vertices) p.x() = 0.4;  // in a plane x = const
+    if (trial == 6) {  // an edge along x: the normal's x component is exactly 0
+      raw.vertices[1].y() = raw.vertices[0].y();
+      raw.vertices[1].z() = raw.vertices[0].z();
+    }
+    raw.triangles = {{0, 1, 2}};
+    const Mesh mesh = build_mesh(raw);
+    const double clearance = 0.01 + 0.05 * rng.uniform();
+    const VoxelIndex dims{17, 23, 19};
+    VoxelGrid fast(box, dims), brute(box, dims);
+    rasterise_surface(mesh, clearance, fast);
+    const Vec3 half = 0.5 * brute.cell() + Vec3::Constant(clearance);
+    VoxelIndex v;
+    for (v[2] = 0; v[2] < dims[2]; ++v[2])
+      for (v[1] = 0; v[1] < dims[1]; ++v[1])
+        for (v[0] = 0; v[0] < dims[0]; ++v[0])
+          if (triangle_box_overlap(brute.centre(v), half, mesh.corner(0, 0), mesh.corner(0, 1),
+                                   mesh.corner(0, 2)))
+            brute.set(v);
+    INFO("trial " << trial);
+    CHECK(brute.count() > 0);
+    REQUIRE(fast.words() == brute.words());
+  }
 }
 
 TEST_CASE("a box with a hole smaller than the clearance is sealed, a doorway lets the robot in",
@@ -319,5 +356,66 @@ TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the windi
     const ReachableSpace space(box, ws, 0.01, o);
     CHECK(space.stats().enclosed_voxels == 0);
     CHECK_FALSE(space.contains(inside));
+  }
+}
+
+TEST_CASE("a deadline that has passed stops every step of the free-space build, leaving nothing "
+          "reachable",
+          "[free_space]") {
+  CHECK(Deadline{}.never());
+  CHECK_FALSE(Deadline::in(std::numeric_limits<double>::infinity()).expired());
+  CHECK(Deadline::in(1e-12).expired());  // below a clock tick: already passed
+  CHECK(Deadline::passed().expired());
+  // The slit box (one open object), so that the winding rule has work to do.
+  const Mesh mesh = build_mesh(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.1));
+  const Aabb ws{Vec3::Constant(-0.3), Vec3::Constant(1.3)};
+  const Vec3 outside(1.2, 0.5, 0.5), near(1.09, 0.5, 0.5);
+  SECTION("each step stops at its first check") {
+    VoxelGrid blocked(ws, {32, 32, 32});
+    DeadlineLatch raster(Deadline::passed());
+    rasterise_surface(mesh, 0.01, blocked, &raster);
+    CHECK(raster.hit());
+    CHECK(blocked.count() == 0);
+    VoxelGrid empty(ws, {32, 32, 32});
+    DeadlineLatch flood(Deadline::passed());
+    CHECK(flood_fill(empty, {{0, 0, 0}}, &flood).count() == 0);
+    CHECK(flood.hit());
+    const VoxelGrid everything = flood_fill(empty, {{0, 0, 0}});
+    REQUIRE(everything.count() == everything.voxel_count());
+    DeadlineLatch enclosed(Deadline::passed());
+    CHECK(block_enclosed(mesh, std::nullopt, everything, empty, &enclosed) == 0);
+    CHECK(enclosed.hit());
+    CHECK(empty.count() == 0);
+    // Without a deadline the same calls do their work.
+    rasterise_surface(mesh, 0.01, blocked);
+    CHECK(blocked.count() > 0);
+    CHECK(block_enclosed(mesh, std::nullopt, everything, empty) > 0);
+  }
+  SECTION("the space is empty and says it timed out, with or without a start") {
+    ReachableOptions o;
+    o.voxel_size = 0.04;
+    o.region = Aabb{Vec3::Constant(-0.1), Vec3::Constant(1.1)};  // workspace outside the grid
+    const ReachableSpace full(mesh, ws, 0.03, o);
+    REQUIRE(full.contains(outside));
+    REQUIRE(full.contains(near));
+    REQUIRE_FALSE(full.stats().timed_out);
+    o.deadline = Deadline::passed();
+    for (const std::optional<Vec3>& start : {std::optional<Vec3>{}, std::optional<Vec3>(outside)}) {
+      o.start = start;
+      const ReachableSpace space(mesh, ws, 0.03, o);
+      CHECK(space.stats().timed_out);
+      CHECK(space.stats().reachable_voxels == 0);
+      CHECK(space.stats().reachable_volume == 0.0);
+      CHECK_FALSE(space.start());
+      CHECK_FALSE(space.contains(outside));
+      CHECK_FALSE(space.contains(near));
+      CHECK_FALSE(space.contains(Vec3(1.25, 1.25, 1.25)));  // outside the grid
+      std::vector<RayInterval> parts;
+      space.reachable_intervals(Vec3(-0.3, 0.5, 0.5), Vec3::UnitX(), 0.0, 1.6, parts);
+      CHECK(parts.empty());
+    }
+    // A start outside the workspace is still the user's mistake.
+    o.start = Vec3(9, 9, 9);
+    CHECK_THROWS_AS(ReachableSpace(mesh, ws, 0.03, o), ParameterError);
   }
 }

@@ -9,7 +9,8 @@
 namespace sightline {
 
 std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
-                           const VoxelGrid& reachable, VoxelGrid& blocked) {
+                           const VoxelGrid& reachable, VoxelGrid& blocked,
+                           DeadlineLatch* deadline) {
   std::vector<std::uint8_t> open(mesh.triangle_count(), 0);
   bool any_open = false;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
@@ -33,7 +34,7 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
     std::fill(open.begin(), open.end(), 1);
     any_open = true;
   }
-  if (!any_open) return 0;
+  if (!any_open || (deadline && deadline->expired())) return 0;
   // Pieces of at most two voxels, so that clusters near a voxel are small and far ones count
   // by their dipole.
   const WindingNumber winding(mesh, open, 2.0 * reachable.cell().maxCoeff());
@@ -60,6 +61,7 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
   std::atomic<std::size_t> marked{0};
   // One row per item: rows own whole words, so plain writes to `blocked` do not race.
   parallel_for(rows, [&](std::size_t r) {
+    if (deadline && deadline->expired()) return;
     VoxelIndex v{0, lo[1] + static_cast<std::int64_t>(r % ny), lo[2] + static_cast<std::int64_t>(r / ny)};
     std::size_t here = 0;
     for (v[0] = lo[0]; v[0] <= hi[0]; ++v[0]) {

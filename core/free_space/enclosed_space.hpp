@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "core/deadline.hpp"
 #include "core/free_space/voxel_grid.hpp"
 #include "core/geometry/mesh.hpp"
 
@@ -21,7 +22,10 @@ namespace sightline {
 // open objects' triangles are evaluated per voxel: closed ones count once, at the start (or as 0
 // when the grid box holds the whole mesh, so the boundary lies outside every closed object).
 // Returns 0 at once when the start is inside or no object is open. Parallel over voxel rows.
+// With a deadline, stops early once it has passed (checked per row): then deadline->hit() and
+// `blocked` is incomplete (not to be used).
 std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
-                           const VoxelGrid& reachable, VoxelGrid& blocked);
+                           const VoxelGrid& reachable, VoxelGrid& blocked,
+                           DeadlineLatch* deadline = nullptr);
 
 }  // namespace sightline

@@ -76,9 +76,13 @@ class RowScanner {
   std::uint64_t pad_ = 0;
 };
 
+// Seeds popped between deadline checks (each costs at most a word scan of five rows).
+constexpr std::size_t kPopsPerCheck = 4096;
+
 }  // namespace
 
-VoxelGrid flood_fill(const VoxelGrid& blocked, const std::vector<VoxelIndex>& seeds) {
+VoxelGrid flood_fill(const VoxelGrid& blocked, const std::vector<VoxelIndex>& seeds,
+                     DeadlineLatch* deadline) {
   VoxelGrid filled(blocked.box(), blocked.dims());
   RowScanner scan(blocked, filled);
   const VoxelIndex& n = blocked.dims();
@@ -86,7 +90,8 @@ VoxelGrid flood_fill(const VoxelGrid& blocked, const std::vector<VoxelIndex>& se
   stack.reserve(seeds.size() + static_cast<std::size_t>(4 * n[1] + 4 * n[2]));
   for (const auto& s : seeds)
     if (blocked.inside(s)) stack.push_back(s);
-  while (!stack.empty()) {
+  for (std::size_t pops = 0; !stack.empty(); ++pops) {
+    if (deadline && pops % kPopsPerCheck == 0 && deadline->expired()) break;
     const VoxelIndex v = stack.back();
     stack.pop_back();
     const std::size_t row = blocked.word(v[1], v[2]);

@@ -120,14 +120,17 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
                " count as sealed (raise --max-voxels or shrink --workspace to resolve them)";
   }
   blocked_ = VoxelGrid(grid_box, dims);
-  rasterise_surface(mesh, clearance, blocked_);
+  VoxelIndex s;
+  if (options.start && (!workspace.contains(*options.start) || !blocked_.locate(*options.start, s))) {
+    throw ParameterError("--start", "the start lies outside the workspace");
+  }
+  DeadlineLatch deadline(options.deadline);
+  rasterise_surface(mesh, clearance, blocked_, &deadline);
 
   std::vector<VoxelIndex> seeds;
-  if (options.start) {
-    VoxelIndex s;
-    if (!workspace.contains(*options.start) || !blocked_.locate(*options.start, s)) {
-      throw ParameterError("--start", "the start lies outside the workspace");
-    }
+  if (deadline.hit()) {
+    // Nothing below runs: the grid is incomplete.
+  } else if (options.start) {
     if (blocked_.test(s)) {
       throw ParameterError("--start", "the start is in blocked space: within --clearance (" +
                                           metres(clearance) + ") of a surface at a voxel size "
@@ -138,13 +141,20 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   } else {
     seeds = boundary_seeds(blocked_, mesh.bbox.min, start_);
   }
-  reachable_ = flood_fill(blocked_, seeds);
-  if (options.block_enclosed) {
-    stats_.enclosed_voxels = block_enclosed(mesh, options.start, reachable_, blocked_);
-    if (stats_.enclosed_voxels > 0) {
+  reachable_ = flood_fill(blocked_, seeds, &deadline);
+  if (options.block_enclosed && !deadline.hit()) {
+    stats_.enclosed_voxels = block_enclosed(mesh, options.start, reachable_, blocked_, &deadline);
+    if (stats_.enclosed_voxels > 0 && !deadline.hit()) {
       if (!options.start) start_.reset(), seeds = boundary_seeds(blocked_, mesh.bbox.min, start_);
-      reachable_ = flood_fill(blocked_, seeds);
+      reachable_ = flood_fill(blocked_, seeds, &deadline);
     }
+  }
+  if (deadline.hit()) {
+    // Out of time: what was filled is not verified, so nothing is reachable.
+    stats_.timed_out = true;
+    reachable_ = VoxelGrid(grid_box, dims);
+    start_.reset();
+    stats_.enclosed_voxels = 0;
   }
   // Outside the grid: reachable when the flood touches a grid face inside the workspace.
   const VoxelIndex& n = blocked_.dims();

@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/deadline.hpp"
 #include "core/free_space/voxel_grid.hpp"
 #include "core/geometry/mesh.hpp"
 
@@ -43,6 +44,10 @@ struct ReachableOptions {
   // A robot that starts outside does not enter space the surface encloses (|generalized
   // winding number| > 0.5), even through gaps wider than it; see enclosed_space.hpp.
   bool block_enclosed = true;
+  // The build stops when this passes (checked between chunks of every step): the space is then
+  // empty (nothing reachable, no start) and stats().timed_out is set, so nothing is ever
+  // placed in space that was not verified. Default: never.
+  Deadline deadline;
   // Throws ParameterError("--voxel-size" / "--max-voxels") for a value out of range.
   void validate() const;
 };
@@ -57,6 +62,7 @@ struct ReachableStats {
   std::size_t enclosed_voxels = 0;    // blocked as enclosed by the surface (block_enclosed)
   double reachable_volume = 0.0;  // m^3
   bool coarsened = false;
+  bool timed_out = false;  // ReachableOptions::deadline passed: the space is empty
   double build_ms = 0.0;
 };
 
@@ -66,7 +72,7 @@ using RayInterval = std::pair<double, double>;
 class ReachableSpace {
  public:
   // Throws ParameterError("--start") when the start is outside the workspace or in a blocked
-  // voxel, ParameterError("--voxel-size") when an explicit voxel size needs more than
+  // voxel (not checked once the deadline has passed), ParameterError("--voxel-size") when an explicit voxel size needs more than
   // max_voxels voxels, ParameterError("--workspace") for an empty box.
   ReachableSpace(const Mesh& mesh, const Aabb& workspace, double clearance,
                  const ReachableOptions& options);
