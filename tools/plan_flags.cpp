@@ -39,7 +39,9 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
   sub.add_option("--threads", f.threads, "Worker threads (0 = all)");
   sub.add_option("--max-guards", f.max_guards, "Stop after this many guards");
   if (set.time_limit) {
-    sub.add_option("--time-limit", f.time_limit, "Bound the whole plan (free space, guards, path) to S seconds; out of time it ends with status time_limit");
+    sub.add_option("--time-limit", f.time_limit,
+                   "Bound the whole plan (free space, guards, path) to S seconds; out of time it "
+                   "ends with status time_limit");
   }
   sub.add_option("--guards", f.guards, "Guard method: randomized (default) or greedy")
       ->check(CLI::IsMember({"randomized", "greedy"}));
