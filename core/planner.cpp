@@ -6,6 +6,7 @@
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
+#include "core/free_space/facing.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/guards/hand_back.hpp"
 #include "core/parallel.hpp"
@@ -206,6 +207,18 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   plan.free_space = reachable.stats();
   if (!reachable.warning().empty()) plan.warnings.push_back(reachable.warning());
   plan.start = reachable.start().value_or(options.start.value_or(mesh.bbox.min));
+  // One-sided inspection sees a surface from its front only: objects wound away from where the
+  // robot can be (an inward-wound scan, a tank seen from inside) are turned to face it.
+  std::optional<Mesh> turned;
+  if (!plan.free_space.timed_out && !options.sensor.two_sided) {
+    const FacingVotes facing = facing_votes(mesh, caster, plan.patches, reachable);
+    if (facing.any_away()) {
+      turned = mesh;
+      flip_objects(facing.away, *turned, plan.patches);
+      plan.warnings.push_back(describe_flips(mesh, facing));
+    }
+  }
+  const Mesh& surface = turned ? *turned : mesh;
   const FreeSpace space(caster, mesh, plan.workspace, plan.clearance, &reachable);
   plan.timings.free_space_ms = ms_since(t);
   const VisibilityKernel kernel(caster, plan.patches, options.sensor);
@@ -254,10 +267,10 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     // time budget.
     bo.ray_budget = std::max<std::size_t>(kMinBoundRays, plan.guards.rays / 10);
     bo.max_lp_rows = kBoundLpRows;
-    plan.guard_bound = compute_guard_bound(mesh, kernel, space, plan.guards, bo);
+    plan.guard_bound = compute_guard_bound(surface, kernel, space, plan.guards, bo);
   }
   if (options.audit_samples > 0 && !stopped)
-    plan.audit = audit_plan(mesh, caster, space, options, plan);
+    plan.audit = audit_plan(surface, caster, space, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;
 }

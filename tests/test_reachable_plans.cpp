@@ -103,11 +103,14 @@ TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its insi
   for (const auto& g : plan.guards.guards) {
     CHECK_FALSE(((g.position.array() > 0.0).all() && (g.position.array() < 1.0).all()));
   }
-  // The room's walls (facing in) and the inner cube are unreachable, but for the odd patch a
-  // guard outside sees through the 1 mm hole (a sight line may pass where a robot cannot; each
-  // patch is at most 0.1 x 0.1); the outside cube is seen.
-  const double inner = area_of(mesh, 0) + area_of(mesh, 1);
-  CHECK(plan.guards.unreachable_area >= inner - 0.05);
+  // The room's walls face in, away from the robot outside: they are flipped to face it
+  // (core/free_space/facing.hpp) and inspected from outside. The inner cube is unreachable, but
+  // for the odd patch a guard outside sees through the 1 mm hole (a sight line may pass where a
+  // robot cannot; each patch is at most 0.1 x 0.1); the outside cube is seen.
+  REQUIRE(plan.warnings.size() == 1);
+  CHECK(plan.warnings[0].find("1 object") != std::string::npos);
+  CHECK(plan.guards.unreachable_area >= area_of(mesh, 1) - 0.05);
+  CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * area_of(mesh, 0));
   CHECK(covered_area_of(mesh, plan, 2) >= 0.95 * area_of(mesh, 2));
   check_plan(mesh, plan);
 }
@@ -323,4 +326,34 @@ TEST_CASE("a time limit that has run out before the free space is built: status 
   CHECK_FALSE(full.free_space.timed_out);
   CHECK(full.guards.status == CoverageStatus::Complete);
   CHECK_FALSE(full.guards.guards.empty());
+}
+
+TEST_CASE("a wall across the workspace: guards behind it are dropped, handed back and their "
+          "surface counted unreachable",
+          "[reachable][planner]") {
+  // A 3 m plate at x = 0 wider than the workspace, a cube on each side. The flood from the
+  // workspace boundary fills both halves, but the path starts on the -x side (nearest the
+  // model's min corner): the guards that see the +x cube are in free space no path reaches.
+  RawMesh raw = test::plane_raw(1.5);
+  for (auto& v : raw.vertices) v = Vec3(v.z(), v.x(), v.y());  // into the plane x = 0
+  test::append(raw, test::box_raw({-0.8, -0.15, -0.15}, {-0.5, 0.15, 0.15}));
+  test::append(raw, test::box_raw({0.5, -0.15, -0.15}, {0.8, 0.15, 0.15}));
+  const Mesh mesh = build_mesh(raw);
+  PlanOptions o;
+  o.sensor.max_range = 3.0;
+  o.patch_size = 0.25;
+  o.workspace = Aabb{Vec3(-1.2, -1, -1), Vec3(1.2, 1, 1)};
+  const Plan plan = plan_inspection(mesh, o);
+  REQUIRE(plan.start.x() < 0.0);
+  REQUIRE_FALSE(plan.unreachable_guards.empty());
+  for (const auto& g : plan.unreachable_guards) CHECK(g.position.x() > 0.0);
+  for (const auto& g : plan.guards.guards) CHECK(g.position.x() < 0.0);
+  for (const auto& p : plan.path) CHECK(p.x() < 0.0);
+  // The +x cube was handed back, found no candidate a path reaches, and is unreachable: none
+  // of it covered, all of it in the unreachable area. The -x cube is inspected.
+  CHECK(covered_area_of(mesh, plan, 2) == 0.0);
+  CHECK(plan.guards.unreachable_area >= area_of(mesh, 2) * (1 - 1e-9));
+  CHECK(covered_area_of(mesh, plan, 1) >= 0.95 * area_of(mesh, 1));
+  CHECK(plan.guards.status == CoverageStatus::Partial);
+  CHECK(plan.guards.guards.size() + plan.unreachable_guards.size() >= 2);
 }

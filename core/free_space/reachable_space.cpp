@@ -121,7 +121,8 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   }
   blocked_ = VoxelGrid(grid_box, dims);
   VoxelIndex s;
-  if (options.start && (!workspace.contains(*options.start) || !blocked_.locate(*options.start, s))) {
+  if (options.start &&
+      (!workspace.contains(*options.start) || !blocked_.locate(*options.start, s))) {
     throw ParameterError("--start", "the start lies outside the workspace");
   }
   DeadlineLatch deadline(options.deadline);

@@ -47,8 +47,8 @@ void rasterise_surface(const Mesh& mesh, double clearance, VoxelGrid& blocked,
       const double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
       return v >= 0.0 && w >= 0.0 && v + w <= 1.0;
     };
-    const bool large = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) >
-                       kLargeTriangleVoxels;
+    const bool large =
+        (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) > kLargeTriangleVoxels;
     if (deadline && !large && t % kCheckEvery == 0 && deadline->expired()) return;
     // Only the voxels whose grown box reaches the triangle's plane, |n . (centre - a)| <= reach,
     // are tested: per row, an x interval (one voxel wider each side against round-off). A long

@@ -12,8 +12,9 @@
 namespace sightline {
 
 // Removes the guards `dropped` (indices into result.guards, ascending) and appends them to
-// `removed`; then runs the loop again with the patches only they saw as its only targets and
-// candidates that also pass `accept` (thread-safe). The new guards join the kept ones (full
+// `removed`; then, when some patch only they saw is left, runs the loop again on the patches no
+// kept guard sees (those the first loop gave up on, result.unreachable, excepted) with
+// candidates that also pass `accept` (thread-safe), to the same coverage target. The new guards join the kept ones (full
 // visible sets, pruning and coverage recomputed). Patches no accepted candidate sees stay
 // unreachable. Returns the number of guards added (0: nothing regained). Deterministic for
 // options.seed.
