@@ -1,7 +1,9 @@
 #include "tools/audit_query.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "core/free_space/facing.hpp"
 #include "core/free_space/reachable_space.hpp"
 #include "core/geometry/patches.hpp"
 #include "core/geometry/ray_caster.hpp"
@@ -20,6 +22,18 @@ AuditResult audit_viewpoints(const Mesh& mesh, std::span<const AuditViewpoint> v
   const ReachableSpace reachable(mesh, box, clearance, ro);
   warning = reachable.warning();
   const FreeSpace space(caster, mesh, box, clearance, &reachable);
+  if (!options.sensor.two_sided) {
+    // As the planner does: objects wound away from the reachable space are audited turned
+    // round (core/free_space/facing.hpp), probed at one patch per triangle.
+    PatchSet probes = make_patches(mesh, std::max(mesh.bbox.diagonal(), 1e-9));
+    const FacingVotes facing = facing_votes(mesh, caster, probes, reachable);
+    if (facing.any_away()) {
+      Mesh turned = mesh;
+      flip_objects(facing.away, turned, probes);
+      warning += (warning.empty() ? "" : "; ") + describe_flips(mesh, facing);
+      return audit_coverage(turned, caster, space, views, options);
+    }
+  }
   return audit_coverage(mesh, caster, space, views, options);
 }
 
