@@ -3,6 +3,10 @@
 // exact visible sets, free viewpoints, the same plan on 1 and 2 threads).
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <cmath>
+
+#include "core/guards/area_pick.hpp"
 #include "core/guards/cover_resolve.hpp"
 #include "core/guards/guard_merge.hpp"
 #include "core/guards/guard_selection.hpp"
@@ -132,4 +136,22 @@ TEST_CASE("merge and sampled re-solve pool: no more guards, target kept, same on
     CHECK(st.space.is_free(c.position));
     CHECK(st.kernel.visible_area(c.position) > 0.0);
   }
+}
+
+TEST_CASE("area pick: zero weights are never drawn, and draws follow the weights", "[merge]") {
+  // Weights 1, 0, 3 (and a trailing 0): index 1 and 3 never; 0 about a quarter of the time.
+  const std::vector<double> w = {1.0, 0.0, 3.0, 0.0};
+  const AreaPick pick(w);
+  CHECK(pick.total() == 4.0);
+  std::array<int, 4> hits{};
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    Rng rng = Rng::for_item(5, 1, static_cast<std::uint64_t>(i));
+    ++hits[pick.pick(rng)];
+  }
+  CHECK(hits[1] == 0);
+  CHECK(hits[3] == 0);
+  // Binomial(20000, 1/4): standard deviation about 61; 5 sigma.
+  CHECK(std::abs(hits[0] - n / 4) < 310);
+  CHECK(hits[0] + hits[2] == n);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/guards/area_pick.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/guards/set_cover.hpp"
 #include "core/guards/surface_workspace.hpp"
@@ -15,20 +16,16 @@ std::vector<ScoredCandidate> draw_pool(const VisibilityKernel& kernel, const Fre
                                        std::span<const std::uint8_t> unreachable, std::size_t count,
                                        std::uint64_t seed, std::uint32_t first) {
   const auto& patches = kernel.patches().patches;
-  std::vector<double> cumulative(patches.size());
-  double total = 0.0;
+  AreaPick by_area;
   for (std::size_t i = 0; i < patches.size(); ++i)
-    cumulative[i] = total += unreachable[i] ? 0.0 : patches[i].area;
+    by_area.add(unreachable[i] ? 0.0 : patches[i].area);
   std::vector<Vec3> drawn(count);
   std::vector<std::uint8_t> ok(count, 0);
-  if (total > 0.0) {
+  if (by_area.total() > 0.0) {
     parallel_for(count, [&](std::size_t i) {
       Rng rng = Rng::for_item(seed, 0x9001'5ee5ull, i);
       for (int attempt = 0; attempt < 8 && !ok[i]; ++attempt) {
-        const auto at =
-            std::upper_bound(cumulative.begin(), cumulative.end(), rng.uniform() * total);
-        const auto id = static_cast<std::uint32_t>(
-            std::min<std::size_t>(at - cumulative.begin(), patches.size() - 1));
+        const auto id = static_cast<std::uint32_t>(by_area.pick(rng));
         ok[i] = draw_candidate(kernel, space, id, CandidateSampling::RayShooting, rng, drawn[i]);
       }
     });

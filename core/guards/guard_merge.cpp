@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "core/guards/area_pick.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/guards/surface_workspace.hpp"
@@ -148,9 +149,8 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
         if (over_budget()) break;
         const auto lost = lost_without(cover, guards[g].seen, guards[h].seen, true);
         if (lost.empty()) continue;  // both redundant together: pruning's job
-        double lost_area = 0.0;
-        std::vector<double> cumulative;
-        for (auto id : lost) cumulative.push_back(lost_area += area[id]);
+        AreaPick by_area;
+        for (auto id : lost) by_area.add(area[id]);
         const double allowed = cover.slack();
         ++st.pairs;
         const std::uint64_t key = pair_key++;
@@ -158,10 +158,7 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
         // but for the slack.
         parallel_for(options.draws_per_pair, [&](std::size_t i) {
           Rng rng = Rng::for_item(hash_combine(options.seed, kMergePurpose), key, i);
-          const double u = rng.uniform() * lost_area;
-          const std::size_t k = std::min<std::size_t>(
-              std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin(),
-              lost.size() - 1);
+          const std::size_t k = by_area.pick(rng);
           rays[i] = 1;
           ok[i] =
               draw_candidate(kernel, space, lost[k], CandidateSampling::RayShooting, rng, drawn[i]);
