@@ -178,8 +178,10 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   if (g.merge.before > 0) {
     j["guard_stats"]["merge"] = {{"before", g.merge.before},   {"after", g.merge.after},
                                  {"merges", g.merge.merges},   {"dropped", g.merge.dropped},
-                                 {"pairs", g.merge.pairs},     {"rays", g.merge.rays},
-                                 {"budget_hit", g.merge.budget_hit}};
+                                 {"pairs", g.merge.pairs},     {"moves", g.merge.moves},
+                                 {"moves_tried", g.merge.moves_tried},
+                                 {"swaps", g.merge.swaps},     {"triples", g.merge.triples},
+                                 {"rays", g.merge.rays},       {"budget_hit", g.merge.budget_hit}};
   }
   j["timings_ms"] = {{"load", source.load_ms},
                      {"bvh", plan.timings.bvh_ms},

@@ -6,7 +6,11 @@
 // Here the search is local and cheap: a new viewpoint is drawn where it sees one of the pair's
 // uniquely covered patches (as the loop draws), and it is tested only against the patches
 // that would be lost (rays stop at the first loss beyond the slack). Guards whose unique area
-// fits in the slack above the coverage target are simply dropped.
+// fits in the slack above the coverage target are simply dropped. When no pair merges any
+// more, each guard is relocated to a viewpoint that still sees what only it saw and sees more
+// of the other guards' unique patches (overlaps grow, so drops and merges open up again); then,
+// with what the ray budget leaves, three nearby guards are replaced by two new viewpoints (a
+// 3-for-2 swap).
 #include <cstddef>
 #include <cstdint>
 
@@ -22,23 +26,31 @@ struct MergeOptions {
   std::size_t draws_per_pair = 32;  // new viewpoints tried for one pair of guards
   std::size_t neighbours = 6;       // nearest other guards paired with each guard
   std::size_t max_passes = 4;       // sweeps over the guards while one finds a merge
+  bool moves = true;                // relocation after the pair merges
+  std::size_t draws_per_move = 64;  // new viewpoints tried for one guard's relocation
+  bool swaps = true;                // 3-for-2 swaps after the relocation
   std::size_t ray_budget = 0;       // occlusion rays and draws; 0 = unlimited
   std::uint64_t seed = 1;
 };
 
 struct MergeStats {
-  std::size_t before = 0;   // guards in (after the loop's pruning)
-  std::size_t after = 0;    // guards out
-  std::size_t merges = 0;   // pairs replaced by one viewpoint
-  std::size_t dropped = 0;  // guards dropped into the slack above the target
-  std::size_t pairs = 0;    // pairs tried
-  std::size_t rays = 0;     // occlusion rays cast (draws and tests)
-  bool budget_hit = false;  // stopped by ray_budget
+  std::size_t before = 0;       // guards in (after the loop's pruning)
+  std::size_t after = 0;        // guards out
+  std::size_t merges = 0;       // pairs replaced by one viewpoint
+  std::size_t dropped = 0;      // guards dropped into the slack above the target
+  std::size_t pairs = 0;        // pairs tried
+  std::size_t moves = 0;        // guards relocated
+  std::size_t moves_tried = 0;  // relocations tried
+  std::size_t swaps = 0;        // triples replaced by two viewpoints
+  std::size_t triples = 0;      // triples tried
+  std::size_t rays = 0;         // occlusion rays cast (draws and tests)
+  bool budget_hit = false;      // stopped by ray_budget
   double ms = 0.0;
 };
 
 // `result` must be finished (finish_guards: full visible sets and coverage); omnidirectional
-// guards only. Coverage never falls below min(target * reachable area, coverage before), and
+// guards only. Coverage never falls below min(target * reachable area, coverage before) (the
+// reachable area counting the patches given up as unreachable that new viewpoints see), and
 // no covered patch becomes unreachable. New viewpoints are free in `space` (the loop's draws).
 // Deterministic for a seed whatever the thread count.
 MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,

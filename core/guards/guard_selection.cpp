@@ -121,8 +121,11 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     MergeOptions mo;
     mo.coverage_target = options.coverage_target;
     mo.seed = options.seed;
-    // At most half the loop's rays again, so the merge costs a fraction of the loop.
-    mo.ray_budget = std::max<std::size_t>(result.rays / 2, 20'000);
+    // At most four times the loop's rays again, most of it relocations (the plan's CPU then
+    // grew by at most a third on the models in benchmarks/RESULTS.md). No 3-for-2 swaps: they
+    // found none there, where relocations did that work.
+    mo.ray_budget = std::max<std::size_t>(4 * result.rays, 20'000);
+    mo.swaps = false;
     result.merge = merge_guards(kernel, space, mo, result);
     result.rays += result.merge.rays;
   }
