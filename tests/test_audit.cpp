@@ -1,8 +1,10 @@
 // sightline audit: coverage measured on its own surface samples with plain rays, checked on
 // analytic scenes, against the planner's own figure, and on bad input.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
@@ -19,7 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 AuditResult run_audit(const Mesh& mesh, const std::vector<AuditViewpoint>& views,
                       const AuditOptions& o) {
   const RayCaster caster(mesh);
@@ -33,7 +34,9 @@ AuditViewpoint at(double x, double y, double z) {
   return v;
 }
 
-void write_file(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+void write_file(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
 
 }  // namespace
 
@@ -149,7 +152,8 @@ TEST_CASE("audit CLI: a plan whose mesh is gone names the path", "[audit][cli]")
   test::TempDir dir;
   fs::copy_file(fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.obj", dir.path() / "m.obj");
   const std::string d = test::shell_quote(dir.path().string());
-  const auto plan = test::run_cli("plan " + d + "/m.obj --max-range 3 --no-render -o " + d + "/p", true);
+  const auto plan =
+      test::run_cli("plan " + d + "/m.obj --max-range 3 --no-render -o " + d + "/p", true);
   REQUIRE(plan.exit_code == 0);
   const auto ok = test::run_cli("audit " + d + "/p/plan.json --points 2000 --json", false);
   REQUIRE(ok.exit_code == 0);
@@ -159,4 +163,36 @@ TEST_CASE("audit CLI: a plan whose mesh is gone names the path", "[audit][cli]")
   const auto gone = test::run_cli("audit " + d + "/p/plan.json", true);
   CHECK(gone.exit_code == 1);
   CHECK_THAT(gone.output, Contains("m.obj"));
+}
+
+TEST_CASE("audit CLI: on a real open mesh agrees with the plan within its stated error",
+          "[audit][cli]") {
+  // Wuson.ply (assimp-testmodels, 3.7k triangles, 412 open edges once welded): the planner
+  // judges patches by their centres, the audit its own area-uniform samples, so the two may
+  // differ by the audit's sampling error and a little more; three of its standard errors is
+  // the allowance (1 SE, at 20k samples about 0.0015, would fail one seed in three by chance).
+  const fs::path mesh = "/usr/share/assimp/models/PLY/Wuson.ply";
+  if (!fs::exists(mesh)) return;  // assimp-testmodels missing
+  test::TempDir dir;
+  const std::string d = test::shell_quote(dir.path().string());
+  const auto plan =
+      test::run_cli("plan " + test::shell_quote(mesh.string()) +
+                        " --no-render --no-guard-bound --audit-points 0 -o " + d + "/p",
+                    true);
+  REQUIRE(plan.exit_code == 0);
+  nlohmann::json planned;
+  std::ifstream(dir.path() / "p/plan.json") >> planned;
+  const auto audit = test::run_cli("audit " + d + "/p/plan.json --points 20000 --json", false);
+  REQUIRE(audit.exit_code == 0);
+  const auto a = nlohmann::json::parse(audit.output);
+  const double se = a.at("standard_error").get<double>();
+  const double fraction = planned.at("coverage").at("fraction").get<double>();
+  INFO("planned " << fraction << ", audited " << a.at("coverage").get<double>() << " +- " << se);
+  CHECK(a.at("samples").get<int>() == 20000);
+  CHECK(a.at("viewpoints").get<std::size_t>() == planned.at("guards").size());
+  CHECK(a.at("viewpoints_inside_solid").get<int>() == 0);
+  // The binomial error of the stated fraction, as the audit states it.
+  const double p = a.at("coverage").get<double>();
+  CHECK(se == Approx(std::sqrt(p * (1 - p) / 20000)).epsilon(0.05));
+  CHECK(std::abs(p - fraction) <= 3 * se);
 }
