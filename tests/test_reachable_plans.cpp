@@ -120,7 +120,9 @@ TEST_CASE("a doorway wider than twice the clearance and a start inside: the insi
   const Mesh mesh = room_scene(0.2);
   PlanOptions o = room_options(0.02);
   o.start = Vec3(0.2, 0.5, 0.5);
-  o.guards.coverage_target = 0.99;
+  // All of the reachable surface: with 0.99 the 1% left over may all fall on the small inner
+  // cube (the merge step spends that slack where it saves a guard).
+  o.guards.coverage_target = 1.0;
   const Plan plan = plan_inspection(mesh, o);
   CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * area_of(mesh, 0));  // the room's walls
   CHECK(covered_area_of(mesh, plan, 1) >= 0.9 * area_of(mesh, 1));  // the inner cube
