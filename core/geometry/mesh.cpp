@@ -1,45 +1,70 @@
 #include "core/geometry/mesh.hpp"
 
+#include <algorithm>
 #include <cstring>
-#include <unordered_map>
+#include <span>
 
 #include "core/error.hpp"
 
 namespace sightline {
 namespace {
 
-struct PositionHash {
-  std::size_t operator()(const Vec3& p) const {
-    std::uint64_t h = 0x12345;
-    for (int i = 0; i < 3; ++i) {
-      double c = p[i] == 0.0 ? 0.0 : p[i];  // +0 and -0 weld together
-      std::uint64_t bits;
-      std::memcpy(&bits, &c, sizeof bits);
-      h = (h ^ bits) * 0x100000001B3ull + (h >> 29);
-    }
-    return static_cast<std::size_t>(h);
+std::uint64_t position_hash(const Vec3& p) {
+  std::uint64_t h = 0x12345;
+  for (int i = 0; i < 3; ++i) {
+    double c = p[i] == 0.0 ? 0.0 : p[i];  // +0 and -0 weld together
+    std::uint64_t bits;
+    std::memcpy(&bits, &c, sizeof bits);
+    h = (h ^ bits) * 0x100000001B3ull + (h >> 29);
   }
+  return h ^ (h >> 31);
+}
+
+// Open addressing over vertex indices: a million-triangle file has millions of vertex
+// references, and one heap node per position (std::unordered_map) costs more than the rest of
+// loading.
+class PositionTable {
+ public:
+  explicit PositionTable(std::size_t n) {
+    std::size_t cap = 16;
+    while (cap < 2 * n) cap *= 2;
+    slots_.assign(cap, kEmpty);
+  }
+  // The index stored for p, or `index` after storing it when p is new.
+  std::uint32_t find_or_insert(const Vec3& p, std::uint32_t index,
+                               const std::vector<Vec3>& positions) {
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = position_hash(p) & mask;; i = (i + 1) & mask) {
+      if (slots_[i] == kEmpty) {
+        slots_[i] = index;
+        return index;
+      }
+      if (positions[slots_[i]] == p) return slots_[i];
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = UINT32_MAX;
+  std::vector<std::uint32_t> slots_;
 };
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | b;
 }
 
-// Closed = every directed edge appears once and its reverse appears once.
-bool is_closed(const std::vector<Triangle>& tris) {
-  std::unordered_map<std::uint64_t, int> directed;
-  directed.reserve(tris.size() * 3);
-  for (const auto& t : tris) {
-    for (int k = 0; k < 3; ++k) {
-      if (++directed[edge_key(t[k], t[(k + 1) % 3])] > 1) return false;
-    }
-  }
-  for (const auto& [key, count] : directed) {
-    const auto a = static_cast<std::uint32_t>(key >> 32);
-    const auto b = static_cast<std::uint32_t>(key & 0xffffffffu);
-    if (directed.find(edge_key(b, a)) == directed.end()) return false;
-  }
-  return true;
+// Closed = every directed edge appears once and its reverse appears once: with no directed
+// edge twice, that is "the sorted reversed edges equal the sorted edges". `keys` is scratch.
+bool is_closed(const std::vector<Triangle>& tris, std::span<const std::uint32_t> ids,
+               std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& reversed) {
+  keys.clear();
+  for (auto t : ids)
+    for (int k = 0; k < 3; ++k) keys.push_back(edge_key(tris[t][k], tris[t][(k + 1) % 3]));
+  std::sort(keys.begin(), keys.end());
+  if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) return false;
+  reversed.resize(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) reversed[i] = (keys[i] << 32) | (keys[i] >> 32);
+  std::sort(reversed.begin(), reversed.end());
+  return reversed == keys;
 }
 
 }  // namespace
@@ -94,17 +119,16 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
 
   // Weld identical positions. Vertices no triangle uses are dropped at the same time.
   std::vector<std::uint32_t> remap(raw.vertices.size(), UINT32_MAX);
-  std::unordered_map<Vec3, std::uint32_t, PositionHash> first_at;
+  PositionTable first_at(options.weld ? raw.vertices.size() : 0);
   std::size_t used = 0;
   for (const auto& tri : raw.triangles) {
     for (auto v : tri) {
       if (remap[v] != UINT32_MAX) continue;
       ++used;
       if (options.weld) {
-        auto [it, inserted] =
-            first_at.try_emplace(raw.vertices[v], static_cast<std::uint32_t>(mesh.vertices.size()));
-        if (inserted) mesh.vertices.push_back(raw.vertices[v]);
-        remap[v] = it->second;
+        const auto next = static_cast<std::uint32_t>(mesh.vertices.size());
+        remap[v] = first_at.find_or_insert(raw.vertices[v], next, mesh.vertices);
+        if (remap[v] == next) mesh.vertices.push_back(raw.vertices[v]);
       } else {
         remap[v] = static_cast<std::uint32_t>(mesh.vertices.size());
         mesh.vertices.push_back(raw.vertices[v]);
@@ -148,20 +172,26 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
     for (auto v : t) mesh.bbox.add(mesh.vertices[v]);
   }
   // Closedness per object: objects may touch or share welded vertices without being one solid.
-  std::vector<std::vector<Triangle>> by_object(mesh.object_names.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const std::uint32_t o = mesh.object_ids[t];
-    if (o >= by_object.size()) by_object.resize(o + 1);
-    by_object[o].push_back(mesh.triangles[t]);
+  std::size_t objects = mesh.object_names.size();
+  for (auto o : mesh.object_ids) objects = std::max<std::size_t>(objects, o + 1);
+  std::vector<std::uint32_t> first(objects + 1, 0), by_object(mesh.triangles.size());
+  for (auto o : mesh.object_ids) ++first[o + 1];
+  for (std::size_t o = 0; o < objects; ++o) first[o + 1] += first[o];
+  {
+    std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      by_object[next[mesh.object_ids[t]]++] = static_cast<std::uint32_t>(t);
   }
-  while (mesh.object_names.size() < by_object.size()) {
+  while (mesh.object_names.size() < objects) {
     mesh.object_names.push_back("object " + std::to_string(mesh.object_names.size()));
   }
-  mesh.object_closed.assign(by_object.size(), 0);
+  mesh.object_closed.assign(objects, 0);
   mesh.closed = true;
-  for (std::size_t o = 0; o < by_object.size(); ++o) {
-    if (by_object[o].empty()) continue;  // an object whose triangles were all degenerate
-    mesh.object_closed[o] = is_closed(by_object[o]);
+  std::vector<std::uint64_t> keys, reversed;
+  for (std::size_t o = 0; o < objects; ++o) {
+    if (first[o] == first[o + 1]) continue;  // an object whose triangles were all degenerate
+    const std::span<const std::uint32_t> ids(by_object.data() + first[o], first[o + 1] - first[o]);
+    mesh.object_closed[o] = is_closed(mesh.triangles, ids, keys, reversed);
     mesh.closed = mesh.closed && mesh.object_closed[o];
   }
   // Whole-mesh flip only: flipping objects one by one would turn cavity walls inside out.

@@ -86,9 +86,21 @@ void VisibilityKernel::cull(const Vec3& v, const PatchMask* skip,
   const float vx = static_cast<float>(r.x()), vy = static_cast<float>(r.y()),
               vz = static_cast<float>(r.z());
   const std::size_t n = patches_.count();
+  // Compacted into a per-thread buffer of every id, then copied out once: growing `out` run
+  // by run cost a zero fill per run and a reallocation and copy per doubling, as much as the
+  // tests themselves on a million patches.
+  thread_local std::vector<std::uint32_t> scratch;
+  if (scratch.size() < n) scratch.resize(n);
+  std::uint32_t* ids = scratch.data();
+  std::size_t pos = 0;
   std::uint8_t ok[kFine];
   // Appends the passing, unskipped ids of [b, b + m); exact per-patch tests unless `all`.
   auto emit = [&](std::size_t b, std::size_t m, bool all) {
+    if (all && !skip) {
+      for (std::size_t i = 0; i < m; ++i) ids[pos + i] = static_cast<std::uint32_t>(b + i);
+      pos += m;
+      return;
+    }
     if (all) {
       for (std::size_t i = 0; i < m; ++i) ok[i] = 1;
     } else {
@@ -98,13 +110,12 @@ void VisibilityKernel::cull(const Vec3& v, const PatchMask* skip,
       const std::uint8_t* masked = skip->bits().data() + b;
       for (std::size_t i = 0; i < m; ++i) ok[i] &= !masked[i];
     }
-    std::size_t pos = out.size();
-    out.resize(pos + m);
-    for (std::size_t i = 0; i < m; ++i) {  // branch-free compaction
-      out[pos] = static_cast<std::uint32_t>(b + i);
+    // Branch-free compaction; ids has room for every id, so the writes past the last kept
+    // one stay inside it (each run writes at most m slots from pos, and pos <= b).
+    for (std::size_t i = 0; i < m; ++i) {
+      ids[pos] = static_cast<std::uint32_t>(b + i);
       pos += ok[i];
     }
-    out.resize(pos);
   };
   for (std::size_t c = 0; c < coarse_.size(); ++c) {
     const BoundVerdict coarse = coarse_.classify(c, v);
@@ -117,6 +128,7 @@ void VisibilityKernel::cull(const Vec3& v, const PatchMask* skip,
       if (fine != BoundVerdict::None) emit(b, std::min(kFine, end - b), fine == BoundVerdict::All);
     }
   }
+  out.insert(out.end(), ids, ids + pos);
 }
 
 void VisibilityKernel::visible_from(const Vec3& v, std::vector<std::uint32_t>& seen,

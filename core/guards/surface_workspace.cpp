@@ -6,6 +6,7 @@
 #include "core/camera/view_bound.hpp"
 #include "core/geometry/ray_box.hpp"
 #include "core/guards/score_estimate.hpp"
+#include "core/guards/view_ray_steps.hpp"
 #include "core/guards/view_region.hpp"
 #include "core/parallel.hpp"
 
@@ -19,20 +20,36 @@ ViewRegion candidate_view_region(const VisibilityKernel& kernel, const FreeSpace
   return view_region(patch, kernel.constraints(), std::max(far, 1e-9));
 }
 
-bool view_ray_span(const VisibilityKernel& kernel, const FreeSpace& space, std::uint32_t patch_id,
-                   const Vec3& d, Vec3& origin, double& lo, double& hi) {
+bool view_ray_extent(const ViewRegion& region, const VisibilityKernel& kernel,
+                     const FreeSpace& space, std::uint32_t patch_id, const Vec3& d, Vec3& origin,
+                     double& lo, double& hi) {
   const Patch& patch = kernel.patches().patches[patch_id];
-  const ViewRegion region = candidate_view_region(kernel, space, patch_id);
   const double eps = kernel.caster().surface_epsilon();
   origin = patch.centre + (d.dot(patch.normal) >= 0 ? eps : -eps) * patch.normal;
   lo = std::max(region.r_min, space.clearance() + eps);
   hi = region.r_max;
   // The patch may lie outside the workspace (a flight band above it): clip at entry and exit.
-  if (!clip_ray_to_box(space.workspace(), origin, d, lo, hi) || !(hi > lo)) return false;
+  return clip_ray_to_box(space.workspace(), origin, d, lo, hi) && hi > lo;
+}
+
+bool clip_view_ray_at_hit(const VisibilityKernel& kernel, const FreeSpace& space,
+                          const Vec3& origin, const Vec3& d, double lo, double& hi) {
   // The first surface met occludes everything beyond it, inside the box or not.
   const Hit hit = kernel.caster().first_hit({origin, d, 0.0, hi});
-  if (hit.hit()) hi = std::min(hi, hit.distance - space.clearance() - eps);
+  if (hit.hit()) hi = std::min(hi, hit.distance - space.clearance() - kernel.caster().surface_epsilon());
   return hi > lo;
+}
+
+double view_ray_reach(const VisibilityKernel& kernel, const FreeSpace& space, double lo,
+                      double hi) {
+  return std::min(hi, lo + space.clearance() + kernel.caster().surface_epsilon());
+}
+
+bool view_ray_span(const VisibilityKernel& kernel, const FreeSpace& space, std::uint32_t patch_id,
+                   const Vec3& d, Vec3& origin, double& lo, double& hi) {
+  const ViewRegion region = candidate_view_region(kernel, space, patch_id);
+  return view_ray_extent(region, kernel, space, patch_id, d, origin, lo, hi) &&
+         clip_view_ray_at_hit(kernel, space, origin, d, lo, hi);
 }
 
 bool draw_candidate(const VisibilityKernel& kernel, const FreeSpace& space,

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/guards/surface_workspace.hpp"
+#include "core/guards/view_ray_steps.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
 
@@ -39,8 +40,16 @@ std::vector<std::uint8_t> classify_unreachable_patches(const VisibilityKernel& k
     // Most patches succeed on the first ray or two; only unreachable ones pay for all of them.
     for (std::size_t r = 0; r < rays; ++r) {
       const Vec3 d = sample_view_direction(region, rng);
-      if (!view_ray_span(kernel, space, id, d, origin, lo, hi)) continue;
-      if (!reach) return;
+      if (!view_ray_extent(region, kernel, space, id, d, origin, lo, hi)) continue;
+      // The span's nearest point reachable (or no voxels): the ray passes exactly when nothing
+      // lies within view_ray_reach of the patch, a short occlusion test in place of the first
+      // hit along the whole ray and the voxel walk (most patches end here, on the first ray).
+      if (!reach || reach->contains(origin + lo * d)) {
+        if (!kernel.caster().occluded(origin, origin + view_ray_reach(kernel, space, lo, hi) * d))
+          return;
+        continue;
+      }
+      if (!clip_view_ray_at_hit(kernel, space, origin, d, lo, hi)) continue;
       reach->reachable_intervals(origin, d, lo, hi, spans, true);
       if (!spans.empty()) return;
     }
