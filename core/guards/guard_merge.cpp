@@ -214,17 +214,29 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
   std::vector<std::uint8_t> ok(draws);
   std::vector<std::size_t> rays(draws);
   std::uint64_t pair_key = 0;  // numbers the draw batches, in order: keys the draw streams
+  // One batch of `count` draws in parallel, each from its own stream (purpose, batch, draw), so
+  // the batch is the same on any thread count: draw i picks a patch of `around` by area and
+  // shoots a free viewpoint at[i] that sees it (found[i]; cast[i] = 1, the draw's ray), then
+  // `judge(i)` scores it.
+  auto draw_around = [&](std::span<const std::uint32_t> around, std::uint64_t purpose,
+                         std::size_t count, std::vector<Vec3>& at, std::vector<std::uint8_t>& found,
+                         std::vector<std::size_t>& cast, const auto& judge) {
+    AreaPick by_area;
+    for (auto id : around) by_area.add(area[id]);
+    const std::uint64_t key = pair_key++;
+    parallel_for(count, [&](std::size_t i) {
+      Rng rng = Rng::for_item(hash_combine(options.seed, purpose), key, i);
+      const std::size_t k = by_area.pick(rng);
+      cast[i] = 1;
+      found[i] =
+          draw_candidate(kernel, space, around[k], CandidateSampling::RayShooting, rng, at[i]);
+      judge(i);
+    });
+  };
   // The best of `draws` viewpoints drawn around `lost` (a patch chosen by area, seen by
   // construction) that sees all of it but `allowed` area: the fewest missed, ties to the first.
   auto cover_by_one = [&](std::span<const std::uint32_t> lost, double allowed, Vec3& out) {
-    AreaPick by_area;
-    for (auto id : lost) by_area.add(area[id]);
-    const std::uint64_t key = pair_key++;
-    parallel_for(draws, [&](std::size_t i) {
-      Rng rng = Rng::for_item(hash_combine(options.seed, kMergePurpose), key, i);
-      const std::size_t k = by_area.pick(rng);
-      rays[i] = 1;
-      ok[i] = draw_candidate(kernel, space, lost[k], CandidateSampling::RayShooting, rng, drawn[i]);
+    draw_around(lost, kMergePurpose, draws, drawn, ok, rays, [&](std::size_t i) {
       missed[i] = ok[i] ? missed_area(kernel, drawn[i], lost, area, allowed, rays[i]) : kInf;
     });
     std::size_t best = draws;
@@ -309,17 +321,9 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
           ++st.triples;
           const double allowed = cover.slack();
           const std::size_t words = (lost.size() + 63) / 64;
-          AreaPick by_area;
-          for (auto id : lost) by_area.add(area[id]);
-          const std::uint64_t key = pair_key++;
-          parallel_for(draws, [&](std::size_t i) {
-            Rng rng = Rng::for_item(hash_combine(options.seed, kSwapPurpose), key, i);
-            const std::size_t pick = by_area.pick(rng);
-            rays[i] = 1;
+          draw_around(lost, kSwapPurpose, draws, drawn, ok, rays, [&](std::size_t i) {
             bits[i].assign(words, 0);
             seen_lost[i] = 0.0;
-            ok[i] = draw_candidate(kernel, space, lost[pick], CandidateSampling::RayShooting, rng,
-                                   drawn[i]);
             if (ok[i]) seen_lost[i] = seen_among(kernel, drawn[i], lost, area, bits[i], rays[i]);
           });
           for (std::size_t i = 0; i < draws; ++i) st.rays += rays[i];
@@ -396,17 +400,10 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
       }
       if (others.empty()) continue;
       const double allowed = cover.slack();
-      AreaPick by_area;
-      for (auto id : own) by_area.add(area[id]);
-      const std::uint64_t key = pair_key++;
       ++st.moves_tried;
-      parallel_for(move_draws, [&](std::size_t i) {
-        Rng rng = Rng::for_item(hash_combine(options.seed, kMovePurpose), key, i);
-        const std::size_t pick = by_area.pick(rng);
-        move_rays[i] = 1;
+      draw_around(own, kMovePurpose, move_draws, move_to, move_ok, move_rays, [&](std::size_t i) {
         gain[i] = 0.0;
-        move_ok[i] = draw_candidate(kernel, space, own[pick], CandidateSampling::RayShooting, rng,
-                                    move_to[i]) &&
+        move_ok[i] = move_ok[i] &&
                      missed_area(kernel, move_to[i], own, area, allowed, move_rays[i]) <= allowed;
         if (!move_ok[i]) return;
         const auto& caster = kernel.caster();
