@@ -301,9 +301,12 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   const fs::path out = t.path() / "out";
   // The heavy job is frozen (SIGSTOP) as soon as it runs, so it cannot finish however fast the
   // machine is: only the batch's kill can end it. Its slow load gives the test time to find it.
+  // The limit leaves the cubes (about 3 s each under sanitizers, two at once) room on a loaded
+  // machine; the frozen job costs wall time only.
+  const double limit = 12;
   CliResult r;
   std::thread batch_thread([&] {
-    r = run_cli(batch(out, shell_quote((t.path() / "in").string())) + " --time-limit 8", false);
+    r = run_cli(batch(out, shell_quote((t.path() / "in").string())) + " --time-limit 12", false);
   });
   const std::string needle = (out / "heavy").string();
   pid_t heavy = 0;
@@ -323,7 +326,7 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   for (const auto& row : summary["rows"]) {
     if (row["status"] == "timeout") {
       CHECK(row["error"].get<std::string>().find("killed after") != std::string::npos);
-      CHECK(row["seconds"].get<double>() >= 8.0);  // not before the limit
+      CHECK(row["seconds"].get<double>() >= limit);  // not before the limit
     }
   }
 }

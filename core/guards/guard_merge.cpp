@@ -205,7 +205,9 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
     }
     return false;
   };
-  auto over_budget = [&] { return options.ray_budget > 0 && st.rays >= options.ray_budget; };
+  auto rays_spent = [&] { return options.ray_budget > 0 && st.rays >= options.ray_budget; };
+  // Every change keeps the floor, so the step may stop between any two of them.
+  auto over_budget = [&] { return rays_spent() || options.deadline.expired(); };
 
   const double range = kernel.constraints().max_range;
   const std::size_t draws = options.draws_per_pair;
@@ -441,7 +443,7 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
     for (std::size_t again = 0; again < options.max_passes && !over_budget(); ++again)
       if (!sweep_pairs()) break;
   }
-  st.budget_hit = over_budget();
+  st.budget_hit = rays_spent();
 
   if (st.merges + st.dropped + st.swaps + st.moves > 0) {
     // Live guards in their order, the merged viewpoints after them.

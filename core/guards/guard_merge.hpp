@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/deadline.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 
@@ -30,6 +31,7 @@ struct MergeOptions {
   std::size_t draws_per_move = 64;  // new viewpoints tried for one guard's relocation
   bool swaps = true;                // 3-for-2 swaps after the relocation
   std::size_t ray_budget = 0;       // occlusion rays and draws; 0 = unlimited
+  Deadline deadline;                // the plan's time limit: the step stops improving then
   std::uint64_t seed = 1;
 };
 

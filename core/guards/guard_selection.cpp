@@ -68,6 +68,7 @@ std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uin
 
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress) {
+  const auto started = std::chrono::steady_clock::now();  // the time limit counts from here
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
   GuardOptions o = options;
@@ -126,6 +127,8 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     // found none there, where relocations did that work.
     mo.ray_budget = std::max<std::size_t>(4 * result.rays, 20'000);
     mo.swaps = false;
+    // The loop met the target within the time limit; what is left of it bounds the step too.
+    mo.deadline = Deadline::after(started, options.time_limit_s);
     result.merge = merge_guards(kernel, space, mo, result);
     result.rays += result.merge.rays;
   }
