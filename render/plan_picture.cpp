@@ -47,7 +47,7 @@ std::vector<CoverageState> triangle_states(const Mesh& mesh, const Plan& plan) {
   for (std::size_t i = 0; i < patches.size(); ++i) {
     const bool seen = i < covered.size() && covered[i];
     const bool unreach = !seen && i < unreachable.size() && unreachable[i];
-    ++tally[patches[i].triangle][seen ? 0 : unreach ? 2 : 1];
+    for (auto t : plan.patches.triangles_of(i)) ++tally[t][seen ? 0 : unreach ? 2 : 1];
   }
   std::vector<CoverageState> out(mesh.triangle_count(), CoverageState::NotSeen);
   for (std::size_t t = 0; t < tally.size(); ++t) {
@@ -67,8 +67,7 @@ std::vector<std::size_t> triangle_guard_counts(const Mesh& mesh, const Plan& pla
     for (auto id : g.seen) ++per_patch[id];
   std::vector<std::size_t> sum(mesh.triangle_count(), 0), n(mesh.triangle_count(), 0);
   for (std::size_t i = 0; i < patches.size(); ++i) {
-    sum[patches[i].triangle] += per_patch[i];
-    ++n[patches[i].triangle];
+    for (auto t : plan.patches.triangles_of(i)) sum[t] += per_patch[i], ++n[t];
   }
   std::vector<std::size_t> out(mesh.triangle_count(), 0);
   // Integer rounding (sum / n to nearest, halves up) keeps the result exact and portable.
@@ -125,13 +124,18 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
                     : guard_count_colour(count[i], max_count);
   }
 
-  // Patch ids grouped by triangle (ascending within each), by counting sort.
-  std::vector<std::uint32_t> first(nt + 1, 0), ids(patches.size());
-  for (const auto& p : patches) ++first[p.triangle + 1];
+  // Patch ids grouped by the triangles they cover (ascending within each), by counting sort:
+  // a split triangle has its pieces' patches, any other the one patch covering it whole (a
+  // shared patch's members each draw whole in its colour).
+  std::vector<std::uint32_t> first(nt + 1, 0);
+  for (std::size_t i = 0; i < patches.size(); ++i)
+    for (auto t : plan.patches.triangles_of(i)) ++first[t + 1];
   for (std::size_t t = 0; t < nt; ++t) first[t + 1] += first[t];
+  std::vector<std::uint32_t> ids(first[nt]);
   {
     std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
-    for (std::size_t i = 0; i < patches.size(); ++i) ids[next[patches[i].triangle]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < patches.size(); ++i)
+      for (auto t : plan.patches.triangles_of(i)) ids[next[t]++] = static_cast<std::uint32_t>(i);
   }
 
   // Fallback colours for mixed triangles beyond the budget.

@@ -28,13 +28,22 @@ TEST_CASE("patch areas sum to the mesh area and respect the size bound", "[patch
   for (double size : {1.0, 0.2, 0.05}) {
     const PatchSet set = make_patches(sphere, size);
     CHECK(set.total_area == Approx(sphere.surface_area).epsilon(1e-12));
-    CHECK(set.count() >= sphere.triangle_count());
+    // No patch is above s^2 (an unsplit piece or a shared patch), so at least area / s^2.
+    CHECK(static_cast<double>(set.count()) >= sphere.surface_area / (size * size));
     CHECK(set.count() <= patch_bound(sphere, size));
     // Every triangle's pieces: areas sum exactly (halvings), the piece index matches the order
-    // triangle_pieces() draws them in, and each piece's centre is its centroid.
+    // triangle_pieces() draws them in, and each piece's centre is its centroid. A triangle
+    // in a shared patch (small triangles at the larger sizes) is one whole piece of it.
     std::vector<double> per_triangle(sphere.triangle_count(), 0.0);
     std::vector<std::size_t> pieces(sphere.triangle_count(), 0);
-    for (const auto& p : set.patches) per_triangle[p.triangle] += p.area, ++pieces[p.triangle];
+    for (std::size_t i = 0; i < set.count(); ++i) {
+      const Patch& p = set.patches[i];
+      if (set.shared(i)) {
+        for (auto t : set.triangles_of(i)) per_triangle[t] += sphere.areas[t], ++pieces[t];
+      } else {
+        per_triangle[p.triangle] += p.area, ++pieces[p.triangle];
+      }
+    }
     for (std::size_t t = 0; t < sphere.triangle_count(); t += 97) {
       CHECK(per_triangle[t] == Approx(sphere.areas[t]).epsilon(1e-14));
       CHECK(piece_count(sphere, t, size) == pieces[t]);
@@ -45,7 +54,8 @@ TEST_CASE("patch areas sum to the mesh area and respect the size bound", "[patch
       REQUIRE(p.piece < corners.size());
       const auto& c = corners[p.piece];
       CHECK((p.centre - (c[0] + c[1] + c[2]) / 3.0).norm() < 1e-12);
-      CHECK(0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm() == Approx(p.area).epsilon(1e-9));
+      if (!set.shared(i))
+        CHECK(0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm() == Approx(p.area).epsilon(1e-9));
     }
   }
   const Mesh cube = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
@@ -55,17 +65,20 @@ TEST_CASE("patch areas sum to the mesh area and respect the size bound", "[patch
   const PatchSet set = make_patches(cube, 0.1);
   CHECK(set.count() == 12u * 64u);
   for (const auto& p : set.patches) CHECK(p.area == 0.5 / 64.0);
-  // At s = 1 the area rule stops at once: one patch per triangle.
-  CHECK(make_patches(cube, 1.0).count() == 12u);
+  // At s = 1 the area rule stops at once, and each face's two triangles (coplanar, area
+  // 1 = s^2, corners within s of either centroid) share one patch: one per face.
+  CHECK(make_patches(cube, 1.0).count() == 6u);
   CHECK(default_patch_size(cube, kInf) == Approx(std::sqrt(3.0) / 100.0));
   CHECK(default_patch_size(cube, 0.2) == Approx(0.01));
   CHECK_THROWS_AS(make_patches(cube, 0.0), ParameterError);
   CHECK_THROWS_AS(make_patches(cube, 1e-6), ParameterError);
-  // The count never grows with the size.
+  // The piece count never grows with the size; sharing only lowers the patch count below it.
   std::size_t last = SIZE_MAX;
   for (double s : {0.02, 0.03, 0.05, 0.08, 0.13, 0.21}) {
-    const std::size_t n = make_patches(sphere, s).count();
+    std::size_t n = 0;
+    for (std::size_t t = 0; t < sphere.triangle_count(); ++t) n += piece_count(sphere, t, s);
     CHECK(n <= last);
+    CHECK(make_patches(sphere, s).count() <= n);
     last = n;
   }
 }

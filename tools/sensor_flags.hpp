@@ -21,7 +21,9 @@ struct SensorFlags {
                    "Largest angle between line of sight and surface normal, degrees (90 = any)");
     sub.add_flag("--two-sided", two_sided, "Surfaces are inspected from both sides");
     sub.add_option("--patch-size", patch_size,
-                   "Patch size in metres: triangles are bisected while an edge is longer and the area above its square (default: min(range/20, bbox diagonal/100), grown to fit the patch budget)");
+                   "Patch size in metres: triangles are bisected while an edge is longer and the "
+                   "area above its square, small neighbours share one (default: min(range/20, bbox "
+                   "diagonal/100), grown to fit the patch budget)");
   }
   SensorConstraints constraints() const {
     SensorConstraints s;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/geometry/patch_groups.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
@@ -99,22 +100,60 @@ PatchSet make_patches(const Mesh& mesh, double patch_size, std::size_t max_patch
                                              std::to_string(max_patches) + " patches");
   }
   const std::size_t nt = mesh.triangle_count();
+  // Triangles left whole may share a patch with small neighbours.
+  std::vector<std::uint8_t> whole(nt);
+  for (std::size_t t = 0; t < nt; ++t) whole[t] = first[t + 1] - first[t] == 1;
+  const TriangleGroups groups = group_small_triangles(mesh, whole, patch_size);
+  std::vector<std::uint8_t>().swap(whole);
+  std::vector<std::uint8_t> grouped(nt, 0);
+  for (auto t : groups.triangles) grouped[t] = 1;
+  // Slots: the pieces of the ungrouped triangles in triangle order, then one per group.
+  std::vector<std::size_t> slot(nt + 1, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    slot[t + 1] = slot[t] + (grouped[t] ? 0 : first[t + 1] - first[t]);
+  std::vector<std::size_t>().swap(first);
+  const std::size_t pieces = slot[nt], n = pieces + groups.count();
   PatchSet set;
   set.patch_size = patch_size;
-  set.patches.resize(first[nt]);
+  set.patches.resize(n);
   parallel_for(
       nt,
       [&](std::size_t t) {
-        std::size_t k = first[t];
+        if (grouped[t]) return;
+        std::size_t k = slot[t];
         auto visit = [&](const Vec3& a, const Vec3& b, const Vec3& c, double area) {
           set.patches[k] = {(a + b + c) / 3.0, mesh.normals[t], area, static_cast<std::uint32_t>(t),
-                            static_cast<std::uint32_t>(k - first[t])};
+                            static_cast<std::uint32_t>(k - slot[t])};
           ++k;
         };
         bisect(mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2), mesh.areas[t], patch_size,
                visit);
       },
       256);
+  // A shared patch sits on its representative: the member whose centroid is closest to the
+  // members' area-weighted centroid (the first of equals), so the centre is on the surface.
+  std::vector<std::uint32_t> representative(groups.count());
+  const auto centroid = [&](std::uint32_t t) {
+    return Vec3((mesh.corner(t, 0) + mesh.corner(t, 1) + mesh.corner(t, 2)) / 3.0);
+  };
+  parallel_for(
+      groups.count(),
+      [&](std::size_t g) {
+        const auto members = groups.members(g);
+        double area = 0.0;
+        Vec3 weighted = Vec3::Zero();
+        for (auto t : members) area += mesh.areas[t], weighted += mesh.areas[t] * centroid(t);
+        weighted /= area;
+        std::uint32_t best = members[0];
+        double best_d2 = kInf;
+        for (auto t : members) {
+          const double d2 = (centroid(t) - weighted).squaredNorm();
+          if (d2 < best_d2) best_d2 = d2, best = t;
+        }
+        representative[g] = best;
+        set.patches[pieces + g] = {centroid(best), mesh.normals[best], area, best, 0};
+      },
+      64);
   // Spatial sort: neighbouring patches cast neighbouring rays.
   const Aabb& box = mesh.bbox;
   const Vec3 ext = box.extent().cwiseMax(Vec3::Constant(1e-300));
@@ -134,6 +173,30 @@ PatchSet make_patches(const Mesh& mesh, double patch_size, std::size_t max_patch
   std::vector<Patch> sorted(set.patches.size());
   for (std::size_t i = 0; i < keys.size(); ++i) sorted[i] = set.patches[keys[i].second];
   set.patches = std::move(sorted);
+  // Members in sorted order, the representative first.
+  set.member_first.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = keys[i].second;
+    set.member_first[i + 1] =
+        set.member_first[i] +
+        (j < pieces ? 1 : static_cast<std::uint32_t>(groups.members(j - pieces).size()));
+  }
+  set.members.resize(set.member_first[n]);
+  parallel_for(
+      n,
+      [&](std::size_t i) {
+        const std::size_t j = keys[i].second;
+        std::uint32_t* out = set.members.data() + set.member_first[i];
+        if (j < pieces) {
+          *out = set.patches[i].triangle;
+          return;
+        }
+        const std::uint32_t rep = representative[j - pieces];
+        *out++ = rep;
+        for (auto t : groups.members(j - pieces))
+          if (t != rep) *out++ = t;
+      },
+      4096);
   for (const auto& p : set.patches) set.total_area += p.area;
   return set;
 }
@@ -149,7 +212,7 @@ PatchSet make_patches_within_budget(const Mesh& mesh, double patch_size, double 
   if (mesh.triangle_count() > max_patches) {
     throw GeometryError("the mesh has " + std::to_string(mesh.triangle_count()) +
                         " triangles, more than the " + std::to_string(max_patches) +
-                        "-patch budget (one patch per triangle at least)");
+                        "-patch budget (patching counts one piece per triangle at least)");
   }
   const double preferred = default_patch_size(mesh, max_range);
   check_size(preferred);
@@ -180,6 +243,28 @@ std::vector<std::array<Vec3, 3>> triangle_pieces(const Mesh& mesh, std::size_t t
   std::vector<std::array<Vec3, 3>> out;
   auto visit = [&](const Vec3& a, const Vec3& b, const Vec3& c, double) { out.push_back({a, b, c}); };
   bisect(mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2), mesh.areas[t], size, visit);
+  return out;
+}
+
+std::vector<std::uint32_t> whole_triangle_patches(const PatchSet& set, std::size_t triangles) {
+  std::vector<std::uint32_t> out(triangles, kSplitTriangle), covers(triangles, 0);
+  for (std::size_t i = 0; i < set.count(); ++i)
+    for (auto t : set.triangles_of(i)) ++covers[t], out[t] = static_cast<std::uint32_t>(i);
+  for (std::size_t t = 0; t < triangles; ++t)
+    if (covers[t] != 1) out[t] = kSplitTriangle;
+  return out;
+}
+
+std::vector<std::array<Vec3, 3>> patch_surface(const Mesh& mesh, const PatchSet& set,
+                                               std::size_t i) {
+  const Patch& p = set.patches[i];
+  if (!set.shared(i)) {
+    auto pieces = triangle_pieces(mesh, p.triangle, set.patch_size);
+    return {pieces.at(p.piece)};
+  }
+  std::vector<std::array<Vec3, 3>> out;
+  for (auto t : set.triangles_of(i))
+    out.push_back({mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)});
   return out;
 }
 

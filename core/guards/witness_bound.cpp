@@ -61,11 +61,17 @@ std::vector<std::uint32_t> witness_set(const Mesh& mesh, const PatchSet& patches
   const std::size_t tested = std::min(order.size(), options.max_tested);
   for (std::size_t k = 0; k < tested && chosen.size() < options.max_witnesses; ++k) {
     const Patch& p = patches.patches[order[k]];
-    // The patch's exact radius about its centre (pieces may be longer than the patch size).
-    auto [it, added] = pieces.try_emplace(p.triangle);
-    if (added) it->second = triangle_pieces(mesh, p.triangle, patches.patch_size);
+    // The patch's exact radius about its centre (pieces may be longer than the patch size; a
+    // shared patch reaches its members' corners).
     double radius = 0.0;
-    for (const Vec3& c : it->second.at(p.piece)) radius = std::max(radius, (c - p.centre).norm());
+    if (patches.shared(order[k])) {
+      for (const auto& tri : patch_surface(mesh, patches, order[k]))
+        for (const Vec3& c : tri) radius = std::max(radius, (c - p.centre).norm());
+    } else {
+      auto [it, added] = pieces.try_emplace(p.triangle);
+      if (added) it->second = triangle_pieces(mesh, p.triangle, patches.patch_size);
+      for (const Vec3& c : it->second.at(p.piece)) radius = std::max(radius, (c - p.centre).norm());
+    }
     radius *= 1.0 + 1e-9;
     bool ok = true;
     for (std::size_t w = 0; w < chosen.size() && ok; ++w)

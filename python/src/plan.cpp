@@ -150,7 +150,19 @@ void register_plan(py::module_& m) {
             const auto& p = h.plan.patches.patches;
             return column<std::uint32_t>(p.size(), [&](std::size_t i) { return p[i].triangle; });
           },
-          "per patch, the mesh triangle it is part of")
+          "per patch, the mesh triangle its centre lies on (a shared patch of small neighbouring "
+          "triangles covers more: its representative)")
+      .def_property_readonly(
+          "triangle_patch",
+          [](const PlanHandle& h) {
+            const auto whole =
+                whole_triangle_patches(h.plan.patches, h.mesh.mesh->triangle_count());
+            return column<std::int64_t>(whole.size(), [&](std::size_t t) {
+              return whole[t] == kSplitTriangle ? std::int64_t{-1} : std::int64_t{whole[t]};
+            });
+          },
+          "per mesh triangle, the patch covering it whole (alone or shared with its small "
+          "neighbours), or -1 when it is split into pieces")
       .def_property_readonly("patch_size",
                              [](const PlanHandle& h) { return h.plan.patches.patch_size; })
       .def_property_readonly(

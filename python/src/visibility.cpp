@@ -79,7 +79,8 @@ void register_visibility(py::module_& m) {
             const auto& p = v.report.patches.patches;
             return column<std::uint32_t>(p.size(), [&](std::size_t i) { return p[i].triangle; });
           },
-          "per patch, the mesh triangle it is part of")
+          "per patch, the mesh triangle its centre lies on (a shared patch of small neighbouring "
+          "triangles covers more: its representative)")
       .def_property_readonly(
           "yaw",
           [](const VisibilityResult& v) -> py::object {

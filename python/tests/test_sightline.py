@@ -215,6 +215,22 @@ def test_arrays_round_trip_as_read_only_views():
     assert np.array_equal(verts, f.vertices)
 
 
+def test_small_triangles_share_patches_and_triangle_patch_maps_them():
+    # 2 m x 2 m in 40 x 40 quads (5 cm): at patch size 0.5 neighbours share patches.
+    v, t = grid(40, 2.0)
+    p = sightline.plan(sightline.Mesh.from_arrays(v, t), max_range=3.0, max_incidence=80,
+                       margin=1.0, patch_size=0.5, seed=1)
+    tp = p.triangle_patch
+    assert tp.dtype == np.int64 and len(tp) == len(t)
+    assert (tp >= 0).all()  # no triangle is split at this size
+    assert len(p.patch_area) < len(t) / 10
+    # Each patch's area is its triangles' area; its representative is one of them.
+    e1, e2 = v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]]
+    area = 0.5 * np.linalg.norm(np.cross(e1, e2), axis=1)
+    assert np.allclose(np.bincount(tp, weights=area), p.patch_area)
+    assert (tp[p.patch_triangle] == np.arange(len(p.patch_area))).all()
+
+
 def test_a_mesh_from_numpy_arrays_plans_to_its_target():
     v, t = two_boxes()
     p = sightline.plan(sightline.Mesh.from_arrays(v, t), max_range=3.0, max_incidence=60,
