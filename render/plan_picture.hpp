@@ -6,7 +6,8 @@
 //
 // Colouring follows the patches, the units coverage is measured in: every patch gets its state's
 // colour (or its guard count's heat colour). A triangle whose patches all share one colour is
-// drawn as itself; a triangle whose patches differ is drawn as its n x n patch sub-triangles, so
+// drawn as itself (so is each member of a shared patch, whole, in its patch's colour); a
+// triangle whose patches differ is drawn as its patch pieces, so
 // a hole in a large CAD face shows where it is instead of being averaged away. Above a budget of
 // drawn triangles, further mixed triangles take the colour of the state most of their area has
 // (ties to the worse state), which keeps huge patch sets drawable.

@@ -6,6 +6,7 @@
 #include "core/geometry/patches.hpp"
 #include "core/parallel.hpp"
 #include "core/planner.hpp"
+#include "render/plan_picture.hpp"
 #include "tests/scenes.hpp"
 
 using namespace sightline;
@@ -192,7 +193,7 @@ TEST_CASE("shared patches: the audit of a plan on fine meshes agrees with the pl
   po.sensor.max_range = 3.0;
   po.sensor.max_incidence_deg = 60.0;
   po.margin = 1.0;
-  po.patch_size = 0.2;
+  po.patch_size = 0.1;
   po.connect = false;
   po.audit_samples = 40'000;
   const Plan plan = plan_inspection(mesh, po);
@@ -200,7 +201,35 @@ TEST_CASE("shared patches: the audit of a plan on fine meshes agrees with the pl
   for (std::size_t i = 0; i < plan.patches.count(); ++i) shared += plan.patches.shared(i);
   CHECK(shared > plan.patches.count() / 2);
   REQUIRE(plan.audit.samples == 40'000);
-  // Independent samples: binomial standard error <= 0.5 / sqrt(40,000) = 0.0025; the patches'
-  // quantisation adds the rest of the 1% the planner's audit is held to.
-  CHECK(std::abs(plan.audit.coverage - plan.guards.fraction()) <= 0.01);
+  // Independent samples: binomial standard error <= 0.5 / sqrt(40,000) = 0.0025 (about 0.0005
+  // at coverage 0.99). Measured: 0.9909 planned, 0.9904 audited; held to half of the 1% the
+  // planner's audit test allows (at s = 0.2, patches of up to 0.04 m^2, the gap was 0.007).
+  CHECK(std::abs(plan.audit.coverage - plan.guards.fraction()) <= 0.005);
+}
+
+TEST_CASE("shared patches: the picture colours each member triangle by its patch",
+          "[patches][render]") {
+  Plan plan;
+  const Mesh grid = build_mesh(test::plane_raw(1.0, 0.0, 40));
+  plan.patches = make_patches(grid, 0.3);
+  const std::size_t n = plan.patches.count();
+  REQUIRE(n < grid.triangle_count() / 10);
+  // Every third patch seen, every third of the rest unreachable.
+  plan.guards.covered.assign(n, 0);
+  plan.guards.unreachable.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    plan.guards.covered[i] = i % 3 == 0, plan.guards.unreachable[i] = i % 3 == 1;
+  const auto states = render::triangle_states(grid, plan);
+  const auto whole = whole_triangle_patches(plan.patches, grid.triangle_count());
+  for (std::size_t t = 0; t < grid.triangle_count(); ++t) {
+    REQUIRE(whole[t] != kSplitTriangle);
+    const std::size_t i = whole[t];
+    CHECK(states[t] == (i % 3 == 0   ? render::CoverageState::Seen
+                        : i % 3 == 1 ? render::CoverageState::Unreachable
+                                     : render::CoverageState::NotSeen));
+  }
+  // Drawn whole: no triangle is cut into pieces, one colour per mesh triangle.
+  const render::PlanPicture picture(grid, plan, "grid", render::ColourBy::Coverage, "top");
+  CHECK(picture.split_triangles == 0u);
+  CHECK(picture.scene.triangle_colours.size() == grid.triangle_count());
 }
