@@ -180,7 +180,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                                  {"merges", g.merge.merges},   {"dropped", g.merge.dropped},
                                  {"pairs", g.merge.pairs},     {"moves", g.merge.moves},
                                  {"moves_tried", g.merge.moves_tried},
-                                 {"swaps", g.merge.swaps},     {"triples", g.merge.triples},
+                                 {"resolved", g.merge.resolved},
                                  {"rays", g.merge.rays},       {"budget_hit", g.merge.budget_hit}};
   }
   j["timings_ms"] = {{"load", source.load_ms},

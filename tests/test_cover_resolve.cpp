@@ -32,6 +32,22 @@ TEST_CASE("greedy set cover: takes the largest gain first and stops at the targe
   CHECK(one.stopped);
 }
 
+TEST_CASE("greedy irredundant cover: the greedy trap's big set is pruned, two sets remain",
+          "[cover]") {
+  // Greedy takes {0,1,2,3}, then {2,3,5} and {0,1,4} (the lazy heap re-checks the stale gain
+  // of {0,1,4} first and takes the other at equal gain); those two see every element of the
+  // first again, so pruning (least gain first) drops it: the optimum, in the order taken.
+  const std::vector<std::vector<std::uint32_t>> sets = {
+      {0, 1, 4}, {2, 3, 5}, {0, 1, 2, 3}, {4}, {5}};
+  const std::vector<double> m(6, 1.0);
+  const SetCoverResult c = greedy_irredundant_cover(sets, m, 6.0);
+  CHECK(c.chosen == std::vector<std::size_t>{1, 0});
+  CHECK(c.gain == std::vector<double>{1.0, 1.0});
+  CHECK(c.covered == 6.0);
+  // Nothing to prune when greedy's sets are all needed.
+  CHECK(greedy_irredundant_cover(sets, m, 4.0).chosen == std::vector<std::size_t>{2});
+}
+
 TEST_CASE("cover re-solve: no more guards, the target kept, exact sets, same on 1 and 2 threads",
           "[cover][determinism]") {
   SensorConstraints s;

@@ -91,14 +91,15 @@ TEST_CASE("merge: guards too far apart stay, and a guard fitting the slack is dr
   CHECK(drop.covered_area == Approx(drop.guards[0].seen_area));
 }
 
-TEST_CASE("swap: three guards along a strip that two viewpoints can replace become two",
+TEST_CASE("relocation: three guards along a strip that two viewpoints can replace become two",
           "[merge]") {
   // The strip [-3, 3] x [-0.5, 0.5] at z = 0, range 1.7. Guards at x = -2.2, 0, 2.2 (0.1 up)
   // see it all together. No pair merges: without the middle guard the ends leave a gap; without
   // an end guard, what the two others alone saw spans about 3.6 m, more than one disc of range
   // 1.7 covers across the strip's width. Two viewpoints do (e.g. (+-1.5, 0, 0.1): every corner
   // within 1.59), and each of them must sit on its own half (no point is within 1.7 of both
-  // ends).
+  // ends). Relocation gets there: an end guard moves towards the middle, taking over what only
+  // the middle guard saw, and the middle guard is dropped or merged away.
   RawMesh strip;
   strip.vertices = {{-3, -0.5, 0}, {3, -0.5, 0}, {3, 0.5, 0}, {-3, 0.5, 0}};
   strip.triangles = {{0, 1, 2}, {0, 2, 3}};
@@ -112,20 +113,20 @@ TEST_CASE("swap: three guards along a strip that two viewpoints can replace beco
   MergeOptions o;
   o.coverage_target = 1.0;
   o.draws_per_pair = 512;
-  o.moves = false;  // the swap alone (relocations may reach two guards too, another way)
-  o.swaps = false;
+  o.moves = false;
+  o.resolve = false;
   GuardResult pairs_only = before;
   const MergeStats p = merge_guards(st.kernel, st.space, o, pairs_only);
   CHECK(p.merges == 0);
   CHECK(p.dropped == 0);
   CHECK(pairs_only.guards.size() == 3);
-  o.swaps = true;
+  o.moves = true;
+  o.resolve = true;
   auto run = [&](std::size_t threads) {
     ThreadLimit limit(threads);
     GuardResult r = before;
     const MergeStats m = merge_guards(st.kernel, st.space, o, r);
-    CHECK(m.swaps == 1);
-    CHECK(m.merges == 0);
+    CHECK(m.moves >= 1);
     return r;
   };
   const GuardResult a = run(1), b = run(2);
@@ -140,16 +141,6 @@ TEST_CASE("swap: three guards along a strip that two viewpoints can replace beco
   }
   REQUIRE(b.guards.size() == 2);
   for (std::size_t i = 0; i < 2; ++i) CHECK(a.guards[i].position == b.guards[i].position);
-  // Relocations alone (no swap) get there too: an end guard moves towards the middle, taking
-  // over what only the middle guard saw, the middle guard is dropped, and so on.
-  o.moves = true;
-  o.swaps = false;
-  GuardResult moved = before;
-  const MergeStats mv = merge_guards(st.kernel, st.space, o, moved);
-  CHECK(mv.moves >= 1);
-  CHECK(mv.swaps == 0);
-  CHECK(moved.guards.size() == 2);
-  CHECK(moved.covered_area == Approx(6.0));
 }
 
 TEST_CASE("merge and sampled re-solve pool: no more guards, target kept, same on 1 and 2 threads",

@@ -80,14 +80,8 @@ ResolveStats resolve_cover(const VisibilityKernel& kernel, std::span<const Score
   const double reachable = result.total_area - result.unreachable_area;
   const double stop =
       std::min(options.coverage_target * reachable * (1 - 1e-12), result.covered_area);
-  const SetCoverResult cover = greedy_set_cover(sets, area, stop);
-  std::vector<std::size_t> chosen = cover.chosen;
-  const auto keep = redundant_guard_filter(
-      chosen.size(), n, [&](std::size_t g) -> const auto& { return sets[chosen[g]]; },
-      [&](std::size_t g) { return cover.gain[g]; });
-  std::vector<std::size_t> final_sets;
-  for (std::size_t g = 0; g < chosen.size(); ++g)
-    if (keep[g]) final_sets.push_back(chosen[g]);
+  const SetCoverResult cover = greedy_irredundant_cover(sets, area, stop);
+  const std::vector<std::size_t>& final_sets = cover.chosen;
   st.after = final_sets.size();
   if (cover.covered >= stop && st.after < st.before) {
     st.used = true;

@@ -1,14 +1,15 @@
 #include "core/guards/guard_merge.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include "core/guards/area_pick.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/guard_selection.hpp"
+#include "core/guards/set_cover.hpp"
 #include "core/guards/surface_workspace.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
@@ -18,13 +19,17 @@ namespace {
 
 constexpr std::uint64_t kMergePurpose = 0x6d65'7267'6521ull;
 constexpr std::uint64_t kMovePurpose = 0x6d6f'7665'7321ull;
-constexpr std::uint64_t kSwapPurpose = 0x7377'6170'3332ull;
 
 // The state of the search: how many live guards see each patch, and the area that may still
 // be given up above the target.
 struct Cover {
   std::vector<std::uint32_t> count;
   std::vector<std::uint8_t> alive;
+  // Per patch, the XOR of the indices of the live guards that see it: the one guard where the
+  // count is 1. Per guard, the area only it sees, kept up as guards come and go (relocation
+  // weights; drops recompute it exactly).
+  std::vector<std::size_t> owner;
+  std::vector<double> own_area;
   double covered = 0.0;
   double stop = 0.0;  // coverage may not fall below this
   double slack() const { return std::max(0.0, covered - stop); }
@@ -79,63 +84,6 @@ double missed_area(const VisibilityKernel& kernel, const Vec3& v,
   return missed;
 }
 
-// Patches seen only by the given guards (each list ascending): lost if all of them went.
-std::vector<std::uint32_t> lost_without_all(
-    const Cover& cover, std::initializer_list<const std::vector<std::uint32_t>*> lists) {
-  std::vector<std::uint32_t> all;
-  for (const auto* l : lists) all.insert(all.end(), l->begin(), l->end());
-  std::sort(all.begin(), all.end());
-  std::vector<std::uint32_t> out;
-  for (std::size_t i = 0; i < all.size();) {
-    std::size_t j = i;
-    while (j < all.size() && all[j] == all[i]) ++j;
-    if (cover.count[all[i]] == j - i) out.push_back(all[i]);
-    i = j;
-  }
-  return out;
-}
-
-// Which of `ids` v sees (bit i for ids[i]), as the kernel judges them; returns their area.
-double seen_among(const VisibilityKernel& kernel, const Vec3& v, std::span<const std::uint32_t> ids,
-                  std::span<const double> area, std::vector<std::uint64_t>& bits,
-                  std::size_t& rays) {
-  const auto& caster = kernel.caster();
-  double seen = 0.0;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    if (!kernel.within_constraints(ids[i], v)) continue;
-    const Segment s = kernel.sight_line(ids[i], v);
-    ++rays;
-    if (caster.occluded(s.from, s.to)) continue;
-    bits[i / 64] |= std::uint64_t{1} << (i % 64);
-    seen += area[ids[i]];
-  }
-  return seen;
-}
-
-// Area of `ids` that neither bit set marks.
-double missed_by_pair(const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b,
-                      std::span<const std::uint32_t> ids, std::span<const double> area) {
-  double missed = 0.0;
-  for (std::size_t w = 0; w < a.size(); ++w) {
-    std::uint64_t open = ~(a[w] | b[w]);
-    while (open) {
-      const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(open));
-      open &= open - 1;
-      if (i < ids.size()) missed += area[ids[i]];
-    }
-  }
-  return missed;
-}
-
-// The ids whose bit is not set.
-std::vector<std::uint32_t> unset_of(const std::vector<std::uint64_t>& bits,
-                                    std::span<const std::uint32_t> ids) {
-  std::vector<std::uint32_t> out;
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    if (!(bits[i / 64] >> (i % 64) & 1)) out.push_back(ids[i]);
-  return out;
-}
-
 }  // namespace
 
 MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
@@ -148,15 +96,45 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
   std::vector<double> area(n);
   for (std::size_t i = 0; i < n; ++i) area[i] = patches[i].area;
 
+  // Patches in order of their centres' x (ties by id), with their centres in that order:
+  // relocation gathers a slab of them, reading memory in sequence.
+  std::vector<std::uint32_t> by_x(n);
+  std::iota(by_x.begin(), by_x.end(), 0u);
+  std::sort(by_x.begin(), by_x.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const double xa = patches[a].centre.x(), xb = patches[b].centre.x();
+    return xa < xb || (xa == xb && a < b);
+  });
+  std::vector<Vec3> sorted_centre(n);
+  std::vector<double> sorted_x(n);
+  std::vector<std::uint32_t> slot(n);  // a patch's place in that order
+  for (std::size_t i = 0; i < n; ++i) {
+    sorted_centre[i] = patches[by_x[i]].centre;
+    sorted_x[i] = sorted_centre[i].x();
+    slot[by_x[i]] = static_cast<std::uint32_t>(i);
+  }
+
   auto& guards = result.guards;
   Cover cover;
   cover.count.assign(n, 0);
   cover.alive.assign(guards.size(), 1);
-  for (const auto& g : guards)
-    for (auto id : g.seen) ++cover.count[id];
+  cover.owner.assign(n, 0);
+  for (std::size_t g = 0; g < guards.size(); ++g) {
+    for (auto id : guards[g].seen) {
+      ++cover.count[id];
+      cover.owner[id] ^= g;
+    }
+  }
+  // In the x order: the one guard that sees the patch, or none (relocation reads these).
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> sole_by_x(n);
+  auto note_sole = [&](std::uint32_t id) {
+    sole_by_x[slot[id]] = cover.count[id] == 1 ? cover.owner[id] : kNone;
+  };
+  for (std::uint32_t id = 0; id < n; ++id) note_sole(id);
   cover.covered = result.covered_area;
   const double reachable = result.total_area - result.unreachable_area;
   cover.stop = std::min(options.coverage_target * reachable * (1 + 1e-12), result.covered_area);
+  const double floor0 = cover.stop;  // the floor with no given-up patch seen
 
   auto unique_area = [&](std::size_t g) {
     double a = 0.0;
@@ -164,30 +142,44 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
       if (cover.count[id] == 1) a += area[id];
     return a;
   };
+  for (std::size_t g = 0; g < guards.size(); ++g) cover.own_area.push_back(unique_area(g));
   // A patch the loop gave up as unreachable that a new viewpoint sees becomes reachable: the
   // floor rises by the target share of it (and falls back if it is lost again).
   const std::vector<std::uint8_t>& given_up = result.unreachable;
   const double target_share = options.coverage_target * (1 + 1e-12);
-  auto see = [&](std::uint32_t id) {
-    if (cover.count[id]++ != 0) return;
+  // Guard g comes to see patch id, or no longer sees it.
+  auto see = [&](std::uint32_t id, std::size_t g) {
+    const std::uint32_t before = cover.count[id]++;
+    if (before == 1) cover.own_area[cover.owner[id]] -= area[id];
+    cover.owner[id] ^= g;
+    if (before <= 1) note_sole(id);
+    if (before != 0) return;
+    cover.own_area[g] += area[id];
     cover.covered += area[id];
     if (given_up[id]) cover.stop += target_share * area[id];
   };
-  auto unsee = [&](std::uint32_t id) {
-    if (--cover.count[id] != 0) return;
+  auto unsee = [&](std::uint32_t id, std::size_t g) {
+    const std::uint32_t after = --cover.count[id];
+    cover.owner[id] ^= g;
+    if (after <= 1) note_sole(id);
+    if (after == 1) cover.own_area[cover.owner[id]] += area[id];
+    if (after != 0) return;
+    cover.own_area[g] -= area[id];
     cover.covered -= area[id];
     if (given_up[id]) cover.stop -= target_share * area[id];
   };
   auto remove = [&](std::size_t g) {
     cover.alive[g] = 0;
-    for (auto id : guards[g].seen) unsee(id);
+    for (auto id : guards[g].seen) unsee(id, g);
   };
   // A new guard at v with its full visible set.
   auto add = [&](const Vec3& v) {
     Guard added;
     added.position = v;
     kernel.visible_from(added.position, added.seen, nullptr, &st.rays);
-    for (auto id : added.seen) see(id);
+    const std::size_t g = guards.size();
+    cover.own_area.push_back(0.0);
+    for (auto id : added.seen) see(id, g);
     guards.push_back(std::move(added));
     cover.alive.push_back(1);
   };
@@ -201,7 +193,7 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
     for (std::size_t g = first; g < guards.size(); ++g) remove(g);
     for (std::size_t g : out) {
       cover.alive[g] = 1;
-      for (auto id : guards[g].seen) see(id);
+      for (auto id : guards[g].seen) see(id, g);
     }
     return false;
   };
@@ -210,6 +202,8 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
   auto over_budget = [&] { return rays_spent() || options.deadline.expired(); };
 
   const double range = kernel.constraints().max_range;
+  // The range with a margin for the kernel's float test (infinite stays infinite).
+  const double reach = range * (1 + 1e-5) + 1e-6;
   const std::size_t draws = options.draws_per_pair;
   std::vector<double> missed(draws);
   std::vector<Vec3> drawn(draws);
@@ -273,6 +267,23 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
     return order;
   };
 
+  // Pairs that found no merge, with what they would have lost and the slack then: tried
+  // again only once either changed (the same draw test on the same patches rarely turns out
+  // otherwise; the rays go to pairs and moves with new chances instead).
+  struct Failed {
+    std::uint64_t lost = 0;
+    double slack = 0.0;
+  };
+  std::unordered_map<std::uint64_t, Failed> failed;
+  auto pair_id = [](std::size_t g, std::size_t h) {
+    return static_cast<std::uint64_t>(std::min(g, h)) << 32 | std::max(g, h);
+  };
+  auto digest = [](const std::vector<std::uint32_t>& ids) {
+    std::uint64_t d = ids.size();
+    for (auto id : ids) d = hash_combine(d, id);
+    return d;
+  };
+
   // Drops and pair merges, one sweep over the guards; true when something changed.
   auto sweep_pairs = [&] {
     bool changed = false;
@@ -289,85 +300,20 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
         if (over_budget()) break;
         const auto lost = lost_without(cover, guards[g].seen, guards[h].seen, true);
         if (lost.empty()) continue;  // both redundant together: pruning's job
+        const std::uint64_t d = digest(lost);
+        const double slack = cover.slack();
+        if (const auto it = failed.find(pair_id(g, h));
+            it != failed.end() && it->second.lost == d && it->second.slack >= slack)
+          continue;
         ++st.pairs;
         Vec3 v;
-        if (!cover_by_one(lost, cover.slack(), v)) continue;
-        if (!replace({g, h}, std::span<const Vec3>(&v, 1))) continue;
+        if (!cover_by_one(lost, slack, v) || !replace({g, h}, std::span<const Vec3>(&v, 1))) {
+          failed[pair_id(g, h)] = {d, slack};
+          continue;
+        }
         ++st.merges;
         changed = true;
         break;
-      }
-    }
-    return changed;
-  };
-
-  // Three guards by two new viewpoints, one sweep; true when something changed. The first is
-  // the best of `draws` drawn around the three's lost patches (each tested against all of them);
-  // the second covers the rest but for the slack: another of those draws (any pair), or, for
-  // the three first draws that see most, one drawn around what they miss (as a pair merge).
-  const std::size_t firsts = 3;
-  std::vector<std::vector<std::uint64_t>> bits(draws);
-  std::vector<double> seen_lost(draws);
-  auto sweep_triples = [&] {
-    bool changed = false;
-    for (const auto& [ignored, g] : by_unique_area()) {
-      if (!cover.alive[g] || over_budget()) continue;
-      const auto near = nearest(g);
-      bool swapped = false;
-      for (std::size_t a = 0; a < near.size() && !swapped && !over_budget(); ++a) {
-        for (std::size_t b = a + 1; b < near.size() && !swapped && !over_budget(); ++b) {
-          const std::size_t h = near[a].second, k = near[b].second;
-          const auto lost =
-              lost_without_all(cover, {&guards[g].seen, &guards[h].seen, &guards[k].seen});
-          if (lost.empty()) continue;
-          ++st.triples;
-          const double allowed = cover.slack();
-          const std::size_t words = (lost.size() + 63) / 64;
-          draw_around(lost, kSwapPurpose, draws, drawn, ok, rays, [&](std::size_t i) {
-            bits[i].assign(words, 0);
-            seen_lost[i] = 0.0;
-            if (ok[i]) seen_lost[i] = seen_among(kernel, drawn[i], lost, area, bits[i], rays[i]);
-          });
-          for (std::size_t i = 0; i < draws; ++i) st.rays += rays[i];
-          // Any two draws that together see all but the slack: the fewest missed.
-          std::size_t bi = draws, bj = draws;
-          double best_missed = kInf;
-          for (std::size_t i = 0; i < draws; ++i) {
-            if (!ok[i]) continue;
-            for (std::size_t j = i + 1; j < draws; ++j) {
-              if (!ok[j]) continue;
-              const double m = missed_by_pair(bits[i], bits[j], lost, area);
-              if (m <= allowed && m < best_missed) best_missed = m, bi = i, bj = j;
-            }
-          }
-          std::vector<Vec3> placed;
-          if (bi < draws) {
-            placed = {drawn[bi], drawn[bj]};
-          } else {
-            std::vector<std::size_t> rank;
-            for (std::size_t i = 0; i < draws; ++i)
-              if (ok[i]) rank.push_back(i);
-            std::stable_sort(rank.begin(), rank.end(), [&](std::size_t x, std::size_t y) {
-              return seen_lost[x] > seen_lost[y];
-            });
-            if (rank.size() > firsts) rank.resize(firsts);
-            const std::vector<Vec3> first_of = [&] {
-              std::vector<Vec3> f;
-              for (std::size_t i : rank) f.push_back(drawn[i]);
-              return f;
-            }();
-            std::vector<std::vector<std::uint32_t>> rest_of;
-            for (std::size_t i : rank) rest_of.push_back(unset_of(bits[i], lost));
-            for (std::size_t r = 0; r < rank.size() && placed.empty() && !over_budget(); ++r) {
-              Vec3 second;
-              if (cover_by_one(rest_of[r], allowed, second)) placed = {first_of[r], second};
-            }
-          }
-          if (placed.empty()) continue;
-          if (!replace({g, h, k}, placed)) continue;
-          ++st.swaps;
-          swapped = changed = true;
-        }
       }
     }
     return changed;
@@ -377,7 +323,7 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
   // around its uniquely seen patches that still see them (but for the slack): the one that sees
   // most of the other guards' unique patches, each weighted by its area over its guard's unique
   // area (a guard nearly taken over counts most). Overlaps grow, so drops and merges open up
-  // (two moves can do what a 3-for-2 swap does). True when a guard moved.
+  // (two moves can do what replacing three guards by two would). True when a guard moved.
   const std::size_t move_draws = options.draws_per_move;
   std::vector<double> gain(move_draws);
   std::vector<Vec3> move_to(move_draws);
@@ -389,16 +335,25 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
       if (!cover.alive[g] || over_budget()) continue;
       const auto own = lost_without(cover, guards[g].seen, guards[g].seen, false);
       if (own.empty()) continue;
+      // A draw stands within range of one of g's patches, so it sees nothing farther than
+      // three ranges from g (the range is measured from patch centres): only the patches in
+      // that slab of x are gathered, in x order, and each draw tests only those within range
+      // of it in x.
+      const Vec3 at = guards[g].position;
       std::vector<std::uint32_t> others;
-      std::vector<double> weight;
-      for (std::size_t h = 0; h < guards.size(); ++h) {
-        if (h == g || !cover.alive[h]) continue;
-        const std::size_t from = others.size();
-        double unique = 0.0;
-        for (auto id : guards[h].seen)
-          if (cover.count[id] == 1) others.push_back(id), unique += area[id];
-        for (std::size_t j = from; j < others.size(); ++j)
-          weight.push_back(area[others[j]] / unique);
+      std::vector<double> weight, others_x;
+      for (auto k = static_cast<std::size_t>(
+               std::lower_bound(sorted_x.begin(), sorted_x.end(), at.x() - 3.0 * reach) -
+               sorted_x.begin());
+           k < n && sorted_x[k] <= at.x() + 3.0 * reach; ++k) {
+        const std::size_t sole = sole_by_x[k];
+        if (sole == kNone || sole == g) continue;
+        if ((sorted_centre[k] - at).squaredNorm() > 9.0 * reach * reach) continue;
+        const std::uint32_t id = by_x[k];
+        others.push_back(id);
+        others_x.push_back(sorted_x[k]);
+        const double held = cover.own_area[sole];
+        weight.push_back(held > 0.0 ? area[id] / held : 0.0);
       }
       if (others.empty()) continue;
       const double allowed = cover.slack();
@@ -409,7 +364,11 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                      missed_area(kernel, move_to[i], own, area, allowed, move_rays[i]) <= allowed;
         if (!move_ok[i]) return;
         const auto& caster = kernel.caster();
-        for (std::size_t j = 0; j < others.size(); ++j) {
+        const double x = move_to[i].x();
+        const auto from = std::lower_bound(others_x.begin(), others_x.end(), x - reach);
+        const auto to = std::upper_bound(from, others_x.end(), x + reach);
+        for (auto j = static_cast<std::size_t>(from - others_x.begin());
+             j < static_cast<std::size_t>(to - others_x.begin()); ++j) {
           if (!kernel.within_constraints(others[j], move_to[i])) continue;
           const Segment sl = kernel.sight_line(others[j], move_to[i]);
           ++move_rays[i];
@@ -429,23 +388,56 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
     return changed;
   };
 
+  // The cover solved again over every viewpoint whose full visible set the step holds: the
+  // loop's guards and each merged or moved one, live or not (a guard moved away may still be
+  // the better choice next to a later one). Greedy set cover up to the floor, then redundancy
+  // pruning; taken when it keeps fewer guards. No rays. A given-up patch raises the floor by
+  // the target share of it when seen, so it counts the rest of its area.
+  auto resolve_history = [&] {
+    if (!options.resolve) return;
+    std::size_t live = 0;
+    for (auto a : cover.alive) live += a;
+    std::vector<double> worth(n);
+    for (std::size_t i = 0; i < n; ++i)
+      worth[i] = given_up[i] ? std::max(0.0, (1 - target_share) * area[i]) : area[i];
+    std::vector<std::vector<std::uint32_t>> sets;
+    sets.reserve(guards.size());
+    for (const auto& g : guards) sets.push_back(g.seen);
+    const std::vector<std::size_t> chosen = greedy_irredundant_cover(sets, worth, floor0).chosen;
+    if (chosen.size() >= live) return;
+    // The exact check, as every change makes it: the chosen sets' coverage against their floor.
+    std::vector<std::uint8_t> seen(n, 0);
+    double covered = 0.0, floor = floor0;
+    for (std::size_t c : chosen)
+      for (auto id : guards[c].seen)
+        if (!seen[id]) {
+          seen[id] = 1;
+          covered += area[id];
+          if (given_up[id]) floor += target_share * area[id];
+        }
+    if (covered < floor * (1 - 1e-12)) return;
+    for (std::size_t g = 0; g < guards.size(); ++g)
+      if (cover.alive[g]) remove(g);
+    for (std::size_t c : chosen) {
+      cover.alive[c] = 1;
+      for (auto id : guards[c].seen) see(id, c);
+    }
+    st.resolved = live - chosen.size();
+  };
+
   for (std::size_t pass = 0; pass < options.max_passes && !over_budget(); ++pass)
     if (!sweep_pairs()) break;
-  // Moves and swaps change which guards overlap: drops and merges are tried again after each
-  // sweep that changed something. Swaps get what the budget leaves.
+  // Moves change which guards overlap: drops and merges are tried again after each sweep that
+  // moved a guard.
   for (std::size_t pass = 0; options.moves && pass < options.max_passes && !over_budget(); ++pass) {
     if (!sweep_moves()) break;
     for (std::size_t again = 0; again < options.max_passes && !over_budget(); ++again)
       if (!sweep_pairs()) break;
   }
-  for (std::size_t pass = 0; options.swaps && pass < options.max_passes && !over_budget(); ++pass) {
-    if (!sweep_triples()) break;
-    for (std::size_t again = 0; again < options.max_passes && !over_budget(); ++again)
-      if (!sweep_pairs()) break;
-  }
   st.budget_hit = rays_spent();
+  resolve_history();
 
-  if (st.merges + st.dropped + st.swaps + st.moves > 0) {
+  if (st.merges + st.dropped + st.moves + st.resolved > 0) {
     // Live guards in their order, the merged viewpoints after them.
     std::vector<Guard> kept;
     for (std::size_t g = 0; g < guards.size(); ++g)

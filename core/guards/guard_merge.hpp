@@ -5,12 +5,15 @@
 // viewpoint sees at once; greedy over a large pool finds those viewpoints, at 10-100x the cost.
 // Here the search is local and cheap: a new viewpoint is drawn where it sees one of the pair's
 // uniquely covered patches (as the loop draws), and it is tested only against the patches
-// that would be lost (rays stop at the first loss beyond the slack). Guards whose unique area
+// that would be lost (rays stop at the first loss beyond the slack); a pair that found no merge
+// is tried again only once what it would lose, or the slack, has changed. Guards whose unique area
 // fits in the slack above the coverage target are simply dropped. When no pair merges any
 // more, each guard is relocated to a viewpoint that still sees what only it saw and sees more
-// of the other guards' unique patches (overlaps grow, so drops and merges open up again); then,
-// with what the ray budget leaves, three nearby guards are replaced by two new viewpoints (a
-// 3-for-2 swap).
+// of the other guards' unique patches (overlaps grow, so drops and merges open up again).
+// Last, the cover is solved again (greedy, then redundancy pruning) over every viewpoint whose
+// full visible set the step computed, at no ray cost. (3-for-2 swaps were tried and removed:
+// within the planner's budget they never ran, and relocations did their work; RESULTS.md,
+// issue 14 session 4.)
 #include <cstddef>
 #include <cstdint>
 
@@ -24,12 +27,12 @@ struct GuardResult;  // core/guards/guard_selection.hpp
 
 struct MergeOptions {
   double coverage_target = 0.99;    // of the reachable area, as the loop's
-  std::size_t draws_per_pair = 32;  // new viewpoints tried for one pair of guards
+  std::size_t draws_per_pair = 64;  // new viewpoints tried for one pair of guards
   std::size_t neighbours = 6;       // nearest other guards paired with each guard
   std::size_t max_passes = 4;       // sweeps over the guards while one finds a merge
   bool moves = true;                // relocation after the pair merges
   std::size_t draws_per_move = 64;  // new viewpoints tried for one guard's relocation
-  bool swaps = true;                // 3-for-2 swaps after the relocation
+  bool resolve = true;              // greedy re-solve over every visible set held, at the end
   std::size_t ray_budget = 0;       // occlusion rays and draws; 0 = unlimited
   Deadline deadline;                // the plan's time limit: the step stops improving then
   std::uint64_t seed = 1;
@@ -43,8 +46,7 @@ struct MergeStats {
   std::size_t pairs = 0;        // pairs tried
   std::size_t moves = 0;        // guards relocated
   std::size_t moves_tried = 0;  // relocations tried
-  std::size_t swaps = 0;        // triples replaced by two viewpoints
-  std::size_t triples = 0;      // triples tried
+  std::size_t resolved = 0;     // guards fewer from the final re-solve (0: not taken)
   std::size_t rays = 0;         // occlusion rays cast (draws and tests)
   bool budget_hit = false;      // stopped by ray_budget
   double ms = 0.0;

@@ -2,6 +2,8 @@
 
 #include <queue>
 
+#include "core/guards/covering_loop.hpp"
+
 namespace sightline {
 
 SetCoverResult greedy_set_cover(std::span<const std::vector<std::uint32_t>> sets,
@@ -38,6 +40,23 @@ SetCoverResult greedy_set_cover(std::span<const std::vector<std::uint32_t>> sets
     out.covered += exact;
     out.chosen.push_back(c);
     out.gain.push_back(exact);
+  }
+  return out;
+}
+
+SetCoverResult greedy_irredundant_cover(std::span<const std::vector<std::uint32_t>> sets,
+                                        std::span<const double> measure, double stop_at) {
+  const SetCoverResult greedy = greedy_set_cover(sets, measure, stop_at);
+  const auto keep = redundant_guard_filter(
+      greedy.chosen.size(),
+      measure.size(), [&](std::size_t c) -> const auto& { return sets[greedy.chosen[c]]; },
+      [&](std::size_t c) { return greedy.gain[c]; });
+  SetCoverResult out;
+  out.covered = greedy.covered;  // pruning drops only sets whose every element stays covered
+  for (std::size_t c = 0; c < greedy.chosen.size(); ++c) {
+    if (!keep[c]) continue;
+    out.chosen.push_back(greedy.chosen[c]);
+    out.gain.push_back(greedy.gain[c]);
   }
   return out;
 }
