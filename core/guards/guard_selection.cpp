@@ -122,12 +122,12 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     MergeOptions mo;
     mo.coverage_target = options.coverage_target;
     mo.seed = options.seed;
-    // Twice the loop's rays again, and at least 250k rays (about 0.1 s here): where the loop is
-    // cheap next to the rest of the plan (free space) a small budget left guards the merge would
-    // remove; where the loop is most of the plan (the plant) twice its rays keep the plan within
-    // 1.5x the loop's time (benchmarks/RESULTS.md, issue 14 session 4). Small scenes finish
-    // below it.
-    mo.ray_budget = std::max<std::size_t>(2 * result.rays, 250'000);
+    // One and a half times the loop's rays again, and at least 250k rays (about 0.1 s here):
+    // where the loop is cheap next to the rest of the plan (free space) a small budget left
+    // guards the merge would remove; where the loop is most of the plan (the plant) this keeps
+    // the plan near 1.5x the loop's time (benchmarks/RESULTS.md, issue 14 session 4). Small
+    // scenes finish below it.
+    mo.ray_budget = std::max<std::size_t>(3 * result.rays / 2, 250'000);
     // The loop met the target within the time limit; what is left of it bounds the step too.
     mo.deadline = Deadline::after(started, options.time_limit_s);
     result.merge = merge_guards(kernel, space, mo, result);
