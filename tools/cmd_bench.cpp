@@ -5,12 +5,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "core/cpu_time.hpp"
 #include "core/free_space/free_space.hpp"
-#include "core/parallel.hpp"
 #include "core/geometry/patches.hpp"
-#include "core/random.hpp"
 #include "core/geometry/ray_caster.hpp"
 #include "core/geometry/visibility.hpp"
+#include "core/parallel.hpp"
+#include "core/random.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/sensor_flags.hpp"
@@ -40,9 +41,9 @@ int run_bench_visibility(const BenchOptions& opt) {
   ThreadLimit limit(opt.threads);
   const RayCaster caster(mesh);
   std::string patch_warning;
-  const PatchSet patches = sf.patch_size ? make_patches(mesh, *sf.patch_size)
-                                         : make_patches_within_budget(mesh, 0.0, sensor.max_range,
-                                                                      patch_warning);
+  const PatchSet patches =
+      sf.patch_size ? make_patches(mesh, *sf.patch_size)
+                    : make_patches_within_budget(mesh, 0.0, sensor.max_range, patch_warning);
   if (!patch_warning.empty()) std::cerr << "warning: " << patch_warning << "\n";
   const VisibilityKernel kernel(caster, patches, sensor);
   const FreeSpace space(caster, mesh, mesh.bbox.grown(0.2 * mesh.bbox.diagonal()), 0.0);
@@ -61,7 +62,8 @@ int run_bench_visibility(const BenchOptions& opt) {
   std::vector<Segment> segments;
   for (std::size_t v = 0; v < views.size(); ++v) {
     for (std::uint32_t id = 0; id < patches.count(); ++id)
-      if (kernel.within_constraints(id, views[v])) segments.push_back(kernel.sight_line(id, views[v]));
+      if (kernel.within_constraints(id, views[v]))
+        segments.push_back(kernel.sight_line(id, views[v]));
   }
   const std::size_t total_rays = segments.size();
   std::vector<std::uint8_t> blocked(segments.size());
@@ -70,21 +72,28 @@ int run_bench_visibility(const BenchOptions& opt) {
       {OcclusionBatchMode::Stream, "rtcOccluded1M"},
       {OcclusionBatchMode::Packet16, "rtcOccluded16"}};
   double best_s[3] = {kInf, kInf, kInf};
+  double best_cpu_s[3] = {kInf, kInf, kInf};
   std::size_t bare_seen = 0;
 
   // Interleaved repeats (kernel, then each bare mode), best of each: load changes on the
   // machine hit all contenders alike.
   std::vector<std::vector<std::uint32_t>> seen(views.size());
   std::vector<std::size_t> rays(views.size());
-  double kernel_s = kInf;
+  // CPU seconds (user + system, all threads) beside wall seconds: on a loaded machine wall time
+  // also counts other processes, so the CPU ratio is the steadier figure.
+  double kernel_s = kInf, kernel_cpu_s = kInf;
   for (std::size_t r = 0; r < opt.repeats; ++r) {
     // The kernel: culling, segment set-up and batched occlusion, parallel over viewpoints.
+    const double cpu = process_cpu_seconds();
     const auto t = std::chrono::steady_clock::now();
     rays.assign(1, 0);
     seen = kernel.visible_from_each(views, {}, &rays[0]);
     kernel_s = std::min(kernel_s, seconds_since(t));
+    kernel_cpu_s = std::min(kernel_cpu_s, process_cpu_seconds() - cpu);
     for (int m = 0; m < 3; ++m) {
-      best_s[m] = std::min(best_s[m], caster.time_bare_occlusion(segments, all[m].first, blocked));
+      const RayCaster::BareTime bare = caster.time_bare_occlusion(segments, all[m].first, blocked);
+      best_s[m] = std::min(best_s[m], bare.wall_s);
+      best_cpu_s[m] = std::min(best_cpu_s[m], bare.cpu_s);
       if (all[m].first == OcclusionBatchMode::Stream) {
         bare_seen = 0;
         for (auto b : blocked) bare_seen += !b;
@@ -93,17 +102,21 @@ int run_bench_visibility(const BenchOptions& opt) {
   }
   std::size_t kernel_rays = 0;
   for (auto n : rays) kernel_rays += n;
-  nlohmann::ordered_json modes;
-  double best_embree = 0.0;
-  std::string best_mode;
+  nlohmann::ordered_json modes, cpu_modes;
+  double best_embree = 0.0, best_embree_cpu = 0.0;
+  std::string best_mode, best_cpu_mode;
   for (int m = 0; m < 3; ++m) {
     const double rate = static_cast<double>(total_rays) / best_s[m];
+    const double cpu_rate = static_cast<double>(total_rays) / best_cpu_s[m];
     modes[all[m].second] = rate;
+    cpu_modes[all[m].second] = cpu_rate;
     if (rate > best_embree) best_embree = rate, best_mode = all[m].second;
+    if (cpu_rate > best_embree_cpu) best_embree_cpu = cpu_rate, best_cpu_mode = all[m].second;
   }
   std::size_t kernel_seen = 0;
   for (const auto& s : seen) kernel_seen += s.size();
   const double kernel_rate = static_cast<double>(total_rays) / kernel_s;
+  const double kernel_cpu_rate = static_cast<double>(total_rays) / kernel_cpu_s;
 
   nlohmann::ordered_json j;
   j["mesh"] = opt.mesh;
@@ -116,6 +129,12 @@ int run_bench_visibility(const BenchOptions& opt) {
   j["embree_best_mode"] = best_mode;
   j["embree_modes_rays_per_s"] = modes;
   j["ratio"] = kernel_rate / best_embree;
+  // Rays per CPU second (user + system, all threads): the same comparison, robust to load.
+  j["kernel_rays_per_cpu_s"] = kernel_cpu_rate;
+  j["embree_rays_per_cpu_s"] = best_embree_cpu;
+  j["embree_best_cpu_mode"] = best_cpu_mode;
+  j["embree_modes_rays_per_cpu_s"] = cpu_modes;
+  j["ratio_cpu"] = kernel_cpu_rate / best_embree_cpu;
   j["answers_agree"] = kernel_seen == bare_seen && kernel_rays == total_rays;
   j["machine"] = {{"cpu", cpu_model()},
                   {"threads", opt.threads == 0 ? hardware_threads() : opt.threads},
@@ -123,7 +142,8 @@ int run_bench_visibility(const BenchOptions& opt) {
   if (opt.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    for (auto it = j.begin(); it != j.end(); ++it) std::cout << it.key() << ": " << it.value().dump() << "\n";
+    for (auto it = j.begin(); it != j.end(); ++it)
+      std::cout << it.key() << ": " << it.value().dump() << "\n";
   }
   return kernel_seen == bare_seen && kernel_rays == total_rays ? kExitOk : kExitInputFailure;
 }
@@ -138,7 +158,8 @@ void register_bench(CLI::App& app, CommandRunner& runner) {
       "visibility", "Visibility kernel rays/s against bare Embree on the same segments");
   sub->add_option("mesh", opt->mesh, "Mesh file")->required();
   sub->add_option("--threads", opt->threads, "Worker threads (0 = all)");
-  sub->add_option("--viewpoints", opt->viewpoints, "Number of viewpoints")->check(CLI::PositiveNumber);
+  sub->add_option("--viewpoints", opt->viewpoints, "Number of viewpoints")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--repeats", opt->repeats, "Best of N timings")->check(CLI::PositiveNumber);
   sub->add_flag("--json", opt->json, "Print JSON");
   opt->sensor.add_to(*sub);

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
-#include <span>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace sightline {
 namespace {
@@ -52,19 +52,38 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | b;
 }
 
-// Closed = every directed edge appears once and its reverse appears once: with no directed
-// edge twice, that is "the sorted reversed edges equal the sorted edges". `keys` is scratch.
-bool is_closed(const std::vector<Triangle>& tris, std::span<const std::uint32_t> ids,
-               std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& reversed) {
-  keys.clear();
-  for (auto t : ids)
-    for (int k = 0; k < 3; ++k) keys.push_back(edge_key(tris[t][k], tris[t][(k + 1) % 3]));
-  std::sort(keys.begin(), keys.end());
-  if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) return false;
-  reversed.resize(keys.size());
-  for (std::size_t i = 0; i < keys.size(); ++i) reversed[i] = (keys[i] << 32) | (keys[i] >> 32);
-  std::sort(reversed.begin(), reversed.end());
-  return reversed == keys;
+// Closedness of every object. Closed = every directed edge appears once and its reverse
+// appears once: with no directed edge twice, that is "the sorted reversed edges equal the sorted
+// edges". The reversed keys are made before sorting, so the two sorts of each object are
+// independent work items and run in parallel (a one-object mesh, like the plant, still uses two
+// cores); the answers do not depend on the thread count. `by_object` lists the triangles object
+// by object, object o at [first[o], first[o + 1]).
+std::vector<std::uint8_t> objects_closed(const std::vector<Triangle>& tris,
+                                         const std::vector<std::uint32_t>& first,
+                                         const std::vector<std::uint32_t>& by_object) {
+  const std::size_t objects = first.size() - 1, n = by_object.size();
+  std::vector<std::uint64_t> keys(3 * n), reversed(3 * n);
+  parallel_for_ranges(n, 16384, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Triangle& t = tris[by_object[i]];
+      for (int k = 0; k < 3; ++k) {
+        keys[3 * i + k] = edge_key(t[k], t[(k + 1) % 3]);
+        reversed[3 * i + k] = edge_key(t[(k + 1) % 3], t[k]);
+      }
+    }
+  });
+  parallel_for(2 * objects, [&](std::size_t item) {
+    std::vector<std::uint64_t>& v = item % 2 == 0 ? keys : reversed;
+    const std::size_t o = item / 2;
+    std::sort(v.begin() + 3 * first[o], v.begin() + 3 * first[o + 1]);
+  });
+  std::vector<std::uint8_t> closed(objects, 0);
+  parallel_for(objects, [&](std::size_t o) {
+    const auto kb = keys.begin() + 3 * first[o], ke = keys.begin() + 3 * first[o + 1];
+    closed[o] =
+        std::adjacent_find(kb, ke) == ke && std::equal(kb, ke, reversed.begin() + 3 * first[o]);
+  });
+  return closed;
 }
 
 }  // namespace
@@ -185,13 +204,13 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
   while (mesh.object_names.size() < objects) {
     mesh.object_names.push_back("object " + std::to_string(mesh.object_names.size()));
   }
-  mesh.object_closed.assign(objects, 0);
+  mesh.object_closed = objects_closed(mesh.triangles, first, by_object);
   mesh.closed = true;
-  std::vector<std::uint64_t> keys, reversed;
   for (std::size_t o = 0; o < objects; ++o) {
-    if (first[o] == first[o + 1]) continue;  // an object whose triangles were all degenerate
-    const std::span<const std::uint32_t> ids(by_object.data() + first[o], first[o + 1] - first[o]);
-    mesh.object_closed[o] = is_closed(mesh.triangles, ids, keys, reversed);
+    if (first[o] == first[o + 1]) {  // an object whose triangles were all degenerate
+      mesh.object_closed[o] = 0;
+      continue;
+    }
     mesh.closed = mesh.closed && mesh.object_closed[o];
   }
   // Whole-mesh flip only: flipping objects one by one would turn cavity walls inside out.

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cpu_time.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 
@@ -60,7 +61,7 @@ struct RayCaster::Impl {
   ErrorSink errors;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  const float* vertices = nullptr;       // Embree-owned, recentred, xyz per vertex (+pad)
+  const float* vertices = nullptr;         // Embree-owned, recentred, xyz per vertex (+pad)
   const std::uint32_t* indices = nullptr;  // Embree-owned, 3 per triangle
   std::vector<Vec3f> normals;
   std::size_t triangles = 0;
@@ -138,7 +139,9 @@ RayCaster::RayCaster(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
 
 RayCaster::~RayCaster() = default;
 
-std::size_t RayCaster::triangle_count() const { return impl_->triangles; }
+std::size_t RayCaster::triangle_count() const {
+  return impl_->triangles;
+}
 
 namespace {
 
@@ -370,8 +373,9 @@ double RayCaster::distance_to_surface(const Vec3& p, double max_distance) const 
 
 namespace sightline {
 
-double RayCaster::time_bare_occlusion(std::span<const Segment> segments, OcclusionBatchMode mode,
-                                      std::span<std::uint8_t> blocked) const {
+RayCaster::BareTime RayCaster::time_bare_occlusion(std::span<const Segment> segments,
+                                                   OcclusionBatchMode mode,
+                                                   std::span<std::uint8_t> blocked) const {
   const std::size_t n = segments.size();
   constexpr std::size_t kChunk = 4096;  // rays per parallel task
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -391,9 +395,11 @@ double RayCaster::time_bare_occlusion(std::span<const Segment> segments, Occlusi
     }
   } else {
     rays.resize(n);
-    for (std::size_t i = 0; i < n; ++i) fill_segment_ray(rays[i], segments[i].from, segments[i].to, offset_);
+    for (std::size_t i = 0; i < n; ++i)
+      fill_segment_ray(rays[i], segments[i].from, segments[i].to, offset_);
   }
   RTCScene scene = impl_->scene;
+  const double cpu_start = process_cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
   parallel_for(chunks, [&](std::size_t c) {
     prepare_thread();
@@ -412,13 +418,14 @@ double RayCaster::time_bare_occlusion(std::span<const Segment> segments, Occlusi
       }
     }
   });
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const BareTime time{
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+      process_cpu_seconds() - cpu_start};
   for (std::size_t i = 0; i < n; ++i) {
     blocked[i] = mode == OcclusionBatchMode::Packet16 ? packets[i / 16].tfar[i % 16] < 0.0f
                                                       : rays[i].tfar < 0.0f;
   }
-  return seconds;
+  return time;
 }
 
 }  // namespace sightline

@@ -9,8 +9,8 @@
 #include <memory>
 #include <span>
 
-#include "core/math.hpp"
 #include "core/geometry/mesh.hpp"
+#include "core/math.hpp"
 
 namespace sightline {
 
@@ -79,10 +79,15 @@ class RayCaster {
   static void prepare_thread();
 
   // Baseline for benchmarks: the same segments through bare Embree calls in `mode`, in
-  // parallel chunks, with rays converted to Embree's layout before the clock starts. Returns
-  // the seconds spent in Embree; blocked[i] receives the answers (to check against ours).
-  double time_bare_occlusion(std::span<const Segment> segments, OcclusionBatchMode mode,
-                             std::span<std::uint8_t> blocked) const;
+  // parallel chunks, with rays converted to Embree's layout before the clocks start. Returns
+  // the wall and process CPU seconds spent in Embree; blocked[i] receives the answers (to check
+  // against ours).
+  struct BareTime {
+    double wall_s = 0.0;
+    double cpu_s = 0.0;  // user + system, all threads (core/cpu_time.hpp)
+  };
+  BareTime time_bare_occlusion(std::span<const Segment> segments, OcclusionBatchMode mode,
+                               std::span<std::uint8_t> blocked) const;
   // Recentring offset: Embree coordinates are (p - origin_offset()).
   const Vec3& origin_offset() const { return offset_; }
 

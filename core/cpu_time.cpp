@@ -1,0 +1,13 @@
+#include "core/cpu_time.hpp"
+
+#include <ctime>
+
+namespace sightline {
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace sightline
