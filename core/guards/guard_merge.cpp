@@ -425,14 +425,22 @@ MergeStats merge_guards(const VisibilityKernel& kernel, const FreeSpace& space,
     st.resolved = live - chosen.size();
   };
 
-  for (std::size_t pass = 0; pass < options.max_passes && !over_budget(); ++pass)
-    if (!sweep_pairs()) break;
-  // Moves change which guards overlap: drops and merges are tried again after each sweep that
-  // moved a guard.
-  for (std::size_t pass = 0; options.moves && pass < options.max_passes && !over_budget(); ++pass) {
-    if (!sweep_moves()) break;
-    for (std::size_t again = 0; again < options.max_passes && !over_budget(); ++again)
+  // A round: pair sweeps, then moves with drops and merges tried again after each sweep that
+  // moved a guard (moves change which guards overlap). When a round stops short of the budget
+  // (a local optimum, not a lack of rays), the rest is spent on more rounds: every batch draws
+  // from new streams, and the failed-pair memo is cleared, so the pairs get fresh draws too.
+  for (std::size_t round = 0; round <= options.max_passes && !over_budget(); ++round) {
+    const std::size_t changes = st.merges + st.dropped + st.moves;
+    if (round > 0) failed.clear();
+    for (std::size_t pass = 0; pass < options.max_passes && !over_budget(); ++pass)
       if (!sweep_pairs()) break;
+    for (std::size_t pass = 0; options.moves && pass < options.max_passes && !over_budget();
+         ++pass) {
+      if (!sweep_moves()) break;
+      for (std::size_t again = 0; again < options.max_passes && !over_budget(); ++again)
+        if (!sweep_pairs()) break;
+    }
+    if (round > 0 && st.merges + st.dropped + st.moves == changes) break;
   }
   st.budget_hit = rays_spent();
   resolve_history();
