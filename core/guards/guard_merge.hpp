@@ -11,9 +11,9 @@
 // more, each guard is relocated to a viewpoint that still sees what only it saw and sees more
 // of the other guards' unique patches (overlaps grow, so drops and merges open up again).
 // Last, the cover is solved again (greedy, then redundancy pruning) over every viewpoint whose
-// full visible set the step computed, at no ray cost. (3-for-2 swaps were tried and removed:
-// within the planner's budget they never ran, and relocations did their work; RESULTS.md,
-// issue 14 session 4.)
+// full visible set the step computed, at no ray cost. Merges and moves repeat in rounds (fresh
+// draws, the pair memo cleared) while the ray budget lasts and a round changes something, at
+// most max_passes + 1 rounds. (3-for-2 swaps were removed: relocations did their work.)
 #include <cstddef>
 #include <cstdint>
 
