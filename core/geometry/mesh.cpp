@@ -57,7 +57,8 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 // edges". The reversed keys are made before sorting, so the two sorts of each object are
 // independent work items and run in parallel (a one-object mesh, like the plant, still uses two
 // cores); the answers do not depend on the thread count. `by_object` lists the triangles object
-// by object, object o at [first[o], first[o + 1]).
+// by object, object o at [first[o], first[o + 1]). An object with no triangle (all of its were
+// degenerate) is not closed.
 std::vector<std::uint8_t> objects_closed(const std::vector<Triangle>& tris,
                                          const std::vector<std::uint32_t>& first,
                                          const std::vector<std::uint32_t>& by_object) {
@@ -80,8 +81,8 @@ std::vector<std::uint8_t> objects_closed(const std::vector<Triangle>& tris,
   std::vector<std::uint8_t> closed(objects, 0);
   parallel_for(objects, [&](std::size_t o) {
     const auto kb = keys.begin() + 3 * first[o], ke = keys.begin() + 3 * first[o + 1];
-    closed[o] =
-        std::adjacent_find(kb, ke) == ke && std::equal(kb, ke, reversed.begin() + 3 * first[o]);
+    closed[o] = kb != ke && std::adjacent_find(kb, ke) == ke &&
+                std::equal(kb, ke, reversed.begin() + 3 * first[o]);
   });
   return closed;
 }
@@ -206,13 +207,8 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
   }
   mesh.object_closed = objects_closed(mesh.triangles, first, by_object);
   mesh.closed = true;
-  for (std::size_t o = 0; o < objects; ++o) {
-    if (first[o] == first[o + 1]) {  // an object whose triangles were all degenerate
-      mesh.object_closed[o] = 0;
-      continue;
-    }
-    mesh.closed = mesh.closed && mesh.object_closed[o];
-  }
+  for (std::size_t o = 0; o < objects; ++o)
+    if (first[o] != first[o + 1]) mesh.closed = mesh.closed && mesh.object_closed[o];
   // Whole-mesh flip only: flipping objects one by one would turn cavity walls inside out.
   if (mesh.closed && options.orient_closed_outwards && signed_volume(mesh) < 0.0) {
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
