@@ -2,18 +2,13 @@
 // answers on cubes wound either way, seen from outside and from a start inside, and a sheet.
 #include <catch2/catch.hpp>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
-#include <fstream>
 #include <string>
 #include <utility>
 
 #include "core/free_space/facing.hpp"
 #include "core/planner.hpp"
-#include "tests/cli_run.hpp"
 #include "tests/scenes.hpp"
-#include "tests/temp_dir.hpp"
 
 using namespace sightline;
 
@@ -115,37 +110,4 @@ TEST_CASE("a cube wound inwards plans like the cube wound outwards, with a warni
     for (const auto& p : in.patches.patches)
       CHECK(p.normal.dot(p.centre - Vec3::Constant(0.5)) > 0);
   }
-}
-
-TEST_CASE("audit CLI: a plan of an inward-wound model is audited turned round, as planned",
-          "[facing][audit][cli]") {
-  // An open cube (0.05 m hole) wound inwards, as an OBJ file: build_mesh keeps its winding.
-  test::TempDir dir;
-  const RawMesh raw = inward(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.05));
-  {
-    std::ofstream obj(dir.path() / "in.obj");
-    for (const auto& v : raw.vertices) obj << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-    for (const auto& t : raw.triangles)
-      obj << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
-  }
-  const std::string d = test::shell_quote(dir.path().string());
-  const auto plan = test::run_cli(
-      "plan " + d +
-          "/in.obj --max-range 3 --patch-size 0.25 --no-guard-bound --audit-points 4000 "
-          "--no-render --quiet -o " +
-          d + "/p",
-      true);
-  REQUIRE(plan.exit_code == 0);
-  const auto warned = test::run_cli("audit " + d + "/p/plan.json --points 4000", true);
-  REQUIRE(warned.exit_code == 0);
-  CHECK_THAT(warned.output, Catch::Matchers::Contains("flipped"));
-  const auto audit = test::run_cli("audit " + d + "/p/plan.json --points 4000 --json", false);
-  REQUIRE(audit.exit_code == 0);
-  // The plan's own audit (on the turned mesh) and the CLI's agree; on the file's winding the CLI
-  // would see next to nothing (the inside faces a robot outside never sees).
-  std::ifstream in(dir.path() / "p" / "plan.json");
-  const double own = nlohmann::json::parse(in).at("audit").at("coverage").get<double>();
-  REQUIRE(own > 0.8);
-  const double cli = nlohmann::json::parse(audit.output).at("coverage").get<double>();
-  CHECK(std::abs(cli - own) <= 0.03);
 }

@@ -9,10 +9,9 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "fuzz/zip_writer.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/zip_precheck.hpp"
-#include "fuzz/zip_writer.hpp"
-#include "tests/cli_run.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace sightline;
@@ -149,14 +148,4 @@ TEST_CASE("zips reach the precheck whenever a zip-reading importer may open them
   auto missing = package();
   missing[1].data = rels("/3D/missing.model");
   CHECK(contains(refusal(t.write("model.bin", zip(missing))), "is not in the package"));
-}
-
-TEST_CASE("the CLI refuses a corrupt 3MF with exit 1, naming the file", "[io][zip][cli]") {
-  test::TempDir t;
-  auto bad_crc = package();
-  bad_crc[2].crc_xor = 1;
-  const fs::path file = t.write("crc.3mf", zip(bad_crc));
-  const auto r = test::run_cli("info " + test::shell_quote(file.string()), true);
-  CHECK(r.exit_code == 1);
-  CHECK(contains(r.output, file.string() + ": zip entry '3D/3dmodel.model': CRC-32 mismatch"));
 }

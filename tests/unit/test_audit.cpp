@@ -1,17 +1,16 @@
 // sightline audit: coverage measured on its own surface samples with plain rays, checked on
-// analytic scenes, against the planner's own figure, and on bad input.
+// analytic scenes and on bad input (the CLI in cli/test_audit_cli.cpp, real files in
+// regress/test_audit_agreement.cpp).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/viewpoints_file.hpp"
-#include "tests/cli_run.hpp"
 #include "tests/scenes.hpp"
 #include "tests/temp_dir.hpp"
 
@@ -113,86 +112,4 @@ TEST_CASE("audit: a bad viewpoint row names its line", "[audit][io]") {
   }
   write_file(dir.path() / "w.csv", "0,0,1\n1,2\n");
   CHECK_THROWS_WITH(io::read_viewpoints(dir.path() / "w.csv"), Contains("line 2"));
-}
-
-TEST_CASE("audit: of the planner's own plan agrees with the planner within 1%", "[audit][slow]") {
-  const fs::path src = SIGHTLINE_SOURCE_DIR;
-  struct Case {
-    fs::path mesh;
-    double range, incidence, margin;
-  };
-  const std::vector<Case> cases = {
-      {src / "scenes/two_cubes.obj", 3.0, 45.0, 10.0},
-      {src / "scenes/cubes_and_tetrahedra.obj", 3.0, 45.0, 10.0},
-      {"/usr/share/assimp/models/OBJ/spider.obj", 1e9, 60.0, -1.0},
-      {"/usr/share/assimp/models/PLY/cube.ply", 1e9, 60.0, -1.0},
-  };
-  for (const auto& c : cases) {
-    if (!fs::exists(c.mesh)) continue;  // assimp-testmodels missing: the scenes still run
-    INFO(c.mesh.string());
-    const Mesh mesh = io::load_mesh(c.mesh).mesh;
-    PlanOptions po;
-    po.sensor.max_range = c.range >= 1e9 ? kInf : c.range;
-    po.sensor.max_incidence_deg = c.incidence;
-    po.margin = c.margin;
-    po.connect = false;
-    po.audit_samples = 50'000;  // the planner's own audit (camera plans: posed viewpoints)
-    const Plan plan = plan_inspection(mesh, po);
-    REQUIRE(plan.audit.samples == 50'000);
-    CHECK(std::abs(plan.audit.coverage - plan.guards.fraction()) <= 0.01);
-    if (c.mesh.filename() == "two_cubes.obj") {
-      po.guards.camera = CameraModel{};  // 84 x 62
-      const Plan posed = plan_inspection(mesh, po);
-      CHECK(std::abs(posed.audit.coverage - posed.guards.fraction()) <= 0.01);
-    }
-  }
-}
-
-TEST_CASE("audit CLI: a plan whose mesh is gone names the path", "[audit][cli]") {
-  test::TempDir dir;
-  fs::copy_file(fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.obj", dir.path() / "m.obj");
-  const std::string d = test::shell_quote(dir.path().string());
-  const auto plan =
-      test::run_cli("plan " + d + "/m.obj --max-range 3 --no-render -o " + d + "/p", true);
-  REQUIRE(plan.exit_code == 0);
-  const auto ok = test::run_cli("audit " + d + "/p/plan.json --points 2000 --json", false);
-  REQUIRE(ok.exit_code == 0);
-  CHECK_THAT(ok.output, Contains("\"coverage\""));
-  CHECK_THAT(ok.output, Contains("\"gaps\""));
-  fs::remove(dir.path() / "m.obj");
-  const auto gone = test::run_cli("audit " + d + "/p/plan.json", true);
-  CHECK(gone.exit_code == 1);
-  CHECK_THAT(gone.output, Contains("m.obj"));
-}
-
-TEST_CASE("audit CLI: on a real open mesh agrees with the plan within its stated error",
-          "[audit][cli]") {
-  // Wuson.ply (assimp-testmodels, 3.7k triangles, 412 open edges once welded): the planner
-  // judges patches by their centres, the audit its own area-uniform samples, so the two may
-  // differ by the audit's sampling error and a little more; three of its standard errors is
-  // the allowance (1 SE, at 20k samples about 0.0015, would fail one seed in three by chance).
-  const fs::path mesh = "/usr/share/assimp/models/PLY/Wuson.ply";
-  if (!fs::exists(mesh)) return;  // assimp-testmodels missing
-  test::TempDir dir;
-  const std::string d = test::shell_quote(dir.path().string());
-  const auto plan =
-      test::run_cli("plan " + test::shell_quote(mesh.string()) +
-                        " --no-render --no-guard-bound --audit-points 0 -o " + d + "/p",
-                    true);
-  REQUIRE(plan.exit_code == 0);
-  nlohmann::json planned;
-  std::ifstream(dir.path() / "p/plan.json") >> planned;
-  const auto audit = test::run_cli("audit " + d + "/p/plan.json --points 20000 --json", false);
-  REQUIRE(audit.exit_code == 0);
-  const auto a = nlohmann::json::parse(audit.output);
-  const double se = a.at("standard_error").get<double>();
-  const double fraction = planned.at("coverage").at("fraction").get<double>();
-  INFO("planned " << fraction << ", audited " << a.at("coverage").get<double>() << " +- " << se);
-  CHECK(a.at("samples").get<int>() == 20000);
-  CHECK(a.at("viewpoints").get<std::size_t>() == planned.at("guards").size());
-  CHECK(a.at("viewpoints_inside_solid").get<int>() == 0);
-  // The binomial error of the stated fraction, as the audit states it.
-  const double p = a.at("coverage").get<double>();
-  CHECK(se == Approx(std::sqrt(p * (1 - p) / 20000)).epsilon(0.05));
-  CHECK(std::abs(p - fraction) <= 3 * se);
 }

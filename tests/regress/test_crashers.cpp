@@ -47,15 +47,17 @@ TEST_CASE("binary-format crashers are refused with the reason", "[io][fuzz]") {
       // COLLADA <p> list with a non-numeric byte: assimp loops forever, growing memory.
       {"dae_p_list_not_a_number.dae", "<p> holds a character that is not part of a number"},
       // 3MF (zip) whose model part's CRC-32 is wrong in both headers: assimp ai_asserts in
-      // ZipArchiveIOSystem.cpp (abort). More zip cases: tests/test_zip_precheck.cpp.
+      // ZipArchiveIOSystem.cpp (abort). More zip cases: tests/unit/test_zip_precheck.cpp.
       {"3mf_entry_crc_mismatch.3mf", "zip entry '3D/3dmodel.model': CRC-32 mismatch"},
       // 3MF whose _rels/.rels names a part the package lacks: ai_assert in D3MFOpcPackage.cpp.
-      {"3mf_root_part_missing.3mf", "root model part '/3D/missing.model' named by '_rels/.rels' "
-                                    "is not in the package"},
+      {"3mf_root_part_missing.3mf",
+       "root model part '/3D/missing.model' named by '_rels/.rels' "
+       "is not in the package"},
       // ASCII FBX whose embedded texture holds a non-base64 character: assimp frees the decoded
       // buffer twice (abort). More FBX cases below.
-      {"fbx_content_not_base64.fbx", "line 10: the embedded content (Content) is not valid base64: "
-                                     "character 4 ('&', byte 38) is not a base64 character"},
+      {"fbx_content_not_base64.fbx",
+       "line 10: the embedded content (Content) is not valid base64: "
+       "character 4 ('&', byte 38) is not a base64 character"},
   };
   for (const auto& [file, reason] : cases) {
     INFO(file);
