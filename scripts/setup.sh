@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Installs the Debian packages Sightline needs (only the missing ones), then configures and
-# builds into ./build (Release). Usage: scripts/setup.sh [extra cmake -D options]
-# Environment: BUILD_DIR (default build), SIGHTLINE_SKIP_APT=1 to skip package installation.
+# Installs the Debian packages Sightline needs (only the missing ones: those of the tests, the
+# Python module and the benchmarks too), configures ./build (Release) and builds the `sightline`
+# CLI, all the README's first command needs. scripts/test.sh builds the rest.
+# Usage: scripts/setup.sh [extra cmake -D options]
+# Environment: BUILD_DIR (default build), SIGHTLINE_SKIP_APT=1 to skip package installation,
+# SIGHTLINE_TARGETS (default sightline; "all" builds every target).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +18,8 @@ PACKAGES=(
   # Hardening: libFuzzer and the sanitizer runtimes for scripts/fuzz.sh (clang), GNU time for
   # benchmarks/memory.sh (peak RSS).
   clang libclang-rt-14-dev time
+  # scripts/check-format.sh (CI): clang-format on the lines a change touches.
+  clang-format
   # Missions (sightline export): WGS84 geodesy; the tests' XML parser and GDAL's ogrinfo.
   libgeographiclib-dev libpugixml-dev gdal-bin
   # Batch recipes run for real (tests/recipes/): a one-node Slurm (scripts/slurm-local.sh) and
@@ -42,4 +47,6 @@ fi
 
 BUILD_DIR=${BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
-cmake --build "$BUILD_DIR" --parallel "$(nproc)"
+targets=${SIGHTLINE_TARGETS:-sightline}
+# shellcheck disable=SC2086  # several targets may be named, space-separated
+cmake --build "$BUILD_DIR" --parallel "$(nproc)" --target $targets

@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# Sets up (packages + Release build in ./build), runs the whole test suite with CTest, then
-# builds the suite again under AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan and
-# runs it there too. The CLI the tests spawn is the instrumented one in that tree.
+# Checks the formatting of the lines changed since the last commit (scripts/check-format.sh),
+# sets up (packages + a Release build of every target in ./build: CLI, tests, Python module,
+# benchmarks), runs the whole test suite with CTest, then builds the suite again under
+# AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan and runs it there too. The CLI
+# the tests spawn is the instrumented one in that tree.
 # Environment: BUILD_DIR (default build), ASAN_BUILD_DIR (default build-asan),
-# SIGHTLINE_SKIP_ASAN=1 for a quick local run (Release only).
+# SIGHTLINE_SKIP_ASAN=1 for a quick local run (Release only), SIGHTLINE_FORMAT_BASE (see
+# scripts/check-format.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/check-format.sh
+SIGHTLINE_TARGETS=all scripts/setup.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)"
 
 if [[ "${SIGHTLINE_SKIP_ASAN:-0}" == 1 ]]; then
@@ -18,7 +22,7 @@ ASAN_BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
 # the build takes about half the compiler time of -O2 -g (measured per file: cmd_info.cpp 48.9 ->
 # 28.2 s, test_batch.cpp 62.6 -> 29.4 s, planner.cpp 11.5 -> 6.4 s of user time), which keeps CI
 # inside its 30 minutes.
-SIGHTLINE_SKIP_APT=1 BUILD_DIR="$ASAN_BUILD_DIR" scripts/setup.sh \
+SIGHTLINE_SKIP_APT=1 SIGHTLINE_TARGETS=all BUILD_DIR="$ASAN_BUILD_DIR" scripts/setup.sh \
   -DSIGHTLINE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSIGHTLINE_BUILD_BENCHMARKS=OFF \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 # Any report fails the test that triggered it (child CLI processes inherit these).
