@@ -33,8 +33,9 @@ std::optional<Vec3> vec_field(const json& j, const char* key) {
   return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
 }
 
-// A guard's view direction in the model frame: the camera's (issue 13 plans: `direction`, or
-// `yaw_deg`/`pitch_deg`; floor plans with sectors: `heading_deg`), else towards the centroid of the surface it first covered.
+// A guard's view direction in the model frame: the camera's (camera plans: `direction`, or
+// `yaw_deg`/`pitch_deg`; floor plans with sectors: `heading_deg`), else towards the centroid of the
+// surface it first covered.
 std::optional<Vec3> guard_view(const json& guard, const Vec3& position, ViewSource& source) {
   if (auto d = vec_field(guard, "direction"); d && d->norm() > 0.0) {
     source = ViewSource::Camera;

@@ -1,5 +1,5 @@
 #pragma once
-// Fewer guards from the same work (issue 14 part 4). The randomized loop scores k candidates a
+// Fewer guards from the same work (`--resolve`). The randomized loop scores k candidates a
 // round and keeps one; the runners-up are good viewpoints too (each was drawn to see a hard
 // patch and saw much of what was unguarded then). The re-solve keeps the best few of every
 // round, computes their full visible sets, and solves the cover again over them and the

@@ -1,5 +1,5 @@
 #pragma once
-// Fewer guards by local search (issue 14 part 4): two guards are replaced by one new viewpoint
+// Fewer guards by local search after the loop: two guards are replaced by one new viewpoint
 // that sees everything only they saw. The randomized loop places each guard for one round's
 // hard patch, so late guards often mop up a little area each that a single well-placed
 // viewpoint sees at once; greedy over a large pool finds those viewpoints, at 10-100x the cost.

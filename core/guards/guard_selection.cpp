@@ -125,7 +125,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     // One and a half times the loop's rays again, and at least 250k rays (about 0.1 s here):
     // where the loop is cheap next to the rest of the plan (free space) a small budget left
     // guards the merge would remove; where the loop is most of the plan (the plant) this keeps
-    // the plan near 1.5x the loop's time (benchmarks/RESULTS.md, issue 14 session 4). Small
+    // the plan near 1.5x the loop's time (benchmarks/RESULTS.md, "Guard count"). Small
     // scenes finish below it.
     mo.ray_budget = std::max<std::size_t>(3 * result.rays / 2, 250'000);
     // The loop met the target within the time limit; what is left of it bounds the step too.
