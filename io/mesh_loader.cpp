@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "io/assimp_log_capture.hpp"
 #include "io/format_precheck.hpp"
+#include "io/ply_strips.hpp"
 
 namespace sightline::io {
 namespace fs = std::filesystem;
@@ -224,7 +225,9 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
 
   LoadedMesh out;
   RawMesh raw;
-  {
+  // PLY triangle strips are read without assimp, which would keep one triangle of them.
+  if (!load_ply_strips(path, options.scale, options.max_triangles, raw, out.faces)) {
+    out.faces = declared_faces(path);
     std::lock_guard lock(import_mutex());
     AssimpLogCapture log;
     Assimp::Importer importer;
@@ -280,7 +283,10 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
     raw = flatten(*scene, instances, counts, options.scale, file);
     out.points_lines_dropped = counts.points_lines;
     out.warnings = log.messages();
+    out.faces.loaded_triangles = counts.triangles;
+    count_vertex_use(*scene, out.faces);
   }
+  for (auto& w : face_loss_warnings(out.faces)) out.warnings.push_back(std::move(w));
   if (out.points_lines_dropped > 0) {
     out.warnings.push_back("dropped " + std::to_string(out.points_lines_dropped) +
                            " point and line primitives; only triangles are inspected");

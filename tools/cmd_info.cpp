@@ -24,6 +24,38 @@ struct InfoOptions {
 
 nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
+// What the file's header declares against what was loaded (io/face_account.hpp); null counts
+// where the format states none.
+nlohmann::json declared_json(const io::FaceAccount& a) {
+  const auto opt = [](const std::optional<std::uint64_t>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  return {{"source", a.source.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.source)},
+          {"faces", opt(a.declared_faces)},
+          {"strips", opt(a.declared_strips)},
+          {"triangles", opt(a.declared_triangles)},
+          {"triangle_rule", a.triangle_rule},
+          {"vertices", opt(a.declared_vertices)},
+          {"loaded_triangles", a.loaded_triangles},
+          {"file_vertices", a.file_vertices},
+          {"used_vertices", a.used_vertices}};
+}
+
+// One line for the text output: "PLY header: 12 faces, 20 triangles (rule); 20 loaded".
+std::string declared_text(const io::FaceAccount& a) {
+  std::string s = a.source.empty() ? "no counts stated" : a.source + ":";
+  if (a.declared_faces) s += " " + std::to_string(*a.declared_faces) + " faces";
+  if (a.declared_strips) s += " " + std::to_string(*a.declared_strips) + " strip rows";
+  if (a.declared_triangles) {
+    s += ", " + std::to_string(*a.declared_triangles) + " triangles (" + a.triangle_rule + ")";
+  } else if (!a.triangle_rule.empty()) {
+    s += " (" + a.triangle_rule + ")";
+  }
+  s += "; " + std::to_string(a.loaded_triangles) + " loaded, using " +
+       std::to_string(a.used_vertices) + " of " + std::to_string(a.file_vertices) + " vertices";
+  return s;
+}
+
 int run_info(const InfoOptions& opt) {
   const io::LoadOptions load = opt.mesh_flags.load_options();
   const io::LoadedMesh loaded = io::load_mesh(opt.mesh, load);
@@ -53,6 +85,7 @@ int run_info(const InfoOptions& opt) {
     j["load_ms"] = loaded.load_ms;
     j["bvh_ms"] = bvh_ms ? nlohmann::json(*bvh_ms) : nlohmann::json(nullptr);
     j["warnings"] = loaded.warnings;
+    j["declared"] = declared_json(loaded.faces);
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -72,6 +105,7 @@ int run_info(const InfoOptions& opt) {
             << "degenerate_dropped:   " << m.degenerate_dropped << "\n"
             << "vertices_welded:      " << m.vertices_welded << "\n"
             << "points_lines_dropped: " << loaded.points_lines_dropped << "\n"
+            << "declared:             " << declared_text(loaded.faces) << "\n"
             << "load_ms:              " << loaded.load_ms << "\n"
             << "bvh_ms:               " << (bvh_ms ? std::to_string(*bvh_ms) : "n/a") << "\n";
   return kExitOk;

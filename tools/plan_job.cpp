@@ -53,9 +53,12 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
       print_line();
     };
   }
-  const Plan plan = plan_inspection(loaded.mesh, options, progress);
+  Plan plan = plan_inspection(loaded.mesh, options, progress);
   if (job.show_progress) std::fprintf(stderr, "\n");
   for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
+  // A file that lost faces in reading says so in plan.json too, not only on stderr (above).
+  const auto loss = io::face_loss_warnings(loaded.faces);
+  plan.warnings.insert(plan.warnings.begin(), loss.begin(), loss.end());
 
   const render::PlanFolderOptions folder{job.mesh, job.load.scale, loaded.load_ms, job.render,
                                          job.pictures};
