@@ -248,8 +248,8 @@ std::vector<std::string> face_loss_warnings(const FaceAccount& a) {
       a.used_vertices * 100 < a.file_vertices) {
     std::ostringstream s;
     s << "only " << a.used_vertices << " of the file's " << a.file_vertices << " vertices ("
-      << percent(a.used_vertices, a.file_vertices) << ") are used by the "
-      << a.loaded_triangles << " loaded triangles";
+      << percent(a.used_vertices, a.file_vertices) << ") are used by the " << a.loaded_triangles
+      << " loaded triangles";
     if (!a.source.empty()) s << "; " << declared_text(a);
     s << ": most of the surface may have been lost in reading";
     out.push_back(s.str());
@@ -258,11 +258,10 @@ std::vector<std::string> face_loss_warnings(const FaceAccount& a) {
     const std::uint64_t d = *a.declared_triangles;
     const std::uint64_t l = a.loaded_triangles;
     std::ostringstream s;
-    s << declared_text(a) << ", but " << l << " triangles were loaded ("
-      << (l < d ? d - l : l - d) << (l < d ? " missing" : " more") << ")";
+    s << declared_text(a) << ", but " << l << " triangles were loaded (" << (l < d ? d - l : l - d)
+      << (l < d ? " missing" : " more") << ")";
     out.push_back(s.str());
-  } else if (!a.declared_triangles && a.declared_faces &&
-             a.loaded_triangles < *a.declared_faces) {
+  } else if (!a.declared_triangles && a.declared_faces && a.loaded_triangles < *a.declared_faces) {
     // Without the lists, each face is at least one triangle unless it is a point or a line.
     std::ostringstream s;
     s << declared_text(a) << ", but only " << a.loaded_triangles

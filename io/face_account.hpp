@@ -20,12 +20,12 @@ struct aiScene;
 namespace sightline::io {
 
 struct FaceAccount {
-  std::string source;                       // e.g. "PLY header"; empty: the file states no count
+  std::string source;  // e.g. "PLY header"; empty: the file states no count
   std::optional<std::uint64_t> declared_faces;      // face rows or records the header declares
   std::optional<std::uint64_t> declared_strips;     // PLY tristrips rows
   std::optional<std::uint64_t> declared_triangles;  // triangles those make (rule above)
-  std::string triangle_rule;                // how declared_triangles was counted, or why not
-  std::optional<std::uint64_t> declared_vertices;   // the header's vertex count
+  std::string triangle_rule;                       // how declared_triangles was counted, or why not
+  std::optional<std::uint64_t> declared_vertices;  // the header's vertex count
   std::uint64_t file_vertices = 0;     // declared_vertices, else the importer's vertex total
   std::uint64_t used_vertices = 0;     // vertices used by a loaded triangle (at most file_vertices)
   std::uint64_t loaded_triangles = 0;  // triangles the reader delivered, before cleaning

@@ -29,7 +29,9 @@ std::optional<PlyType> parse_type(const std::string& t) {
   return std::nullopt;
 }
 
-bool is_integer(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
+bool is_integer(PlyType t) {
+  return t != PlyType::Float32 && t != PlyType::Float64;
+}
 
 bool is_unsigned(PlyType t) {
   return t == PlyType::UInt8 || t == PlyType::UInt16 || t == PlyType::UInt32;
@@ -58,13 +60,17 @@ bool host_is_little_endian() {
 std::size_t ply_type_size(PlyType t) {
   switch (t) {
     case PlyType::Int8:
-    case PlyType::UInt8: return 1;
+    case PlyType::UInt8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::UInt16: return 2;
+    case PlyType::UInt16:
+      return 2;
     case PlyType::Int32:
     case PlyType::UInt32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
   }
   return 1;
 }
@@ -204,8 +210,8 @@ PlyBodyReader::PlyBodyReader(const std::filesystem::path& path, const PlyHeader&
 
 void PlyBodyReader::fail(const PlyElement& element, std::uint64_t row,
                          const std::string& what) const {
-  throw InputError(file_, "element '" + element.name + "' row " + std::to_string(row) + ": " +
-                              what);
+  throw InputError(file_,
+                   "element '" + element.name + "' row " + std::to_string(row) + ": " + what);
 }
 
 // Ensures `bytes` unread bytes in the buffer; false at the end of the file.
@@ -268,7 +274,8 @@ double PlyBodyReader::read_value(PlyType type, const PlyElement& element, std::u
       std::memcpy(&v, b, 1);
       return v;
     }
-    case PlyType::UInt8: return b[0] == 0xFF ? -1.0 : b[0];
+    case PlyType::UInt8:
+      return b[0] == 0xFF ? -1.0 : b[0];
     case PlyType::Int16: {
       std::int16_t v;
       std::memcpy(&v, b, 2);
@@ -322,8 +329,8 @@ double PlyBodyReader::scalar(const PlyElement& element, std::uint64_t row,
   return read_value(property.type, element, row);
 }
 
-void PlyBodyReader::list(const PlyElement& element, std::uint64_t row,
-                         const PlyProperty& property, std::vector<std::int64_t>& items) {
+void PlyBodyReader::list(const PlyElement& element, std::uint64_t row, const PlyProperty& property,
+                         std::vector<std::int64_t>& items) {
   items.clear();
   const std::int64_t n = read_integer(property.count_type, element, row);
   if (n < 0) fail(element, row, "list '" + property.name + "' has a negative length");
@@ -331,9 +338,9 @@ void PlyBodyReader::list(const PlyElement& element, std::uint64_t row,
   const std::uint64_t item_bytes =
       format_ == PlyFormat::Ascii ? 1 : static_cast<std::uint64_t>(ply_type_size(property.type));
   if (static_cast<std::uint64_t>(n) > left / item_bytes) {
-    fail(element, row, "list '" + property.name + "' declares " + std::to_string(n) +
-                           " items, more than the " + std::to_string(left) +
-                           " bytes left in the file can hold");
+    fail(element, row,
+         "list '" + property.name + "' declares " + std::to_string(n) + " items, more than the " +
+             std::to_string(left) + " bytes left in the file can hold");
   }
   items.reserve(static_cast<std::size_t>(n));
   for (std::int64_t k = 0; k < n; ++k) items.push_back(read_integer(property.type, element, row));

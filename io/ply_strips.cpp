@@ -99,16 +99,16 @@ PlyStripsMesh read_ply_strips(const std::filesystem::path& path, const PlyHeader
     for (int a = 0; a < 3; ++a) {
       const auto i = vertex->find(names[a]);
       if (!i || vertex->properties[*i].is_list) {
-        throw InputError(file, std::string("element 'vertex' has no scalar property '") +
-                                   names[a] + "'");
+        throw InputError(file,
+                         std::string("element 'vertex' has no scalar property '") + names[a] + "'");
       }
       xyz[a] = *i;
     }
     out.vertices = vertex->count;
   }
   if (out.vertices >= std::numeric_limits<std::uint32_t>::max()) {
-    throw InputError(file, "too many vertices (" + std::to_string(out.vertices) +
-                               ") for 32-bit indices");
+    throw InputError(file,
+                     "too many vertices (" + std::to_string(out.vertices) + ") for 32-bit indices");
   }
   const Builder builder(file, out.vertices, max_triangles);
   // The header check bounded every count by the file's size, so this reservation is backed.
@@ -163,7 +163,8 @@ bool load_ply_strips(const std::filesystem::path& path, double scale, std::size_
   if (header->find("face") != nullptr) a.declared_faces = m.face_rows;
   a.declared_triangles = m.strip_triangles + m.face_triangles;
   a.triangle_rule = "strips decoded, " + std::to_string(m.strips) + " strips, " +
-                    std::to_string(m.degenerate_dropped) + " degenerate strip triangles not counted";
+                    std::to_string(m.degenerate_dropped) +
+                    " degenerate strip triangles not counted";
   if (m.face_rows > 0) a.triangle_rule += "; faces n-2 per n-gon";
   a.loaded_triangles = m.raw.triangles.size();
   std::vector<char> used(m.raw.vertices.size(), 0);

@@ -1,15 +1,14 @@
 // PLY triangle strips (io/ply_strips.hpp) against a decode written here, and the face-loss
-// accounting (io/face_account.hpp) on generated and real files.
-#include <catch2/catch.hpp>
+// accounting (io/face_account.hpp) on generated files. The CLI side: tests/cli/test_face_loss.cpp;
+// real files: tests/regress/test_declared_faces.cpp.
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,7 +19,6 @@
 #include "io/mesh_loader.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_strips.hpp"
-#include "tests/cli_run.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace sightline;
@@ -144,11 +142,16 @@ void put_int(std::string& out, const std::string& type, std::int64_t v, Fmt f) {
     out += std::to_string(v) + " ";
     return;
   }
-  if (type == "uchar") put<std::uint8_t>(out, static_cast<std::uint8_t>(v), f);
-  else if (type == "ushort") put<std::uint16_t>(out, static_cast<std::uint16_t>(v), f);
-  else if (type == "int") put<std::int32_t>(out, static_cast<std::int32_t>(v), f);
-  else if (type == "uint") put<std::uint32_t>(out, static_cast<std::uint32_t>(v), f);
-  else FAIL("type " << type);
+  if (type == "uchar")
+    put<std::uint8_t>(out, static_cast<std::uint8_t>(v), f);
+  else if (type == "ushort")
+    put<std::uint16_t>(out, static_cast<std::uint16_t>(v), f);
+  else if (type == "int")
+    put<std::int32_t>(out, static_cast<std::int32_t>(v), f);
+  else if (type == "uint")
+    put<std::uint32_t>(out, static_cast<std::uint32_t>(v), f);
+  else
+    FAIL("type " << type);
 }
 
 // A PLY file of the torus's vertices (double x, float y z, plus a uchar colour to skip) and
@@ -201,7 +204,9 @@ Vec3 as_written(const Vec3& v) {
           static_cast<double>(static_cast<float>(v.z()))};
 }
 
-double area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
+double area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
 
 // A triangle's corners as positions, rotated so the smallest comes first (winding kept).
 using Key = std::array<std::array<double, 3>, 3>;
@@ -233,10 +238,10 @@ TEST_CASE("PLY triangle strips decode as an independent decode, in every encodin
     int w, h;
   };
   const std::vector<Case> cases = {
-      {Fmt::Ascii, "uchar", "uchar", 8, 6},   {Fmt::Le, "ushort", "uchar", 8, 6},
-      {Fmt::Be, "ushort", "uchar", 8, 6},     {Fmt::Ascii, "int", "int", 24, 12},
-      {Fmt::Le, "int", "int", 24, 12},        {Fmt::Be, "uint", "int", 24, 12},
-      {Fmt::Ascii, "uint", "uint", 24, 12},   {Fmt::Le, "uint", "uint", 24, 12},
+      {Fmt::Ascii, "uchar", "uchar", 8, 6}, {Fmt::Le, "ushort", "uchar", 8, 6},
+      {Fmt::Be, "ushort", "uchar", 8, 6},   {Fmt::Ascii, "int", "int", 24, 12},
+      {Fmt::Le, "int", "int", 24, 12},      {Fmt::Be, "uint", "int", 24, 12},
+      {Fmt::Ascii, "uint", "uint", 24, 12}, {Fmt::Le, "uint", "uint", 24, 12},
       {Fmt::Be, "int", "uint", 24, 12},
   };
   test::TempDir dir;
@@ -251,8 +256,8 @@ TEST_CASE("PLY triangle strips decode as an independent decode, in every encodin
     REQUIRE(n_strips > 2);
     REQUIRE(expected.triangles.size() == static_cast<std::size_t>(2 * c.w * c.h));
     REQUIRE(expected.degenerate == static_cast<std::size_t>(4 * n_stitches));
-    const fs::path strips = dir.write("strips.ply", ply(torus, c.fmt, c.count_type, c.index_type,
-                                                         rows, true));
+    const fs::path strips =
+        dir.write("strips.ply", ply(torus, c.fmt, c.count_type, c.index_type, rows, true));
 
     // The reader itself: the same triangles in the same order, same vertices.
     const auto header = io::read_ply_header(strips);
@@ -266,7 +271,8 @@ TEST_CASE("PLY triangle strips decode as an independent decode, in every encodin
     bool same = true;
     for (std::size_t t = 0; t < expected.triangles.size(); ++t) {
       for (int k = 0; k < 3; ++k) {
-        same = same && m.raw.triangles[t][k] == static_cast<std::uint32_t>(expected.triangles[t][k]);
+        same =
+            same && m.raw.triangles[t][k] == static_cast<std::uint32_t>(expected.triangles[t][k]);
       }
     }
     CHECK(same);
@@ -382,18 +388,21 @@ TEST_CASE("hostile strip files are refused naming the element and row", "[io][pl
   noz.replace(noz.find("property float z"), 16, "property float w");
   CHECK(reason("noz.ply", noz) == "element 'vertex' has no scalar property 'z'");
   // The triangle limit applies to decoded strips.
-  const fs::path ok = dir.write("limit.ply", ply(torus, Fmt::Le, "int", "int", torus.strip_rows(), true));
+  const fs::path ok =
+      dir.write("limit.ply", ply(torus, Fmt::Le, "int", "int", torus.strip_rows(), true));
   io::LoadOptions small;
   small.max_triangles = 50;
-  CHECK_THROWS_WITH(io::load_mesh(ok, small), Catch::Contains("raise the limit with --max-triangles"));
+  CHECK_THROWS_WITH(io::load_mesh(ok, small),
+                    Catch::Contains("raise the limit with --max-triangles"));
 }
 
 TEST_CASE("a file that loads a tiny part of its vertices gets a warning with the numbers",
           "[io][ply]") {
   test::TempDir dir;
-  std::string s = "ply\nformat ascii 1.0\nelement vertex 10000\nproperty float x\n"
-                  "property float y\nproperty float z\nelement face 1\n"
-                  "property list uchar int vertex_indices\nend_header\n";
+  std::string s =
+      "ply\nformat ascii 1.0\nelement vertex 10000\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
   for (int i = 0; i < 10000; ++i) {
     s += std::to_string(i % 100) + " " + std::to_string(i / 100) + " 0\n";
   }
@@ -410,8 +419,7 @@ TEST_CASE("a file that loads a tiny part of its vertices gets a warning with the
   CHECK(std::find(m.warnings.begin(), m.warnings.end(), w[0]) != m.warnings.end());
 }
 
-TEST_CASE("declared face counts are fan triangle counts and mismatches are reported",
-          "[io][ply]") {
+TEST_CASE("declared face counts are fan triangle counts and mismatches are reported", "[io][ply]") {
   test::TempDir dir;
   // A quad, a pentagon and a line: 2 + 3 + 0 triangles.
   const fs::path off = dir.write("mixed.off",
@@ -428,8 +436,9 @@ TEST_CASE("declared face counts are fan triangle counts and mismatches are repor
   lost.used_vertices = 4;
   const auto w = io::face_loss_warnings(lost);
   REQUIRE(w.size() == 1);
-  CHECK(w[0] == "the OFF header declares 3 faces (5 triangles, n-2 per n-gon, from the face "
-                "lists), but 2 triangles were loaded (3 missing)");
+  CHECK(w[0] ==
+        "the OFF header declares 3 faces (5 triangles, n-2 per n-gon, from the face "
+        "lists), but 2 triangles were loaded (3 missing)");
   lost.loaded_triangles = 5;
   CHECK(io::face_loss_warnings(lost).empty());
   // Binary STL: one triangle per record.
@@ -438,72 +447,4 @@ TEST_CASE("declared face counts are fan triangle counts and mismatches are repor
   const io::FaceAccount s = io::declared_faces(dir.write("two.stl", stl));
   CHECK(s.source == "binary STL header");
   CHECK(s.declared_triangles == 2u);
-}
-
-TEST_CASE("info and plan.json name the numbers of a file that lost most of itself",
-          "[io][ply][cli]") {
-  test::TempDir dir;
-  std::string s = "ply\nformat ascii 1.0\nelement vertex 10000\nproperty float x\n"
-                  "property float y\nproperty float z\nelement face 1\n"
-                  "property list uchar int vertex_indices\nend_header\n";
-  for (int i = 0; i < 10000; ++i) {
-    s += std::to_string(i % 100) + " " + std::to_string(i / 100) + " 0\n";
-  }
-  s += "3 0 1 100\n";
-  const fs::path p = dir.write("one_face.ply", s);
-  const auto info = test::run_cli("info --json " + test::shell_quote(p.string()), false);
-  REQUIRE(info.exit_code == 0);
-  const auto j = nlohmann::json::parse(info.output);
-  CHECK(j["declared"]["source"] == "PLY header");
-  CHECK(j["declared"]["faces"] == 1);
-  CHECK(j["declared"]["triangles"] == 1);
-  CHECK(j["declared"]["vertices"] == 10000);
-  CHECK(j["declared"]["used_vertices"] == 3);
-  bool warned = false;
-  for (const auto& w : j["warnings"]) {
-    warned = warned || w.get<std::string>().rfind("only 3 of the file's 10000 vertices", 0) == 0;
-  }
-  CHECK(warned);
-  const auto text = test::run_cli("info " + test::shell_quote(p.string()), false);
-  CHECK_THAT(text.output, Catch::Contains("declared:             PLY header: 1 faces, 1 triangles"));
-  const fs::path out = dir.path() / "plan";
-  const auto plan = test::run_cli("plan " + test::shell_quote(p.string()) + " -o " +
-                                      test::shell_quote(out.string()) +
-                                      " --no-render --quiet --time-limit 20",
-                                  true, 120);
-  REQUIRE(plan.exit_code == 0);
-  std::ifstream in(out / "plan.json");
-  const auto pj = nlohmann::json::parse(in);
-  REQUIRE(pj["warnings"].is_array());
-  REQUIRE_FALSE(pj["warnings"].empty());
-  CHECK(pj["warnings"][0].get<std::string>().rfind("only 3 of the file's 10000 vertices", 0) == 0);
-}
-
-// The real PLY and OFF files of assimp-testmodels: every one that loads delivers exactly the
-// triangles its face lists declare (n-2 per n-gon), with no face-loss warning.
-TEST_CASE("real PLY and OFF files load the triangles they declare", "[io][ply][real]") {
-  const fs::path root = "/usr/share/assimp/models";
-  if (!fs::exists(root)) {
-    WARN("assimp-testmodels is not installed");
-    return;
-  }
-  std::size_t checked = 0;
-  for (const char* sub : {"PLY", "OFF"}) {
-    for (const auto& e : fs::directory_iterator(root / sub)) {
-      if (!e.is_regular_file()) continue;
-      INFO(e.path().string());
-      io::LoadedMesh m;
-      try {
-        m = io::load_mesh(e.path());
-      } catch (const InputError&) {
-        continue;  // point clouds and invalid files
-      }
-      INFO(m.faces.triangle_rule);
-      REQUIRE(m.faces.declared_triangles.has_value());
-      CHECK(*m.faces.declared_triangles == m.faces.loaded_triangles);
-      CHECK(io::face_loss_warnings(m.faces).empty());
-      ++checked;
-    }
-  }
-  CHECK(checked >= 8);  // 14 files; points.ply, issue623.ply, pond.0.ply, invalid.off are refused
 }
