@@ -66,6 +66,7 @@ void count_ply(const std::filesystem::path& path, FaceAccount& a) {
     std::vector<std::int64_t> list;
     std::uint64_t triangles = 0;
     for (const PlyElement& e : header->elements) {
+      if (e.properties.empty()) continue;  // rows of nothing: no bytes, count unbounded
       for (std::uint64_t row = 0; row < e.count; ++row) {
         if (&e != face) {
           body.skip_row(e, row);

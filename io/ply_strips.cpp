@@ -117,6 +117,7 @@ PlyStripsMesh read_ply_strips(const std::filesystem::path& path, const PlyHeader
   PlyBodyReader body(path, header);
   std::vector<std::int64_t> list;
   for (const PlyElement& e : header.elements) {
+    if (e.properties.empty()) continue;  // rows of nothing: no bytes, and the count is unbounded
     const bool is_vertex = &e == vertex;
     const PlyProperty* strip_list = e.name == "tristrips" ? index_list(e) : nullptr;
     const PlyProperty* face_list = e.name == "face" ? index_list(e) : nullptr;

@@ -379,6 +379,16 @@ TEST_CASE("hostile strip files are refused naming the element and row", "[io][pl
   std::string many = ply(torus, Fmt::Le, "int", "int", torus.strip_rows(), true);
   many.replace(many.find("tristrips 2"), 11, "tristrips 99999999");
   CHECK_THAT(reason("rows.ply", many), Catch::Contains("99999999 tristrips"));
+  // An element of no properties takes no bytes, so its count is not bounded by the file: it
+  // must not be walked row by row (10^18 rows would never finish).
+  std::string empty = ply(torus, Fmt::Le, "int", "int", torus.strip_rows(), true);
+  empty.replace(empty.find("end_header"), 10, "element nothing 999999999999999999\nend_header");
+  CHECK(io::load_mesh(dir.write("empty_rows.ply", empty)).mesh.triangle_count() ==
+        static_cast<std::size_t>(2 * 8 * 6));
+  std::string faces = ply(torus, Fmt::Le, "uchar", "int", quads(torus), false);
+  faces.replace(faces.find("element face"), 12, "element nothing 999999999999999999\nelement face");
+  CHECK(io::declared_faces(dir.write("empty_rows_faces.ply", faces)).declared_triangles ==
+        static_cast<std::uint64_t>(2 * 8 * 6));
   // A float index.
   std::string flt = ply(torus, Fmt::Ascii, "int", "int", torus.strip_rows(), true);
   flt.replace(flt.rfind(" 1 "), 3, " 1.5 ");
