@@ -71,6 +71,8 @@ MavItem item(std::uint16_t command, std::uint8_t frame, std::array<double, 7> pa
 
 void MissionOptions::validate() const {
   validate_geo_point(origin, "--origin");
+  if (!home_local.allFinite()) throw ParameterError("--home", "must be three finite numbers X,Y,Z (metres)");
+  limits.validate();
   if (!(speed > 0.0) || !std::isfinite(speed)) throw ParameterError("--speed", "must be a positive number of m/s");
   if (!std::isfinite(takeoff_alt)) throw ParameterError("--takeoff-alt", "must be a finite number of metres");
   if (!(hold_s >= 0.0) || !std::isfinite(hold_s)) throw ParameterError("--hold", "must be a number of seconds >= 0");
@@ -100,9 +102,9 @@ Mission build_mission(const StoredPlan& plan, const std::string& plan_file,
   }
   Mission m;
   m.options = options;
-  m.home = options.origin;
   m.source = plan_file;
   const LocalFrame frame(options.origin);
+  m.home = options.home_local == Vec3::Zero() ? options.origin : frame.to_geo(options.home_local);
 
   // Waypoints: the path's vertices, consecutive duplicates merged.
   for (std::size_t i = 0; i < plan.path.size(); ++i) {
@@ -143,7 +145,7 @@ Mission build_mission(const StoredPlan& plan, const std::string& plan_file,
   for (std::size_t k = 0; k < n; ++k) {
     MissionWaypoint& w = m.waypoints[k];
     w.geo = frame.to_geo(w.local);
-    w.rel_alt = w.geo.alt - options.origin.alt;
+    w.rel_alt = w.geo.alt - m.home.alt;
     // Along the path: towards the next waypoint (the last keeps the final leg's direction).
     Vec3 leg = Vec3::Zero();
     if (k + 1 < n) leg = m.waypoints[k + 1].local - w.local;
@@ -214,7 +216,7 @@ Mission build_mission(const StoredPlan& plan, const std::string& plan_file,
 }
 
 void add_footprint(Mission& m, const Mesh& mesh) {
-  const LocalFrame frame(m.home);
+  const LocalFrame frame(m.options.origin);
   m.footprint.clear();
   for (Vec3 p : convex_hull_xy(mesh.vertices)) {
     p.z() = mesh.bbox.min.z();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/geometry/mesh.hpp"
+#include "core/route/sorties.hpp"
 #include "io/geodesy.hpp"
 #include "io/plan_reader.hpp"
 
@@ -28,6 +29,9 @@ struct MissionOptions {
   Firmware firmware = Firmware::Px4;
   double pitch_min_deg = -90.0;  // gimbal limits, used when the plan has no camera limits
   double pitch_max_deg = 30.0;
+  Vec3 home_local = Vec3::Zero();  // home (takeoff, return) in the model frame, --home; default
+                                   // the origin. Relative altitudes are above home.
+  SortieLimits limits;  // battery limits: a tour that does not fit is split (io/mission_sorties)
 
   void validate() const;  // throws ParameterError naming the flag
 };
@@ -67,7 +71,7 @@ constexpr int kAutopilotArduPilot = 3, kAutopilotPx4 = 12, kTypeQuadrotor = 2;
 }  // namespace mav
 
 struct Mission {
-  GeoPoint home;  // = the origin
+  GeoPoint home;  // the origin, or --home placed on the globe
   double takeoff_alt = 0.0;
   MissionOptions options;
   std::vector<MissionWaypoint> waypoints;  // one per path vertex, consecutive duplicates merged

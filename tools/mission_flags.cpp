@@ -32,6 +32,7 @@ void MissionFlags::add_to(CLI::App& sub) {
                  "MIN,MAX gimbal pitch in degrees (default -90,30; a camera plan's limits win)");
   sub.add_flag("--footprint", footprint,
                "KML: outline the model (the convex hull of its mesh, loaded again)");
+  sorties.add_to(sub);
 }
 
 io::MissionOptions MissionFlags::options() const {
@@ -49,6 +50,7 @@ io::MissionOptions MissionFlags::options() const {
   const auto p = parse_numbers(gimbal_pitch, 2, "--gimbal-pitch");
   o.pitch_min_deg = p[0];
   o.pitch_max_deg = p[1];
+  sorties.apply(o);
   o.validate();
   return o;
 }
@@ -69,6 +71,7 @@ ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::
       io::add_footprint(m, loaded.mesh);
     }
   }
+  if (options.limits.limited()) return export_sorties(plan, plan_file, outdir, formats, options, m.footprint);
   std::error_code ec;
   std::filesystem::create_directories(outdir, ec);
   if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
@@ -99,6 +102,8 @@ void print_export_summary(const ExportOutcome& r) {
               << " waypoints are below the origin's altitude (z < 0): check that the model's "
                  "ground is at z = 0 and --origin's altitude is the ground's\n";
   }
+  if (!r.sortie_summary.empty()) std::cout << "sorties: " << r.sortie_summary << "\n";
+  for (const auto& line : r.sortie_lines) std::cout << "  " << line << "\n";
   for (const auto& f : r.files) std::cout << "wrote: " << f.string() << "\n";
 }
 

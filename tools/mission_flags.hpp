@@ -9,6 +9,7 @@
 
 #include "io/mission.hpp"
 #include "io/mission_formats.hpp"
+#include "tools/sortie_flags.hpp"
 
 namespace sightline::cli {
 
@@ -22,6 +23,7 @@ struct MissionFlags {
   std::string firmware = "px4";
   std::string gimbal_pitch = "-90,30";
   bool footprint = false;  // KML: the model's outline (loads the plan's mesh)
+  SortieFlags sorties;     // --max-flight-time, --reserve, --max-waypoints, --home
 
   // --origin, --speed, --takeoff-alt, --hold, --heading-mode, --end, --firmware, --gimbal-pitch
   void add_to(CLI::App& sub);
@@ -35,6 +37,11 @@ struct ExportOutcome {
   std::size_t guards = 0;
   std::size_t guards_without_view = 0;
   std::size_t below_home = 0;  // waypoints lower than the origin
+  // With battery limits (tools/sortie_flags): the split, one line per sortie.
+  bool split = false;
+  double total_s = 0.0, longest_s = 0.0;
+  std::string sortie_summary;
+  std::vector<std::string> sortie_lines;
 };
 
 // Reads `plan_file`, builds the mission and writes each format into `outdir` atomically.

@@ -17,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/geometry/convex_hull.hpp"
+#include "core/geometry/ray_caster.hpp"
 #include "core/planner.hpp"
 #include "io/geodesy.hpp"
 #include "io/plan_json.hpp"
@@ -739,4 +740,232 @@ TEST_CASE("export --footprint outlines the model in the KML", "[missions]") {
   for (const auto& e : expected) {
     CHECK(std::any_of(points.begin(), points.end(), [&](const Vec3& p) { return (p - e).norm() < 0.01; }));
   }
+}
+
+// ---- Sorties (issue 27): a tour split to fit a battery. ----
+namespace {
+
+// plan.json of two boxes a few metres from the origin, so sorties from home are short.
+Mesh write_near_plan(PlanFile& f) {
+  RawMesh raw = test::box_raw({4, 4, 0}, {8, 7, 3});
+  test::append(raw, test::box_raw({12, 4, 0}, {14, 8, 5}));
+  test::append(raw, test::box_raw({6, 11, 0}, {10, 13, 4}));
+  const Mesh mesh = build_mesh(raw);
+  PlanOptions o;
+  o.sensor.max_incidence_deg = 75;
+  o.sensor.max_range = 4;
+  o.patch_size = 1.0;
+  o.margin = 3.0;
+  o.threads = 1;
+  o.guards.candidates = 20;
+  const Plan plan = plan_inspection(mesh, o);
+  f.doc = json::parse(io::json_text(io::plan_to_json(mesh, plan, o, {"boxes.obj", 1.0, 0.0})));
+  f.path = f.dir.write("plan.json", f.doc.dump(2));
+  // The mesh beside the plan, so export can prove straight transit legs clear.
+  std::string obj;
+  for (const auto& v : raw.vertices) obj += "v " + exact(v[0]) + " " + exact(v[1]) + " " + exact(v[2]) + "\n";
+  for (const auto& t : raw.triangles) {
+    obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+  }
+  f.dir.write("boxes.obj", obj);
+  return mesh;
+}
+
+Vec3 json_vec(const json& p) { return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; }
+
+struct SortieFile {
+  std::vector<Vec3> waypoints;   // model frame (independent WGS84)
+  std::vector<Vec3> photos;      // where each photo is taken
+  std::size_t nav_waypoints = 0;
+  double time_s = 0.0;           // recomputed under the documented model
+};
+
+// One mission_NN.plan: QGroundControl's loader keys, takeoff first and RTL last, and its flight
+// time recomputed from the items alone (climb to the takeoff altitude, straight to the first
+// waypoint, legs, a hold per photo, straight back home).
+SortieFile read_sortie(const std::filesystem::path& file) {
+  const json plan = json::parse(read_text(file));
+  check_qgc_keys(plan);
+  const auto items = qgc_items(plan);
+  REQUIRE(items.size() >= 4);
+  CHECK(items.front().command == 22);
+  CHECK(items.back().command == 20);
+  const auto& h = plan["mission"]["plannedHomePosition"];
+  const Vec3 home = to_enu(kOrigin, h[0], h[1], h[2]);
+  SortieFile s;
+  double speed = 0.0, holds = 0.0, climb = items.front().p[6];
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Item& it = items[i];
+    if (it.command == 178) speed = it.p[1];
+    if (it.command == 16) {
+      s.waypoints.push_back(to_enu(kOrigin, it.p[4], it.p[5], h[2].get<double>() + it.p[6]));
+      ++s.nav_waypoints;
+    }
+    if (it.command == 2000) {
+      REQUIRE(items[i - 1].command == 16);
+      s.photos.push_back(s.waypoints.back());
+      holds += items[i - 1].p[0];
+    }
+  }
+  REQUIRE(speed > 0.0);
+  REQUIRE(!s.waypoints.empty());
+  double length = climb + (home + Vec3(0, 0, climb) - s.waypoints.front()).norm();
+  for (std::size_t i = 0; i + 1 < s.waypoints.size(); ++i) length += (s.waypoints[i + 1] - s.waypoints[i]).norm();
+  length += (s.waypoints.back() - home).norm();
+  s.time_s = length / speed + holds;
+  return s;
+}
+
+// Every leg of a sortie is a segment of the planned path (either direction) or a straight leg
+// checked here independently: inside the workspace, crossing no triangle, at least the
+// clearance from the surface at samples every clearance / 4 (every 5 cm without one).
+void check_on_path(const SortieFile& s, const json& plan, const RayCaster& rc) {
+  const Vec3 wmin = json_vec(plan["workspace"]["min"]), wmax = json_vec(plan["workspace"]["max"]);
+  const double clearance = plan["constraints"]["clearance"].get<double>();
+  auto clear = [&](const Vec3& a, const Vec3& b) {
+    if (rc.occluded(a, b)) return false;
+    const double step = clearance > 0 ? clearance / 4 : 0.05;
+    const int steps = std::max(1, static_cast<int>((b - a).norm() / step));
+    for (int k = 0; k <= steps; ++k) {
+      const Vec3 p = a + (b - a) * (static_cast<double>(k) / steps);
+      if ((p.array() < wmin.array() - 1e-9).any() || (p.array() > wmax.array() + 1e-9).any()) return false;
+      if (rc.distance_to_surface(p) < clearance * (1 - 1e-6)) return false;
+    }
+    return true;
+  };
+  std::vector<Vec3> path;
+  for (const auto& p : plan["path"]) path.push_back(json_vec(p));
+  auto is_segment = [&](const Vec3& a, const Vec3& b) {
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      if (((path[i] - a).norm() < 0.01 && (path[i + 1] - b).norm() < 0.01) ||
+          ((path[i] - b).norm() < 0.01 && (path[i + 1] - a).norm() < 0.01)) {
+        return true;
+      }
+    }
+    return false;
+  };
+  for (std::size_t i = 0; i + 1 < s.waypoints.size(); ++i) {
+    INFO("leg " << i);
+    CHECK((is_segment(s.waypoints[i], s.waypoints[i + 1]) || clear(s.waypoints[i], s.waypoints[i + 1])));
+  }
+  CHECK((s.waypoints.front() - path.front()).norm() < 0.01);  // out through the path's start
+  CHECK((s.waypoints.back() - path.front()).norm() < 0.01);   // and back through it
+}
+
+}  // namespace
+
+TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on the path", "[missions][sorties]") {
+  PlanFile f;
+  const Mesh mesh = write_near_plan(f);
+  const RayCaster rc(mesh);
+  std::vector<Vec3> guards;
+  for (const auto& g : f.doc["guards"]) guards.push_back(json_vec(g["position"]));
+  REQUIRE(guards.size() >= 6);
+  const double single_s = f.doc["path_length"].get<double>() / 3.0 + static_cast<double>(guards.size());
+  const auto out = f.dir.path() / "out";
+  // The smallest limit (in steps) that every guard alone fits; it must split the tour.
+  test::CliResult r;
+  double minutes = 0.0;
+  for (double frac = 0.3; frac < 1.0; frac += 0.1) {
+    minutes = single_s * frac / 0.8 / 60.0;
+    r = run_export(f.path, out, "--max-flight-time " + exact(minutes));
+    if (r.exit_code == 0) break;
+  }
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const json sorties = json::parse(read_text(out / "sorties.json"));
+  REQUIRE(sorties["split"] == true);
+  const std::size_t n = sorties["sorties"].size();
+  REQUIRE(n >= 2);
+  const double budget = minutes * 60.0 * 0.8;
+  CHECK(sorties["limits"]["budget_s"].get<double>() == Approx(budget));
+  CHECK(!std::filesystem::exists(out / "mission.plan"));
+  CHECK(!std::filesystem::exists(out / "mission.waypoints"));
+  std::vector<int> photographed(guards.size(), 0);
+  std::size_t total_waypoints = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    char stem[64];
+    std::snprintf(stem, sizeof stem, "mission_%02zu", k + 1);
+    INFO(stem);
+    const SortieFile s = read_sortie(out / (std::string(stem) + ".plan"));
+    CHECK(std::filesystem::exists(out / (std::string(stem) + ".waypoints")));
+    CHECK(s.time_s <= budget + 1e-6);
+    CHECK(s.time_s == Approx(sorties["sorties"][k]["flight_time_s"].get<double>()).epsilon(1e-6));
+    CHECK(s.nav_waypoints == sorties["sorties"][k]["waypoint_count"].get<std::size_t>());
+    check_on_path(s, f.doc, rc);
+    for (const Vec3& p : s.photos) {
+      std::size_t hits = 0;
+      for (std::size_t g = 0; g < guards.size(); ++g) {
+        if ((guards[g] - p).norm() < 0.01) ++photographed[g], ++hits;
+      }
+      CHECK(hits == 1);
+    }
+    total_waypoints += s.nav_waypoints;
+  }
+  for (int c : photographed) CHECK(c == 1);
+  // Less total time than the naive cut, never below the reference.
+  CHECK(sorties["total_flight_time_s"].get<double>() <= sorties["naive_cut"]["total_flight_time_s"].get<double>() + 1e-9);
+  CHECK(sorties["total_flight_time_s"].get<double>() >= sorties["reference"]["lower_s"].get<double>() - 1e-6);
+  // One KML with a folder per sortie; the CSV with a sortie column.
+  pugi::xml_document doc;
+  REQUIRE(doc.load_file((out / "mission.kml").c_str()));
+  std::size_t folders = 0;
+  for (auto fo : doc.child("kml").child("Document").children("Folder")) {
+    ++folders;
+    CHECK(fo.child("Placemark").child("LineString"));
+  }
+  CHECK(folders == n);
+  const auto lines = split(read_text(out / "mission.csv"), '\n');
+  CHECK(lines[0] == "sortie,index,lat,lon,alt_m,heading_deg,gimbal_pitch_deg,photo");
+  CHECK(lines.size() == total_waypoints + 1);
+  CHECK(lines.back().rfind(std::to_string(n) + ",", 0) == 0);
+
+  SECTION("--max-waypoints caps every sortie") {
+    const auto capped = f.dir.path() / "capped";
+    const auto rcap = run_export(f.path, capped, "--format qgc --max-waypoints 12");
+    INFO(rcap.output);
+    REQUIRE(rcap.exit_code == 0);
+    const json sc = json::parse(read_text(capped / "sorties.json"));
+    std::size_t photos = 0;
+    for (std::size_t k = 0; k < sc["sorties"].size(); ++k) {
+      char name[64];
+      std::snprintf(name, sizeof name, "mission_%02zu.plan", k + 1);
+      const SortieFile s = read_sortie(capped / name);
+      CHECK(s.nav_waypoints <= 12);
+      photos += s.photos.size();
+    }
+    CHECK(photos == guards.size());
+  }
+  SECTION("a limit the whole tour fits keeps the single mission's names") {
+    const auto one = f.dir.path() / "one";
+    const auto r1 = run_export(f.path, one, "--max-flight-time 60");
+    INFO(r1.output);
+    REQUIRE(r1.exit_code == 0);
+    CHECK(std::filesystem::exists(one / "mission.plan"));
+    CHECK(!std::filesystem::exists(one / "mission_01.plan"));
+    const json s1 = json::parse(read_text(one / "sorties.json"));
+    CHECK(s1["split"] == false);
+    CHECK(s1["sorties"].size() == 1);
+    // The same folder split again: the single mission's files are removed, not left to fly.
+    const auto r2 = run_export(f.path, one, "--max-flight-time " + exact(minutes));
+    REQUIRE(r2.exit_code == 0);
+    CHECK(!std::filesystem::exists(one / "mission.plan"));
+    CHECK(std::filesystem::exists(one / "mission_01.plan"));
+  }
+}
+
+TEST_CASE("export --max-flight-time: a guard out of reach is an error naming it and its time", "[missions][sorties]") {
+  PlanFile f;
+  write_plan(f);  // about 860 m from home: no guard is 40 s of flight away
+  const auto out = f.dir.path() / "out";
+  const auto r = run_export(f.path, out, "--max-flight-time 1");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("cannot be reached and flown back") != std::string::npos);
+  CHECK(r.output.find("guard ") != std::string::npos);
+  CHECK(r.output.find("needs") != std::string::npos);
+  CHECK(!std::filesystem::exists(out / "mission_01.plan"));
+  const auto bad = run_export(f.path, out, "--max-flight-time 5 --reserve 1");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.output.find("--reserve") != std::string::npos);
 }

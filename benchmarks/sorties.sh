@@ -1,0 +1,67 @@
+#!/bin/sh
+# Sorties (issue 27): a generated field of 40 tilted panels flown in a 3.5-6.5 m band with an
+# 84 x 62 degree camera, and the paper scenes, exported at several flight-time limits. Prints
+# one markdown row per (scene, limit): sorties, total and longest flight time, against the
+# naive cut of the tour and the reference (single tour + cheapest forced cuts).
+#   benchmarks/sorties.sh BUILD_DIR OUT_DIR
+set -eu
+build=${1:?build folder}
+out=${2:?output folder}
+src=$(cd "$(dirname "$0")/.." && pwd)
+mkdir -p "$out"
+
+# 40 panels (8 x 5) of 2 m x 1 m, tilted 25 degrees about x (top sides facing up and south),
+# 3 m apart in x and 2.5 m in y, their low edge 0.5 m above the ground; home (the origin) is
+# 2 m off the field's south-west corner.
+python3 - "$out/panels.obj" <<'PY'
+import math, sys
+c, s = math.cos(math.radians(25)), math.sin(math.radians(25))
+v, f = [], []
+for i in range(8):
+    for j in range(5):
+        x0, y0 = 2 + 3.0 * i, 2 + 2.5 * j
+        b = len(v)
+        v += [(x0, y0, 0.5), (x0 + 2, y0, 0.5), (x0 + 2, y0 + c, 0.5 + s), (x0, y0 + c, 0.5 + s)]
+        f += [(b, b + 1, b + 2), (b, b + 2, b + 3)]
+with open(sys.argv[1], "w") as o:
+    for p in v: o.write("v %g %g %g\n" % p)
+    for t in f: o.write("f %d %d %d\n" % tuple(i + 1 for i in t))
+PY
+
+plan() {  # name, mesh, flags...
+  name=$1; mesh=$2; shift 2
+  /usr/bin/time -f "plan $name: wall %e s user %U s sys %S s" \
+    "$build/sightline" plan "$mesh" -o "$out/$name" --no-render --threads 2 "$@" > "$out/$name.log"
+}
+row() {  # name, minutes
+  name=$1; min=$2
+  rm -rf "$out/$name-$min"
+  /usr/bin/time -f "export $name $min min: wall %e s user %U s sys %S s" \
+    "$build/sightline" export "$out/$name/plan.json" -o "$out/$name-$min" --format qgc \
+      --origin 47.3977,8.5456,488 --speed 3 --hold 2 --max-flight-time "$min" > /dev/null
+  python3 - "$out/$name-$min/sorties.json" "$name" "$min" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+n = s.get("naive_cut"); r = s.get("reference")
+photos = sum(x["photos"] for x in s["sorties"])
+if n is None:
+    print("| %s | %s | %d | 1 (fits) | %.1f | %.1f | - | - |" % (sys.argv[2], sys.argv[3], photos,
+          s["total_flight_time_s"], s["longest_flight_time_s"]))
+else:
+    print("| %s | %s | %d | %d | %.1f | %.1f | %d / %.1f / %.1f | %d / %.1f (single %.1f) |" % (
+        sys.argv[2], sys.argv[3], photos, len(s["sorties"]), s["total_flight_time_s"],
+        s["longest_flight_time_s"], n["sorties"], n["total_flight_time_s"], n["longest_flight_time_s"],
+        r["sorties"], r["lower_s"], r["single_tour_s"]))
+PY
+}
+
+plan panels "$out/panels.obj" --fov 84,62 --workspace 0,0,3.5,27,17,6.5 --max-range 8 \
+  --max-incidence 60 --patch-size 0.25
+plan two_cubes "$src/scenes/two_cubes.obj" --config "$src/scenes/two_cubes.toml"
+plan cubes_and_tetrahedra "$src/scenes/cubes_and_tetrahedra.obj" --config "$src/scenes/cubes_and_tetrahedra.toml"
+
+echo "| scene | limit (min) | photos | sorties | total (s) | longest (s) | naive cut: sorties / total / longest | reference: sorties / lower (s) |"
+echo "|---|---|---|---|---|---|---|---|"
+for m in 2 3 4; do row panels $m; done
+for m in 0.5 1 2; do row two_cubes $m; done
+for m in 1 2 3; do row cubes_and_tetrahedra $m; done
