@@ -10,18 +10,18 @@ out=${2:?output folder}
 src=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$out"
 
-# 40 panels (8 x 5) of 2 m x 1 m, tilted 25 degrees about x (top sides facing up and south),
-# 3 m apart in x and 2.5 m in y, their low edge 0.5 m above the ground; home (the origin) is
-# 2 m off the field's south-west corner.
+# 40 panels (8 x 5 tables) of 10 m x 3 m, tilted 25 degrees about x (top sides facing up and
+# south), every 12 m in x and 6 m in y, their low edge 0.5 m above the ground; home (the
+# origin) is 2 m off the field's south-west corner.
 python3 - "$out/panels.obj" <<'PY'
 import math, sys
 c, s = math.cos(math.radians(25)), math.sin(math.radians(25))
 v, f = [], []
 for i in range(8):
     for j in range(5):
-        x0, y0 = 2 + 3.0 * i, 2 + 2.5 * j
+        x0, y0 = 2 + 12.0 * i, 2 + 6.0 * j
         b = len(v)
-        v += [(x0, y0, 0.5), (x0 + 2, y0, 0.5), (x0 + 2, y0 + c, 0.5 + s), (x0, y0 + c, 0.5 + s)]
+        v += [(x0, y0, 0.5), (x0 + 10, y0, 0.5), (x0 + 10, y0 + 3 * c, 0.5 + 3 * s), (x0, y0 + 3 * c, 0.5 + 3 * s)]
         f += [(b, b + 1, b + 2), (b, b + 2, b + 3)]
 with open(sys.argv[1], "w") as o:
     for p in v: o.write("v %g %g %g\n" % p)
@@ -55,13 +55,13 @@ else:
 PY
 }
 
-plan panels "$out/panels.obj" --fov 84,62 --workspace 0,0,3.5,27,17,6.5 --max-range 8 \
-  --max-incidence 60 --patch-size 0.25
+plan panels "$out/panels.obj" --fov 84,62 --workspace 0,0,3.5,100,34,6.5 --max-range 5 \
+  --max-incidence 60 --patch-size 0.5
 plan two_cubes "$src/scenes/two_cubes.obj" --config "$src/scenes/two_cubes.toml"
 plan cubes_and_tetrahedra "$src/scenes/cubes_and_tetrahedra.obj" --config "$src/scenes/cubes_and_tetrahedra.toml"
 
 echo "| scene | limit (min) | photos | sorties | total (s) | longest (s) | naive cut: sorties / total / longest | reference: sorties / lower (s) |"
 echo "|---|---|---|---|---|---|---|---|"
 for m in 2 3 4; do row panels $m; done
-for m in 0.5 1 2; do row two_cubes $m; done
-for m in 1 2 3; do row cubes_and_tetrahedra $m; done
+for m in 0.4 0.5 0.75; do row two_cubes $m; done
+for m in 0.75 1 1.25; do row cubes_and_tetrahedra $m; done
