@@ -55,6 +55,47 @@ else:
 PY
 }
 
+# Checks a split folder: every mission_NN.plan has the keys and types QGroundControl's loader
+# requires (docs/missions.md), starts with takeoff and ends with return to launch; every guard
+# of the plan is photographed exactly once over the sorties; each sortie's time recomputed from
+# its waypoints under the documented model fits the budget.
+check() {  # plan.json, folder
+  python3 - "$1" "$2" <<'PY'
+import glob, json, math, os, sys
+plan = json.load(open(sys.argv[1])); d = sys.argv[2]
+s = json.load(open(os.path.join(d, "sorties.json")))
+m = s["model"]; v = m["speed_m_s"]; hold = m["hold_s"]; home = s["model"]["home"]
+budget = s["limits"]["budget_s"] or math.inf
+seen = []
+for k, r in enumerate(s["sorties"]):
+    name = os.path.join(d, (r["files"] if s["split"] else "mission") + ".plan")
+    q = json.load(open(name))
+    assert q["fileType"] == "Plan" and isinstance(q["groundStation"], str) and q["version"] == 1, name
+    mi = q["mission"]
+    assert mi["version"] == 2 and isinstance(mi["firmwareType"], (int, float)), name
+    assert isinstance(mi["plannedHomePosition"], list) and len(mi["plannedHomePosition"]) == 3, name
+    for it in mi["items"]:
+        assert it["type"] == "SimpleItem" and isinstance(it["autoContinue"], bool), name
+        assert isinstance(it["frame"], int) and isinstance(it["command"], int), name
+        assert len(it["params"]) == 7 and all(p is None or isinstance(p, (int, float)) for p in it["params"]), name
+    assert q["geoFence"]["version"] == 2 and q["geoFence"]["circles"] == [] and q["geoFence"]["polygons"] == []
+    assert q["rallyPoints"]["version"] == 2 and q["rallyPoints"]["points"] == []
+    items = mi["items"]
+    assert items[0]["command"] == 22 and items[-1]["command"] == 20, name
+    assert sum(it["command"] == 16 for it in items) == r["waypoint_count"], name
+    assert sum(it["command"] == 2000 for it in items) == len(r["guards"]), name
+    w = r["waypoints"]; climb = items[0]["params"][6]
+    dist = lambda a, b: math.dist(a, b)
+    length = climb + dist([home[0], home[1], home[2] + climb], w[0])
+    length += sum(dist(w[i], w[i + 1]) for i in range(len(w) - 1)) + dist(w[-1], home)
+    t = length / v + hold * len(r["guards"])
+    assert abs(t - r["flight_time_s"]) < 1e-6 and t <= budget + 1e-9, (name, t, budget)
+    seen += r["guards"]
+assert sorted(seen) == list(range(len(plan["guards"]))), "every guard exactly once"
+print("checked: %d mission files, %d photos, each once, all within %.1f s" % (len(s["sorties"]), len(seen), budget))
+PY
+}
+
 plan panels "$out/panels.obj" --fov 84,62 --workspace 0,0,3.5,100,34,6.5 --max-range 5 \
   --max-incidence 60 --patch-size 0.5
 plan two_cubes "$src/scenes/two_cubes.obj" --config "$src/scenes/two_cubes.toml"
@@ -62,6 +103,6 @@ plan cubes_and_tetrahedra "$src/scenes/cubes_and_tetrahedra.obj" --config "$src/
 
 echo "| scene | limit (min) | photos | sorties | total (s) | longest (s) | naive cut: sorties / total / longest | reference: sorties / lower (s) |"
 echo "|---|---|---|---|---|---|---|---|"
-for m in 2 3 4; do row panels $m; done
+for m in 2 3 4; do row panels $m; check "$out/panels/plan.json" "$out/panels-$m"; done
 for m in 0.4 0.5 0.75; do row two_cubes $m; done
 for m in 0.75 1 1.25; do row cubes_and_tetrahedra $m; done

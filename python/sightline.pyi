@@ -117,7 +117,31 @@ class Plan:
     @property
     def guard_bound(self) -> dict[str, Any]: ...
     @property
-    def audit(self) -> Optional[dict[str, Any]]: ...
+    def export(
+    plan: Union[Plan, StrPath],
+    outdir: StrPath,
+    *,
+    origin: Sequence[float],
+    format: Optional[str] = None,
+    speed: Optional[float] = None,
+    takeoff_alt: Optional[float] = None,
+    hold: Optional[float] = None,
+    heading_mode: Optional[str] = None,
+    end: Optional[str] = None,
+    firmware: Optional[str] = None,
+    gimbal_pitch: Optional[Sequence[float]] = None,
+    footprint: Optional[bool] = None,
+    max_flight_time: Optional[float] = None,
+    reserve: Optional[float] = None,
+    max_waypoints: Optional[int] = None,
+    home: Optional[Sequence[float]] = None,
+) -> dict[str, Any]:
+    """Mission files like `sightline export` (docs/missions.md); a Plan is written to
+    outdir/plan.json first. Returns files, waypoints, photos, split, sorties,
+    total_flight_time_s, longest_flight_time_s."""
+    ...
+
+def audit(self) -> Optional[dict[str, Any]]: ...
     @property
     def tour_stats(self) -> dict[str, float]: ...
     @property

@@ -1,5 +1,5 @@
-# The flags of `plan` and `visibility` (definitions, parsing, checks), the visibility and audit
-# computations and the floor-plan job: a library of their own so the Python module (python/)
+# The flags of `plan`, `visibility` and `export` (definitions, parsing, checks), the visibility
+# and audit computations, the floor-plan job and the mission export: a library of their own so the Python module (python/)
 # takes its keywords from the same definitions and gives the same errors and numbers.
 set(SIGHTLINE_FLAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/plan_flags.cpp
@@ -8,7 +8,10 @@ set(SIGHTLINE_FLAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/visibility_query.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/audit_query.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/planar_plan_job.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/planar_views.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/planar_views.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mission_flags.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/sortie_flags.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/locate_mesh.cpp)
 add_library(sightline_flags STATIC ${SIGHTLINE_FLAG_SOURCES})
 target_link_libraries(sightline_flags PUBLIC sightline_core sightline_io sightline_render
   CLI11::CLI11)

@@ -56,6 +56,7 @@ PYBIND11_MODULE(sightline, m) {
   register_floor_plan(m);
   register_visibility(m);
   register_audit(m);
+  register_export(m);
   m.def(
       "plan_keywords",
       [] {

@@ -474,3 +474,39 @@ def test_audit_of_a_plan_matches_the_cli_and_a_face_is_a_sixth_of_a_cube(tmp_pat
     assert abs(face.coverage - 1 / 6) <= 4 * face.standard_error + 1e-9
     with pytest.raises(ValueError):
         sightline.audit(cube, np.zeros((2, 4)))
+
+
+def test_export_writes_the_clis_files_and_splits_into_sorties(tmp_path):
+    p = sightline.plan(SCENE, config=SCENE_CONFIG, seed=3)
+    one = sightline.export(p, tmp_path / "one", origin=(47.3977, 8.5456, 488), format="qgc",
+                           max_flight_time=60)
+    assert one["split"] is False and one["sorties"] == 1
+    assert one["photos"] == len(p.guards)
+    assert json.loads((tmp_path / "one" / "mission.plan").read_text())["fileType"] == "Plan"
+    # The CLI on the same plan.json writes the same mission file.
+    r = run_cli("export", tmp_path / "one" / "plan.json", "-o", tmp_path / "cli", "--format", "qgc",
+                "--origin", "47.3977,8.5456,488")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "cli" / "mission.plan").read_text() == (tmp_path / "one" / "mission.plan").read_text()
+    # A limit below the single mission's time splits it (the smallest of a few that every guard
+    # alone fits); every guard is photographed once, each sortie within the budget.
+    single_min = one["total_flight_time_s"] / 60.0
+    split = None
+    for frac in (0.5, 0.6, 0.7, 0.8, 0.9):
+        try:
+            split = sightline.export(tmp_path / "one" / "plan.json", tmp_path / "split",
+                                     origin=(47.3977, 8.5456, 488), format="qgc", reserve=0.0,
+                                     max_flight_time=frac * single_min)
+            break
+        except sightline.MeshError as e:
+            assert "cannot be reached and flown back" in str(e)
+    assert split is not None and split["split"] is True and split["sorties"] >= 2
+    s = json.loads((tmp_path / "split" / "sorties.json").read_text())
+    assert split["split"] == s["split"]
+    assert sorted(g for r in s["sorties"] for g in r["guards"]) == list(range(len(p.guards)))
+    for r in s["sorties"]:
+        assert r["flight_time_s"] <= s["limits"]["budget_s"] + 1e-9
+    with pytest.raises(sightline.ParameterError) as e:
+        sightline.export(p, tmp_path / "bad", origin=(47.3977, 8.5456, 488), reserve=1.5,
+                         max_flight_time=1)
+    assert e.value.keyword == "reserve"

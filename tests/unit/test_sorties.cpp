@@ -97,7 +97,7 @@ TEST_CASE("flight-time model: climb, out, legs, holds and the straight way back"
   CHECK(takeoff_height(home, Vec3(0, 0, 30), m) == 7.0);
 }
 
-TEST_CASE("path graph: a path back through a point is a junction; walks stay on the path", "[sorties]") {
+TEST_CASE("path graph: a path back through a point is a junction, walks stay on the path", "[sorties]") {
   // A -> B -> C -> B -> D: B is one node; from C to D the walk is C, B, D.
   const std::vector<Vec3> path{{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {1, 0, 0}, {3, 0, 0}};
   PathGraph g(path);
