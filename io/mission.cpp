@@ -71,7 +71,8 @@ MavItem item(std::uint16_t command, std::uint8_t frame, std::array<double, 7> pa
 
 void MissionOptions::validate() const {
   validate_geo_point(origin, "--origin");
-  if (!home_local.allFinite()) throw ParameterError("--home", "must be three finite numbers X,Y,Z (metres)");
+  if (!home_local.allFinite())
+    throw ParameterError("--home", "must be three finite numbers X,Y,Z (metres)");
   limits.validate();
   if (!(speed > 0.0) || !std::isfinite(speed)) throw ParameterError("--speed", "must be a positive number of m/s");
   if (!std::isfinite(takeoff_alt)) throw ParameterError("--takeoff-alt", "must be a finite number of metres");

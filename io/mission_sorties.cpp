@@ -36,7 +36,9 @@ std::string limits_text(const SortieLimits& l) {
     t = fixed(l.budget_s(), 1) + " s (--max-flight-time " + fixed(l.max_flight_time_s / 60.0, 2) +
         " min less --reserve " + fixed(l.reserve, 2) + ")";
   }
-  if (l.max_waypoints > 0) t += (t.empty() ? "" : " and ") + std::to_string(l.max_waypoints) + " waypoints (--max-waypoints)";
+  if (l.max_waypoints > 0)
+    t += (t.empty() ? "" : " and ") + std::to_string(l.max_waypoints) +
+         " waypoints (--max-waypoints)";
   return t;
 }
 
@@ -67,7 +69,8 @@ SortieMissions build_sortie_missions(const StoredPlan& plan, const std::string& 
   const std::vector<Vec3> single_wps = local_waypoints(single);
   const double single_s = sortie_flight_time_s(out.home, single_wps, photos, out.model);
   const double budget = limits.budget_s();
-  if (single_s <= budget && (limits.max_waypoints == 0 || single_wps.size() <= limits.max_waypoints)) {
+  if (single_s <= budget &&
+      (limits.max_waypoints == 0 || single_wps.size() <= limits.max_waypoints)) {
     SortieMission s;
     s.mission = single;
     for (const MissionWaypoint& w : single.waypoints) {
@@ -98,7 +101,8 @@ SortieMissions build_sortie_missions(const StoredPlan& plan, const std::string& 
     out.straight_legs_checked = true;
     auto try_edge = [&](std::size_t a, std::size_t b) {
       const Vec3 &pa = graph.node(a), &pb = graph.node(b);
-      if (a == b || !space->is_free(pa) || !space->is_free(pb) || !space->segment_free(pa, pb)) return;
+      if (a == b || !space->is_free(pa) || !space->is_free(pb) || !space->segment_free(pa, pb))
+        return;
       graph.add_edge(a, b);
       ++out.straight_legs;
     };
@@ -107,7 +111,8 @@ SortieMissions build_sortie_missions(const StoredPlan& plan, const std::string& 
       pairs.emplace_back(std::minmax(start, stop_node[a]));
       std::vector<std::pair<double, std::size_t>> near;
       for (std::size_t b = 0; b < n; ++b) {
-        if (b != a) near.emplace_back((graph.node(stop_node[a]) - graph.node(stop_node[b])).norm(), b);
+        if (b != a)
+          near.emplace_back((graph.node(stop_node[a]) - graph.node(stop_node[b])).norm(), b);
       }
       const std::size_t keep = std::min(near.size(), kStraightNeighbours);
       std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(keep), near.end());
@@ -149,11 +154,12 @@ SortieMissions build_sortie_missions(const StoredPlan& plan, const std::string& 
   const SortieSplit split = split_into_sorties(c, limits, order);
   if (split.status == SplitStatus::StopOutOfReach) {
     const std::size_t g = plan.tour[split.stop_out_of_reach];
-    throw InputError(plan_file, "guard " + std::to_string(g) +
-                                    " cannot be reached and flown back within the limits: alone it needs " +
-                                    fixed(split.stop_time_s, 1) + " s and " +
-                                    std::to_string(split.stop_waypoints) + " waypoints; the limit is " +
-                                    limits_text(limits));
+    throw InputError(plan_file,
+                     "guard " + std::to_string(g) +
+                         " cannot be reached and flown back within the limits: alone it needs " +
+                         fixed(split.stop_time_s, 1) + " s and " +
+                         std::to_string(split.stop_waypoints) + " waypoints; the limit is " +
+                         limits_text(limits));
   }
   out.naive = naive_cut(c, limits, order);
   out.reference = split_reference(c, limits, order);
@@ -161,8 +167,11 @@ SortieMissions build_sortie_missions(const StoredPlan& plan, const std::string& 
   for (const Sortie& r : split.sorties) {
     // The sortie's polyline: start -> its guards along the path graph -> start.
     std::vector<std::size_t> nodes = graph.walk(0, stop_node[r.stops.front()]);
-    auto append = [&nodes](const std::vector<std::size_t>& walk) { nodes.insert(nodes.end(), walk.begin() + 1, walk.end()); };
-    for (std::size_t i = 0; i + 1 < r.stops.size(); ++i) append(graph.walk(r.stops[i] + 1, stop_node[r.stops[i + 1]]));
+    auto append = [&nodes](const std::vector<std::size_t>& walk) {
+      nodes.insert(nodes.end(), walk.begin() + 1, walk.end());
+    };
+    for (std::size_t i = 0; i + 1 < r.stops.size(); ++i)
+      append(graph.walk(r.stops[i] + 1, stop_node[r.stops[i + 1]]));
     append(graph.walk(r.stops.back() + 1, start));
     StoredPlan piece = plan;
     piece.path.clear();

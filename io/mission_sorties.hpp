@@ -43,8 +43,9 @@ struct SortieMissions {
 // Splits by options.limits. `space` (optional, called only when the tour must be split; it may
 // return nullptr): the plan's free space (mesh, workspace,
 // clearance) for straight legs between the start and guards and between near guards (each
-// guard's 24 nearest). Throws InputError(plan file) naming the guard and the time (and waypoints) it needs when a
-// guard alone cannot be flown to and back within the limits, and build_mission's errors.
+// guard's 24 nearest). Throws InputError(plan file) naming the guard and the time (and waypoints)
+// it needs when a guard alone cannot be flown to and back within the limits, and build_mission's
+// errors.
 SortieMissions build_sortie_missions(const StoredPlan& plan, const std::string& plan_file,
                                      const MissionOptions& options,
                                      const std::function<const FreeSpace*()>& space = {});

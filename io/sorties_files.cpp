@@ -12,7 +12,9 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json point(const Vec3& p) { return json::array({p.x(), p.y(), p.z()}); }
+json point(const Vec3& p) {
+  return json::array({p.x(), p.y(), p.z()});
+}
 
 std::string coordinate(const GeoPoint& g) {
   return exact_number(g.lon) + "," + exact_number(g.lat) + "," + exact_number(g.alt);
@@ -35,15 +37,18 @@ std::string sorties_to_json(const SortieMissions& s) {
   j["schema"] = "sightline.sorties/1";
   j["plan"] = s.sorties.empty() ? std::string() : s.sorties.front().mission.source;
   j["split"] = s.split;
-  j["limits"] = {{"max_flight_time_min", s.limits.max_flight_time_s / 60.0},
-                 {"reserve", s.limits.reserve},
-                 {"budget_s", s.limits.max_flight_time_s > 0.0 ? json(s.limits.budget_s()) : json(nullptr)},
-                 {"max_waypoints", s.limits.max_waypoints > 0 ? json(s.limits.max_waypoints) : json(nullptr)}};
-  j["model"] = {{"speed_m_s", s.model.speed},
-                {"hold_s", s.model.hold_s},
-                {"takeoff_alt_m", s.model.takeoff_alt >= 0.0 ? json(s.model.takeoff_alt) : json(nullptr)},
-                {"home", point(s.home)}};
-  j["transit"] = {{"straight_legs_checked", s.straight_legs_checked}, {"straight_legs", s.straight_legs}};
+  j["limits"] = {
+      {"max_flight_time_min", s.limits.max_flight_time_s / 60.0},
+      {"reserve", s.limits.reserve},
+      {"budget_s", s.limits.max_flight_time_s > 0.0 ? json(s.limits.budget_s()) : json(nullptr)},
+      {"max_waypoints", s.limits.max_waypoints > 0 ? json(s.limits.max_waypoints) : json(nullptr)}};
+  j["model"] = {
+      {"speed_m_s", s.model.speed},
+      {"hold_s", s.model.hold_s},
+      {"takeoff_alt_m", s.model.takeoff_alt >= 0.0 ? json(s.model.takeoff_alt) : json(nullptr)},
+      {"home", point(s.home)}};
+  j["transit"] = {{"straight_legs_checked", s.straight_legs_checked},
+                  {"straight_legs", s.straight_legs}};
   j["total_flight_time_s"] = s.total_s;
   j["longest_flight_time_s"] = s.longest_s;
   json list = json::array();
@@ -78,27 +83,32 @@ std::string sorties_to_kml(const SortieMissions& s) {
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n  <Document>\n"
-      "    <name>" + html_escape("Sightline sorties: " + first.source) + "</name>\n";
+      "    <name>" +
+      html_escape("Sightline sorties: " + first.source) + "</name>\n";
   constexpr std::size_t kColours = sizeof kSortieColours / sizeof kSortieColours[0];
   for (std::size_t c = 0; c < kColours; ++c) {
     out += std::string("    <Style id=\"sortie") + std::to_string(c) + "\"><LineStyle><color>" +
            kSortieColours[c] + "</color><width>3</width></LineStyle><IconStyle><color>" +
            kSortieColours[c] + "</color></IconStyle></Style>\n";
   }
-  out += "    <Placemark>\n      <name>Home</name>\n      <Point>\n"
-         "        <altitudeMode>absolute</altitudeMode>\n        <coordinates>" + coordinate(first.home) +
-         "</coordinates>\n      </Point>\n    </Placemark>\n";
+  out +=
+      "    <Placemark>\n      <name>Home</name>\n      <Point>\n"
+      "        <altitudeMode>absolute</altitudeMode>\n        <coordinates>" +
+      coordinate(first.home) + "</coordinates>\n      </Point>\n    </Placemark>\n";
   for (std::size_t k = 0; k < s.sorties.size(); ++k) {
     const SortieMission& r = s.sorties[k];
     const std::string style = "#sortie" + std::to_string(k % kColours);
-    out += "    <Folder>\n      <name>Sortie " + std::to_string(k + 1) + "</name>\n      <description>" +
-           html_escape(std::to_string(r.guards.size()) + " photos, " + std::to_string(r.waypoints.size()) +
-                       " waypoints, " + one_decimal(r.length_m) + " m, " + one_decimal(r.flight_time_s) + " s") +
+    out += "    <Folder>\n      <name>Sortie " + std::to_string(k + 1) +
+           "</name>\n      <description>" +
+           html_escape(std::to_string(r.guards.size()) + " photos, " +
+                       std::to_string(r.waypoints.size()) + " waypoints, " +
+                       one_decimal(r.length_m) + " m, " + one_decimal(r.flight_time_s) + " s") +
            "</description>\n      <Placemark>\n        <name>Sortie " + std::to_string(k + 1) +
            " path</name>\n        <styleUrl>" + style +
            "</styleUrl>\n        <LineString>\n          <altitudeMode>absolute</altitudeMode>\n"
            "          <coordinates>\n";
-    for (const MissionWaypoint& w : r.mission.waypoints) out += "            " + coordinate(w.geo) + "\n";
+    for (const MissionWaypoint& w : r.mission.waypoints)
+      out += "            " + coordinate(w.geo) + "\n";
     out += "          </coordinates>\n        </LineString>\n      </Placemark>\n";
     for (std::size_t i = 0; i < r.mission.waypoints.size(); ++i) {
       const MissionWaypoint& w = r.mission.waypoints[i];
@@ -106,11 +116,13 @@ std::string sorties_to_kml(const SortieMissions& s) {
       out += "      <Placemark>\n        <name>" + html_escape("Guard " + std::to_string(w.guard)) +
              "</name>\n        <description>" +
              html_escape("sortie " + std::to_string(k + 1) + ", waypoint " + std::to_string(i) +
-                         ", camera heading " + one_decimal(w.camera_heading_deg) + " deg, gimbal pitch " +
-                         one_decimal(w.gimbal_pitch_deg) + " deg, " + one_decimal(w.rel_alt) + " m above home") +
+                         ", camera heading " + one_decimal(w.camera_heading_deg) +
+                         " deg, gimbal pitch " + one_decimal(w.gimbal_pitch_deg) + " deg, " +
+                         one_decimal(w.rel_alt) + " m above home") +
              "</description>\n        <styleUrl>" + style +
              "</styleUrl>\n        <Point>\n          <altitudeMode>absolute</altitudeMode>\n"
-             "          <coordinates>" + coordinate(w.geo) + "</coordinates>\n        </Point>\n      </Placemark>\n";
+             "          <coordinates>" +
+             coordinate(w.geo) + "</coordinates>\n        </Point>\n      </Placemark>\n";
     }
     out += "    </Folder>\n";
   }

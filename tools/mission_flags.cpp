@@ -71,7 +71,8 @@ ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::
       io::add_footprint(m, loaded.mesh);
     }
   }
-  if (options.limits.limited()) return export_sorties(plan, plan_file, outdir, formats, options, m.footprint);
+  if (options.limits.limited())
+    return export_sorties(plan, plan_file, outdir, formats, options, m.footprint);
   std::error_code ec;
   std::filesystem::create_directories(outdir, ec);
   if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());

@@ -11,8 +11,8 @@
 #include "io/atomic_file.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/mission_sorties.hpp"
-#include "tools/locate_mesh.hpp"
 #include "tools/cli_util.hpp"
+#include "tools/locate_mesh.hpp"
 #include "tools/mission_flags.hpp"
 
 namespace sightline::cli {
@@ -26,7 +26,8 @@ std::string fixed1(double v) {
 
 // Mission files of the other layout (or of a split into more sorties) left by an earlier export
 // into the same folder would be flown by mistake: remove them.
-void remove_stale(const std::filesystem::path& outdir, const std::vector<std::filesystem::path>& written) {
+void remove_stale(const std::filesystem::path& outdir,
+                  const std::vector<std::filesystem::path>& written) {
   static const std::regex ours(R"(mission(_[0-9]+)?\.(plan|waypoints|kml|csv))");
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(outdir, ec)) {
@@ -47,7 +48,8 @@ struct PlanSpace {
   std::unique_ptr<FreeSpace> space;
 };
 
-std::unique_ptr<PlanSpace> plan_space(const io::StoredPlan& plan, const std::filesystem::path& plan_file) {
+std::unique_ptr<PlanSpace> plan_space(const io::StoredPlan& plan,
+                                      const std::filesystem::path& plan_file) {
   const char* fallback = "; sorties fly along the planned path only (longer transits)";
   if (plan.json.value("planar", false)) return nullptr;
   try {
@@ -56,14 +58,16 @@ std::unique_ptr<PlanSpace> plan_space(const io::StoredPlan& plan, const std::fil
     auto ps = std::make_unique<PlanSpace>();
     ps->mesh = io::load_mesh(locate_mesh(plan.mesh, plan_file), load).mesh;
     if (plan.triangles != 0 && ps->mesh.triangle_count() != plan.triangles) {
-      std::cerr << "warning: the plan's mesh has " << ps->mesh.triangle_count() << " triangles, plan.json says "
-                << plan.triangles << fallback << "\n";
+      std::cerr << "warning: the plan's mesh has " << ps->mesh.triangle_count()
+                << " triangles, plan.json says " << plan.triangles << fallback << "\n";
       return nullptr;
     }
     const auto& ws = plan.json.at("workspace");
     Aabb box;
-    box.add(Vec3(ws.at("min")[0].get<double>(), ws.at("min")[1].get<double>(), ws.at("min")[2].get<double>()));
-    box.add(Vec3(ws.at("max")[0].get<double>(), ws.at("max")[1].get<double>(), ws.at("max")[2].get<double>()));
+    box.add(Vec3(ws.at("min")[0].get<double>(), ws.at("min")[1].get<double>(),
+                 ws.at("min")[2].get<double>()));
+    box.add(Vec3(ws.at("max")[0].get<double>(), ws.at("max")[1].get<double>(),
+                 ws.at("max")[2].get<double>()));
     const double clearance = plan.json.at("constraints").value("clearance", 0.0);
     ps->caster = std::make_unique<RayCaster>(ps->mesh);
     ps->space = std::make_unique<FreeSpace>(*ps->caster, ps->mesh, box, clearance);
@@ -80,12 +84,15 @@ std::unique_ptr<PlanSpace> plan_space(const io::StoredPlan& plan, const std::fil
 }  // namespace
 
 void SortieFlags::add_to(CLI::App& sub) {
-  sub.add_option("--max-flight-time", max_flight_time_min,
-                 "Battery flight time, minutes: split the tour into sorties from home and back that "
-                 "each fit it less the reserve (see docs/missions.md)");
+  sub.add_option(
+      "--max-flight-time", max_flight_time_min,
+      "Battery flight time, minutes: split the tour into sorties from home and back that "
+      "each fit it less the reserve (see docs/missions.md)");
   sub.add_option("--reserve", reserve, "Fraction of --max-flight-time kept back (default 0.2)");
-  sub.add_option("--max-waypoints", max_waypoints, "At most this many waypoints per sortie (for example 99)");
-  sub.add_option("--home", home, "X,Y,Z: home (takeoff and return) in the plan frame, metres (default the origin)");
+  sub.add_option("--max-waypoints", max_waypoints,
+                 "At most this many waypoints per sortie (for example 99)");
+  sub.add_option("--home", home,
+                 "X,Y,Z: home (takeoff and return) in the plan frame, metres (default the origin)");
 }
 
 void SortieFlags::apply(io::MissionOptions& o) const {
@@ -107,13 +114,15 @@ void SortieFlags::apply(io::MissionOptions& o) const {
 ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::path& plan_file,
                              const std::filesystem::path& outdir,
                              const std::vector<io::MissionFormat>& formats,
-                             const io::MissionOptions& options, const std::vector<io::GeoPoint>& footprint) {
+                             const io::MissionOptions& options,
+                             const std::vector<io::GeoPoint>& footprint) {
   // The free space is only needed (and the mesh only loaded) when the tour does not fit whole.
   std::unique_ptr<PlanSpace> ps;
-  io::SortieMissions s = io::build_sortie_missions(plan, plan_file.string(), options, [&]() -> const FreeSpace* {
-    ps = plan_space(plan, plan_file);
-    return ps ? ps->space.get() : nullptr;
-  });
+  io::SortieMissions s =
+      io::build_sortie_missions(plan, plan_file.string(), options, [&]() -> const FreeSpace* {
+        ps = plan_space(plan, plan_file);
+        return ps ? ps->space.get() : nullptr;
+      });
   for (auto& r : s.sorties) r.mission.footprint = footprint;
   std::error_code ec;
   std::filesystem::create_directories(outdir, ec);
@@ -150,18 +159,23 @@ ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::
       out.below_home += w.rel_alt < 0.0;
     }
     out.guards_without_view += r.mission.guards_without_view;
-    out.sortie_lines.push_back("sortie " + std::to_string(k + 1) + ": " + std::to_string(r.guards.size()) +
-                               " photos, " + std::to_string(r.waypoints.size()) + " waypoints, " +
+    out.sortie_lines.push_back("sortie " + std::to_string(k + 1) + ": " +
+                               std::to_string(r.guards.size()) + " photos, " +
+                               std::to_string(r.waypoints.size()) + " waypoints, " +
                                fixed1(r.length_m) + " m, " + fixed1(r.flight_time_s) + " s");
   }
-  std::string limit = s.limits.max_flight_time_s > 0.0 ? "budget " + fixed1(s.limits.budget_s()) + " s" : "";
-  if (s.limits.max_waypoints > 0) limit += (limit.empty() ? "" : ", ") + std::to_string(s.limits.max_waypoints) + " waypoints";
-  out.sortie_summary = std::to_string(s.sorties.size()) + (s.split ? " sorties" : " sortie (the tour fits)") +
-                       " within " + limit + ": total " + fixed1(s.total_s) + " s, longest " + fixed1(s.longest_s) + " s";
+  std::string limit =
+      s.limits.max_flight_time_s > 0.0 ? "budget " + fixed1(s.limits.budget_s()) + " s" : "";
+  if (s.limits.max_waypoints > 0)
+    limit += (limit.empty() ? "" : ", ") + std::to_string(s.limits.max_waypoints) + " waypoints";
+  out.sortie_summary = std::to_string(s.sorties.size()) +
+                       (s.split ? " sorties" : " sortie (the tour fits)") + " within " + limit +
+                       ": total " + fixed1(s.total_s) + " s, longest " + fixed1(s.longest_s) + " s";
   if (s.split) {
     out.sortie_summary += "; naive cut " + std::to_string(s.naive.sorties.size()) + " sorties, " +
                           fixed1(s.naive.total_s) + " s; reference (tour + " +
-                          std::to_string(s.reference.sorties - 1) + " cheapest cuts) " + fixed1(s.reference.lower_s) + " s";
+                          std::to_string(s.reference.sorties - 1) + " cheapest cuts) " +
+                          fixed1(s.reference.lower_s) + " s";
   }
   return out;
 }

@@ -34,6 +34,7 @@ struct SortieFlags {
 ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::path& plan_file,
                              const std::filesystem::path& outdir,
                              const std::vector<io::MissionFormat>& formats,
-                             const io::MissionOptions& options, const std::vector<io::GeoPoint>& footprint);
+                             const io::MissionOptions& options,
+                             const std::vector<io::GeoPoint>& footprint);
 
 }  // namespace sightline::cli

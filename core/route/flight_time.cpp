@@ -8,9 +8,12 @@
 namespace sightline {
 
 void FlightModel::validate() const {
-  if (!(speed > 0.0) || !std::isfinite(speed)) throw ParameterError("--speed", "must be a positive number of m/s");
-  if (!(hold_s >= 0.0) || !std::isfinite(hold_s)) throw ParameterError("--hold", "must be a number of seconds >= 0");
-  if (!std::isfinite(takeoff_alt)) throw ParameterError("--takeoff-alt", "must be a finite number of metres");
+  if (!(speed > 0.0) || !std::isfinite(speed))
+    throw ParameterError("--speed", "must be a positive number of m/s");
+  if (!(hold_s >= 0.0) || !std::isfinite(hold_s))
+    throw ParameterError("--hold", "must be a number of seconds >= 0");
+  if (!std::isfinite(takeoff_alt))
+    throw ParameterError("--takeoff-alt", "must be a finite number of metres");
 }
 
 double takeoff_height(const Vec3& home, const Vec3& first, const FlightModel& m) {
@@ -21,7 +24,8 @@ double sortie_length_m(const Vec3& home, std::span<const Vec3> waypoints, const 
   if (waypoints.empty()) throw ParameterError("waypoints", "a sortie needs at least one waypoint");
   const double climb = takeoff_height(home, waypoints.front(), m);
   double length = climb + (home + Vec3(0, 0, climb) - waypoints.front()).norm();
-  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) length += (waypoints[i + 1] - waypoints[i]).norm();
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
+    length += (waypoints[i + 1] - waypoints[i]).norm();
   return length + (waypoints.back() - home).norm();
 }
 

@@ -57,7 +57,8 @@ PathGraph::PathGraph(std::span<const Vec3> path, double merge) {
 }
 
 void PathGraph::add_edge(std::size_t a, std::size_t b) {
-  if (a >= nodes_.size() || b >= nodes_.size()) throw ParameterError("edge", "names a node outside the graph");
+  if (a >= nodes_.size() || b >= nodes_.size())
+    throw ParameterError("edge", "names a node outside the graph");
   if (a == b) return;
   const double len = (nodes_[a] - nodes_[b]).norm();
   adjacent_[a].emplace_back(b, len);

@@ -13,7 +13,8 @@ namespace {
 constexpr double kGain = 1e-9;
 
 bool fits(const SortieLimits& limits, double budget, double time_s, std::size_t waypoints) {
-  return time_s <= budget * (1 + 1e-12) && (limits.max_waypoints == 0 || waypoints <= limits.max_waypoints);
+  return time_s <= budget * (1 + 1e-12) &&
+         (limits.max_waypoints == 0 || waypoints <= limits.max_waypoints);
 }
 
 void finish(const SortieCosts& c, SortieSplit& s) {
@@ -28,8 +29,8 @@ void finish(const SortieCosts& c, SortieSplit& s) {
 }
 
 // Every stop alone must fit; otherwise the split is StopOutOfReach on the one needing most.
-bool check_reach(const SortieCosts& c, const SortieLimits& limits, const std::vector<std::size_t>& order,
-                 SortieSplit& out) {
+bool check_reach(const SortieCosts& c, const SortieLimits& limits,
+                 const std::vector<std::size_t>& order, SortieSplit& out) {
   const double budget = limits.budget_s();
   bool ok = true;
   for (std::size_t x : order) {
@@ -58,7 +59,8 @@ void SortieLimits::validate() const {
   if (!(max_flight_time_s >= 0.0) || !std::isfinite(max_flight_time_s)) {
     throw ParameterError("--max-flight-time", "must be a positive number of minutes");
   }
-  if (!(reserve >= 0.0 && reserve < 1.0)) throw ParameterError("--reserve", "must be a fraction in [0, 1)");
+  if (!(reserve >= 0.0 && reserve < 1.0))
+    throw ParameterError("--reserve", "must be a fraction in [0, 1)");
 }
 
 double SortieCosts::sortie_time_s(const std::vector<std::size_t>& stops) const {
@@ -75,14 +77,16 @@ std::size_t SortieCosts::sortie_waypoints(const std::vector<std::size_t>& stops)
   return w;
 }
 
-SortieSplit naive_cut(const SortieCosts& c, const SortieLimits& limits, const std::vector<std::size_t>& order) {
+SortieSplit naive_cut(const SortieCosts& c, const SortieLimits& limits,
+                      const std::vector<std::size_t>& order) {
   SortieSplit s;
   if (!check_reach(c, limits, order, s)) return s;
   const double budget = limits.budget_s();
   Sortie cur;
   for (std::size_t x : order) {
     cur.stops.push_back(x);
-    if (cur.stops.size() > 1 && !fits(limits, budget, c.sortie_time_s(cur.stops), c.sortie_waypoints(cur.stops))) {
+    if (cur.stops.size() > 1 &&
+        !fits(limits, budget, c.sortie_time_s(cur.stops), c.sortie_waypoints(cur.stops))) {
       cur.stops.pop_back();
       s.sorties.push_back(std::move(cur));
       cur = Sortie{};
@@ -94,7 +98,8 @@ SortieSplit naive_cut(const SortieCosts& c, const SortieLimits& limits, const st
   return s;
 }
 
-SortieSplit optimal_split(const SortieCosts& c, const SortieLimits& limits, const std::vector<std::size_t>& order) {
+SortieSplit optimal_split(const SortieCosts& c, const SortieLimits& limits,
+                          const std::vector<std::size_t>& order) {
   SortieSplit s;
   if (!check_reach(c, limits, order, s)) return s;
   const double budget = limits.budget_s();
@@ -128,7 +133,8 @@ SortieSplit optimal_split(const SortieCosts& c, const SortieLimits& limits, cons
   }
   for (std::size_t j = m; j > 0; j = from[j]) {
     Sortie r;
-    r.stops.assign(order.begin() + static_cast<std::ptrdiff_t>(from[j]), order.begin() + static_cast<std::ptrdiff_t>(j));
+    r.stops.assign(order.begin() + static_cast<std::ptrdiff_t>(from[j]),
+                   order.begin() + static_cast<std::ptrdiff_t>(j));
     s.sorties.push_back(std::move(r));
   }
   std::reverse(s.sorties.begin(), s.sorties.end());
@@ -136,7 +142,8 @@ SortieSplit optimal_split(const SortieCosts& c, const SortieLimits& limits, cons
   return s;
 }
 
-SortieSplit improve_sorties(const SortieCosts& c, const SortieLimits& limits, SortieSplit s, int max_rounds) {
+SortieSplit improve_sorties(const SortieCosts& c, const SortieLimits& limits, SortieSplit s,
+                            int max_rounds) {
   if (s.status != SplitStatus::Ok) return s;
   const double budget = limits.budget_s();
   const std::size_t H = c.home();
@@ -144,11 +151,15 @@ SortieSplit improve_sorties(const SortieCosts& c, const SortieLimits& limits, So
   finish(c, s);
   // Neighbours of position p in sortie r (home beyond either end).
   auto before = [&](const Sortie& r, std::size_t p) { return p == 0 ? H : r.stops[p - 1]; };
-  auto after = [&](const Sortie& r, std::size_t p) { return p + 1 == r.stops.size() ? H : r.stops[p + 1]; };
+  auto after = [&](const Sortie& r, std::size_t p) {
+    return p + 1 == r.stops.size() ? H : r.stops[p + 1];
+  };
   auto wp_delta = [&](std::size_t a, std::size_t b, std::size_t x) {  // insert x between a and b
     return static_cast<long long>(c.waypoints(a, x)) + c.waypoints(x, b) - c.waypoints(a, b);
   };
-  auto ok = [&](double t, long long w) { return fits(limits, budget, t, static_cast<std::size_t>(std::max(0LL, w))); };
+  auto ok = [&](double t, long long w) {
+    return fits(limits, budget, t, static_cast<std::size_t>(std::max(0LL, w)));
+  };
 
   for (int round = 0; round < max_rounds; ++round) {
     bool improved = false;
@@ -164,7 +175,8 @@ SortieSplit improve_sorties(const SortieCosts& c, const SortieLimits& limits, So
             const long long dw = static_cast<long long>(c.waypoints(a, y)) + c.waypoints(x, b) -
                                  c.waypoints(a, x) - c.waypoints(y, b);
             if (dt < -kGain && ok(r.time_s + dt, static_cast<long long>(r.waypoints) + dw)) {
-              std::reverse(r.stops.begin() + static_cast<std::ptrdiff_t>(i), r.stops.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+              std::reverse(r.stops.begin() + static_cast<std::ptrdiff_t>(i),
+                           r.stops.begin() + static_cast<std::ptrdiff_t>(j) + 1);
               r.time_s += dt;
               r.waypoints = static_cast<std::size_t>(static_cast<long long>(r.waypoints) + dw);
               again = improved = true;
@@ -189,10 +201,12 @@ SortieSplit improve_sorties(const SortieCosts& c, const SortieLimits& limits, So
             if (q == from) continue;
             const Sortie& s2 = R[q];
             for (std::size_t t = 0; t <= s2.stops.size(); ++t) {
-              const std::size_t u = t == 0 ? H : s2.stops[t - 1], v = t == s2.stops.size() ? H : s2.stops[t];
+              const std::size_t u = t == 0 ? H : s2.stops[t - 1],
+                                v = t == s2.stops.size() ? H : s2.stops[t];
               const double in_dt = c.leg(u, x) + c.leg(x, v) - c.leg(u, v) + c.hold_s;
               if (out_dt + in_dt >= best) continue;
-              if (!ok(s2.time_s + in_dt, static_cast<long long>(s2.waypoints) + wp_delta(u, v, x))) continue;
+              if (!ok(s2.time_s + in_dt, static_cast<long long>(s2.waypoints) + wp_delta(u, v, x)))
+                continue;
               best = out_dt + in_dt;
               best_q = q;
               best_t = t;
@@ -201,7 +215,8 @@ SortieSplit improve_sorties(const SortieCosts& c, const SortieLimits& limits, So
           }
           if (found) {
             R[from].stops.erase(R[from].stops.begin() + static_cast<std::ptrdiff_t>(p));
-            R[best_q].stops.insert(R[best_q].stops.begin() + static_cast<std::ptrdiff_t>(best_t), x);
+            R[best_q].stops.insert(R[best_q].stops.begin() + static_cast<std::ptrdiff_t>(best_t),
+                                   x);
             for (std::size_t k : {from, best_q}) {
               R[k].time_s = c.sortie_time_s(R[k].stops);
               R[k].waypoints = c.sortie_waypoints(R[k].stops);
@@ -221,7 +236,8 @@ SortieSplit improve_sorties(const SortieCosts& c, const SortieLimits& limits, So
             Sortie& r1 = R[q1];
             Sortie& r2 = R[q2];
             const std::size_t x = r1.stops[p1], y = r2.stops[p2];
-            const std::size_t a1 = before(r1, p1), b1 = after(r1, p1), a2 = before(r2, p2), b2 = after(r2, p2);
+            const std::size_t a1 = before(r1, p1), b1 = after(r1, p1), a2 = before(r2, p2),
+                              b2 = after(r2, p2);
             const double d1 = c.leg(a1, y) + c.leg(y, b1) - c.leg(a1, x) - c.leg(x, b1);
             const double d2 = c.leg(a2, x) + c.leg(x, b2) - c.leg(a2, y) - c.leg(y, b2);
             if (d1 + d2 >= -kGain) continue;
@@ -260,13 +276,17 @@ SplitReference split_reference(const SortieCosts& c, const SortieLimits& limits,
   r.single_s = c.sortie_time_s(order);
   r.cut_extra_s = order.size() > 1 ? kInf : 0.0;
   for (std::size_t i = 0; i + 1 < order.size(); ++i) {
-    r.cut_extra_s = std::min(r.cut_extra_s, c.leg(order[i], c.home()) + c.leg(c.home(), order[i + 1]) -
-                                                c.leg(order[i], order[i + 1]));
+    r.cut_extra_s =
+        std::min(r.cut_extra_s, c.leg(order[i], c.home()) + c.leg(c.home(), order[i + 1]) -
+                                    c.leg(order[i], order[i + 1]));
   }
   const double budget = limits.budget_s();
   std::size_t k = 1;
-  if (limits.max_waypoints > 0) k = std::max(k, (order.size() + limits.max_waypoints - 1) / limits.max_waypoints);
-  while (k < order.size() && r.single_s + static_cast<double>(k - 1) * r.cut_extra_s > static_cast<double>(k) * budget) ++k;
+  if (limits.max_waypoints > 0)
+    k = std::max(k, (order.size() + limits.max_waypoints - 1) / limits.max_waypoints);
+  while (k < order.size() &&
+         r.single_s + static_cast<double>(k - 1) * r.cut_extra_s > static_cast<double>(k) * budget)
+    ++k;
   r.sorties = k;
   r.lower_s = r.single_s + static_cast<double>(k - 1) * r.cut_extra_s;
   return r;

@@ -64,11 +64,13 @@ struct SortieSplit {
 };
 
 // Naive cut of `order`: a sortie closes when the next stop, with the way back, no longer fits.
-SortieSplit naive_cut(const SortieCosts& c, const SortieLimits& limits, const std::vector<std::size_t>& order);
+SortieSplit naive_cut(const SortieCosts& c, const SortieLimits& limits,
+                      const std::vector<std::size_t>& order);
 
 // The split of `order` into consecutive runs with the least total time within the limits
 // (dynamic programming over cut points; ties go to fewer sorties).
-SortieSplit optimal_split(const SortieCosts& c, const SortieLimits& limits, const std::vector<std::size_t>& order);
+SortieSplit optimal_split(const SortieCosts& c, const SortieLimits& limits,
+                          const std::vector<std::size_t>& order);
 
 // Local search from `start` (an Ok split): moves, swaps and 2-opt, first improvement, until
 // none lowers the total or `max_rounds` rounds have run. Every sortie stays within the limits.
@@ -84,7 +86,7 @@ SortieSplit split_into_sorties(const SortieCosts& c, const SortieLimits& limits,
 // it replaces), where k is the fewest sorties the budget allows for that total. Not a
 // certified bound over all orders: another tour could be shorter.
 struct SplitReference {
-  double single_s = 0.0;   // the whole order as one sortie
+  double single_s = 0.0;  // the whole order as one sortie
   double cut_extra_s = 0.0;
   std::size_t sorties = 0;
   double lower_s = 0.0;

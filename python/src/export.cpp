@@ -13,7 +13,8 @@
 namespace sightline::python {
 namespace {
 
-py::dict run_export(const py::object& plan, const std::filesystem::path& outdir, const py::kwargs& kwargs) {
+py::dict run_export(const py::object& plan, const std::filesystem::path& outdir,
+                    const py::kwargs& kwargs) {
   CLI::App app{"export"};
   cli::MissionFlags flags;
   std::string formats = "qgc,wpl,kml,csv";
@@ -28,8 +29,9 @@ py::dict run_export(const py::object& plan, const std::filesystem::path& outdir,
     const PlanHandle& h = plan.cast<const PlanHandle&>();
     std::filesystem::create_directories(outdir);
     plan_file = outdir / "plan.json";
-    io::write_file_atomically(plan_file, io::json_text(io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
-                                                                        {h.folder.mesh, h.folder.scale, h.folder.load_ms})));
+    io::write_file_atomically(plan_file, io::json_text(io::plan_to_json(
+                                             *h.mesh.mesh, h.plan, h.options,
+                                             {h.folder.mesh, h.folder.scale, h.folder.load_ms})));
   } else {
     plan_file = plan.cast<std::filesystem::path>();
   }

@@ -763,21 +763,25 @@ Mesh write_near_plan(PlanFile& f) {
   f.path = f.dir.write("plan.json", f.doc.dump(2));
   // The mesh beside the plan, so export can prove straight transit legs clear.
   std::string obj;
-  for (const auto& v : raw.vertices) obj += "v " + exact(v[0]) + " " + exact(v[1]) + " " + exact(v[2]) + "\n";
+  for (const auto& v : raw.vertices)
+    obj += "v " + exact(v[0]) + " " + exact(v[1]) + " " + exact(v[2]) + "\n";
   for (const auto& t : raw.triangles) {
-    obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " +
+           std::to_string(t[2] + 1) + "\n";
   }
   f.dir.write("boxes.obj", obj);
   return mesh;
 }
 
-Vec3 json_vec(const json& p) { return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; }
+Vec3 json_vec(const json& p) {
+  return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+}
 
 struct SortieFile {
-  std::vector<Vec3> waypoints;   // model frame (independent WGS84)
-  std::vector<Vec3> photos;      // where each photo is taken
+  std::vector<Vec3> waypoints;  // model frame (independent WGS84)
+  std::vector<Vec3> photos;     // where each photo is taken
   std::size_t nav_waypoints = 0;
-  double time_s = 0.0;           // recomputed under the documented model
+  double time_s = 0.0;  // recomputed under the documented model
 };
 
 // One mission_NN.plan: QGroundControl's loader keys, takeoff first and RTL last, and its flight
@@ -810,7 +814,8 @@ SortieFile read_sortie(const std::filesystem::path& file) {
   REQUIRE(speed > 0.0);
   REQUIRE(!s.waypoints.empty());
   double length = climb + (home + Vec3(0, 0, climb) - s.waypoints.front()).norm();
-  for (std::size_t i = 0; i + 1 < s.waypoints.size(); ++i) length += (s.waypoints[i + 1] - s.waypoints[i]).norm();
+  for (std::size_t i = 0; i + 1 < s.waypoints.size(); ++i)
+    length += (s.waypoints[i + 1] - s.waypoints[i]).norm();
   length += (s.waypoints.back() - home).norm();
   s.time_s = length / speed + holds;
   return s;
@@ -828,7 +833,8 @@ void check_on_path(const SortieFile& s, const json& plan, const RayCaster& rc) {
     const int steps = std::max(1, static_cast<int>((b - a).norm() / step));
     for (int k = 0; k <= steps; ++k) {
       const Vec3 p = a + (b - a) * (static_cast<double>(k) / steps);
-      if ((p.array() < wmin.array() - 1e-9).any() || (p.array() > wmax.array() + 1e-9).any()) return false;
+      if ((p.array() < wmin.array() - 1e-9).any() || (p.array() > wmax.array() + 1e-9).any())
+        return false;
       if (rc.distance_to_surface(p) < clearance * (1 - 1e-6)) return false;
     }
     return true;
@@ -846,7 +852,8 @@ void check_on_path(const SortieFile& s, const json& plan, const RayCaster& rc) {
   };
   for (std::size_t i = 0; i + 1 < s.waypoints.size(); ++i) {
     INFO("leg " << i);
-    CHECK((is_segment(s.waypoints[i], s.waypoints[i + 1]) || clear(s.waypoints[i], s.waypoints[i + 1])));
+    CHECK((is_segment(s.waypoints[i], s.waypoints[i + 1]) ||
+           clear(s.waypoints[i], s.waypoints[i + 1])));
   }
   CHECK((s.waypoints.front() - path.front()).norm() < 0.01);  // out through the path's start
   CHECK((s.waypoints.back() - path.front()).norm() < 0.01);   // and back through it
@@ -854,14 +861,16 @@ void check_on_path(const SortieFile& s, const json& plan, const RayCaster& rc) {
 
 }  // namespace
 
-TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on the path", "[missions][sorties]") {
+TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on the path",
+          "[missions][sorties]") {
   PlanFile f;
   const Mesh mesh = write_near_plan(f);
   const RayCaster rc(mesh);
   std::vector<Vec3> guards;
   for (const auto& g : f.doc["guards"]) guards.push_back(json_vec(g["position"]));
   REQUIRE(guards.size() >= 6);
-  const double single_s = f.doc["path_length"].get<double>() / 3.0 + static_cast<double>(guards.size());
+  const double single_s =
+      f.doc["path_length"].get<double>() / 3.0 + static_cast<double>(guards.size());
   const auto out = f.dir.path() / "out";
   // The smallest limit (in steps) that every guard alone fits; it must split the tour.
   test::CliResult r;
@@ -904,8 +913,10 @@ TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on
   }
   for (int c : photographed) CHECK(c == 1);
   // Less total time than the naive cut, never below the reference.
-  CHECK(sorties["total_flight_time_s"].get<double>() <= sorties["naive_cut"]["total_flight_time_s"].get<double>() + 1e-9);
-  CHECK(sorties["total_flight_time_s"].get<double>() >= sorties["reference"]["lower_s"].get<double>() - 1e-6);
+  CHECK(sorties["total_flight_time_s"].get<double>() <=
+        sorties["naive_cut"]["total_flight_time_s"].get<double>() + 1e-9);
+  CHECK(sorties["total_flight_time_s"].get<double>() >=
+        sorties["reference"]["lower_s"].get<double>() - 1e-6);
   // One KML with a folder per sortie; the CSV with a sortie column.
   pugi::xml_document doc;
   REQUIRE(doc.load_file((out / "mission.kml").c_str()));
@@ -954,7 +965,8 @@ TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on
   }
 }
 
-TEST_CASE("export --max-flight-time: a guard out of reach is an error naming it and its time", "[missions][sorties]") {
+TEST_CASE("export --max-flight-time: a guard out of reach is an error naming it and its time",
+          "[missions][sorties]") {
   PlanFile f;
   write_plan(f);  // about 860 m from home: no guard is 40 s of flight away
   const auto out = f.dir.path() / "out";

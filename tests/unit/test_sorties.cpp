@@ -16,7 +16,8 @@ namespace {
 
 // Costs from a symmetric stop-to-stop matrix (seconds), the way out and back per stop, and
 // waypoints per leg.
-SortieCosts make_costs(std::size_t n, double hold, const std::function<double(std::size_t, std::size_t)>& leg,
+SortieCosts make_costs(std::size_t n, double hold,
+                       const std::function<double(std::size_t, std::size_t)>& leg,
                        const std::function<std::uint32_t(std::size_t, std::size_t)>& wp) {
   SortieCosts c;
   c.n = n;
@@ -97,7 +98,8 @@ TEST_CASE("flight-time model: climb, out, legs, holds and the straight way back"
   CHECK(takeoff_height(home, Vec3(0, 0, 30), m) == 7.0);
 }
 
-TEST_CASE("path graph: a path back through a point is a junction, walks stay on the path", "[sorties]") {
+TEST_CASE("path graph: a path back through a point is a junction, walks stay on the path",
+          "[sorties]") {
   // A -> B -> C -> B -> D: B is one node; from C to D the walk is C, B, D.
   const std::vector<Vec3> path{{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {1, 0, 0}, {3, 0, 0}};
   PathGraph g(path);
@@ -161,7 +163,8 @@ TEST_CASE("the optimal split equals the best of every cut set of the order", "[s
     l.max_flight_time_s = far * (1.2 + 0.2 * (trial % 4));
     if (trial % 3 == 0) l.max_waypoints = 9;
     bool feasible = true;
-    for (std::size_t i = 0; i < n; ++i) feasible = feasible && (l.max_waypoints == 0 || brute_wp(c, {i}) <= l.max_waypoints);
+    for (std::size_t i = 0; i < n; ++i)
+      feasible = feasible && (l.max_waypoints == 0 || brute_wp(c, {i}) <= l.max_waypoints);
     if (!feasible) continue;
     // Every subset of the n - 1 gaps as cuts.
     double best = kInf;
@@ -202,7 +205,8 @@ TEST_CASE("local search regroups an order that zig-zags between two clusters", "
   // zig-zagging; moving stops between sorties gives one sortie per cluster.
   const std::size_t n = 8;
   std::vector<Vec3> p(n + 1, Vec3::Zero());
-  for (std::size_t i = 0; i < n; ++i) p[i] = Vec3(i % 2 ? 50.0 : -50.0, static_cast<double>(i / 2), 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    p[i] = Vec3(i % 2 ? 50.0 : -50.0, static_cast<double>(i / 2), 0.0);
   const SortieCosts c = make_costs(
       n, 1.0, [&](std::size_t a, std::size_t b) { return (p[a] - p[b]).norm(); },
       [](std::size_t, std::size_t) { return 1u; });
