@@ -65,6 +65,6 @@ if(SIGHTLINE_BUILD_TESTS)
   # pytest under CTest, on the build tree's module, against the CLI built beside it.
   add_test(NAME python_module
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_module PROPERTIES TIMEOUT 120
+  set_tests_properties(python_module PROPERTIES TIMEOUT 120 LABELS python
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SIGHTLINE_CLI=$<TARGET_FILE:sightline>;SIGHTLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
