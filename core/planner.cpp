@@ -149,6 +149,9 @@ void PlanOptions::validate() const {
   }
   if (greedy_pool == 0) throw ParameterError("--pool", "must be at least 1");
   if (start && !start->allFinite()) throw ParameterError("--start", "must be finite");
+  if (std::isnan(guard_bound_time_s) || std::isinf(guard_bound_time_s)) {
+    throw ParameterError("--guard-bound-time", "must be a finite number of seconds >= 0");
+  }
   if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
     throw ParameterError("--tour-time-limit", "must be a positive number of seconds");
   }
@@ -267,6 +270,13 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     // time budget.
     bo.ray_budget = std::max<std::size_t>(kMinBoundRays, plan.guards.rays / 10);
     bo.max_lp_rows = kBoundLpRows;
+    const double so_far_s = ms_since(t0) / 1000.0;
+    double bound_s = options.guard_bound_time_s >= 0.0
+                         ? options.guard_bound_time_s
+                         : std::max(PlanOptions::kMinBoundSeconds,
+                                    PlanOptions::kDefaultBoundShare * so_far_s);
+    if (std::isfinite(limit_s)) bound_s = std::min(bound_s, std::max(0.0, remaining_s()));
+    bo.time_s = bound_s;
     plan.guard_bound = compute_guard_bound(surface, kernel, space, plan.guards, bo);
   }
   if (options.audit_samples > 0 && !stopped)

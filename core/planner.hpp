@@ -54,6 +54,11 @@ struct PlanOptions {
   // reports; may be empty.
   std::function<void(const char* stage)> on_stage;
   bool guard_bound = false;     // compute Plan::guard_bound (witness and pool LP bounds; the CLI does)
+  // Seconds the bound's fractional witness rounds may take (they stop at it, still valid);
+  // < 0 = kDefaultBoundShare of the plan's time before the bound (at least kMinBoundSeconds).
+  double guard_bound_time_s = -1.0;
+  static constexpr double kDefaultBoundShare = 0.15;
+  static constexpr double kMinBoundSeconds = 0.05;
   // Audit the plan's coverage on independent surface samples (Plan::audit); 0 = no audit. The
   // CLI asks for kDefaultAuditSamples.
   std::size_t audit_samples = 0;

@@ -145,16 +145,27 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"improved_length", plan.tour_stats.improved_length},
                      {"lower_bound", plan.tour_stats.lower_bound}};
   const GuardBound& gb = plan.guard_bound;
-  j["guard_bound"] = {{"lower", gb.lower},
-                      {"method", gb.method},
-                      {"witness", gb.witness},
-                      {"lp_pool", gb.lp_pool},
-                      {"lp_value", gb.lp_value},
-                      {"pool", gb.pool},
-                      {"rays", gb.rays},
-                      {"gap", gb.lower ? json(static_cast<double>(g.guards.size()) /
-                                              static_cast<double>(gb.lower))
-                                       : json(nullptr)}};
+  // `lower` and `gap` hold for any placement; pool_lp only for covers drawn from its pool.
+  const FractionalWitness& fw = gb.fractional;
+  j["guard_bound"] = {
+      {"lower", gb.lower},
+      {"method", gb.method},
+      {"gap", gb.lower ? json(static_cast<double>(g.guards.size()) / static_cast<double>(gb.lower))
+                       : json(nullptr)},
+      {"witness", gb.witness},
+      {"fractional_witness",
+       {{"bound", fw.bound},
+        {"sum", fw.sum},
+        {"lp_sum", fw.lp_sum},
+        {"scale", fw.scale},
+        {"witnesses", fw.witnesses},
+        {"boxes", fw.boxes},
+        {"uncertified_boxes", fw.uncertified},
+        {"sample_rows", fw.rows},
+        {"rounds", fw.rounds},
+        {"timed_out", fw.timed_out}}},
+      {"pool_lp",
+       {{"bound", gb.pool_lp}, {"value", gb.pool_lp_value}, {"pool", gb.pool}, {"rays", gb.rays}}}};
   if (plan.audit.samples > 0) {
     j["audit"] = {{"coverage", plan.audit.coverage},
                   {"standard_error", plan.audit.standard_error},
@@ -191,6 +202,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"roadmap", plan.timings.roadmap_ms},
                      {"tour", plan.timings.tour_ms},
                      {"guard_bound", plan.guard_bound.ms},
+                     {"guard_bound_fractional", plan.guard_bound.fractional_ms},
                      {"audit", plan.audit.ms},
                      {"total", source.load_ms + plan.timings.total_ms}};
   return j;

@@ -115,7 +115,11 @@ class Plan:
     @property
     def free_space(self) -> dict[str, Any]: ...
     @property
-    def guard_bound(self) -> dict[str, Any]: ...
+    def guard_bound(self) -> dict[str, Any]:
+        """plan.json's guard_bound. `lower` holds for any viewpoints in the workspace (the larger
+        of `witness` and `fractional_witness["bound"]`) and `gap` = guards / lower. `pool_lp`
+        bounds only covers drawn from the plan's own candidate pool: never a gap."""
+        ...
     @property
     def export(
     plan: Union[Plan, StrPath],
@@ -224,6 +228,7 @@ def plan(
     resolve_pool: Optional[int] = None,
     no_merge: bool = False,
     no_guard_bound: bool = False,
+    guard_bound_time: Optional[float] = None,
     audit_points: Optional[int] = None,
     start: Optional[Vec3Like] = None,
     closed: bool = False,

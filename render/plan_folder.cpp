@@ -54,6 +54,7 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
   if (o.guards.resolve_pool > 0) s << "resolve_pool = " << o.guards.resolve_pool << "\n";
   if (!o.guards.merge) s << "no_merge = true\n";
   if (!o.guard_bound) s << "no_guard_bound = true\n";
+  if (o.guard_bound_time_s >= 0.0) s << "guard_bound_time = " << o.guard_bound_time_s << "\n";
   if (o.audit_samples != PlanOptions::kDefaultAuditSamples)
     s << "audit_points = " << o.audit_samples << "\n";
   if (o.voxel_size > 0) s << "voxel_size = " << o.voxel_size << "\n";

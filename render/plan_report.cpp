@@ -41,6 +41,23 @@ std::string point(const json& v) {
   return "(" + number(v[0], "%.4g") + ", " + number(v[1], "%.4g") + ", " + number(v[2], "%.4g") + ")";
 }
 
+// What each any-placement bound means, in words.
+std::string bound_method(const json& method) {
+  if (method == "fractional_witness")
+    return "fractional witness bound: weights on patches, certified by branch and bound over the "
+           "workspace to total at most 1 as seen from any point";
+  if (method == "witness") return "witness bound: patches no single viewpoint can see two of";
+  return text(method);
+}
+
+// The gap, only against a bound that holds for any placement (an older plan's pool LP gap
+// is not shown).
+json any_placement_gap(const json& plan) {
+  const json& m = field(plan, {"guard_bound", "method"});
+  if (m != "fractional_witness" && m != "witness") return json(nullptr);
+  return field(plan, {"guard_bound", "gap"});
+}
+
 }  // namespace
 
 std::string plan_title(const json& plan) {
@@ -77,12 +94,21 @@ Report plan_report(const json& plan, const std::vector<View>& views,
                  percent(cov("fraction")) + ")"
            : "—"},
       {"guards", std::to_string(guards)},
-      {"guard lower bound", gb("lower").is_number() && gb("lower").get<double>() > 0
-                                ? text(gb("lower")) + " (" + text(gb("method")) + "; witness " +
-                                      text(gb("witness")) + ", pool LP " + text(gb("lp_pool")) +
-                                      " over " + text(gb("pool")) + " candidates)"
-                                : "—"},
-      {"guard gap (guards / bound)", number(gb("gap"), "%.3f")},
+      {"guard lower bound (any placement)",
+       gb("lower").is_number() && gb("lower").get<double>() > 0 &&
+               any_placement_gap(plan).is_number()
+           ? text(gb("lower")) + "  (no viewpoints in the workspace, placed anywhere, see every "
+                                 "covered patch with fewer; " +
+                 bound_method(gb("method")) + ")"
+           : "—"},
+      {"guard gap (guards / any-placement bound)", number(any_placement_gap(plan), "%.3f")},
+      {"pool LP (this plan's candidates only)",
+       field(plan, {"guard_bound", "pool_lp", "bound"}).is_number()
+           ? text(field(plan, {"guard_bound", "pool_lp", "bound"})) +
+                 "  (bounds only covers chosen from the " +
+                 text(field(plan, {"guard_bound", "pool_lp", "pool"})) +
+                 " candidates this plan drew; not a bound on other placements)"
+           : "—"},
       {"tour gap (length / Held–Karp)",
        field(plan, {"tour_stats", "lower_bound"}).is_number() &&
                field(plan, {"tour_stats", "lower_bound"}).get<double>() > 0

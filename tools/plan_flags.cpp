@@ -66,7 +66,11 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
       "Randomized, no camera: keep the loop's guards (no pair merge; no guard dropped into "
       "the coverage above the target)");
   sub.add_flag("--no-guard-bound", f.no_guard_bound,
-               "Skip the lower bound on the guard count (witness and pool LP)");
+               "Skip the lower bounds on the guard count (any-placement bounds and pool LP)");
+  sub.add_option("--guard-bound-time", f.guard_bound_time,
+                 "Seconds the fractional witness bound may spend on its rounds (a shorter "
+                 "budget gives a weaker, still valid bound; default: 15% of the plan's time)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--audit-points", f.audit_points,
                  "Surface samples of the plan's own coverage audit (plan.json audit; 0 = none)");
   sub.add_option("--start", f.start,
@@ -132,6 +136,7 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.guards.resolve_pool = f.resolve_pool;
   o.guards.merge = !f.no_merge;
   o.guard_bound = !f.no_guard_bound;
+  if (f.guard_bound_time) o.guard_bound_time_s = *f.guard_bound_time;
   o.audit_samples = f.audit_points;
   o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
   o.greedy_pool = f.pool;

@@ -42,6 +42,7 @@ struct PlanFlags {
   std::size_t resolve_pool = 0;
   bool no_merge = false;
   bool no_guard_bound = false;
+  std::optional<double> guard_bound_time;
   std::size_t audit_points = PlanOptions::kDefaultAuditSamples;
   bool no_render = false;
   std::string views = "iso,top,front,side";

@@ -66,9 +66,9 @@ GuardBound compute_guard_bound(const Mesh& mesh, const VisibilityKernel& kernel,
   b.pool = sets.size();
 
   const CoverLp lp = solve_cover_lp(sets, result.covered, options.max_lp_rows);
-  b.lp_solved = lp.solved;
-  b.lp_value = lp.value;
-  b.lp_pool = cover_lp_bound(lp);
+  b.pool_lp_solved = lp.solved;
+  b.pool_lp_value = lp.value;
+  b.pool_lp = cover_lp_bound(lp);
 
   // Witness candidates: covered patches seen by the fewest pool members first (small view
   // regions: corners, pits, slot bottoms), ties by id.
@@ -78,18 +78,38 @@ GuardBound compute_guard_bound(const Mesh& mesh, const VisibilityKernel& kernel,
   std::vector<std::uint32_t> order = covered;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::uint32_t x, std::uint32_t y) { return seen_by[x] < seen_by[y]; });
-  const std::size_t by_view = witness_set(mesh, patches, kernel.constraints(), space.workspace(), order).size();
+  const auto by_view = witness_set(mesh, patches, kernel.constraints(), space.workspace(), order);
   // Occlusion does not enter the certificate, so also try patches spread evenly over the
   // surface (ids follow a Morton curve): the larger set is kept, both are valid.
   std::vector<std::uint32_t> spread;
   const std::size_t stride = std::max<std::size_t>(1, covered.size() / WitnessOptions{}.max_tested);
   for (std::size_t k = 0; k < covered.size(); k += stride) spread.push_back(covered[k]);
-  const std::size_t by_place =
-      witness_set(mesh, patches, kernel.constraints(), space.workspace(), spread).size();
-  b.witness = std::max(by_view, by_place);
+  const auto by_place = witness_set(mesh, patches, kernel.constraints(), space.workspace(), spread);
+  b.witness = std::max(by_view.size(), by_place.size());
 
-  b.lower = std::max(b.witness, b.lp_pool);
-  b.method = b.lp_pool > b.witness ? "lp_pool" : "witness";
+  if (options.fractional_bound) {
+    // Weight candidates: the disjoint witnesses (their weights 1 are feasible), then patches
+    // spread evenly over the covered surface, then those few pool members see.
+    const auto t1 = std::chrono::steady_clock::now();
+    std::vector<std::uint32_t> candidates = by_view.size() >= by_place.size() ? by_view : by_place;
+    const std::size_t room = options.fractional.max_witnesses > candidates.size()
+                                 ? options.fractional.max_witnesses - candidates.size()
+                                 : 0;
+    const std::size_t step = std::max<std::size_t>(1, covered.size() / std::max<std::size_t>(1, room));
+    for (std::size_t k = 0; k < covered.size(); k += step) candidates.push_back(covered[k]);
+    candidates.insert(candidates.end(), order.begin(), order.end());
+    FractionalWitnessOptions fo = options.fractional;
+    fo.seed = hash_combine(options.seed, kBoundPurpose);
+    const double spent_s = std::chrono::duration<double>(t1 - t0).count();
+    fo.time_s = std::min(fo.time_s, std::max(0.0, options.time_s - spent_s));
+    b.fractional = fractional_witness_bound(patches, candidates, kernel.constraints(),
+                                            space.workspace(), fo);
+    b.fractional_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+  }
+
+  b.lower = std::max(b.witness, b.fractional.bound);
+  b.method = b.fractional.bound > b.witness ? "fractional_witness" : "witness";
   b.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return b;
 }

@@ -1,16 +1,21 @@
 #pragma once
-// A lower bound on the number of guards a plan needs, reported next to its guard count:
-// the larger of
-//   - the witness bound (core/guards/witness_bound.hpp): any viewpoints inside the workspace
-//     that see every patch the plan covers number at least this many;
-//   - the LP relaxation of set cover (core/guards/cover_lp.hpp) over a candidate pool (the
-//     plan's guards plus candidates drawn as the guard loop draws them): any cover of the same
-//     patches drawn from THAT POOL needs at least this many. It is relative to the pool and is
-//     never a bound on all placements.
+// Lower bounds on the number of guards a plan needs, reported next to its guard count.
+// Two of them hold for ANY placement of viewpoints inside the workspace box (under the plan's
+// range and incidence; a camera or free space only restrict placements further, so they hold
+// there too), and `lower` is the larger of them; the plan's gap is guards / lower:
+//   - the witness bound (core/guards/witness_bound.hpp): patches no two of which one
+//     viewpoint can see, each needing its own guard;
+//   - the fractional witness bound (core/guards/fractional_witness.hpp): weights on patches
+//     that no point of the workspace sees more than 1 of, certified by branch and bound.
+// A third, pool_lp, is of another kind and never enters `lower` or the gap: the LP relaxation
+// of set cover (core/guards/cover_lp.hpp) over a candidate pool (the plan's guards plus
+// candidates drawn as the guard loop draws them) bounds only covers drawn from THAT POOL.
 #include <cstdint>
 #include <string>
 
+#include "core/deadline.hpp"
 #include "core/free_space/free_space.hpp"
+#include "core/guards/fractional_witness.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/guard_selection.hpp"
 
@@ -27,17 +32,25 @@ struct GuardBoundOptions {
   // reuse their own visible sets and cost nothing. SIZE_MAX = no budget.
   std::size_t ray_budget = SIZE_MAX;
   std::uint64_t seed = 1;
+  // The fractional witness bound's limits; its time_s is set to what is left of time_s.
+  FractionalWitnessOptions fractional;
+  double time_s = kInf;  // seconds for the whole bound (the pool part is bounded by its rays)
+  bool fractional_bound = true;
 };
 
 struct GuardBound {
-  std::size_t lower = 0;        // max(witness, lp_pool)
-  std::string method;           // "witness", "lp_pool" or "none" (no covered surface)
-  std::size_t witness = 0;      // valid for any placement inside the workspace
-  std::size_t lp_pool = 0;      // valid for covers drawn from the pool only
-  double lp_value = 0.0;        // the LP optimum before rounding up
-  bool lp_solved = false;
+  // Valid for any placement: max(witness, fractional.bound). The gap is taken against it.
+  std::size_t lower = 0;
+  std::string method;           // "fractional_witness", "witness" or "none" (no covered surface)
+  std::size_t witness = 0;      // certified pairwise-disjoint patches
+  FractionalWitness fractional; // the fractional witness bound and its certificate
+  // Valid for covers drawn from the pool only (never a bound on all placements).
+  std::size_t pool_lp = 0;
+  double pool_lp_value = 0.0;   // the LP optimum before rounding up
+  bool pool_lp_solved = false;
   std::size_t pool = 0;         // candidates in the pool (the plan's guards included)
   std::size_t rays = 0;         // occlusion rays cast for the extra candidates
+  double fractional_ms = 0.0;
   double ms = 0.0;
 };
 

@@ -182,8 +182,11 @@ void register_plan(py::module_& m) {
           "dims, reachable_voxels, blocked_voxels, coarsened)")
       .def_property_readonly(
           "guard_bound", [](const PlanHandle& h) { return plan_json_section(h, "guard_bound"); },
-          "lower bounds on the guard count: plan.json's guard_bound (lower, method, witness, "
-          "lp_pool, lp_value, pool, rays, gap); lower 0 with no_guard_bound=True")
+          "lower bounds on the guard count: plan.json's guard_bound. lower (the gap's bound, "
+          "gap = guards / lower) holds for any viewpoints in the workspace: the larger of "
+          "witness and fractional_witness (bound, sum, witnesses, boxes, ms, ...). pool_lp "
+          "(bound, value, pool, rays) bounds only covers drawn from the plan's own candidate "
+          "pool and is never a gap; lower 0 with no_guard_bound=True")
       .def_property_readonly(
           "audit", [](const PlanHandle& h) { return plan_json_section(h, "audit"); },
           "the plan's coverage on independent samples: plan.json's audit (coverage, "

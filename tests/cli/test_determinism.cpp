@@ -23,7 +23,11 @@ std::string plan_without_timings(const test::TempDir& dir, const std::string& na
   const auto r = test::run_cli("plan " + test::shell_quote(kScene + ".obj") + " --config " +
                                    test::shell_quote(kScene + ".toml") + " -o " +
                                    test::shell_quote(out.string()) +
-                                   " --no-render --seed 7 --threads " + std::to_string(threads),
+                                   " --no-render --seed 7 --threads " + std::to_string(threads) +
+                                   // The guard bound's fractional rounds stop at a time cap,
+                                   // so its fields may differ between runs; guards and path
+                                   // never depend on it.
+                                   " --no-guard-bound",
                                true, 280);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);

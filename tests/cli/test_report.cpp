@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
 
 #include "render/palette.hpp"
@@ -99,6 +100,28 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
     CHECK(html.find(std::string("\"") + f + "\"") != std::string::npos);
   }
   CHECK(html.find("lower bound") != std::string::npos);
+  // The gap is taken against the any-placement bound only; the pool LP is named apart, with
+  // what it means, and is never called a gap.
+  {
+    const auto pj = nlohmann::json::parse(slurp(out / "plan.json"));
+    const auto& gb = pj["guard_bound"];
+    CHECK_FALSE(gb.contains("lp_pool"));
+    CHECK(gb["pool_lp"].contains("bound"));
+    CHECK((gb["method"] == "witness" || gb["method"] == "fractional_witness"));
+    CHECK(gb["lower"].get<std::size_t>() ==
+          std::max(gb["witness"].get<std::size_t>(),
+                   gb["fractional_witness"]["bound"].get<std::size_t>()));
+    REQUIRE(gb["lower"].get<double>() > 0);
+    CHECK(gb["gap"].get<double>() ==
+          Approx(static_cast<double>(pj["guards"].size()) / gb["lower"].get<double>()));
+    CHECK(gb["fractional_witness"].contains("boxes"));
+    CHECK(gb["fractional_witness"].contains("witnesses"));
+    CHECK(pj["timings_ms"].contains("guard_bound_fractional"));
+    CHECK(html.find("guard gap (guards / any-placement bound)") != std::string::npos);
+    CHECK(html.find("pool LP (this plan&#39;s candidates only)") != std::string::npos ||
+          html.find("pool LP (this plan's candidates only)") != std::string::npos);
+    CHECK(html.find("not a bound on other placements") != std::string::npos);
+  }
   CHECK(slurp(out / "plan.json").find("\"render\"") != std::string::npos);
 
   // Re-render from the plan alone: identical PNG bytes.
@@ -122,6 +145,7 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
         std::pair<unsigned, unsigned>{200, 100});
   CHECK(cli_in(tmp.path(), "plan cube.obj -o bad --views iso,diagonal").exit_code == 2);
   CHECK(cli_in(tmp.path(), "plan cube.obj -o bad --size 320").exit_code == 2);
+  CHECK(cli_in(tmp.path(), "plan cube.obj -o bad --guard-bound-time -1").exit_code == 2);
   CHECK_FALSE(fs::exists(tmp.path() / "bad"));
   // --no-render: no pictures, no report.
   REQUIRE(cli_in(tmp.path(), "plan cube.obj -o plain --no-render --coverage 0.5").exit_code == 0);

@@ -1,7 +1,9 @@
-// Guard lower bounds: the witness bound and the pool LP bound against brute-force optima.
+// Guard lower bounds: the witness, fractional witness and pool LP bounds against brute-force
+// optima, and the fractional bound's certificate against dense sampling.
 #include <catch2/catch.hpp>
 
 #include "core/guards/cover_lp.hpp"
+#include "core/guards/fractional_witness.hpp"
 #include "core/guards/guard_bound.hpp"
 #include "core/guards/witness_bound.hpp"
 #include "core/random.hpp"
@@ -135,9 +137,11 @@ TEST_CASE("guard bound of a plan's guards is at most its guard count, within its
   go.coverage_target = 1.0;
   const GuardResult g = select_guards(kernel, space, go);
   const GuardBound b = compute_guard_bound(in.mesh, kernel, space, g);
-  CHECK(b.lp_solved);
+  CHECK(b.pool_lp_solved);
   CHECK(b.lower <= g.guards.size());
-  CHECK(b.lower == std::max(b.witness, b.lp_pool));
+  // The gap's bound is the any-placement one; the pool LP never enters it.
+  CHECK(b.lower == std::max(b.witness, b.fractional.bound));
+  CHECK(b.method == (b.fractional.bound > b.witness ? "fractional_witness" : "witness"));
   CHECK(b.pool >= g.guards.size());
   CHECK(b.witness >= 4);
   // The ray budget caps the extra candidates; the bound stays valid.
@@ -153,6 +157,152 @@ TEST_CASE("guard bound of a plan's guards is at most its guard count, within its
   CHECK(some.pool > g.guards.size());
   CHECK(b.pool >= some.pool);
   // A larger pool can only lower the pool LP's optimum (a superset of columns).
-  CHECK(b.lp_value <= some.lp_value + 1e-6);
-  CHECK(some.lp_value <= none.lp_value + 1e-6);
+  CHECK(b.pool_lp_value <= some.pool_lp_value + 1e-6);
+  CHECK(some.pool_lp_value <= none.pool_lp_value + 1e-6);
+}
+
+namespace {
+
+// K unit cubes 10 m apart along x, range 3: no viewpoint sees two cubes.
+Instance separated_cubes(int k, double incidence) {
+  RawMesh raw = test::box_raw(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  for (int i = 1; i < k; ++i)
+    test::append(raw, test::box_raw(Vec3(10.0 * i, 0, 0), Vec3(10.0 * i + 1, 1, 1), 0));
+  Instance in{build_mesh(raw), {}, {}};
+  in.sensor.max_range = 3.0;
+  in.sensor.max_incidence_deg = incidence;
+  in.box = in.mesh.bbox.grown(3.0);
+  return in;
+}
+
+std::vector<std::uint32_t> all_ids(const PatchSet& patches) {
+  std::vector<std::uint32_t> ids(patches.count());
+  for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
+  return ids;
+}
+
+}  // namespace
+
+TEST_CASE("view enclosure holds every viewpoint the kernel counts, and a ball holds its points",
+          "[bound]") {
+  const Instance in = separated_cubes(1, 60.0);
+  const RayCaster caster(in.mesh);
+  const PatchSet patches = make_patches(in.mesh, 0.25);
+  const VisibilityKernel kernel(caster, patches, in.sensor);
+  Rng rng(3);
+  std::size_t inside = 0;
+  for (int t = 0; t < 20'000; ++t) {
+    const auto id = static_cast<std::uint32_t>(rng.below(patches.count()));
+    const ViewEnclosure e = view_enclosure(patches.patches[id], in.sensor, 1e-5 * in.box.diagonal());
+    Vec3 v;
+    for (int a = 0; a < 3; ++a) v[a] = rng.uniform(in.box.min[a], in.box.max[a]);
+    if (kernel.within_constraints(id, v)) {
+      ++inside;
+      CHECK(may_see(e, v, 0.0));
+    }
+    // A ball that holds a point the enclosure admits is never ruled out.
+    const double r = rng.uniform(0.0, 1.0);
+    const Vec3 q = v + r * rng.uniform() * rng.unit_vector();
+    if (may_see(e, q, 0.0)) CHECK(may_see(e, v, r));
+  }
+  CHECK(inside > 500);  // the check above ran
+}
+
+TEST_CASE("fractional witness bound reaches the optimum of separated cubes at 45 degrees",
+          "[bound]") {
+  // At 45 degrees no viewpoint sees patches of two faces of a cube (adjacent faces meet at
+  // exactly 45 from the diagonal, and patch centres lie inside the faces), and a viewpoint
+  // 1.5 m off a face's centre sees that whole face: the optimum is 6 per cube, and the LP's
+  // optimum too (one unit weight per face). The bound must reach it.
+  for (int k : {1, 2, 3}) {
+    INFO(k << " cubes");
+    const Instance in = separated_cubes(k, 45.0);
+    const PatchSet patches = make_patches(in.mesh, 0.25);
+    const auto ids = all_ids(patches);
+    const FractionalWitness f = fractional_witness_bound(patches, ids, in.sensor, in.box);
+    CHECK(f.bound == static_cast<std::size_t>(6 * k));
+    CHECK(f.sum <= 6.0 * k + 1e-6);
+    CHECK(f.boxes > 0);
+    CHECK(f.witnesses >= static_cast<std::size_t>(6 * k));
+  }
+}
+
+TEST_CASE("fractional witness bound: at most the optimum, and its certificate holds on dense "
+          "samples under the enclosure and the real visibility", "[bound]") {
+  for (double incidence : {45.0, 60.0, 80.0}) {
+    INFO("incidence " << incidence);
+    const Instance in = separated_cubes(2, incidence);
+    const RayCaster caster(in.mesh);
+    const PatchSet patches = make_patches(in.mesh, 0.25);
+    const VisibilityKernel kernel(caster, patches, in.sensor);
+    const FreeSpace space(caster, in.mesh, in.box, 0.0);
+    GuardOptions go;
+    go.coverage_target = 1.0;
+    go.candidates = 60;
+    const GuardResult g = select_guards(kernel, space, go);
+    REQUIRE(g.fraction() > 0.999);
+    const auto ids = all_ids(patches);
+    const FractionalWitness f = fractional_witness_bound(patches, ids, in.sensor, in.box);
+    // Any cover, the plan's included, has at least `bound` guards.
+    CHECK(f.bound <= g.guards.size());
+    CHECK(f.bound >= 4);  // each cube's top and bottom at least
+    REQUIRE(f.ids.size() == f.weights.size());
+    std::vector<ViewEnclosure> enc;
+    for (auto id : f.ids) enc.push_back(view_enclosure(patches.patches[id], in.sensor, 1e-5 * in.box.diagonal()));
+    double sum = 0.0;
+    for (double w : f.weights) sum += w;
+    CHECK(std::abs(sum - f.sum) < 1e-9 * (1.0 + sum));
+    // Dense sampling of the workspace: random points and, heavier, points in the witnesses'
+    // view regions (where weight piles up).
+    Rng rng(11);
+    double worst_enclosure = 0.0, worst_real = 0.0;
+    for (int t = 0; t < 60'000; ++t) {
+      Vec3 v;
+      if (t % 2 == 0) {
+        for (int a = 0; a < 3; ++a) v[a] = rng.uniform(in.box.min[a], in.box.max[a]);
+      } else {
+        const std::size_t w = rng.below(f.ids.size());
+        v = patches.patches[f.ids[w]].centre + rng.uniform(0.0, 3.0) * rng.unit_vector();
+        if (!in.box.contains(v)) continue;
+      }
+      double by_enclosure = 0.0, by_kernel = 0.0;
+      for (std::size_t i = 0; i < f.ids.size(); ++i) {
+        if (may_see(enc[i], v, 0.0)) by_enclosure += f.weights[i];
+        if (kernel.sees(v, f.ids[i])) by_kernel += f.weights[i];
+      }
+      worst_enclosure = std::max(worst_enclosure, by_enclosure);
+      worst_real = std::max(worst_real, by_kernel);
+    }
+    CHECK(worst_enclosure <= 1.0 + 1e-9);
+    CHECK(worst_real <= worst_enclosure + 1e-12);
+    CHECK(worst_real > 0.5);  // the sampling reached the witnesses
+  }
+}
+
+TEST_CASE("certify_weights finds an overweight point and scales by at most its excess", "[bound]") {
+  // Two patches facing up side by side: a point above both sees both, weight 2.
+  SensorConstraints s;
+  s.max_range = 2.0;
+  s.max_incidence_deg = 60.0;
+  Aabb box;
+  box.min = Vec3(-3, -3, -3);
+  box.max = Vec3(3, 3, 3);
+  const Patch a{Vec3(0, 0, 0), Vec3(0, 0, 1), 0.01, 0, 0}, b{Vec3(0.5, 0, 0), Vec3(0, 0, 1), 0.01, 0, 0};
+  const Patch c{Vec3(0, 0, -0.1), Vec3(0, 0, -1), 0.01, 0, 0};  // faces down: never with a or b
+  const std::vector<ViewEnclosure> enc{view_enclosure(a, s, 1e-6), view_enclosure(b, s, 1e-6),
+                                       view_enclosure(c, s, 1e-6)};
+  const std::vector<double> w{1.0, 1.0, 1.0};
+  const WeightCertificate cert = certify_weights(enc, w, box, 0.01, 200'000, 10);
+  // Some point sees a and b (weight 2); no ball of the search can see more than all three,
+  // and c is never seen with them, so the largest uncertified weight is 2 (small boxes at the
+  // overlap) and at least 2.
+  CHECK(cert.max_weight >= 2.0 - 1e-12);
+  CHECK(cert.max_weight <= 2.0 + 1e-12);
+  CHECK(cert.uncertified > 0);
+  REQUIRE_FALSE(cert.heavy.empty());
+  // Halved weights certify everywhere.
+  const std::vector<double> half{0.5, 0.5, 1.0};
+  const WeightCertificate ok = certify_weights(enc, half, box, 0.01, 200'000, 10);
+  CHECK(ok.max_weight == 0.0);
+  CHECK(ok.uncertified == 0);
 }

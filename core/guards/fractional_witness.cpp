@@ -1,0 +1,314 @@
+#include "core/guards/fractional_witness.hpp"
+
+#include <ClpSimplex.hpp>
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <unordered_set>
+
+#include "core/guards/view_region.hpp"
+#include "core/parallel.hpp"
+#include "core/random.hpp"
+
+namespace sightline {
+namespace {
+
+constexpr std::uint64_t kSamplePurpose = 0xf7a1;
+constexpr double kWeightTolerance = 1e-9;  // a box is certified at weight <= 1 + this
+constexpr std::size_t kRoots = 8;          // root boxes searched independently (in parallel)
+// Indices stored in the search's open boxes, summed over them: past this the search stops as
+// if out of boxes (memory, not time, is what a wide view region costs).
+constexpr std::size_t kMaxStoredIndices = 40'000'000;
+
+using Index = std::uint32_t;
+
+struct OpenBox {
+  double weight;
+  Aabb box;
+  std::vector<Index> seen;  // enclosures its ball may see
+  bool operator<(const OpenBox& o) const { return weight < o.weight; }
+};
+
+struct HeavyBox {
+  double weight;
+  Vec3 centre;
+  double radius;             // its ball's, at the smallest size; 0 (its centre) when left open
+};
+
+struct RootResult {
+  double max_weight = 0.0;
+  std::size_t boxes = 0, uncertified = 0;
+  bool timed_out = false;
+  std::vector<HeavyBox> heavy;
+};
+
+// Best-first search of one root box: the heaviest open box is split first, so when the budget
+// runs out the open boxes left are the lightest the budget could reach.
+RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const double> w,
+                       const Aabb& root, std::span<const Index> all, double min_box,
+                       std::size_t budget, std::size_t heavy, std::size_t stop_after,
+                       const Deadline& deadline) {
+  RootResult out;
+  std::priority_queue<OpenBox> open;
+  std::size_t stored = 0;
+  auto make = [&](const Aabb& box, std::span<const Index> from) {
+    OpenBox b{0.0, box, {}};
+    const Vec3 c = box.centre();
+    const double r = 0.5 * box.extent().norm();
+    for (Index i : from)
+      if (w[i] > 0.0 && may_see(enc[i], c, r)) b.seen.push_back(i), b.weight += w[i];
+    ++out.boxes;
+    if (b.weight <= 1.0 + kWeightTolerance) return;  // certified leaf
+    stored += b.seen.size();
+    open.push(std::move(b));
+  };
+  make(root, all);
+  std::size_t visited = 0;
+  while (!open.empty()) {
+    if (visited >= budget || stored > kMaxStoredIndices || out.uncertified >= stop_after) break;
+    if ((visited & 255) == 0 && deadline.expired()) {
+      out.timed_out = true;
+      break;
+    }
+    OpenBox b = std::move(const_cast<OpenBox&>(open.top()));
+    open.pop();
+    stored -= b.seen.size();
+    ++visited;
+    const Vec3 e = b.box.extent();
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (e[a] > e[axis]) axis = a;
+    if (e[axis] <= min_box) {  // too small to split: stays uncertified at its weight
+      out.max_weight = std::max(out.max_weight, b.weight);
+      ++out.uncertified;
+      if (out.heavy.size() < heavy) out.heavy.push_back({b.weight, b.box.centre(), 0.5 * e.norm()});
+      continue;
+    }
+    --out.boxes;  // split: no longer a leaf
+    Aabb lo = b.box, hi = b.box;
+    lo.max[axis] = hi.min[axis] = 0.5 * (b.box.min[axis] + b.box.max[axis]);
+    make(lo, b.seen);
+    make(hi, b.seen);
+  }
+  // Open boxes left (budget or time): uncertified at their weight.
+  while (!open.empty()) {
+    const OpenBox& b = open.top();
+    out.max_weight = std::max(out.max_weight, b.weight);
+    ++out.uncertified;
+    if (out.heavy.size() < heavy) out.heavy.push_back({b.weight, b.box.centre(), 0.0});
+    open.pop();
+  }
+  return out;
+}
+
+// Weights maximising their sum with every row (a set of enclosure indices) seeing <= 1.
+// Returns false when CLP does not prove an optimum.
+bool solve_packing_lp(std::size_t columns, const std::vector<std::vector<Index>>& rows,
+                      std::vector<double>& y, double& value) {
+  std::vector<std::vector<int>> col_rows(columns);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    for (Index c : rows[r]) col_rows[c].push_back(static_cast<int>(r));
+  std::vector<CoinBigIndex> start(columns + 1, 0);
+  std::vector<int> index;
+  for (std::size_t c = 0; c < columns; ++c) {
+    index.insert(index.end(), col_rows[c].begin(), col_rows[c].end());
+    start[c + 1] = static_cast<CoinBigIndex>(index.size());
+  }
+  const std::vector<double> value1(index.size(), 1.0), col_lo(columns, 0.0),
+      col_hi(columns, 1.0), obj(columns, -1.0), row_lo(rows.size(), -COIN_DBL_MAX),
+      row_hi(rows.size(), 1.0);
+  ClpSimplex model;
+  model.setLogLevel(0);
+  model.loadProblem(static_cast<int>(columns), static_cast<int>(rows.size()), start.data(),
+                    index.data(), value1.data(), col_lo.data(), col_hi.data(), obj.data(),
+                    row_lo.data(), row_hi.data());
+  model.primal();
+  if (!model.isProvenOptimal()) return false;
+  const double* x = model.primalColumnSolution();
+  y.assign(x, x + columns);
+  for (double& v : y) v = std::clamp(v, 0.0, 1.0);
+  value = -model.objectiveValue();
+  return true;
+}
+
+}  // namespace
+
+WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
+                                  std::span<const double> weights, const Aabb& workspace,
+                                  double min_box, std::size_t max_boxes, std::size_t heavy,
+                                  const Deadline& deadline, std::size_t stop_after) {
+  WeightCertificate cert;
+  // Fixed root boxes: the workspace halved along its longest side three times.
+  std::vector<Aabb> roots{workspace};
+  while (roots.size() < kRoots) {
+    std::vector<Aabb> next;
+    for (const Aabb& b : roots) {
+      const Vec3 e = b.extent();
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (e[a] > e[axis]) axis = a;
+      Aabb lo = b, hi = b;
+      lo.max[axis] = hi.min[axis] = 0.5 * (b.min[axis] + b.max[axis]);
+      next.push_back(lo);
+      next.push_back(hi);
+    }
+    roots = std::move(next);
+  }
+  std::vector<Index> all;
+  for (std::size_t i = 0; i < enclosures.size(); ++i)
+    if (weights[i] > 0.0) all.push_back(static_cast<Index>(i));
+  std::vector<RootResult> results(roots.size());
+  parallel_for(roots.size(), [&](std::size_t k) {
+    results[k] = search_root(enclosures, weights, roots[k], all, min_box,
+                             std::max<std::size_t>(1, max_boxes / roots.size()), heavy,
+                             stop_after == SIZE_MAX ? SIZE_MAX : std::max<std::size_t>(1, stop_after / roots.size()),
+                             deadline);
+  });
+  std::vector<HeavyBox> heavy_all;
+  for (RootResult& r : results) {
+    cert.max_weight = std::max(cert.max_weight, r.max_weight);
+    cert.boxes += r.boxes;
+    cert.uncertified += r.uncertified;
+    cert.timed_out = cert.timed_out || r.timed_out;
+    for (auto& h : r.heavy) heavy_all.push_back(std::move(h));
+  }
+  std::stable_sort(heavy_all.begin(), heavy_all.end(),
+                   [](const auto& a, const auto& b) { return a.weight > b.weight; });
+  for (std::size_t i = 0; i < heavy_all.size() && i < heavy; ++i)
+    cert.heavy.push_back({heavy_all[i].centre, heavy_all[i].radius});
+  return cert;
+}
+
+FractionalWitness fractional_witness_bound(const PatchSet& patches,
+                                           std::span<const std::uint32_t> order,
+                                           const SensorConstraints& sensor,
+                                           const Aabb& workspace,
+                                           const FractionalWitnessOptions& options) {
+  FractionalWitness out;
+  if (order.empty() || workspace.empty()) return out;
+  const double diag = workspace.diagonal();
+  // Slack for the kernel's float arithmetic (recentred coordinates, squared-cosine test).
+  const double slack = 1e-5 * diag + 1e-9;
+  std::vector<std::uint32_t> ids;
+  std::unordered_set<std::uint32_t> taken;
+  for (std::uint32_t id : order) {
+    if (ids.size() >= options.max_witnesses) break;
+    if (taken.insert(id).second) ids.push_back(id);
+  }
+  const std::size_t m = ids.size();
+  std::vector<ViewEnclosure> enc(m);
+  for (std::size_t i = 0; i < m; ++i) enc[i] = view_enclosure(patches.patches[ids[i]], sensor, slack);
+  const double min_box =
+      options.min_box > 0.0 ? options.min_box : std::min(diag, sensor.max_range) / 96.0;
+
+  // First samples: points in each witness's view region (inside the workspace), then uniform.
+  std::vector<Vec3> samples(options.samples);
+  std::vector<std::uint8_t> ok(options.samples, 0);
+  const double range_cap = std::min(sensor.max_range, diag);
+  parallel_for(options.samples, [&](std::size_t k) {
+    Rng rng = Rng::for_item(options.seed, kSamplePurpose, k);
+    if (k % 2 == 0) {
+      const ViewRegion region =
+          view_region(patches.patches[ids[(k / 2) % m]], sensor,
+                      std::max(range_cap, sensor.min_range + 1e-9 * (1.0 + diag)));
+      for (int attempt = 0; attempt < 8 && !ok[k]; ++attempt) {
+        samples[k] = sample_view_point(region, rng);
+        ok[k] = workspace.contains(samples[k]);
+      }
+    } else {
+      for (int a = 0; a < 3; ++a) samples[k][a] = rng.uniform(workspace.min[a], workspace.max[a]);
+      ok[k] = 1;
+    }
+  });
+  std::vector<Ball> points;
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    if (ok[k]) points.push_back({samples[k], 0.0});
+
+  // Rows: the witnesses each sample may see, identical rows merged.
+  std::vector<std::vector<Index>> rows;
+  std::unordered_set<std::uint64_t> row_keys;
+  auto add_index_rows = [&](std::vector<std::vector<Index>> seen) {
+    for (auto& s : seen) {
+      if (s.size() < 2) continue;  // y <= 1 already says it
+      std::uint64_t key = s.size();
+      for (Index i : s) key = hash_combine(key, i);
+      if (row_keys.insert(key).second) rows.push_back(std::move(s));
+    }
+  };
+  // A row per ball: every witness the ball may see (radius 0: a point).
+  auto add_rows = [&](std::span<const Ball> balls) {
+    std::vector<std::vector<Index>> seen(balls.size());
+    parallel_for(balls.size(), [&](std::size_t k) {
+      for (std::size_t i = 0; i < m; ++i)
+        if (may_see(enc[i], balls[k].centre, balls[k].radius)) seen[k].push_back(static_cast<Index>(i));
+    }, 16);
+    add_index_rows(std::move(seen));
+  };
+  add_rows(points);
+
+  // Exploring rounds (in the first 60% of the time) stop each search once enough heavy
+  // boxes are found, to add them as rows; the last LP's weights are then certified in full.
+  const auto t0 = Deadline::Clock::now();
+  const Deadline explore_end = Deadline::after(t0, 0.6 * options.time_s);
+  const Deadline end = Deadline::after(t0, options.time_s);
+  std::vector<double> y;
+  auto keep_if_best = [&](const WeightCertificate& cert, double value) {
+    out.timed_out = out.timed_out || cert.timed_out;
+    const double scale = 1.0 / std::max(1.0 + kWeightTolerance, cert.max_weight);
+    double sum = 0.0;
+    for (double v : y) sum += v * scale;
+    if (sum <= out.sum) return;
+    out.sum = sum;
+    out.lp_sum = value;
+    out.scale = scale;
+    out.boxes = cert.boxes;
+    out.uncertified = cert.uncertified;
+    out.ids.clear();
+    out.weights.clear();
+    for (std::size_t i = 0; i < m; ++i)
+      if (y[i] > 0.0) out.ids.push_back(ids[i]), out.weights.push_back(y[i] * scale);
+    out.witnesses = out.ids.size();
+  };
+  bool certified = false, rows_added = true;
+  for (std::size_t round = 0; round < options.rounds; ++round) {
+    if (round > 0 && explore_end.expired()) {
+      out.timed_out = true;
+      break;
+    }
+    double value = 0.0;
+    if (!solve_packing_lp(m, rows, y, value)) return out;
+    ++out.rounds;
+    out.rows = rows.size();
+    const WeightCertificate cert =
+        certify_weights(enc, y, workspace, min_box, options.max_boxes, options.heavy_per_round,
+                        explore_end, options.heavy_per_round);
+    keep_if_best(cert, value);
+    rows_added = false;
+    if (cert.uncertified == 0) {
+      certified = true;
+      break;
+    }
+    const std::size_t before = rows.size();
+    add_rows(cert.heavy);
+    rows_added = rows.size() > before;
+    if (!rows_added) break;
+  }
+  if (!certified) {
+    double value = 0.0;
+    if (rows_added) {
+      if (!solve_packing_lp(m, rows, y, value)) return out;
+      ++out.rounds;
+      out.rows = rows.size();
+    } else {
+      value = out.lp_sum;
+    }
+    const WeightCertificate cert = certify_weights(enc, y, workspace, min_box, options.max_boxes,
+                                                   options.heavy_per_round, end);
+    out.timed_out = out.timed_out || cert.timed_out;
+    keep_if_best(cert, value);
+  }
+  out.bound = out.sum > 0.0 ? static_cast<std::size_t>(std::ceil(out.sum - 1e-6)) : 0;
+  return out;
+}
+
+}  // namespace sightline
