@@ -271,10 +271,10 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     bo.ray_budget = std::max<std::size_t>(kMinBoundRays, plan.guards.rays / 10);
     bo.max_lp_rows = kBoundLpRows;
     const double so_far_s = ms_since(t0) / 1000.0;
-    double bound_s = options.guard_bound_time_s >= 0.0
-                         ? options.guard_bound_time_s
-                         : std::max(PlanOptions::kMinBoundSeconds,
-                                    PlanOptions::kDefaultBoundShare * so_far_s);
+    double bound_s =
+        options.guard_bound_time_s >= 0.0
+            ? options.guard_bound_time_s
+            : std::max(PlanOptions::kMinBoundSeconds, PlanOptions::kDefaultBoundShare * so_far_s);
     if (std::isfinite(limit_s)) bound_s = std::min(bound_s, std::max(0.0, remaining_s()));
     bo.time_s = bound_s;
     plan.guard_bound = compute_guard_bound(surface, kernel, space, plan.guards, bo);

@@ -97,8 +97,9 @@ Report plan_report(const json& plan, const std::vector<View>& views,
       {"guard lower bound (any placement)",
        gb("lower").is_number() && gb("lower").get<double>() > 0 &&
                any_placement_gap(plan).is_number()
-           ? text(gb("lower")) + "  (no viewpoints in the workspace, placed anywhere, see every "
-                                 "covered patch with fewer; " +
+           ? text(gb("lower")) +
+                 "  (no viewpoints in the workspace, placed anywhere, see every "
+                 "covered patch with fewer; " +
                  bound_method(gb("method")) + ")"
            : "—"},
       {"guard gap (guards / any-placement bound)", number(any_placement_gap(plan), "%.3f")},

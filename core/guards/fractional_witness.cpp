@@ -32,7 +32,7 @@ struct OpenBox {
 struct HeavyBox {
   double weight;
   Vec3 centre;
-  double radius;             // its ball's, at the smallest size; 0 (its centre) when left open
+  double radius;  // its ball's, at the smallest size; 0 (its centre) when left open
 };
 
 struct RootResult {
@@ -114,9 +114,8 @@ bool solve_packing_lp(std::size_t columns, const std::vector<std::vector<Index>>
     index.insert(index.end(), col_rows[c].begin(), col_rows[c].end());
     start[c + 1] = static_cast<CoinBigIndex>(index.size());
   }
-  const std::vector<double> value1(index.size(), 1.0), col_lo(columns, 0.0),
-      col_hi(columns, 1.0), obj(columns, -1.0), row_lo(rows.size(), -COIN_DBL_MAX),
-      row_hi(rows.size(), 1.0);
+  const std::vector<double> value1(index.size(), 1.0), col_lo(columns, 0.0), col_hi(columns, 1.0),
+      obj(columns, -1.0), row_lo(rows.size(), -COIN_DBL_MAX), row_hi(rows.size(), 1.0);
   ClpSimplex model;
   model.setLogLevel(0);
   model.loadProblem(static_cast<int>(columns), static_cast<int>(rows.size()), start.data(),
@@ -159,10 +158,11 @@ WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
     if (weights[i] > 0.0) all.push_back(static_cast<Index>(i));
   std::vector<RootResult> results(roots.size());
   parallel_for(roots.size(), [&](std::size_t k) {
-    results[k] = search_root(enclosures, weights, roots[k], all, min_box,
-                             std::max<std::size_t>(1, max_boxes / roots.size()), heavy,
-                             stop_after == SIZE_MAX ? SIZE_MAX : std::max<std::size_t>(1, stop_after / roots.size()),
-                             deadline);
+    results[k] = search_root(
+        enclosures, weights, roots[k], all, min_box,
+        std::max<std::size_t>(1, max_boxes / roots.size()), heavy,
+        stop_after == SIZE_MAX ? SIZE_MAX : std::max<std::size_t>(1, stop_after / roots.size()),
+        deadline);
   });
   std::vector<HeavyBox> heavy_all;
   for (RootResult& r : results) {
@@ -181,8 +181,7 @@ WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
 
 FractionalWitness fractional_witness_bound(const PatchSet& patches,
                                            std::span<const std::uint32_t> order,
-                                           const SensorConstraints& sensor,
-                                           const Aabb& workspace,
+                                           const SensorConstraints& sensor, const Aabb& workspace,
                                            const FractionalWitnessOptions& options) {
   FractionalWitness out;
   if (order.empty() || workspace.empty()) return out;
@@ -197,7 +196,8 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   }
   const std::size_t m = ids.size();
   std::vector<ViewEnclosure> enc(m);
-  for (std::size_t i = 0; i < m; ++i) enc[i] = view_enclosure(patches.patches[ids[i]], sensor, slack);
+  for (std::size_t i = 0; i < m; ++i)
+    enc[i] = view_enclosure(patches.patches[ids[i]], sensor, slack);
   const double min_box =
       options.min_box > 0.0 ? options.min_box : std::min(diag, sensor.max_range) / 96.0;
 
@@ -238,10 +238,14 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   // A row per ball: every witness the ball may see (radius 0: a point).
   auto add_rows = [&](std::span<const Ball> balls) {
     std::vector<std::vector<Index>> seen(balls.size());
-    parallel_for(balls.size(), [&](std::size_t k) {
-      for (std::size_t i = 0; i < m; ++i)
-        if (may_see(enc[i], balls[k].centre, balls[k].radius)) seen[k].push_back(static_cast<Index>(i));
-    }, 16);
+    parallel_for(
+        balls.size(),
+        [&](std::size_t k) {
+          for (std::size_t i = 0; i < m; ++i)
+            if (may_see(enc[i], balls[k].centre, balls[k].radius))
+              seen[k].push_back(static_cast<Index>(i));
+        },
+        16);
     add_index_rows(std::move(seen));
   };
   add_rows(points);

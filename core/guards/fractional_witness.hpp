@@ -28,10 +28,10 @@
 namespace sightline {
 
 struct FractionalWitnessOptions {
-  std::size_t max_witnesses = 600;  // witness patches, taken from the given order
-  std::size_t samples = 3'000;      // first sample points (view regions and uniform)
-  std::size_t rounds = 24;          // LP + certification rounds at most
-  std::size_t max_boxes = 400'000;  // boxes visited per certification
+  std::size_t max_witnesses = 600;      // witness patches, taken from the given order
+  std::size_t samples = 3'000;          // first sample points (view regions and uniform)
+  std::size_t rounds = 24;              // LP + certification rounds at most
+  std::size_t max_boxes = 400'000;      // boxes visited per certification
   std::size_t heavy_per_round = 1'500;  // uncertified box centres added as samples per round
   double min_box = 0.0;  // metres: boxes this small are not split (0 = min(diagonal, range) / 96)
   // Seconds: exploring rounds take up to 60% of it, the final certification the rest; a box
@@ -41,14 +41,14 @@ struct FractionalWitnessOptions {
 };
 
 struct FractionalWitness {
-  double sum = 0.0;        // certified sum of the weights: a lower bound on any cover
-  std::size_t bound = 0;   // ceil(sum - 1e-6)
-  double lp_sum = 0.0;     // the best round's LP optimum before scaling
-  double scale = 1.0;      // 1 / max(1, heaviest uncertified box) of that round
-  std::size_t witnesses = 0;   // patches with a positive weight in the certificate
-  std::size_t boxes = 0;       // leaf boxes of the certificate
-  std::size_t uncertified = 0; // of them, left above weight 1
-  std::size_t rows = 0;        // sample rows of the last LP (after merging identical ones)
+  double sum = 0.0;             // certified sum of the weights: a lower bound on any cover
+  std::size_t bound = 0;        // ceil(sum - 1e-6)
+  double lp_sum = 0.0;          // the best round's LP optimum before scaling
+  double scale = 1.0;           // 1 / max(1, heaviest uncertified box) of that round
+  std::size_t witnesses = 0;    // patches with a positive weight in the certificate
+  std::size_t boxes = 0;        // leaf boxes of the certificate
+  std::size_t uncertified = 0;  // of them, left above weight 1
+  std::size_t rows = 0;         // sample rows of the last LP (after merging identical ones)
   std::size_t rounds = 0;
   bool timed_out = false;
   std::vector<std::uint32_t> ids;  // the certified weights (scaled), by patch id
@@ -62,8 +62,8 @@ struct Ball {
 
 // Certification of fixed weights: the branch and bound above.
 struct WeightCertificate {
-  double max_weight = 0.0;      // the most weight an uncertified box may see (0: none left)
-  std::size_t boxes = 0;        // leaves
+  double max_weight = 0.0;  // the most weight an uncertified box may see (0: none left)
+  std::size_t boxes = 0;    // leaves
   std::size_t uncertified = 0;
   bool timed_out = false;
   // The heaviest uncertified boxes, heaviest first: those at the smallest size as their ball
@@ -79,15 +79,13 @@ struct WeightCertificate {
 WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
                                   std::span<const double> weights, const Aabb& workspace,
                                   double min_box, std::size_t max_boxes, std::size_t heavy,
-                                  const Deadline& deadline = {},
-                                  std::size_t stop_after = SIZE_MAX);
+                                  const Deadline& deadline = {}, std::size_t stop_after = SIZE_MAX);
 
 // The bound for covering patches `order` (the witness candidates, tried first to last; e.g.
 // certified-disjoint ones first, then others spread over the surface).
 FractionalWitness fractional_witness_bound(const PatchSet& patches,
                                            std::span<const std::uint32_t> order,
-                                           const SensorConstraints& sensor,
-                                           const Aabb& workspace,
+                                           const SensorConstraints& sensor, const Aabb& workspace,
                                            const FractionalWitnessOptions& options = {});
 
 }  // namespace sightline

@@ -95,15 +95,16 @@ GuardBound compute_guard_bound(const Mesh& mesh, const VisibilityKernel& kernel,
     const std::size_t room = options.fractional.max_witnesses > candidates.size()
                                  ? options.fractional.max_witnesses - candidates.size()
                                  : 0;
-    const std::size_t step = std::max<std::size_t>(1, covered.size() / std::max<std::size_t>(1, room));
+    const std::size_t step =
+        std::max<std::size_t>(1, covered.size() / std::max<std::size_t>(1, room));
     for (std::size_t k = 0; k < covered.size(); k += step) candidates.push_back(covered[k]);
     candidates.insert(candidates.end(), order.begin(), order.end());
     FractionalWitnessOptions fo = options.fractional;
     fo.seed = hash_combine(options.seed, kBoundPurpose);
     const double spent_s = std::chrono::duration<double>(t1 - t0).count();
     fo.time_s = std::min(fo.time_s, std::max(0.0, options.time_s - spent_s));
-    b.fractional = fractional_witness_bound(patches, candidates, kernel.constraints(),
-                                            space.workspace(), fo);
+    b.fractional =
+        fractional_witness_bound(patches, candidates, kernel.constraints(), space.workspace(), fo);
     b.fractional_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   }

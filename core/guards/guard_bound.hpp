@@ -15,8 +15,8 @@
 
 #include "core/deadline.hpp"
 #include "core/free_space/free_space.hpp"
-#include "core/guards/fractional_witness.hpp"
 #include "core/geometry/visibility.hpp"
+#include "core/guards/fractional_witness.hpp"
 #include "core/guards/guard_selection.hpp"
 
 namespace sightline {
@@ -41,12 +41,12 @@ struct GuardBoundOptions {
 struct GuardBound {
   // Valid for any placement: max(witness, fractional.bound). The gap is taken against it.
   std::size_t lower = 0;
-  std::string method;           // "fractional_witness", "witness" or "none" (no covered surface)
-  std::size_t witness = 0;      // certified pairwise-disjoint patches
-  FractionalWitness fractional; // the fractional witness bound and its certificate
+  std::string method;            // "fractional_witness", "witness" or "none" (no covered surface)
+  std::size_t witness = 0;       // certified pairwise-disjoint patches
+  FractionalWitness fractional;  // the fractional witness bound and its certificate
   // Valid for covers drawn from the pool only (never a bound on all placements).
   std::size_t pool_lp = 0;
-  double pool_lp_value = 0.0;   // the LP optimum before rounding up
+  double pool_lp_value = 0.0;  // the LP optimum before rounding up
   bool pool_lp_solved = false;
   std::size_t pool = 0;         // candidates in the pool (the plan's guards included)
   std::size_t rays = 0;         // occlusion rays cast for the extra candidates

@@ -13,11 +13,11 @@ namespace sightline {
 
 struct ViewEnclosure {
   Vec3 centre;
-  Vec3 normal;              // unit
+  Vec3 normal;                  // unit
   double cos_t = 0, sin_t = 1;  // of the incidence limit
   double r_min = 0, r_max = kInf;
   bool two_sided = false;
-  double slack = 0;         // metres
+  double slack = 0;  // metres
 };
 
 ViewEnclosure view_enclosure(const Patch& patch, const SensorConstraints& sensor, double slack);

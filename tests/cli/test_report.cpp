@@ -12,8 +12,8 @@
 #include <sstream>
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
+#include <nlohmann/json.hpp>
 
 #include "render/palette.hpp"
 #include "tests/cli_run.hpp"

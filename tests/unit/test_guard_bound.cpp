@@ -193,7 +193,8 @@ TEST_CASE("view enclosure holds every viewpoint the kernel counts, and a ball ho
   std::size_t inside = 0;
   for (int t = 0; t < 20'000; ++t) {
     const auto id = static_cast<std::uint32_t>(rng.below(patches.count()));
-    const ViewEnclosure e = view_enclosure(patches.patches[id], in.sensor, 1e-5 * in.box.diagonal());
+    const ViewEnclosure e =
+        view_enclosure(patches.patches[id], in.sensor, 1e-5 * in.box.diagonal());
     Vec3 v;
     for (int a = 0; a < 3; ++a) v[a] = rng.uniform(in.box.min[a], in.box.max[a]);
     if (kernel.within_constraints(id, v)) {
@@ -227,8 +228,10 @@ TEST_CASE("fractional witness bound reaches the optimum of separated cubes at 45
   }
 }
 
-TEST_CASE("fractional witness bound: at most the optimum, and its certificate holds on dense "
-          "samples under the enclosure and the real visibility", "[bound]") {
+TEST_CASE(
+    "fractional witness bound: at most the optimum, and its certificate holds on dense "
+    "samples under the enclosure and the real visibility",
+    "[bound]") {
   for (double incidence : {45.0, 60.0, 80.0}) {
     INFO("incidence " << incidence);
     const Instance in = separated_cubes(2, incidence);
@@ -248,7 +251,8 @@ TEST_CASE("fractional witness bound: at most the optimum, and its certificate ho
     CHECK(f.bound >= 4);  // each cube's top and bottom at least
     REQUIRE(f.ids.size() == f.weights.size());
     std::vector<ViewEnclosure> enc;
-    for (auto id : f.ids) enc.push_back(view_enclosure(patches.patches[id], in.sensor, 1e-5 * in.box.diagonal()));
+    for (auto id : f.ids)
+      enc.push_back(view_enclosure(patches.patches[id], in.sensor, 1e-5 * in.box.diagonal()));
     double sum = 0.0;
     for (double w : f.weights) sum += w;
     CHECK(std::abs(sum - f.sum) < 1e-9 * (1.0 + sum));
@@ -287,7 +291,8 @@ TEST_CASE("certify_weights finds an overweight point and scales by at most its e
   Aabb box;
   box.min = Vec3(-3, -3, -3);
   box.max = Vec3(3, 3, 3);
-  const Patch a{Vec3(0, 0, 0), Vec3(0, 0, 1), 0.01, 0, 0}, b{Vec3(0.5, 0, 0), Vec3(0, 0, 1), 0.01, 0, 0};
+  const Patch a{Vec3(0, 0, 0), Vec3(0, 0, 1), 0.01, 0, 0},
+      b{Vec3(0.5, 0, 0), Vec3(0, 0, 1), 0.01, 0, 0};
   const Patch c{Vec3(0, 0, -0.1), Vec3(0, 0, -1), 0.01, 0, 0};  // faces down: never with a or b
   const std::vector<ViewEnclosure> enc{view_enclosure(a, s, 1e-6), view_enclosure(b, s, 1e-6),
                                        view_enclosure(c, s, 1e-6)};
