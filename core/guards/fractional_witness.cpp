@@ -2,6 +2,7 @@
 
 #include <ClpSimplex.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <queue>
 #include <unordered_set>
@@ -101,10 +102,12 @@ RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const doubl
   return out;
 }
 
-// Weights maximising their sum with every row (a set of enclosure indices) seeing <= 1.
-// Returns false when CLP does not prove an optimum.
+// Weights maximising their sum with every row (a set of enclosure indices) seeing <= 1, within
+// `seconds`. Primal simplex from y = 0 keeps the rows satisfied, so a solve stopped by the time
+// limit still gives usable weights (validity never rests on the LP: the certificate checks
+// them). Returns false only when CLP reports the problem infeasible or unbounded.
 bool solve_packing_lp(std::size_t columns, const std::vector<std::vector<Index>>& rows,
-                      std::vector<double>& y, double& value) {
+                      double seconds, std::vector<double>& y, double& value) {
   std::vector<std::vector<int>> col_rows(columns);
   for (std::size_t r = 0; r < rows.size(); ++r)
     for (Index c : rows[r]) col_rows[c].push_back(static_cast<int>(r));
@@ -121,12 +124,16 @@ bool solve_packing_lp(std::size_t columns, const std::vector<std::vector<Index>>
   model.loadProblem(static_cast<int>(columns), static_cast<int>(rows.size()), start.data(),
                     index.data(), value1.data(), col_lo.data(), col_hi.data(), obj.data(),
                     row_lo.data(), row_hi.data());
+  model.setMaximumSeconds(std::max(0.01, seconds));
   model.primal();
-  if (!model.isProvenOptimal()) return false;
+  if (model.status() == 1 || model.status() == 2) return false;
   const double* x = model.primalColumnSolution();
   y.assign(x, x + columns);
-  for (double& v : y) v = std::clamp(v, 0.0, 1.0);
-  value = -model.objectiveValue();
+  value = 0.0;
+  for (double& v : y) {
+    v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
+    value += v;
+  }
   return true;
 }
 
@@ -255,6 +262,10 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   const auto t0 = Deadline::Clock::now();
   const Deadline explore_end = Deadline::after(t0, 0.6 * options.time_s);
   const Deadline end = Deadline::after(t0, options.time_s);
+  auto seconds_to = [&](double share) {
+    return share * options.time_s -
+           std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
+  };
   std::vector<double> y;
   auto keep_if_best = [&](const WeightCertificate& cert, double value) {
     out.timed_out = out.timed_out || cert.timed_out;
@@ -280,7 +291,7 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
       break;
     }
     double value = 0.0;
-    if (!solve_packing_lp(m, rows, y, value)) return out;
+    if (!solve_packing_lp(m, rows, seconds_to(0.6), y, value)) return out;
     ++out.rounds;
     out.rows = rows.size();
     const WeightCertificate cert =
@@ -300,7 +311,7 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   if (!certified) {
     double value = 0.0;
     if (rows_added) {
-      if (!solve_packing_lp(m, rows, y, value)) return out;
+      if (!solve_packing_lp(m, rows, seconds_to(0.8), y, value)) return out;
       ++out.rounds;
       out.rows = rows.size();
     } else {

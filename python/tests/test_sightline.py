@@ -70,6 +70,11 @@ def without_timings(value):
 def comparable(plan_json_text):
     j = json.loads(plan_json_text)
     j.pop("version")
+    # The fractional witness bound stops at a time cap (--guard-bound-time), so its fields,
+    # and lower / method / gap that follow from it, are wall-clock results too.
+    if "guard_bound" in j:
+        for k in ("fractional_witness", "lower", "method", "gap"):
+            j["guard_bound"].pop(k, None)
     return without_timings(j)
 
 
@@ -105,8 +110,11 @@ def test_the_same_plan_as_the_cli_for_a_seed(tmp_path):
         np.array_equal(p.path, np.array([q["position"] for q in j["path"]]))
     assert p.path_length == j["path_length"]
     # The bound, the audit and the free space are plan.json's sections, from the same plan.
-    for section in ["guard_bound", "audit", "free_space", "tour_stats", "guard_stats"]:
+    for section in ["audit", "free_space", "tour_stats", "guard_stats"]:
         assert getattr(p, section) == j[section], section
+    # The guard bound's time-capped part is a wall-clock result (see comparable).
+    assert comparable(json.dumps({"version": 0, "guard_bound": p.guard_bound})) == \
+        comparable(json.dumps({"version": 0, "guard_bound": j["guard_bound"]}))
     assert p.guard_bound["lower"] >= 1 and p.audit["samples"] > 0
 
 
@@ -250,7 +258,7 @@ def test_a_mesh_from_numpy_arrays_plans_to_its_target():
     assert p.path_length == pytest.approx(np.linalg.norm(np.diff(p.path, axis=0), axis=1).sum())
     assert p.yaw is None and p.pitch is None
     assert set(p.timings) == {"load", "bvh", "patches", "free_space", "guards", "roadmap", "tour",
-                              "guard_bound", "audit", "total"}
+                              "guard_bound", "guard_bound_fractional", "audit", "total"}
 
 
 def test_a_camera_plan_has_yaw_and_pitch_per_guard():

@@ -118,8 +118,8 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
     CHECK(gb["fractional_witness"].contains("witnesses"));
     CHECK(pj["timings_ms"].contains("guard_bound_fractional"));
     CHECK(html.find("guard gap (guards / any-placement bound)") != std::string::npos);
-    CHECK(html.find("pool LP (this plan&#39;s candidates only)") != std::string::npos ||
-          html.find("pool LP (this plan's candidates only)") != std::string::npos);
+    CHECK((html.find("pool LP (this plan&#39;s candidates only)") != std::string::npos ||
+           html.find("pool LP (this plan's candidates only)") != std::string::npos));
     CHECK(html.find("not a bound on other placements") != std::string::npos);
   }
   CHECK(slurp(out / "plan.json").find("\"render\"") != std::string::npos);
