@@ -8,7 +8,7 @@
 #include "io/plan_json.hpp"
 #include "keywords.hpp"
 #include "plan_handle.hpp"
-#include "tools/mission_flags.hpp"
+#include "app/mission_flags.hpp"
 
 namespace sightline::python {
 namespace {
@@ -16,7 +16,7 @@ namespace {
 py::dict run_export(const py::object& plan, const std::filesystem::path& outdir,
                     const py::kwargs& kwargs) {
   CLI::App app{"export"};
-  cli::MissionFlags flags;
+  app::MissionFlags flags;
   std::string formats = "qgc,wpl,kml,csv";
   app.add_option("--format", formats, "Comma-separated: qgc, wpl, kml, csv (default all)");
   flags.add_to(app);
@@ -35,10 +35,10 @@ py::dict run_export(const py::object& plan, const std::filesystem::path& outdir,
   } else {
     plan_file = plan.cast<std::filesystem::path>();
   }
-  cli::ExportOutcome r;
+  app::ExportOutcome r;
   {
     py::gil_scoped_release release;
-    r = cli::export_mission(plan_file, outdir, fmt, options, flags.footprint);
+    r = app::export_mission(plan_file, outdir, fmt, options, flags.footprint);
   }
   py::dict d;
   std::vector<std::string> files;

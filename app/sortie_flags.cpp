@@ -1,4 +1,4 @@
-#include "tools/sortie_flags.hpp"
+#include "app/sortie_flags.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +11,11 @@
 #include "io/atomic_file.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/mission_sorties.hpp"
-#include "tools/cli_util.hpp"
-#include "tools/locate_mesh.hpp"
-#include "tools/mission_flags.hpp"
+#include "app/cli_util.hpp"
+#include "app/locate_mesh.hpp"
+#include "app/mission_flags.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 namespace {
 
 std::string fixed1(double v) {
@@ -180,4 +180,4 @@ ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::
   return out;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

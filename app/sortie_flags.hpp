@@ -12,7 +12,7 @@
 #include "io/mission_formats.hpp"
 #include "io/plan_reader.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct ExportOutcome;
 
@@ -37,4 +37,4 @@ ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::
                              const io::MissionOptions& options,
                              const std::vector<io::GeoPoint>& footprint);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -9,9 +9,9 @@
 
 #include "io/mission.hpp"
 #include "io/mission_formats.hpp"
-#include "tools/sortie_flags.hpp"
+#include "app/sortie_flags.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct MissionFlags {
   std::optional<std::string> origin;  // "LAT,LON,ALT"
@@ -53,4 +53,4 @@ ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::
 // The summary lines both commands print.
 void print_export_summary(const ExportOutcome& r);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app
