@@ -53,9 +53,16 @@ Aabb parse_box(const std::string& text, const std::string& flag) {
 }
 
 void MeshFlags::add_to(CLI::App& sub) {
-  auto* s = sub.add_option("--scale", scale, "Multiply coordinates by S (file units to metres)");
-  auto* u = sub.add_option("--units", units, "File units: mm, cm, m, in or ft");
+  auto* s = sub.add_option("--scale", scale,
+                           "Metres per file unit (default: the unit the file states, FBX and "
+                           "COLLADA; else 1)");
+  auto* u = sub.add_option("--units", units,
+                           "File units: mm, cm, m, in or ft (default: as --scale)");
   s->excludes(u);
+  sub.add_option("--up", up,
+                 "The file's up axis: auto (default: from the file; glTF +y, FBX and COLLADA as "
+                 "they say, IFC +y, others +z), +x, -x, +y, -y, +z or -z. The model is turned "
+                 "so that it points along +z");
   sub.add_option("--max-triangles", max_triangles, "Refuse models with more triangles")
       ->check(CLI::PositiveNumber);
 }
@@ -64,6 +71,7 @@ io::LoadOptions MeshFlags::load_options() const {
   io::LoadOptions o;
   if (units) o.scale = io::units_to_metres(*units);
   if (scale) o.scale = *scale;
+  if (up != "auto") o.up = parse_up_axis(up, "--up");
   o.max_triangles = max_triangles;
   return o;
 }

@@ -18,10 +18,11 @@ Vec3 parse_vec3(const std::string& text, const std::string& flag);
 // "xmin,ymin,zmin,xmax,ymax,zmax"
 Aabb parse_box(const std::string& text, const std::string& flag);
 
-// --scale / --units / --max-triangles, added to a sub-command.
+// --scale / --units / --up / --max-triangles, added to a sub-command.
 struct MeshFlags {
   std::optional<double> scale;
   std::optional<std::string> units;
+  std::string up = "auto";
   std::size_t max_triangles = io::LoadOptions{}.max_triangles;
   void add_to(CLI::App& sub);
   io::LoadOptions load_options() const;

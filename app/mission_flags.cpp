@@ -1,6 +1,7 @@
 #include "app/mission_flags.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <iostream>
 
 #include "app/cli_util.hpp"
@@ -33,6 +34,9 @@ void MissionFlags::add_to(CLI::App& sub) {
   sub.add_flag("--footprint", footprint,
                "KML: outline the model (the convex hull of its mesh, loaded again)");
   sorties.add_to(sub);
+  sub.add_flag("--allow-below-origin", allow_below_origin,
+               "Write the mission even when waypoints are below the origin's altitude (default: "
+               "an error naming the lowest)");
 }
 
 io::MissionOptions MissionFlags::options() const {
@@ -55,18 +59,47 @@ io::MissionOptions MissionFlags::options() const {
   return o;
 }
 
+namespace {
+
+// A waypoint below the origin's altitude flies into the ground when the origin is on it: the
+// model lying on its side (wrong up axis) or a path under the model's base.
+void refuse_below_origin(const io::Mission& m, const std::filesystem::path& plan_file) {
+  std::size_t below = 0;
+  std::size_t lowest = 0;
+  for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
+    if (m.waypoints[i].rel_alt < 0.0) ++below;
+    if (m.waypoints[i].rel_alt < m.waypoints[lowest].rel_alt) lowest = i;
+  }
+  if (below == 0) return;
+  const io::MissionWaypoint& w = m.waypoints[lowest];
+  char where[160];
+  std::snprintf(where, sizeof where, "waypoint %zu (path point %zu at %.3f, %.3f, %.3f)", lowest,
+                w.path_index, w.local.x(), w.local.y(), w.local.z());
+  char depth[32];
+  std::snprintf(depth, sizeof depth, "%.2f", -w.rel_alt);
+  throw InputError(plan_file.string(),
+                   std::to_string(below) + " of " + std::to_string(m.waypoints.size()) +
+                       " waypoints are below the origin's altitude; the lowest, " + where +
+                       ", is " + depth +
+                       " m below it. Plan again with --min-altitude H to keep the flight above "
+                       "z = H, or with --up if the model lies on its side (plan.json input.up); "
+                       "--allow-below-origin writes the mission anyway");
+}
+
+}  // namespace
+
 ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
                              const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options,
-                             bool footprint) {
+                             bool footprint, bool allow_below_origin) {
   const io::StoredPlan plan = io::read_plan(plan_file);
   io::Mission m = io::build_mission(plan, plan_file.string(), options);
+  if (!allow_below_origin) refuse_below_origin(m, plan_file);
   const bool kml = std::find(formats.begin(), formats.end(), io::MissionFormat::Kml) != formats.end();
   if (footprint && kml) {
     if (plan.json.value("planar", false)) {
       std::cerr << "warning: --footprint: a floor plan has no mesh to outline; skipped\n";
     } else {
-      io::LoadOptions load;
-      load.scale = plan.scale;
+      const io::LoadOptions load = io::load_options(plan);
       const io::LoadedMesh loaded = io::load_mesh(locate_mesh(plan.mesh, plan_file), load);
       io::add_footprint(m, loaded.mesh);
     }

@@ -24,8 +24,10 @@ struct MissionFlags {
   std::string gimbal_pitch = "-90,30";
   bool footprint = false;  // KML: the model's outline (loads the plan's mesh)
   SortieFlags sorties;     // --max-flight-time, --reserve, --max-waypoints, --home
+  bool allow_below_origin = false;  // write missions with waypoints below the origin's altitude
 
-  // --origin, --speed, --takeoff-alt, --hold, --heading-mode, --end, --firmware, --gimbal-pitch
+  // --origin, --speed, --takeoff-alt, --hold, --heading-mode, --end, --firmware, --gimbal-pitch,
+  // --footprint, --allow-below-origin
   void add_to(CLI::App& sub);
   // Validated options; throws ParameterError naming the flag (--origin when it is missing).
   io::MissionOptions options() const;
@@ -46,9 +48,11 @@ struct ExportOutcome {
 
 // Reads `plan_file`, builds the mission and writes each format into `outdir` atomically.
 // footprint: the KML also outlines the model (its mesh is loaded again, as `render` does).
+// Throws InputError(plan_file), writing nothing, when a waypoint would fly below the origin's
+// altitude, unless allow_below_origin; the reason names the lowest waypoint.
 ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
                              const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options,
-                             bool footprint = false);
+                             bool footprint = false, bool allow_below_origin = false);
 
 // The summary lines both commands print.
 void print_export_summary(const ExportOutcome& r);

@@ -26,6 +26,10 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
   sub.add_option("--clearance", f.clearance,
                  "Distance kept from every surface by guards and path, metres (default: a "
                  "quarter of the patch size; 0 allowed)");
+  sub.add_option("--min-altitude", f.min_altitude,
+                 "No guard, roadmap node or path point below z = H metres (the plan frame, z "
+                 "up; with --origin z = 0 is the origin's altitude): the workspace's floor is "
+                 "raised to H");
   sub.add_option("--voxel-size", f.voxel_size,
                  "Reachable free-space voxel side, metres (default: the clearance)");
   sub.add_option("--max-voxels", f.max_voxels,
@@ -151,6 +155,7 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   if (f.clearance && !(*f.clearance >= 0.0)) {
     throw ParameterError("--clearance", "must be a finite number >= 0");
   }
+  o.min_altitude = f.min_altitude;
   o.voxel_size = f.voxel_size;
   o.max_voxels = f.max_voxels;
   o.enter_enclosed = f.enter_enclosed;

@@ -24,6 +24,7 @@ struct PlanFlags {
   std::optional<std::string> workspace;
   std::optional<double> margin;
   std::optional<double> clearance;
+  std::optional<double> min_altitude;
   double voxel_size = 0.0;
   std::size_t max_voxels = ReachableOptions{}.max_voxels;
   bool enter_enclosed = false;

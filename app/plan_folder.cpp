@@ -11,6 +11,11 @@
 
 namespace sightline::app {
 
+io::PlanSource plan_source(const PlanFolderOptions& folder) {
+  return {folder.mesh, folder.scale, folder.load_ms, folder.up, folder.up_source,
+          folder.scale_source};
+}
+
 std::string effective_config(const PlanOptions& o, const Plan& plan,
                              const PlanFolderOptions& folder) {
   std::ostringstream s;
@@ -29,6 +34,7 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
     << "clearance = " << plan.clearance << "\n"
     << "seed = " << o.guards.seed << "\n"
     << "scale = " << folder.scale << "\n"
+    << "up = \"" << to_string(folder.up) << "\"\n"
     << "guards = \"" << (o.method == GuardMethod::Greedy ? "greedy" : "randomized") << "\"\n"
     << "sampling = \"" << (o.guards.sampling == CandidateSampling::Rejection ? "rejection" : "rays")
     << "\"\n"
@@ -57,6 +63,7 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
   if (o.guard_bound_time_s >= 0.0) s << "guard_bound_time = " << o.guard_bound_time_s << "\n";
   if (o.audit_samples != PlanOptions::kDefaultAuditSamples)
     s << "audit_points = " << o.audit_samples << "\n";
+  if (o.min_altitude) s << "min_altitude = " << *o.min_altitude << "\n";
   if (o.voxel_size > 0) s << "voxel_size = " << o.voxel_size << "\n";
   if (o.max_voxels != PlanOptions{}.max_voxels) s << "max_voxels = " << o.max_voxels << "\n";
   if (!folder.render) s << "no_render = true\n";
@@ -82,7 +89,7 @@ std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
   std::error_code ec;
   std::filesystem::create_directories(outdir, ec);
   if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
-  auto json = io::plan_to_json(mesh, plan, options, {folder.mesh, folder.scale, folder.load_ms});
+  auto json = io::plan_to_json(mesh, plan, options, plan_source(folder));
   io::write_file_atomically(outdir / "guards.csv", io::guards_to_csv(plan));
   io::write_file_atomically(outdir / "path.csv", io::path_to_csv(plan));
   io::write_file_atomically(outdir / "path.ply", io::path_to_ply(plan));

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "core/geometry/mesh.hpp"
+#include "core/geometry/up_axis.hpp"
 #include "core/planner.hpp"
+#include "io/plan_json.hpp"
 #include "render/plan_views.hpp"
 
 namespace sightline::app {
@@ -20,7 +22,13 @@ struct PlanFolderOptions {
   double load_ms = 0.0;
   bool render = true;  // the pictures and report.html
   render::PictureOptions pictures;
+  UpAxis up;                             // the file's up axis (plan.json input.up)
+  std::string up_source = "default";     // io::LoadedMesh::up_source
+  std::string scale_source = "default";  // io::LoadedMesh::scale_source
 };
+
+// plan.json's record of where the mesh came from (its input section).
+io::PlanSource plan_source(const PlanFolderOptions& folder);
 
 // The configuration actually used, as TOML that `sightline plan --config` reads back.
 std::string effective_config(const PlanOptions& options, const Plan& plan,

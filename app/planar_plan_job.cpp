@@ -23,7 +23,7 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 // Polygons in metres: the file's coordinates times --scale / --units.
 std::vector<PlanarPolygon> load_polygons(const PlanJob& job) {
   std::vector<PlanarPolygon> polys = io::load_planar_polygons(job.mesh);
-  const double s = job.load.scale;
+  const double s = job.load.scale.value_or(1.0);
   if (s != 1.0) {
     for (auto& p : polys) {
       for (auto& v : p.outer) v *= s;
@@ -84,7 +84,7 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
     << "candidates = " << o.guards.candidates << "\n"
     << "clearance = " << std::max(0.0, o.clearance) << "\n"
     << "seed = " << o.guards.seed << "\n"
-    << "scale = " << job.load.scale << "\n"
+    << "scale = " << job.load.scale.value_or(1.0) << "\n"
     << "start = [" << plan.start.x() << ", " << plan.start.y() << ", 0]\n"
     << "closed = " << (o.closed ? "true" : "false") << "\n"
     << "exterior = " << (source.exterior ? "true" : "false") << "\n";
@@ -102,10 +102,14 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
 
 PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCallback& progress) {
   job.options.validate();
+  if (job.load.up && !(*job.load.up == UpAxis{})) {
+    throw ParameterError("--up", "a floor plan (GeoJSON, WKT) lies in the xy-plane with z up; "
+                                 "--up applies to meshes");
+  }
   PlanarJobResult r;
   r.options = planar_plan_options(job);
   r.source.path = job.mesh;
-  r.source.scale = job.load.scale;
+  r.source.scale = job.load.scale.value_or(1.0);
   r.source.exterior = job.exterior;
   auto t = std::chrono::steady_clock::now();
   const std::vector<PlanarPolygon> polys = load_polygons(job);

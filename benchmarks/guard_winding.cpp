@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   const auto plan = nlohmann::json::parse(in);
   io::LoadOptions lo;
   lo.scale = plan["input"]["scale"].get<double>();
+  if (plan["input"].contains("up")) lo.up = parse_up_axis(plan["input"]["up"].get<std::string>());
   const Mesh mesh = io::load_mesh(argv[1], lo).mesh;
   std::size_t inside = 0, guards = 0;
   for (const auto& g : plan["guards"]) {

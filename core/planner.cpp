@@ -98,6 +98,19 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   }
 }
 
+// --min-altitude: guards, roadmap samples, voxel links and the path's start all live in the
+// workspace's free space, and path edges are straight segments between such points, so raising
+// the workspace's floor to z = h keeps every one of them at z >= h.
+Aabb raise_floor(Aabb workspace, double h) {
+  if (!(h < workspace.max.z())) {
+    throw ParameterError("--min-altitude", std::to_string(h) +
+                                               " m is at or above the workspace's top (z = " +
+                                               std::to_string(workspace.max.z()) + ")");
+  }
+  workspace.min.z() = std::max(workspace.min.z(), h);
+  return workspace;
+}
+
 // The plan-time bound's cost: the extra candidates' rays (a floor for tiny scenes) and the LP's
 // rows (CLP's time grows with rows x columns; the most constraining rows are kept).
 constexpr std::size_t kMinBoundRays = 20'000;
@@ -152,6 +165,13 @@ void PlanOptions::validate() const {
   if (std::isnan(guard_bound_time_s) || std::isinf(guard_bound_time_s)) {
     throw ParameterError("--guard-bound-time", "must be a finite number of seconds >= 0");
   }
+  if (min_altitude && !std::isfinite(*min_altitude)) {
+    throw ParameterError("--min-altitude", "must be a finite number of metres");
+  }
+  if (min_altitude && start && start->z() < *min_altitude) {
+    throw ParameterError("--start", "is below --min-altitude (z = " + std::to_string(start->z()) +
+                                        " < " + std::to_string(*min_altitude) + ")");
+  }
   if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
     throw ParameterError("--tour-time-limit", "must be a positive number of seconds");
   }
@@ -188,6 +208,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
 
   plan.margin = options.margin >= 0 ? options.margin : default_margin(mesh, options.sensor);
   plan.workspace = options.workspace ? *options.workspace : mesh.bbox.grown(plan.margin);
+  if (options.min_altitude) plan.workspace = raise_floor(plan.workspace, *options.min_altitude);
   plan.clearance = options.clearance >= 0 ? options.clearance : default_clearance(plan.patches.patch_size);
   t = std::chrono::steady_clock::now();
   // A start in blocked space is the user's mistake: ReachableSpace says so (naming --start)

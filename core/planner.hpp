@@ -30,6 +30,10 @@ struct PlanOptions {
   std::size_t greedy_pool = 20'000;
   double patch_size = 0.0;      // metres; 0 = default_patch_size(), grown to fit the budget
   std::optional<Aabb> workspace;  // default: the bounding box grown by `margin`
+  // No guard, roadmap node or path point below z = min_altitude (metres, plan frame; with a
+  // mission origin z = 0 is its altitude): the workspace's floor is raised to it. The start
+  // must be above it. nullopt: no floor beyond the workspace's.
+  std::optional<double> min_altitude;
   double margin = -1.0;         // metres; < 0 = default_margin()
   // Metres kept from every surface by guards, roadmap and path; < 0 = default_clearance()
   // (a quarter of the patch size); 0 is allowed (paths may then graze surfaces).
@@ -98,7 +102,7 @@ struct Plan {
   PatchSet patches;
   SensorConstraints sensor;           // the constraints it was planned with
   std::optional<CameraModel> camera;  // the guards' camera (nullopt: omnidirectional)
-  Aabb workspace;
+  Aabb workspace;                // after PlanOptions::min_altitude raised its floor
   double margin = 0.0;
   double clearance = 0.0;        // the clearance used (metres)
   ReachableStats free_space;     // the reachable voxels

@@ -13,11 +13,13 @@
 #include <limits>
 #include <mutex>
 #include <new>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "core/error.hpp"
 #include "io/assimp_log_capture.hpp"
+#include "io/file_frame.hpp"
 #include "io/format_precheck.hpp"
 #include "io/ply_strips.hpp"
 
@@ -73,10 +75,13 @@ void check_file(const fs::path& path, std::size_t max_triangles) {
 
 // Walks the node hierarchy depth-first, composing transforms. Iterative with a visited set, so
 // a corrupt scene with a very deep or cyclic hierarchy cannot overflow the stack or loop.
-std::vector<Instance> collect_instances(const aiScene& scene) {
+// `root`, when given, replaces the root node's own transform.
+std::vector<Instance> collect_instances(const aiScene& scene,
+                                        const std::optional<Eigen::Matrix4d>& root) {
   std::vector<Instance> out;
   if (scene.mRootNode == nullptr) return out;
-  std::vector<Instance> stack{{scene.mRootNode, to_eigen(scene.mRootNode->mTransformation)}};
+  std::vector<Instance> stack{
+      {scene.mRootNode, root ? *root : to_eigen(scene.mRootNode->mTransformation)}};
   std::unordered_set<const aiNode*> seen;
   while (!stack.empty()) {
     Instance cur = stack.back();
@@ -133,8 +138,11 @@ std::string object_name(const aiNode& node, const aiScene& scene,
   return n == 1 ? name : name + "#" + std::to_string(n);
 }
 
+// Vertices in the plan frame: rotation * scale * world * p. The rotation is a signed
+// permutation (exact), skipped when it is the identity so z-up files keep their every bit.
 RawMesh flatten(const aiScene& scene, const std::vector<Instance>& instances, const Counts& c,
-                double scale, const std::string& file) {
+                double scale, const Mat3& rotation, const std::string& file) {
+  const bool turn = !rotation.isIdentity(0.0);
   RawMesh raw;
   raw.vertices.reserve(c.vertices);
   raw.triangles.reserve(c.triangles);
@@ -162,7 +170,8 @@ RawMesh flatten(const aiScene& scene, const std::vector<Instance>& instances, co
             const Eigen::Vector4d w = world * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
             // Projective rows are not expected; divide only when they are there.
             const double h = w.w() == 1.0 || w.w() == 0.0 ? 1.0 : w.w();
-            raw.vertices.push_back(Vec3(w.x(), w.y(), w.z()) * (scale / h));
+            const Vec3 q = Vec3(w.x(), w.y(), w.z()) * (scale / h);
+            raw.vertices.push_back(turn ? Vec3(rotation * q) : q);
           }
           mesh_used = true;
         }
@@ -215,9 +224,9 @@ std::mutex& import_mutex() {
 }  // namespace
 
 LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
-  if (!std::isfinite(options.scale) || !(options.scale > 0.0)) {
+  if (options.scale && (!std::isfinite(*options.scale) || !(*options.scale > 0.0))) {
     throw ParameterError("--scale", "must be a finite number > 0, got " +
-                                        std::to_string(options.scale));
+                                        std::to_string(*options.scale));
   }
   const auto start = std::chrono::steady_clock::now();
   const std::string file = path.string();
@@ -262,7 +271,9 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
       throw InputError(file, why.empty() ? "the format is not recognised or the file is malformed"
                                          : why);
     }
-    const std::vector<Instance> instances = collect_instances(*scene);
+    std::string frame_warning;
+    const FileFrame frame = file_frame(*scene, options.scale, options.up, frame_warning);
+    const std::vector<Instance> instances = collect_instances(*scene, frame.root_transform);
     const Counts counts = count(*scene, instances);
     if (counts.triangles == 0) {
       throw InputError(file, counts.points_lines > 0
@@ -280,11 +291,17 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
       throw InputError(file, "too many vertices (" + std::to_string(counts.vertices) +
                                  ") for 32-bit indices");
     }
-    raw = flatten(*scene, instances, counts, options.scale, file);
+    out.scale = frame.scale;
+    out.scale_source = frame.scale_source;
+    out.up = frame.up;
+    out.up_source = frame.up_source;
+    out.to_plan_frame = frame.to_plan_frame();
+    raw = flatten(*scene, instances, counts, out.scale, out.to_plan_frame, file);
     out.points_lines_dropped = counts.points_lines;
     out.warnings = log.messages();
     out.faces.loaded_triangles = counts.triangles;
     count_vertex_use(*scene, out.faces);
+    if (!frame_warning.empty()) out.warnings.push_back(frame_warning);
   }
   for (auto& w : face_loss_warnings(out.faces)) out.warnings.push_back(std::move(w));
   if (out.points_lines_dropped > 0) {

@@ -1,21 +1,37 @@
 #pragma once
 // Reading meshes from files. Every format assimp understands (OBJ, STL, PLY, OFF, glTF/GLB, FBX,
 // Collada, 3DS, ...) is accepted; the node hierarchy is flattened here so that each node instance
-// of a mesh becomes its own object with its world transform applied.
+// of a mesh becomes its own object with its world transform applied. The result is in the plan
+// frame (right-handed, z up, metres): the file's coordinates are scaled to metres, then turned
+// by a proper rotation that takes the file's up axis to +z.
+//
+// The file's up axis when not given (README, "Up axis and units"):
+//   metadata UpAxis/UpAxisSign (FBX) ...... as the file says
+//   glTF / GLB ............................ +y (their specification)
+//   COLLADA ............................... its <up_axis> (default Y_UP)
+//   IFC ................................... +y (as assimp delivers it)
+//   anything else (STL, PLY, OBJ, OFF, 3MF) +z
+// Units when not given: FBX UnitScaleFactor (centimetres per unit), COLLADA <unit meter>,
+// otherwise 1 unit = 1 m (glTF is metres by its specification).
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/geometry/mesh.hpp"
 #include "io/face_account.hpp"
+#include "core/geometry/up_axis.hpp"
 
 namespace sightline::io {
 
 struct LoadOptions {
-  // Multiplies every coordinate after node transforms: file units -> metres. Finite, > 0.
-  double scale = 1.0;
+  // Metres per file unit, multiplied into every coordinate after node transforms. Finite, > 0.
+  // nullopt: the file's own unit where it states one, else 1.
+  std::optional<double> scale;
+  // The file's up axis; nullopt: detected from the file (the rules above).
+  std::optional<UpAxis> up;
   // Models with more triangles (counted over all node instances) are refused, before the big
   // vertex and triangle arrays are built.
   std::size_t max_triangles = 50'000'000;
@@ -26,7 +42,14 @@ struct LoadOptions {
 double units_to_metres(std::string_view unit);
 
 struct LoadedMesh {
-  Mesh mesh;
+  Mesh mesh;  // in the plan frame
+  double scale = 1.0;        // metres per file unit used
+  std::string scale_source;  // "given", "FBX UnitScaleFactor", "COLLADA <unit>" or "default"
+  UpAxis up;                 // the file's up axis, as detected or given
+  std::string up_source;     // "given", "FBX UpAxis", "glTF", "COLLADA <up_axis>", "IFC", "default"
+  // Applied to the file's coordinates after `scale` (the file's coordinates: node transforms
+  // applied; for IFC, as assimp delivers them, +y up): plan = to_plan_frame * scale * file.
+  Mat3 to_plan_frame = Mat3::Identity();
   std::size_t points_lines_dropped = 0;  // point and line primitives ignored (per instance)
   double load_ms = 0.0;                  // wall time of import + flattening + build_mesh
   std::vector<std::string> warnings;     // human-readable, for stderr; never fatal
@@ -35,7 +58,8 @@ struct LoadedMesh {
   FaceAccount faces;
 };
 
-// Loads `path`, applies options.scale and validates the result with build_mesh().
+// Loads `path`, scales and turns it into the plan frame and validates the result with
+// build_mesh().
 // Throws ParameterError("--scale", ...) for a non-finite or non-positive scale, and
 // InputError(file, reason) when the file is missing, a directory, unreadable, empty, in an
 // unrecognised or malformed format, has no triangles, NaN/Inf coordinates, only degenerate

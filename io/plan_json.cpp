@@ -47,8 +47,14 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   json j;
   j["schema"] = "sightline.plan/1";
   j["version"] = SIGHTLINE_VERSION;
+  const Mat3 r = to_plan_frame(source.up);
   j["input"] = {{"mesh", source.mesh_path},
                 {"scale", source.scale},
+                {"scale_source", source.scale_source},
+                {"up", to_string(source.up)},
+                {"up_source", source.up_source},
+                {"to_plan_frame", json::array({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1),
+                                               r(1, 2), r(2, 0), r(2, 1), r(2, 2)})},
                 {"triangles", mesh.triangle_count()},
                 {"surface_area", mesh.surface_area},
                 {"closed", mesh.closed}};
@@ -57,6 +63,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"max_incidence_deg", options.sensor.max_incidence_deg},
                       {"two_sided", options.sensor.two_sided},
                       {"clearance", plan.clearance}};
+  // Only when given, so plans without it keep their bytes.
+  if (options.min_altitude) j["constraints"]["min_altitude"] = *options.min_altitude;
   if (const auto& cam = plan.camera) {
     json& c = j["constraints"];
     c["fov_h_deg"] = cam->fov_h_deg;

@@ -43,6 +43,10 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     field = "input";
     p.mesh = j.at("input").at("mesh").get<std::string>();
     p.scale = j.at("input").at("scale").get<double>();
+    // Plans from before the plan frame was recorded took every file as z up.
+    field = "input.up";
+    if (j.at("input").contains("up")) p.up = parse_up_axis(j["input"]["up"].get<std::string>(), "input.up");
+    field = "input";
     p.triangles = j.at("input").at("triangles").get<std::size_t>();
     field = "constraints";
     const json& c = j.at("constraints");
@@ -106,6 +110,13 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     }
   }
   return p;
+}
+
+LoadOptions load_options(const StoredPlan& plan) {
+  LoadOptions o;
+  o.scale = plan.scale;
+  o.up = plan.up;
+  return o;
 }
 
 }  // namespace sightline::io

@@ -14,6 +14,8 @@
 #include "core/camera/frame.hpp"
 #include "core/math.hpp"
 #include "core/geometry/sensor.hpp"
+#include "core/geometry/up_axis.hpp"
+#include "io/mesh_loader.hpp"
 
 namespace sightline::io {
 
@@ -21,6 +23,7 @@ struct StoredPlan {
   nlohmann::ordered_json json;  // the whole document
   std::string mesh;             // input.mesh, as the planning run was given it
   double scale = 1.0;           // input.scale
+  UpAxis up;                    // input.up (+z for plans written before it was recorded)
   std::size_t triangles = 0;    // input.triangles (to check the reloaded mesh)
   SensorConstraints sensor;     // constraints (max_range null = unlimited)
   double patch_size = 0.0;      // patches.size
@@ -41,5 +44,8 @@ struct StoredPlan {
 // Throws InputError(path, reason) when the file is missing, not JSON, of another schema, or a
 // field is missing or of the wrong type (the reason names the field).
 StoredPlan read_plan(const std::filesystem::path& path);
+
+// How to load the plan's mesh again into the same plan frame: its scale and up axis as given.
+LoadOptions load_options(const StoredPlan& plan);
 
 }  // namespace sightline::io

@@ -47,6 +47,10 @@ class Mesh:
     @property
     def scale(self) -> float: ...
     @property
+    def up(self) -> str: ...
+    @property
+    def to_plan_frame(self) -> list[tuple[float, float, float]]: ...
+    @property
     def warnings(self) -> list[str]: ...
     @property
     def degenerate_dropped(self) -> int: ...
@@ -55,7 +59,7 @@ class Mesh:
     def __len__(self) -> int: ...
 
 def load_mesh(path: StrPath, *, scale: Optional[float] = None, units: Optional[str] = None,
-              max_triangles: Optional[int] = None) -> Mesh: ...
+              up: Optional[str] = None, max_triangles: Optional[int] = None) -> Mesh: ...
 
 class Progress:
     guards: int
@@ -204,12 +208,14 @@ def plan(
     yaw: Optional[str] = None,
     scale: Optional[float] = None,
     units: Optional[str] = None,
+    up: Optional[str] = None,
     max_triangles: Optional[int] = None,
     coverage: Optional[float] = None,
     candidates: Optional[int] = None,
     workspace: Optional[Sequence[float]] = None,
     margin: Optional[float] = None,
     clearance: Optional[float] = None,
+    min_altitude: Optional[float] = None,
     voxel_size: Optional[float] = None,
     max_voxels: Optional[int] = None,
     enter_enclosed: bool = False,
@@ -280,6 +286,7 @@ def visibility(
     pitch: Optional[float] = None,
     scale: Optional[float] = None,
     units: Optional[str] = None,
+    up: Optional[str] = None,
     max_triangles: Optional[int] = None,
 ) -> Visibility: ...
 
@@ -328,5 +335,6 @@ def audit(
     patch_size: Optional[float] = None,
     scale: Optional[float] = None,
     units: Optional[str] = None,
+    up: Optional[str] = None,
     max_triangles: Optional[int] = None,
 ) -> Audit: ...

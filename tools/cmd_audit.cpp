@@ -93,8 +93,7 @@ int run_audit(const AuditFlags& f) {
   if (f.viewpoints.empty()) {  // a plan: mesh, sensor and guards from it
     const fs::path plan_file(f.input);
     const io::StoredPlan stored = io::read_plan(plan_file);
-    io::LoadOptions load;
-    load.scale = stored.scale;
+    const io::LoadOptions load = io::load_options(stored);
     io::LoadedMesh loaded = io::load_mesh(locate_mesh(stored.mesh, plan_file), load);
     if (loaded.mesh.triangle_count() != stored.triangles)
       throw InputError(plan_file.string(), "mesh " + stored.mesh + " has " +

@@ -1,5 +1,6 @@
-// `sightline info MESH`: loads a mesh and reports what the planner will see (sizes, area, box,
-// closedness, what cleaning changed, how long loading took).
+// `sightline info MESH`: loads a mesh and reports what the planner will see (sizes, area, the
+// file's up axis and units, the box in the plan frame, closedness, what cleaning changed, how
+// long loading took).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -57,8 +58,7 @@ std::string declared_text(const io::FaceAccount& a) {
 }
 
 int run_info(const InfoOptions& opt) {
-  const io::LoadOptions load = opt.mesh_flags.load_options();
-  const io::LoadedMesh loaded = io::load_mesh(opt.mesh, load);
+  const io::LoadedMesh loaded = io::load_mesh(opt.mesh, opt.mesh_flags.load_options());
   for (const auto& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
   const Mesh& m = loaded.mesh;
 
@@ -70,13 +70,21 @@ int run_info(const InfoOptions& opt) {
   if (opt.json) {
     nlohmann::json j;
     j["file"] = opt.mesh;
-    j["scale"] = load.scale;
+    j["scale"] = loaded.scale;
+    j["scale_source"] = loaded.scale_source;
+    j["up"] = to_string(loaded.up);
+    j["up_source"] = loaded.up_source;
+    const Mat3& r = loaded.to_plan_frame;
+    j["to_plan_frame"] = {r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1),
+                          r(1, 2), r(2, 0), r(2, 1), r(2, 2)};
     j["triangles"] = m.triangle_count();
     j["vertices"] = m.vertices.size();
     j["objects"] = m.object_names.size();
     j["object_names"] = m.object_names;
     j["surface_area"] = m.surface_area;
+    // In the plan frame (z up): the height is bbox.max.z - bbox.min.z.
     j["bbox"] = {{"min", vec_json(m.bbox.min)}, {"max", vec_json(m.bbox.max)}};
+    j["height"] = m.bbox.extent().z();
     j["closed"] = m.closed;
     j["orientation_flipped"] = m.orientation_flipped;
     j["degenerate_dropped"] = m.degenerate_dropped;
@@ -99,7 +107,12 @@ int run_info(const InfoOptions& opt) {
             << "vertices:             " << m.vertices.size() << "\n"
             << "objects:              " << m.object_names.size() << "\n"
             << "surface_area:         " << m.surface_area << " m^2\n"
+            << "up:                   " << to_string(loaded.up) << " (" << loaded.up_source
+            << "), turned to +z\n"
+            << "scale:                " << loaded.scale << " m per file unit ("
+            << loaded.scale_source << ")\n"
             << "bbox:                 " << v3(m.bbox.min) << " .. " << v3(m.bbox.max) << " m\n"
+            << "height:               " << m.bbox.extent().z() << " m\n"
             << "closed:               " << (m.closed ? "yes" : "no")
             << (m.orientation_flipped ? " (flipped to face outwards)" : "") << "\n"
             << "degenerate_dropped:   " << m.degenerate_dropped << "\n"

@@ -54,7 +54,8 @@ int run_plan(const PlanCommandFlags& c) {
               << " ms)\n";
   }
   if (c.export_formats) print_export_summary(
-        export_mission(job.outdir / "plan.json", job.outdir, formats, mission, c.mission.footprint));
+        export_mission(job.outdir / "plan.json", job.outdir, formats, mission,
+                       c.mission.footprint, c.mission.allow_below_origin));
   return kExitOk;
 }
 

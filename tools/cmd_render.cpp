@@ -48,8 +48,7 @@ int run_render(const RenderFlags& f) {
 
   const fs::path plan_file(f.plan);
   io::StoredPlan stored = io::read_plan(plan_file);
-  io::LoadOptions load;
-  load.scale = stored.scale;
+  const io::LoadOptions load = io::load_options(stored);
   const io::LoadedMesh loaded = io::load_mesh(locate_mesh(stored.mesh, plan_file), load);
   for (const auto& w : loaded.warnings) std::cerr << "warning: " << stored.mesh << ": " << w << "\n";
   const Plan plan = replay_plan(loaded.mesh, stored, plan_file.string());

@@ -89,10 +89,13 @@ MeshHandle load_mesh_file(const std::filesystem::path& path, const py::dict& kwa
   const io::LoadOptions options = flags.load_options();
   MeshHandle h;
   h.source = path.string();
-  h.scale = options.scale;
   {
     py::gil_scoped_release release;
     io::LoadedMesh loaded = io::load_mesh(path, options);
+    h.scale = loaded.scale;
+    h.scale_source = loaded.scale_source;
+    h.up = loaded.up;
+    h.up_source = loaded.up_source;
     h.load_ms = loaded.load_ms;
     h.warnings = std::move(loaded.warnings);
     h.mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
@@ -108,7 +111,7 @@ MeshHandle load_mesh_file(const std::filesystem::path& path, const py::dict& kwa
 MeshHandle mesh_argument(const py::object& mesh_or_path, const py::kwargs& kwargs) {
   const bool given = py::isinstance<MeshHandle>(mesh_or_path);
   py::dict load;
-  for (const char* k : {"scale", "units", "max_triangles"}) {
+  for (const char* k : {"scale", "units", "up", "max_triangles"}) {
     if (!kwargs.contains(k) || kwargs[k].is_none()) continue;
     if (given) {
       throw_parameter_error(k, std::string("invalid ") + k +
@@ -195,7 +198,19 @@ out-of-range indices, and when no valid triangle is left.)")
           "the file it was loaded from, or None")
       .def_property_readonly(
           "scale", [](const MeshHandle& h) { return h.scale; },
-          "metres per file unit applied at load")
+          "metres per file unit applied at load (given, or the unit the file states)")
+      .def_property_readonly(
+          "up", [](const MeshHandle& h) { return to_string(h.up); },
+          "the file's up axis, detected or given ('+y' ...); the mesh is turned so it is +z")
+      .def_property_readonly(
+          "to_plan_frame",
+          [](const MeshHandle& h) {
+            const Mat3 r = to_plan_frame(h.up);
+            py::list rows;
+            for (int i = 0; i < 3; ++i) rows.append(py::make_tuple(r(i, 0), r(i, 1), r(i, 2)));
+            return rows;
+          },
+          "3 x 3 rotation (rows) applied to the file's coordinates after scale")
       .def_property_readonly("warnings", [](const MeshHandle& h) { return h.warnings; })
       .def_property_readonly("degenerate_dropped",
                              [](const MeshHandle& h) { return h.mesh->degenerate_dropped; })
@@ -218,10 +233,12 @@ out-of-range indices, and when no valid triangle is left.)")
         return load_mesh_file(path, kwargs);
       },
       py::arg("path"),
-      R"(load_mesh(path, *, scale=None, units=None, max_triangles=None) -> Mesh
+      R"(load_mesh(path, *, scale=None, units=None, up=None, max_triangles=None) -> Mesh
 
-Loads any format assimp reads (OBJ, STL, PLY, glTF, FBX, ...). scale multiplies coordinates
-(file units to metres); units is one of mm, cm, m, in, ft (not with scale). Raises MeshError
+Loads any format assimp reads (OBJ, STL, PLY, glTF, FBX, ...) into the plan frame (z up,
+metres). scale is metres per file unit (default: the unit the file states, FBX and COLLADA,
+else 1); units is one of mm, cm, m, in, ft (not with scale); up is the file's up axis, 'auto'
+(default: glTF +y, FBX and COLLADA as they say, IFC +y, others +z) or '+x' .. '-z'. Raises MeshError
 (an OSError) for a file that is missing or cannot be read, ParameterError for bad keywords.
 Loader warnings are issued as UserWarning and kept in Mesh.warnings.)");
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/geometry/mesh.hpp"
+#include "core/geometry/up_axis.hpp"
 
 namespace sightline::python {
 
@@ -18,15 +19,18 @@ struct MeshHandle {
   std::shared_ptr<const Mesh> mesh;
   std::string source;  // the path as given ("" for arrays): plan.json's input.mesh
   double scale = 1.0;  // metres per file unit applied at load
+  std::string scale_source = "default";  // io::LoadedMesh::scale_source
+  UpAxis up;                             // the file's up axis (arrays: +z, taken as given)
+  std::string up_source = "default";     // io::LoadedMesh::up_source
   double load_ms = 0.0;
   std::vector<std::string> warnings;
 };
 
-// Loads a file with load_mesh()'s keywords (scale, units, max_triangles: the CLI's flags).
+// Loads a file with load_mesh()'s keywords (scale, units, up, max_triangles: the CLI's flags).
 MeshHandle load_mesh_file(const std::filesystem::path& path, const py::dict& kwargs);
 
 // A function's mesh argument: a Mesh as it is, or a path (str / os.PathLike) loaded with the
-// call's load keywords (scale, units, max_triangles; ParameterError when given with a Mesh).
+// call's load keywords (scale, units, up, max_triangles; ParameterError when given with a Mesh).
 MeshHandle mesh_argument(const py::object& mesh_or_path, const py::kwargs& kwargs);
 
 void register_mesh(py::module_& m);

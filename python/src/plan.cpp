@@ -30,7 +30,7 @@ namespace {
 // One section of the plan's plan.json (docs/plan-schema.md).
 py::object plan_json_section(const PlanHandle& h, const char* key) {
   return json_section(io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
-                                       {h.folder.mesh, h.folder.scale, h.folder.load_ms}),
+                                       render::plan_source(h.folder)),
                       key);
 }
 
@@ -60,6 +60,9 @@ py::object run_plan(const py::object& mesh_or_path, const py::object& progress,
   h.mesh = mesh_argument(mesh_or_path, kwargs);
   h.folder.mesh = h.mesh.source;
   h.folder.scale = h.mesh.scale;
+  h.folder.scale_source = h.mesh.scale_source;
+  h.folder.up = h.mesh.up;
+  h.folder.up_source = h.mesh.up_source;
   h.folder.load_ms = h.mesh.load_ms;
 
   PlanRun run(progress);
@@ -199,7 +202,7 @@ void register_plan(py::module_& m) {
           [](const PlanHandle& h) {
             return io::json_text(
                 io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
-                                 {h.folder.mesh, h.folder.scale, h.folder.load_ms}));
+                                 render::plan_source(h.folder)));
           },
           "plan.json's text (docs/plan-schema.md), without the pictures' timing")
       .def(

@@ -71,19 +71,21 @@ TEST_CASE("cubes_and_tetrahedra scene: 4 cubes + 3 tetrahedra, closed, outward",
 TEST_CASE("a glTF mesh referenced by three nodes becomes three placed objects", "[io][gltf]") {
   // tests/data/instanced_triangle.gltf: triangle (0,0,0) (1,0,0) (0,1,0) used by instance_a
   // (no transform), instance_b (+3 x) and instance_c (+10 x under a parent "group" at +5 z).
+  // glTF is +y up: the plan frame has (x, y, z)_file -> (x, -z, y).
   const auto loaded = io::load_mesh(kSource / "tests/data/instanced_triangle.gltf");
   const Mesh& m = loaded.mesh;
+  CHECK(to_string(loaded.up) == "+y");
   CHECK(m.triangle_count() == 3);  // 3 x the single unique triangle
   REQUIRE(m.object_names.size() == 3);
   CHECK(m.surface_area == Approx(1.5));
-  CHECK(m.bbox.min.isApprox(Vec3(0, 0, 0)));
-  CHECK(m.bbox.max.isApprox(Vec3(11, 1, 5)));
+  CHECK(m.bbox.min.isApprox(Vec3(0, -5, 0)));
+  CHECK(m.bbox.max.isApprox(Vec3(11, 0, 1)));
   std::map<std::string, Aabb> boxes;
   for (std::size_t t = 0; t < m.triangle_count(); ++t) {
     for (int k = 0; k < 3; ++k) boxes[m.object_names[m.object_ids[t]]].add(m.corner(t, k));
   }
   CHECK(boxes["instance_a"].min.isApprox(Vec3(0, 0, 0)));
   CHECK(boxes["instance_b"].min.isApprox(Vec3(3, 0, 0)));
-  CHECK(boxes["instance_c"].min.isApprox(Vec3(10, 0, 5)));  // parent transform accumulated
-  CHECK(boxes["instance_c"].max.isApprox(Vec3(11, 1, 5)));
+  CHECK(boxes["instance_c"].min.isApprox(Vec3(10, -5, 0)));  // parent transform accumulated
+  CHECK(boxes["instance_c"].max.isApprox(Vec3(11, -5, 1)));
 }
