@@ -56,8 +56,8 @@ void MeshFlags::add_to(CLI::App& sub) {
   auto* s = sub.add_option("--scale", scale,
                            "Metres per file unit (default: the unit the file states, FBX and "
                            "COLLADA; else 1)");
-  auto* u = sub.add_option("--units", units,
-                           "File units: mm, cm, m, in or ft (default: as --scale)");
+  auto* u =
+      sub.add_option("--units", units, "File units: mm, cm, m, in or ft (default: as --scale)");
   s->excludes(u);
   sub.add_option("--up", up,
                  "The file's up axis: auto (default: from the file; glTF +y, FBX and COLLADA as "

@@ -88,9 +88,11 @@ void refuse_below_origin(const io::Mission& m, const std::filesystem::path& plan
 
 }  // namespace
 
-ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
-                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options,
-                             bool footprint, bool allow_below_origin) {
+ExportOutcome export_mission(const std::filesystem::path& plan_file,
+                             const std::filesystem::path& outdir,
+                             const std::vector<io::MissionFormat>& formats,
+                             const io::MissionOptions& options, bool footprint,
+                             bool allow_below_origin) {
   const io::StoredPlan plan = io::read_plan(plan_file);
   io::Mission m = io::build_mission(plan, plan_file.string(), options);
   if (!allow_below_origin) refuse_below_origin(m, plan_file);

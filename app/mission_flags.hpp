@@ -50,9 +50,11 @@ struct ExportOutcome {
 // footprint: the KML also outlines the model (its mesh is loaded again, as `render` does).
 // Throws InputError(plan_file), writing nothing, when a waypoint would fly below the origin's
 // altitude, unless allow_below_origin; the reason names the lowest waypoint.
-ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::filesystem::path& outdir,
-                             const std::vector<io::MissionFormat>& formats, const io::MissionOptions& options,
-                             bool footprint = false, bool allow_below_origin = false);
+ExportOutcome export_mission(const std::filesystem::path& plan_file,
+                             const std::filesystem::path& outdir,
+                             const std::vector<io::MissionFormat>& formats,
+                             const io::MissionOptions& options, bool footprint = false,
+                             bool allow_below_origin = false);
 
 // The summary lines both commands print.
 void print_export_summary(const ExportOutcome& r);

@@ -12,8 +12,8 @@
 namespace sightline::app {
 
 io::PlanSource plan_source(const PlanFolderOptions& folder) {
-  return {folder.mesh, folder.scale, folder.load_ms, folder.up, folder.up_source,
-          folder.scale_source};
+  return {folder.mesh, folder.scale,     folder.load_ms,
+          folder.up,   folder.up_source, folder.scale_source};
 }
 
 std::string effective_config(const PlanOptions& o, const Plan& plan,

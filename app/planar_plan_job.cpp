@@ -103,8 +103,9 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
 PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCallback& progress) {
   job.options.validate();
   if (job.load.up && !(*job.load.up == UpAxis{})) {
-    throw ParameterError("--up", "a floor plan (GeoJSON, WKT) lies in the xy-plane with z up; "
-                                 "--up applies to meshes");
+    throw ParameterError("--up",
+                         "a floor plan (GeoJSON, WKT) lies in the xy-plane with z up; "
+                         "--up applies to meshes");
   }
   PlanarJobResult r;
   r.options = planar_plan_options(job);

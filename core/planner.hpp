@@ -102,7 +102,7 @@ struct Plan {
   PatchSet patches;
   SensorConstraints sensor;           // the constraints it was planned with
   std::optional<CameraModel> camera;  // the guards' camera (nullopt: omnidirectional)
-  Aabb workspace;                // after PlanOptions::min_altitude raised its floor
+  Aabb workspace;                     // after PlanOptions::min_altitude raised its floor
   double margin = 0.0;
   double clearance = 0.0;        // the clearance used (metres)
   ReachableStats free_space;     // the reachable voxels

@@ -100,8 +100,9 @@ FileFrame file_frame(const aiScene& scene, std::optional<double> scale, std::opt
       // Not the form assimp writes: keep its root, which delivers the model +y up.
       file_up = UpAxis{1, 1};
       up_source = "COLLADA <up_axis>";
-      warning = "the COLLADA root transform is not a unit times an axis turn; the model is "
-                "taken as assimp delivers it (+y up, metres)";
+      warning =
+          "the COLLADA root transform is not a unit times an axis turn; the model is "
+          "taken as assimp delivers it (+y up, metres)";
     }
   } else if (const auto meta = metadata_up(scene)) {
     file_up = meta;
@@ -119,8 +120,9 @@ FileFrame file_frame(const aiScene& scene, std::optional<double> scale, std::opt
         file_unit = u;
         unit_source = "FBX UnitScaleFactor";
       } else {
-        warning = "the file's UnitScaleFactor is not a positive number; 1 unit = 1 m assumed "
-                  "(give --units or --scale)";
+        warning =
+            "the file's UnitScaleFactor is not a positive number; 1 unit = 1 m assumed "
+            "(give --units or --scale)";
       }
     }
   }

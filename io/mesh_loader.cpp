@@ -225,8 +225,8 @@ std::mutex& import_mutex() {
 
 LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
   if (options.scale && (!std::isfinite(*options.scale) || !(*options.scale > 0.0))) {
-    throw ParameterError("--scale", "must be a finite number > 0, got " +
-                                        std::to_string(*options.scale));
+    throw ParameterError("--scale",
+                         "must be a finite number > 0, got " + std::to_string(*options.scale));
   }
   const auto start = std::chrono::steady_clock::now();
   const std::string file = path.string();

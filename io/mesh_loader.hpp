@@ -42,7 +42,7 @@ struct LoadOptions {
 double units_to_metres(std::string_view unit);
 
 struct LoadedMesh {
-  Mesh mesh;  // in the plan frame
+  Mesh mesh;                 // in the plan frame
   double scale = 1.0;        // metres per file unit used
   std::string scale_source;  // "given", "FBX UnitScaleFactor", "COLLADA <unit>" or "default"
   UpAxis up;                 // the file's up axis, as detected or given

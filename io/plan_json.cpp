@@ -53,8 +53,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                 {"scale_source", source.scale_source},
                 {"up", to_string(source.up)},
                 {"up_source", source.up_source},
-                {"to_plan_frame", json::array({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1),
-                                               r(1, 2), r(2, 0), r(2, 1), r(2, 2)})},
+                {"to_plan_frame", json::array({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2),
+                                               r(2, 0), r(2, 1), r(2, 2)})},
                 {"triangles", mesh.triangle_count()},
                 {"surface_area", mesh.surface_area},
                 {"closed", mesh.closed}};

@@ -16,12 +16,16 @@ struct PlanSource {
   // The frame's fields default to a file taken as it is (+z up, no stated unit).
   PlanSource(std::string mesh_path_, double scale_, double load_ms_, UpAxis up_ = {},
              std::string up_source_ = "default", std::string scale_source_ = "default")
-      : mesh_path(std::move(mesh_path_)), scale(scale_), load_ms(load_ms_), up(up_),
-        up_source(std::move(up_source_)), scale_source(std::move(scale_source_)) {}
+      : mesh_path(std::move(mesh_path_)),
+        scale(scale_),
+        load_ms(load_ms_),
+        up(up_),
+        up_source(std::move(up_source_)),
+        scale_source(std::move(scale_source_)) {}
   std::string mesh_path;  // as the user gave it
   double scale = 1.0;     // metres per model unit applied at load
   double load_ms = 0.0;
-  UpAxis up;              // the file's up axis, detected or given (io::LoadedMesh::up)
+  UpAxis up;                 // the file's up axis, detected or given (io::LoadedMesh::up)
   std::string up_source;     // io::LoadedMesh::up_source
   std::string scale_source;  // io::LoadedMesh::scale_source
 };

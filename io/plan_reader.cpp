@@ -45,7 +45,8 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     p.scale = j.at("input").at("scale").get<double>();
     // Plans from before the plan frame was recorded took every file as z up.
     field = "input.up";
-    if (j.at("input").contains("up")) p.up = parse_up_axis(j["input"]["up"].get<std::string>(), "input.up");
+    if (j.at("input").contains("up"))
+      p.up = parse_up_axis(j["input"]["up"].get<std::string>(), "input.up");
     field = "input";
     p.triangles = j.at("input").at("triangles").get<std::size_t>();
     field = "constraints";

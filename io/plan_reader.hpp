@@ -12,9 +12,9 @@
 
 #include "core/camera/camera_model.hpp"
 #include "core/camera/frame.hpp"
-#include "core/math.hpp"
 #include "core/geometry/sensor.hpp"
 #include "core/geometry/up_axis.hpp"
+#include "core/math.hpp"
 #include "io/mesh_loader.hpp"
 
 namespace sightline::io {

@@ -53,9 +53,9 @@ int run_plan(const PlanCommandFlags& c) {
     std::cout << "report: " << (job.outdir / "report.html").string() << " (render " << r.render_ms
               << " ms)\n";
   }
-  if (c.export_formats) print_export_summary(
-        export_mission(job.outdir / "plan.json", job.outdir, formats, mission,
-                       c.mission.footprint, c.mission.allow_below_origin));
+  if (c.export_formats)
+    print_export_summary(export_mission(job.outdir / "plan.json", job.outdir, formats, mission,
+                                        c.mission.footprint, c.mission.allow_below_origin));
   return kExitOk;
 }
 

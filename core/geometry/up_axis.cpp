@@ -11,13 +11,13 @@ UpAxis parse_up_axis(std::string_view text, const std::string& flag) {
     sign = t.front() == '-' ? -1 : 1;
     t.remove_prefix(1);
   }
-  if (t.size() == 1 && (t[0] == 'x' || t[0] == 'y' || t[0] == 'z' || t[0] == 'X' ||
-                        t[0] == 'Y' || t[0] == 'Z')) {
+  if (t.size() == 1 &&
+      (t[0] == 'x' || t[0] == 'y' || t[0] == 'z' || t[0] == 'X' || t[0] == 'Y' || t[0] == 'Z')) {
     const char c = static_cast<char>(t[0] | 0x20);  // lower case
     return {c - 'x', sign};
   }
-  throw ParameterError(flag, "'" + std::string(text) +
-                                 "' is not an axis (expected auto, +x, -x, +y, -y, +z or -z)");
+  throw ParameterError(
+      flag, "'" + std::string(text) + "' is not an axis (expected auto, +x, -x, +y, -y, +z or -z)");
 }
 
 std::string to_string(UpAxis up) {
