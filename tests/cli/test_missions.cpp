@@ -160,8 +160,11 @@ const std::string kOriginFlag = "--origin=47.3977,8.5456,488";
 // `sightline export PLAN -o OUT FLAGS --origin=...` (stderr captured).
 test::CliResult run_export(const std::filesystem::path& plan, const std::filesystem::path& out,
                            const std::string& flags = "") {
+  // These plans fly under their boxes' base (z < 0, the default workspace reaches below it);
+  // the refusal such a mission gets by default is tested in test_up_axis_cli.cpp.
   return test::run_cli("export " + test::shell_quote(plan.string()) + " -o " +
-                           test::shell_quote(out.string()) + " " + flags + " " + kOriginFlag,
+                           test::shell_quote(out.string()) + " " + flags + " " + kOriginFlag +
+                           " --allow-below-origin",
                        true);
 }
 
@@ -590,7 +593,7 @@ TEST_CASE("export: bad input is refused with the flag or the reason", "[missions
     std::ofstream(target) << "old";
     struct stat before{}, after{};
     REQUIRE(::stat(target.c_str(), &before) == 0);
-    REQUIRE(test::run_cli(base + " " + kOriginFlag, true).exit_code == 0);
+    REQUIRE(test::run_cli(base + " " + kOriginFlag + " --allow-below-origin", true).exit_code == 0);
     REQUIRE(::stat(target.c_str(), &after) == 0);
     CHECK(before.st_ino != after.st_ino);
     CHECK(read_text(target).rfind("{", 0) == 0);
@@ -622,7 +625,8 @@ TEST_CASE("plan --export writes the chosen mission files beside plan.json", "[mi
     CHECK(!std::filesystem::exists(out / "plan.json"));
   }
   SECTION("qgc,kml") {
-    const auto r = test::run_cli(base + " --export qgc,kml " + kOriginFlag, true);
+    const auto r =
+        test::run_cli(base + " --export qgc,kml --allow-below-origin " + kOriginFlag, true);
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK(std::filesystem::exists(out / "plan.json"));

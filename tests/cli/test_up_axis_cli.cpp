@@ -156,24 +156,32 @@ TEST_CASE("an independent check: to_plan_frame applied to the file agrees with t
   ao.coverability_draws = 0;
   const auto views = io::plan_viewpoints(stored);
   const AuditResult a = audit_coverage(mine, caster, space, views, ao);
-  const double planned = stored.json["coverage"]["fraction"].get<double>();
-  INFO("audit " << a.coverage << " +- " << a.standard_error << ", plan " << planned);
-  CHECK(std::abs(a.coverage - planned) <= 4.0 * a.standard_error + 0.01);
+  // The plan's own audit measures the same thing (area-weighted surface samples, plain rays);
+  // its patch-based coverage.fraction counts whole patches and differs by the patch size's
+  // discretisation (here about 0.03), so it is compared more loosely.
+  const double planned = stored.json["audit"]["coverage"].get<double>();
+  const double planned_se = stored.json["audit"]["standard_error"].get<double>();
+  const double fraction = stored.json["coverage"]["fraction"].get<double>();
+  INFO("audit " << a.coverage << " +- " << a.standard_error << ", plan's audit " << planned
+                << " +- " << planned_se << ", plan's fraction " << fraction);
+  CHECK(std::abs(a.coverage - planned) <= 4.0 * std::hypot(a.standard_error, planned_se));
+  CHECK(std::abs(a.coverage - fraction) <= 0.05);
   // `sightline audit plan.json` reloads the file into the same frame (it checks the triangle
   // count) and agrees too.
-  const auto cli = test::run_cli(
-      "audit " + test::shell_quote((out / "plan.json").string()) + " --json --points 20000", false);
+  const auto cli = test::run_cli("audit " + test::shell_quote((out / "plan.json").string()) +
+                                     " --json --points 20000",
+                                 false);
   REQUIRE(cli.exit_code == 0);
   const json j = json::parse(cli.output);
-  CHECK(std::abs(j["coverage"].get<double>() - planned) <=
-        4.0 * j["standard_error"].get<double>() + 0.01);
+  CHECK(std::abs(j["coverage"].get<double>() - a.coverage) <=
+        4.0 * std::hypot(j["standard_error"].get<double>(), a.standard_error));
   // Read as z-up, the same guards see a different surface (the check can fail).
   const auto wrong = test::run_cli(
       "audit " + test::shell_quote(y_up.string()) + " --up +z --fov 84,62 --viewpoints " +
           test::shell_quote((out / "plan.json").string()) + " --json --max-range 5",
       false);
   REQUIRE(wrong.exit_code == 0);
-  CHECK(json::parse(wrong.output)["coverage"].get<double>() < planned - 0.1);
+  CHECK(json::parse(wrong.output)["coverage"].get<double>() < a.coverage - 0.1);
 }
 
 TEST_CASE("export refuses a mission below the origin unless told; --min-altitude fixes it",

@@ -258,10 +258,7 @@ TEST_CASE("the iso view of a y-up house shows the roof above the walls", "[up][r
 TEST_CASE("--min-altitude: every guard, roadmap node and path point at z >= H", "[up][plan]") {
   // Two boxes on the ground (z = 0); the default workspace reaches 1.5 m below it.
   RawMesh raw = test::box_raw({0, 0, 0}, {2, 1, 1});
-  const RawMesh second = test::box_raw({3, 0, 0}, {4, 2, 2});
-  const auto base = static_cast<std::uint32_t>(raw.vertices.size());
-  raw.vertices.insert(raw.vertices.end(), second.vertices.begin(), second.vertices.end());
-  for (auto t : second.triangles) raw.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  test::append(raw, test::box_raw({3, 0, 0}, {4, 2, 2}, 1));
   const Mesh mesh = build_mesh(std::move(raw));
   PlanOptions o;
   o.sensor.max_range = 4.0;
