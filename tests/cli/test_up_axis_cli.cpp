@@ -168,9 +168,8 @@ TEST_CASE("an independent check: to_plan_frame applied to the file agrees with t
   CHECK(std::abs(a.coverage - fraction) <= 0.05);
   // `sightline audit plan.json` reloads the file into the same frame (it checks the triangle
   // count) and agrees too.
-  const auto cli = test::run_cli("audit " + test::shell_quote((out / "plan.json").string()) +
-                                     " --json --points 20000",
-                                 false);
+  const auto cli = test::run_cli(
+      "audit " + test::shell_quote((out / "plan.json").string()) + " --json --points 20000", false);
   REQUIRE(cli.exit_code == 0);
   const json j = json::parse(cli.output);
   CHECK(std::abs(j["coverage"].get<double>() - a.coverage) <=
