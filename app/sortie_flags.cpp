@@ -53,8 +53,7 @@ std::unique_ptr<PlanSpace> plan_space(const io::StoredPlan& plan,
   const char* fallback = "; sorties fly along the planned path only (longer transits)";
   if (plan.json.value("planar", false)) return nullptr;
   try {
-    io::LoadOptions load;
-    load.scale = plan.scale;
+    const io::LoadOptions load = io::load_options(plan);
     auto ps = std::make_unique<PlanSpace>();
     ps->mesh = io::load_mesh(locate_mesh(plan.mesh, plan_file), load).mesh;
     if (plan.triangles != 0 && ps->mesh.triangle_count() != plan.triangles) {

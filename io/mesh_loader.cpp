@@ -234,8 +234,18 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
 
   LoadedMesh out;
   RawMesh raw;
-  // PLY triangle strips are read without assimp, which would keep one triangle of them.
-  if (!load_ply_strips(path, options.scale, options.max_triangles, raw, out.faces)) {
+  // PLY triangle strips are read without assimp, which would keep one triangle of them. PLY
+  // states no unit and no up axis: the given ones, else 1 m and +z.
+  if (load_ply_strips(path, options.scale.value_or(1.0), options.max_triangles, raw, out.faces)) {
+    out.scale = options.scale.value_or(1.0);
+    out.scale_source = options.scale ? "given" : "default";
+    out.up = options.up.value_or(UpAxis{});
+    out.up_source = options.up ? "given" : "default";
+    out.to_plan_frame = to_plan_frame(out.up);
+    if (!out.to_plan_frame.isIdentity(0.0)) {
+      for (auto& v : raw.vertices) v = out.to_plan_frame * v;
+    }
+  } else {
     out.faces = declared_faces(path);
     std::lock_guard lock(import_mutex());
     AssimpLogCapture log;

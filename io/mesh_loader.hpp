@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "core/geometry/mesh.hpp"
-#include "io/face_account.hpp"
 #include "core/geometry/up_axis.hpp"
+#include "io/face_account.hpp"
 
 namespace sightline::io {
 

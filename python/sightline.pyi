@@ -139,6 +139,7 @@ class Plan:
     firmware: Optional[str] = None,
     gimbal_pitch: Optional[Sequence[float]] = None,
     footprint: Optional[bool] = None,
+    allow_below_origin: Optional[bool] = None,
     max_flight_time: Optional[float] = None,
     reserve: Optional[float] = None,
     max_waypoints: Optional[int] = None,

@@ -29,16 +29,17 @@ py::dict run_export(const py::object& plan, const std::filesystem::path& outdir,
     const PlanHandle& h = plan.cast<const PlanHandle&>();
     std::filesystem::create_directories(outdir);
     plan_file = outdir / "plan.json";
-    io::write_file_atomically(plan_file, io::json_text(io::plan_to_json(
-                                             *h.mesh.mesh, h.plan, h.options,
-                                             {h.folder.mesh, h.folder.scale, h.folder.load_ms})));
+    io::write_file_atomically(plan_file,
+                              io::json_text(io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
+                                                             render::plan_source(h.folder))));
   } else {
     plan_file = plan.cast<std::filesystem::path>();
   }
   app::ExportOutcome r;
   {
     py::gil_scoped_release release;
-    r = app::export_mission(plan_file, outdir, fmt, options, flags.footprint);
+    r = app::export_mission(plan_file, outdir, fmt, options, flags.footprint,
+                            flags.allow_below_origin);
   }
   py::dict d;
   std::vector<std::string> files;
