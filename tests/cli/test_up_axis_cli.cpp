@@ -183,7 +183,7 @@ TEST_CASE("an independent check: to_plan_frame applied to the file agrees with t
   CHECK(json::parse(wrong.output)["coverage"].get<double>() < a.coverage - 0.1);
 }
 
-TEST_CASE("export refuses a mission below the origin unless told; --min-altitude fixes it",
+TEST_CASE("export refuses a mission below the origin unless told, --min-altitude fixes it",
           "[up][missions]") {
   test::TempDir dir;
   // A 2 m cube from z = 0: its bottom face is seen from below the ground.

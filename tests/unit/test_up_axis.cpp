@@ -106,7 +106,7 @@ TEST_CASE("the same box in OBJ with --up +y, or turned by hand, lands in the sam
   CHECK(io::load_mesh(as_file, half).mesh.bbox.extent().z() == 1.0);
 }
 
-TEST_CASE("COLLADA: <up_axis> and <unit> are read; --scale and --up replace them",
+TEST_CASE("COLLADA: <up_axis> and <unit> are read, --scale and --up replace them",
           "[up][collada]") {
   test::TempDir dir;
   struct Row {
@@ -190,7 +190,7 @@ TEST_CASE("FBX: UpAxis / UpAxisSign and UnitScaleFactor from the file's metadata
   }
 }
 
-TEST_CASE("STL, PLY, OFF and 3MF are +z; the IFC house is +y and 7.3 m tall", "[up][ifc]") {
+TEST_CASE("STL, PLY, OFF and 3MF are +z, the IFC house is +y and 7.3 m tall", "[up][ifc]") {
   for (const char* f : {"STL/Spider_ascii.stl", "PLY/cube.ply", "OFF/Cube.off", "3MF/box.3mf"}) {
     if (!fs::exists(kModels / f)) continue;
     INFO(f);
@@ -255,7 +255,7 @@ TEST_CASE("the iso view of a y-up house shows the roof above the walls", "[up][r
   CHECK(ridge.y < floor.y);
 }
 
-TEST_CASE("--min-altitude: every guard, roadmap node and path point at z >= H", "[up][plan]") {
+TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[up][plan]") {
   // Two boxes on the ground (z = 0); the default workspace reaches 1.5 m below it.
   RawMesh raw = test::box_raw({0, 0, 0}, {2, 1, 1});
   test::append(raw, test::box_raw({3, 0, 0}, {4, 2, 2}, 1));
