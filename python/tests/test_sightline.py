@@ -486,14 +486,18 @@ def test_audit_of_a_plan_matches_the_cli_and_a_face_is_a_sixth_of_a_cube(tmp_pat
 
 def test_export_writes_the_clis_files_and_splits_into_sorties(tmp_path):
     p = sightline.plan(SCENE, config=SCENE_CONFIG, seed=3)
+    # The plan flies under the cubes' base (z < 0): without allow_below_origin it is refused.
+    with pytest.raises(sightline.MeshError) as below:
+        sightline.export(p, tmp_path / "low", origin=(47.3977, 8.5456, 488), format="qgc")
+    assert "below the origin's altitude" in str(below.value)
     one = sightline.export(p, tmp_path / "one", origin=(47.3977, 8.5456, 488), format="qgc",
-                           max_flight_time=60)
+                           max_flight_time=60, allow_below_origin=True)
     assert one["split"] is False and one["sorties"] == 1
     assert one["photos"] == len(p.guards)
     assert json.loads((tmp_path / "one" / "mission.plan").read_text())["fileType"] == "Plan"
     # The CLI on the same plan.json writes the same mission file.
     r = run_cli("export", tmp_path / "one" / "plan.json", "-o", tmp_path / "cli", "--format", "qgc",
-                "--origin", "47.3977,8.5456,488")
+                "--origin", "47.3977,8.5456,488", "--allow-below-origin")
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "cli" / "mission.plan").read_text() == (tmp_path / "one" / "mission.plan").read_text()
     # A limit below the single mission's time splits it (the smallest of a few that every guard
@@ -504,7 +508,7 @@ def test_export_writes_the_clis_files_and_splits_into_sorties(tmp_path):
         try:
             split = sightline.export(tmp_path / "one" / "plan.json", tmp_path / "split",
                                      origin=(47.3977, 8.5456, 488), format="qgc", reserve=0.0,
-                                     max_flight_time=frac * single_min)
+                                     max_flight_time=frac * single_min, allow_below_origin=True)
             break
         except sightline.MeshError as e:
             assert "cannot be reached and flown back" in str(e)
