@@ -31,7 +31,7 @@ py::dict run_export(const py::object& plan, const std::filesystem::path& outdir,
     plan_file = outdir / "plan.json";
     io::write_file_atomically(plan_file,
                               io::json_text(io::plan_to_json(*h.mesh.mesh, h.plan, h.options,
-                                                             render::plan_source(h.folder))));
+                                                             app::plan_source(h.folder))));
   } else {
     plan_file = plan.cast<std::filesystem::path>();
   }

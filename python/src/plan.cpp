@@ -30,7 +30,7 @@ namespace {
 // One section of the plan's plan.json (docs/plan-schema.md).
 py::object plan_json_section(const PlanHandle& h, const char* key) {
   return json_section(
-      io::plan_to_json(*h.mesh.mesh, h.plan, h.options, render::plan_source(h.folder)), key);
+      io::plan_to_json(*h.mesh.mesh, h.plan, h.options, app::plan_source(h.folder)), key);
 }
 
 py::array_t<bool> flags(const std::vector<std::uint8_t>& v) {
@@ -200,7 +200,7 @@ void register_plan(py::module_& m) {
           "to_json",
           [](const PlanHandle& h) {
             return io::json_text(
-                io::plan_to_json(*h.mesh.mesh, h.plan, h.options, render::plan_source(h.folder)));
+                io::plan_to_json(*h.mesh.mesh, h.plan, h.options, app::plan_source(h.folder)));
           },
           "plan.json's text (docs/plan-schema.md), without the pictures' timing")
       .def(
