@@ -84,9 +84,8 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   const auto loss = io::face_loss_warnings(loaded.faces);
   plan.warnings.insert(plan.warnings.begin(), loss.begin(), loss.end());
 
-  const PlanFolderOptions folder{job.mesh,         loaded.scale, loaded.load_ms,
-                                 job.render,       job.pictures, loaded.up,
-                                 loaded.up_source, loaded.scale_source};
+  const PlanFolderOptions folder{job.mesh,     loaded.scale, loaded.load_ms,   job.render,
+                                 job.pictures, loaded.up,    loaded.up_source, loaded.scale_source};
   const auto render_ms =
       write_plan_folder(loaded.mesh, plan, job.options, folder, job.outdir);
 

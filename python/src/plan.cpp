@@ -29,8 +29,8 @@ namespace {
 
 // One section of the plan's plan.json (docs/plan-schema.md).
 py::object plan_json_section(const PlanHandle& h, const char* key) {
-  return json_section(
-      io::plan_to_json(*h.mesh.mesh, h.plan, h.options, app::plan_source(h.folder)), key);
+  return json_section(io::plan_to_json(*h.mesh.mesh, h.plan, h.options, app::plan_source(h.folder)),
+                      key);
 }
 
 py::array_t<bool> flags(const std::vector<std::uint8_t>& v) {
