@@ -25,7 +25,8 @@ struct PlanFlags {
   std::optional<double> margin;
   std::optional<double> clearance;
   double voxel_size = 0.0;
-  std::size_t max_voxels = ReachableOptions{}.max_voxels;
+  double free_space_memory_mb = ReachableOptions::kDefaultMemoryBudget / 1e6;
+  std::optional<std::size_t> max_voxels;  // deprecated: an error naming its replacement
   bool enter_enclosed = false;
   bool quiet = false;
   std::uint64_t seed = 1;
