@@ -183,6 +183,7 @@ def plan(
     margin: Optional[float] = None,
     clearance: Optional[float] = None,
     voxel_size: Optional[float] = None,
+    free_space_memory: Optional[float] = None,
     max_voxels: Optional[int] = None,
     enter_enclosed: bool = False,
     quiet: bool = False,
