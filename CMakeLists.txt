@@ -65,6 +65,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sightl
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(render)
+add_subdirectory(app)
 add_subdirectory(tools)
 if(SIGHTLINE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

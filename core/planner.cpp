@@ -6,15 +6,15 @@
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
-#include "core/free_space/facing.hpp"
 #include "core/free_space/free_space.hpp"
+#include "core/free_space/prepare.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/geometry/visibility.hpp"
 #include "core/guards/hand_back.hpp"
 #include "core/parallel.hpp"
-#include "core/geometry/ray_caster.hpp"
 #include "core/route/inspection_path.hpp"
 #include "core/route/shortest_paths.hpp"
 #include "core/route/tour.hpp"
-#include "core/geometry/visibility.hpp"
 
 namespace sightline {
 namespace {
@@ -189,17 +189,12 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   t = std::chrono::steady_clock::now();
   // A start in blocked space is the user's mistake: ReachableSpace says so (naming --start)
   // before the long guard stage.
-  ReachableOptions ro;
+  ReachableOptions ro =
+      reachable_options(mesh, options.sensor, plan.clearance, plan.patches.patch_size);
   ro.voxel_size = options.voxel_size;
-  ro.fallback_voxel_size = default_clearance(plan.patches.patch_size);
   ro.max_voxels = options.max_voxels;
   ro.start = options.start;
   ro.block_enclosed = !options.enter_enclosed;
-  // Beyond the range from every surface a viewpoint sees nothing and no surface is near: the
-  // voxels only need to cover the model's box grown by the range.
-  if (std::isfinite(options.sensor.max_range)) {
-    ro.region = mesh.bbox.grown(1.05 * options.sensor.max_range + 2.0 * plan.clearance);
-  }
   // The stage stops at the run's deadline: a plan cannot place a guard before it is done.
   ro.deadline = Deadline::after(t0, limit_s);
   if (options.on_stage) options.on_stage("free space");
@@ -207,16 +202,11 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   plan.free_space = reachable.stats();
   if (!reachable.warning().empty()) plan.warnings.push_back(reachable.warning());
   plan.start = reachable.start().value_or(options.start.value_or(mesh.bbox.min));
-  // One-sided inspection sees a surface from its front only: objects wound away from where the
-  // robot can be (an inward-wound scan, a tank seen from inside) are turned to face it.
   std::optional<Mesh> turned;
   if (!plan.free_space.timed_out && !options.sensor.two_sided) {
-    const FacingVotes facing = facing_votes(mesh, caster, plan.patches, reachable);
-    if (facing.any_away()) {
-      turned = mesh;
-      flip_objects(facing.away, *turned, plan.patches);
-      plan.warnings.push_back(describe_flips(mesh, facing));
-    }
+    std::string flipped;
+    turned = face_reachable_space(mesh, caster, plan.patches, reachable, flipped);
+    if (turned) plan.warnings.push_back(flipped);
   }
   const Mesh& surface = turned ? *turned : mesh;
   const FreeSpace space(caster, mesh, plan.workspace, plan.clearance, &reachable);

@@ -8,14 +8,15 @@
 #include <string>
 #include <vector>
 
+#include "core/free_space/prepare.hpp"
 #include "core/free_space/reachable_space.hpp"
+#include "core/geometry/mesh.hpp"
+#include "core/geometry/patches.hpp"
+#include "core/geometry/sensor.hpp"
 #include "core/guards/greedy_guards.hpp"
 #include "core/guards/guard_bound.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/route/roadmap.hpp"
-#include "core/geometry/mesh.hpp"
-#include "core/geometry/patches.hpp"
-#include "core/geometry/sensor.hpp"
 
 namespace sightline {
 
@@ -66,9 +67,7 @@ struct PlanOptions {
 // range (a viewpoint further than the range from every surface sees nothing).
 double default_margin(const Mesh& mesh, const SensorConstraints& sensor);
 
-// Default clearance: a quarter of the patch size, so guards and paths never graze surfaces
-// while passages a few patches wide stay open.
-inline double default_clearance(double patch_size) { return 0.25 * patch_size; }
+// default_clearance(patch_size): core/free_space/prepare.hpp.
 
 struct PlanTimings {
   double bvh_ms = 0, patches_ms = 0, free_space_ms = 0, guards_ms = 0, roadmap_ms = 0,

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/mesh_formats.hpp"
 #include "io/planar_geojson.hpp"
 #include "io/planar_wkt.hpp"
 
@@ -22,41 +23,46 @@ std::string lower_ext(const std::filesystem::path& p) {
 
 enum class Sniff { None, GeoJson, Wkt };
 
-// Content sniffing: JSON must parse as a whole to count; WKT is recognised by its first word.
+// Content sniffing: JSON must parse as a whole to count (only a file whose first non-space
+// character is '{' is read whole); WKT is recognised by its first word.
 Sniff sniff(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Sniff::None;
-  std::ostringstream all;
-  all << in.rdbuf();
-  const std::string head = all.str();
-  std::size_t i = 0;
-  while (i < head.size() && std::isspace(static_cast<unsigned char>(head[i]))) ++i;
-  if (i >= head.size()) return Sniff::None;
-  if (head[i] == '{') {
-    try {
-      const auto j = nlohmann::json::parse(head, nullptr, false);
-      if (j.is_object() && j.contains("type") && j["type"].is_string()) {
-        const std::string t = j["type"];
-        if (t == "Polygon" || t == "MultiPolygon" || t == "Feature" || t == "FeatureCollection")
-          return Sniff::GeoJson;
-      }
-    } catch (const nlohmann::json::exception&) {
+  in >> std::ws;
+  const int first = in.peek();
+  if (first == std::char_traits<char>::eof()) return Sniff::None;
+  if (first == '{') {
+    std::ostringstream all;
+    all << in.rdbuf();
+    const auto j = nlohmann::json::parse(all.str(), nullptr, false);
+    if (j.is_object() && j.contains("type") && j["type"].is_string()) {
+      const std::string t = j["type"];
+      if (t == "Polygon" || t == "MultiPolygon" || t == "Feature" || t == "FeatureCollection")
+        return Sniff::GeoJson;
     }
     return Sniff::None;
   }
   std::string word;
-  for (std::size_t k = i; k < head.size() && std::isalpha(static_cast<unsigned char>(head[k])); ++k)
-    word += static_cast<char>(std::toupper(static_cast<unsigned char>(head[k])));
+  for (int c = in.get(); c != std::char_traits<char>::eof() && std::isalpha(c) &&
+                         word.size() < sizeof("MULTIPOLYGON");
+       c = in.get()) {
+    word += static_cast<char>(std::toupper(c));
+  }
   if (word == "POLYGON" || word == "MULTIPOLYGON") return Sniff::Wkt;
   return Sniff::None;
 }
 
 }  // namespace
 
-bool is_planar_file(const std::filesystem::path& path) {
+InputKind input_kind(const std::filesystem::path& path) {
   const std::string e = lower_ext(path);
-  if (e == ".geojson" || e == ".wkt") return true;
-  return sniff(path) != Sniff::None;
+  if (e == ".geojson" || e == ".wkt") return InputKind::FloorPlan;
+  if (!importers_claiming(path).empty()) return InputKind::Mesh;
+  return sniff(path) != Sniff::None ? InputKind::FloorPlan : InputKind::Mesh;
+}
+
+bool is_planar_file(const std::filesystem::path& path) {
+  return input_kind(path) == InputKind::FloorPlan;
 }
 
 std::vector<PlanarPolygon> load_planar_polygons(const std::filesystem::path& path) {

@@ -8,10 +8,18 @@
 
 namespace sightline::io {
 
-// True for .geojson and .wkt files, and for files of any other extension (.json included)
-// whose content sniffs as GeoJSON (a JSON object whose "type" is Polygon, MultiPolygon,
-// Feature or FeatureCollection) or as WKT (starts with POLYGON / MULTIPOLYGON). False for
-// unreadable files (the caller's own loader then reports them).
+// What a planning input is: a floor plan (the planar planner) or a mesh.
+enum class InputKind { Mesh, FloorPlan };
+
+// FloorPlan for .geojson and .wkt files; Mesh for a name one of assimp's importers claims
+// (io/mesh_formats.hpp), without reading the file; any other name (.json included) is a floor
+// plan when its content sniffs as GeoJSON (a JSON object whose "type" is Polygon,
+// MultiPolygon, Feature or FeatureCollection; only a file starting with '{' is read whole) or
+// as WKT (starts with POLYGON / MULTIPOLYGON), else a mesh. Unreadable files are meshes (the
+// mesh loader then reports them).
+InputKind input_kind(const std::filesystem::path& path);
+
+// input_kind(path) == InputKind::FloorPlan.
 bool is_planar_file(const std::filesystem::path& path);
 
 // Reads the polygons of a GeoJSON or WKT file (by extension, else by content).

@@ -1,6 +1,6 @@
 # The `sightline` Python module (pybind11): plan, audit and inspect meshes from Python with numpy
-# arrays. Links sightline_core and sightline_io, sightline_render for Plan.write's pictures, and
-# sightline_flags (tools/) so every `sightline plan` / `visibility` flag is a keyword with the same checks.
+# arrays. Only bindings: the work is sightline_app's (app/), the front end the CLI uses too, so
+# every `sightline plan` / `visibility` flag is a keyword with the same checks and results.
 #
 # Debian's interpreter by default: Debian's python3-numpy, python3-pytest and python3-dev belong
 # to it, and a python3 earlier on PATH (pyenv, conda) would lack them or have other headers.
@@ -12,13 +12,13 @@ find_package(pybind11 CONFIG REQUIRED)
 
 # The static libraries go into a shared object: position-independent code (Debian's default PIE
 # is not enough for a .so).
-set_target_properties(sightline_core sightline_io sightline_render sightline_flags
+set_target_properties(sightline_core sightline_io sightline_render sightline_app
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB SIGHTLINE_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(sightline_python MODULE ${SIGHTLINE_PYTHON_SOURCES})
 target_link_libraries(sightline_python PRIVATE sightline_core sightline_io sightline_render
-  sightline_flags)
+  sightline_app)
 sightline_target_warnings(sightline_python)
 # build/python/sightline.<abi>.so beside sightline.pyi: PYTHONPATH=build/python imports it.
 set_target_properties(sightline_python PROPERTIES

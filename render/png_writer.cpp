@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "render/atomic_output.hpp"
+#include "io/atomic_file.hpp"
 #include "render/render_error.hpp"
 
 namespace sightline::render {
@@ -97,7 +97,7 @@ std::string encode_png(const Image& image) {
 }
 
 void write_png(const std::filesystem::path& path, const Image& image) {
-  write_atomically(path, encode_png(image));
+  io::write_file_atomically(path, encode_png(image));
 }
 
 }  // namespace sightline::render

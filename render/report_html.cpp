@@ -1,6 +1,6 @@
 #include "render/report_html.hpp"
 
-#include "render/atomic_output.hpp"
+#include "io/atomic_file.hpp"
 
 namespace sightline::render {
 namespace {
@@ -124,7 +124,7 @@ std::string report_html(const Report& report) {
 }
 
 void write_report_html(const std::filesystem::path& path, const Report& report) {
-  write_atomically(path, report_html(report));
+  io::write_file_atomically(path, report_html(report));
 }
 
 }  // namespace sightline::render

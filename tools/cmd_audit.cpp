@@ -7,6 +7,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "app/audit_query.hpp"
+#include "app/cli_util.hpp"
+#include "app/locate_mesh.hpp"
+#include "app/sensor_flags.hpp"
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
 #include "io/plan_reader.hpp"
@@ -15,11 +19,7 @@
 #include "render/plan_views.hpp"
 #include "render/png_writer.hpp"
 #include "render/render_scene.hpp"
-#include "tools/audit_query.hpp"
-#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
-#include "tools/locate_mesh.hpp"
-#include "tools/sensor_flags.hpp"
 
 namespace sightline::cli {
 namespace {

@@ -9,15 +9,15 @@
 #include <optional>
 #include <sstream>
 
+#include "app/cli_util.hpp"
+#include "app/plan_flags.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "io/planar_file.hpp"
 #include "tools/batch_inputs.hpp"
 #include "tools/batch_job.hpp"
 #include "tools/batch_report.hpp"
-#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
-#include "tools/plan_flags.hpp"
 #include "tools/progress_bar.hpp"
 
 namespace sightline::cli {

@@ -5,6 +5,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "app/cli_util.hpp"
+#include "app/sensor_flags.hpp"
 #include "core/cpu_time.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/patches.hpp"
@@ -12,9 +14,7 @@
 #include "core/geometry/visibility.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
-#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
-#include "tools/sensor_flags.hpp"
 
 namespace sightline::cli {
 namespace {

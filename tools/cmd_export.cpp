@@ -2,8 +2,8 @@
 // as flyable mission files (docs/missions.md).
 #include <memory>
 
+#include "app/mission_flags.hpp"
 #include "tools/commands.hpp"
-#include "tools/mission_flags.hpp"
 
 namespace sightline::cli {
 namespace {

@@ -8,9 +8,9 @@
 #include <optional>
 #include <string>
 
+#include "app/cli_util.hpp"
 #include "core/geometry/ray_caster.hpp"
 #include "io/mesh_loader.hpp"
-#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 
 namespace sightline::cli {

@@ -4,15 +4,13 @@
 #include <iostream>
 #include <memory>
 
+#include "app/mission_flags.hpp"
+#include "app/plan_flags.hpp"
+#include "app/plan_job.hpp"
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "io/planar_file.hpp"
-#include "render/plan_views.hpp"
-#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
-#include "tools/mission_flags.hpp"
-#include "tools/plan_flags.hpp"
-#include "tools/plan_job.hpp"
 
 namespace sightline::cli {
 namespace {
@@ -27,25 +25,8 @@ struct PlanCommandFlags {
 
 int run_plan(const PlanCommandFlags& c) {
   const PlanFlags& f = c.plan;
-  PlanJob job;
-  job.mesh = c.mesh;
+  PlanJob job = make_plan_job(f, c.mesh, io::input_kind(c.mesh));
   job.outdir = c.outdir;
-  const bool planar = io::is_planar_file(c.mesh);
-  job.options = to_plan_options(f, planar);
-  if (planar) job.sector = f.camera.sector();
-  job.load = f.mesh_flags.load_options();
-  job.render = !f.no_render;
-  job.exterior = f.exterior;
-  if (f.exterior && !io::is_planar_file(c.mesh)) {
-    throw ParameterError("--exterior", "applies to planar files (GeoJSON, WKT) only; a mesh "
-                                       "is always inspected from outside");
-  }
-  // Picture flags are checked before planning, so a typo does not cost a whole planning run.
-  job.pictures.views = render::parse_views(f.views);
-  render::parse_size(f.size, job.pictures.width, job.pictures.height);
-  job.pictures.colour_by = render::parse_colour_by(f.colour_by);
-  job.show_progress = !f.quiet && stderr_is_terminal();
-  job.progress_lines = !f.quiet && !stderr_is_terminal();
   // Mission flags too, so a bad --origin is reported before planning, not after.
   std::vector<io::MissionFormat> formats;
   io::MissionOptions mission;

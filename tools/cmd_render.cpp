@@ -6,14 +6,14 @@
 #include <iostream>
 #include <memory>
 
+#include "app/cli_util.hpp"
+#include "app/locate_mesh.hpp"
+#include "app/plan_replay.hpp"
 #include "core/error.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/plan_reader.hpp"
 #include "render/run_pictures.hpp"
-#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
-#include "tools/locate_mesh.hpp"
-#include "tools/plan_replay.hpp"
 
 namespace sightline::cli {
 namespace {

@@ -4,10 +4,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "app/visibility_query.hpp"
 #include "core/camera/frame.hpp"
 #include "io/mesh_loader.hpp"
 #include "tools/commands.hpp"
-#include "tools/visibility_query.hpp"
 
 namespace sightline::cli {
 namespace {

@@ -3,7 +3,13 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+namespace sightline::app {}
+
 namespace sightline::cli {
+
+// The commands are thin over the front-end layer (app/): its jobs, flags and queries are used
+// unqualified.
+using namespace sightline::app;
 
 // Exit codes shared by every command.
 constexpr int kExitOk = 0;

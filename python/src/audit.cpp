@@ -4,6 +4,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "app/audit_query.hpp"
+#include "app/cli_util.hpp"
+#include "app/sensor_flags.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "core/audit/coverage_audit.hpp"
@@ -12,9 +15,6 @@
 #include "keywords.hpp"
 #include "mesh.hpp"
 #include "plan_handle.hpp"
-#include "tools/audit_query.hpp"
-#include "tools/cli_util.hpp"
-#include "tools/sensor_flags.hpp"
 
 namespace sightline::python {
 namespace {
@@ -52,8 +52,8 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
   AuditOptions options;
   std::string fov;
   std::optional<double> clearance;
-  cli::SensorFlags sensor;
-  cli::MeshFlags mesh_flags;
+  app::SensorFlags sensor;
+  app::MeshFlags mesh_flags;
   app.add_option("--points", options.samples, "Surface samples (default 100000)");
   app.add_option("--seed", options.seed, "Sampling seed");
   app.add_option("--fov", fov,
@@ -99,7 +99,7 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
     mesh = mesh_argument(target, kwargs);
     views = viewpoints_of(viewpoints);
     if (!fov.empty()) {
-      const auto v = cli::parse_numbers(fov, 2, "--fov");
+      const auto v = app::parse_numbers(fov, 2, "--fov");
       options.fov_h_deg = v[0], options.fov_v_deg = v[1];
     }
   }
@@ -109,7 +109,7 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
   std::string warning;
   {
     py::gil_scoped_release release;
-    run.result = cli::audit_viewpoints(*mesh.mesh, views, options, keep_clearance, warning);
+    run.result = app::audit_viewpoints(*mesh.mesh, views, options, keep_clearance, warning);
   }
   if (!warning.empty() && PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0)
     throw py::error_already_set();

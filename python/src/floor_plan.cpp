@@ -8,36 +8,31 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
 
+#include "app/planar_plan_job.hpp"
 #include "arrays.hpp"
 #include "io/plan_json.hpp"
 #include "plan_handle.hpp"
 #include "plan_run.hpp"
 #include "route_properties.hpp"
-#include "tools/planar_plan_job.hpp"
 
 namespace sightline::python {
 namespace {
 
 // sightline.FloorPlan's C++ side. Shared: the scene is not copyable.
 struct FloorPlanHandle {
-  cli::PlanJob job;
-  std::shared_ptr<const cli::PlanarJobResult> result;
+  app::PlanJob job;
+  std::shared_ptr<const app::PlanarJobResult> result;
   const PlanarPlan& plan() const { return result->plan; }
   const Plan& lifted() const { return result->lifted; }
 };
 
 }  // namespace
 
-py::object plan_floor(const std::string& path, const cli::PlanFlags& f,
-                      const py::object& progress) {
+py::object plan_floor(app::PlanJob job, const py::object& progress) {
   FloorPlanHandle h;
-  h.job.mesh = path;
-  h.job.options = cli::to_plan_options(f, true);
-  h.job.sector = f.camera.sector();
-  h.job.load = f.mesh_flags.load_options();
-  h.job.render = !f.no_render;
-  h.job.exterior = f.exterior;
+  h.job = std::move(job);
   PlanRun run(progress);
   h.job.options.guards.should_stop = [&run] { return run.should_stop(); };
   const PlanarGuardProgressCallback on_progress = [&run](const CoverProgress& p) {
@@ -46,7 +41,7 @@ py::object plan_floor(const std::string& path, const cli::PlanFlags& f,
   {
     py::gil_scoped_release release;
     h.result =
-        std::make_shared<const cli::PlanarJobResult>(cli::plan_planar_job(h.job, on_progress));
+        std::make_shared<const app::PlanarJobResult>(app::plan_planar_job(h.job, on_progress));
   }
   h.job.options.guards.should_stop = nullptr;  // `run` ends here
   run.raise_pending();
@@ -84,7 +79,7 @@ void register_floor_plan(py::module_& m) {
              std::optional<bool> render) {
             const bool draw = render.value_or(h.job.render);
             py::gil_scoped_release release;
-            cli::write_planar_folder(h.job, *h.result, outdir, draw);
+            app::write_planar_folder(h.job, *h.result, outdir, draw);
           },
           py::arg("outdir"), py::arg("render") = py::none(),
           R"(Writes the CLI's output folder: guards.csv, path.csv, path.ply, path.gltf,

@@ -7,11 +7,11 @@
 #include <cstdint>
 #include <limits>
 
+#include "app/cli_util.hpp"
 #include "core/error.hpp"
 #include "errors.hpp"
 #include "io/mesh_loader.hpp"
 #include "keywords.hpp"
-#include "tools/cli_util.hpp"
 
 namespace sightline::python {
 namespace {
@@ -83,7 +83,7 @@ MeshHandle from_arrays(const py::object& vertices_in, const py::object& triangle
 
 MeshHandle load_mesh_file(const std::filesystem::path& path, const py::dict& kwargs) {
   CLI::App app;
-  cli::MeshFlags flags;
+  app::MeshFlags flags;
   flags.add_to(app);
   parse_arguments(app, to_arguments(app, kwargs, "load_mesh"));
   const io::LoadOptions options = flags.load_options();

@@ -2,19 +2,19 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "app/plan_flags.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
 #include "keywords.hpp"
 #include "mesh.hpp"
 #include "sightline_version.hpp"
-#include "tools/plan_flags.hpp"
 
 namespace sightline::python {
 
 const std::string& plan_docstring() {
   static const std::string doc = [] {
     CLI::App app;
-    cli::PlanFlags f;
+    app::PlanFlags f;
     add_plan_flags(app, f);
     std::string d = R"(plan(mesh, *, progress=None, **options) -> Plan | FloorPlan
 
@@ -60,7 +60,7 @@ PYBIND11_MODULE(sightline, m) {
       "plan_keywords",
       [] {
         CLI::App app;
-        sightline::cli::PlanFlags f;
+        sightline::app::PlanFlags f;
         add_plan_flags(app, f);
         return keywords_of(app);
       },

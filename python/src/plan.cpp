@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "app/plan_job.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "core/error.hpp"
@@ -22,7 +23,6 @@
 #include "plan_handle.hpp"
 #include "plan_run.hpp"
 #include "route_properties.hpp"
-#include "tools/plan_flags.hpp"
 
 namespace sightline::python {
 namespace {
@@ -41,27 +41,22 @@ py::array_t<bool> flags(const std::vector<std::uint8_t>& v) {
 py::object run_plan(const py::object& mesh_or_path, const py::object& progress,
                     const py::kwargs& kwargs) {
   CLI::App app{"plan"};
-  cli::PlanFlags f;
+  app::PlanFlags f;
   add_plan_flags(app, f);
   parse_arguments(app, to_arguments(app, kwargs, "plan"));
-  if (!py::isinstance<MeshHandle>(mesh_or_path)) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(mesh_or_path));
-    if (io::is_planar_file(path)) return plan_floor(path, f, progress);
-  }
+  const bool given = py::isinstance<MeshHandle>(mesh_or_path);
+  const std::string path =
+      given ? std::string()
+            : std::string(py::str(py::module_::import("os").attr("fspath")(mesh_or_path)));
+  // The same job and checks as `sightline plan` (app/plan_job.hpp), made before any loading.
+  app::PlanJob job =
+      app::make_plan_job(f, path, given ? io::InputKind::Mesh : io::input_kind(path));
+  if (job.kind == io::InputKind::FloorPlan) return plan_floor(std::move(job), progress);
 
   PlanHandle h;
-  h.options = cli::to_plan_options(f);
-  // The checks `sightline plan` makes before planning (tools/cmd_plan.cpp), so a typo in a
-  // picture keyword does not cost a planning run.
-  h.folder.render = !f.no_render;
-  h.folder.pictures.views = render::parse_views(f.views);
-  render::parse_size(f.size, h.folder.pictures.width, h.folder.pictures.height);
-  h.folder.pictures.colour_by = render::parse_colour_by(f.colour_by);
-  if (f.exterior) {
-    throw ParameterError("--exterior",
-                         "applies to planar files (GeoJSON, WKT) only; a mesh is "
-                         "always inspected from outside");
-  }
+  h.options = job.options;
+  h.folder.render = job.render;
+  h.folder.pictures = job.pictures;
   h.mesh = mesh_argument(mesh_or_path, kwargs);
   h.folder.mesh = h.mesh.source;
   h.folder.scale = h.mesh.scale;
@@ -207,10 +202,10 @@ void register_plan(py::module_& m) {
       .def(
           "write",
           [](const PlanHandle& h, const std::filesystem::path& outdir, std::optional<bool> render) {
-            render::PlanFolderOptions folder = h.folder;
+            app::PlanFolderOptions folder = h.folder;
             if (render) folder.render = *render;
             py::gil_scoped_release release;
-            render::write_plan_folder(*h.mesh.mesh, h.plan, h.options, folder, outdir);
+            app::write_plan_folder(*h.mesh.mesh, h.plan, h.options, folder, outdir);
           },
           py::arg("outdir"), py::arg("render") = py::none(),
           R"(Writes the CLI's output folder: guards.csv, path.csv, path.ply, path.gltf,

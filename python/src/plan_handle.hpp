@@ -5,9 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/plan_folder.hpp"
 #include "core/planner.hpp"
 #include "mesh.hpp"
-#include "render/plan_folder.hpp"
 
 namespace sightline::python {
 
@@ -15,7 +15,7 @@ struct PlanHandle {
   MeshHandle mesh;
   Plan plan;
   PlanOptions options;
-  render::PlanFolderOptions folder;
+  app::PlanFolderOptions folder;
 };
 
 // One section of a plan.json (docs/plan-schema.md) as Python values (via the json module), so

@@ -1,39 +1,39 @@
 // sightline.visibility(): the `sightline visibility` command as a function
-// (tools/visibility_query.hpp).
+// (app/visibility_query.hpp).
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "app/visibility_query.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
 #include "keywords.hpp"
 #include "mesh.hpp"
-#include "tools/visibility_query.hpp"
 
 namespace sightline::python {
 namespace {
 
 struct VisibilityResult {
-  cli::VisibilityRequest request;
-  cli::VisibilityReport report;
+  app::VisibilityRequest request;
+  app::VisibilityReport report;
 };
 
 VisibilityResult run_visibility(const py::object& mesh_or_path, const py::object& point,
                                 const py::kwargs& kwargs) {
   CLI::App app{"visibility"};
-  cli::VisibilityFlags f;
+  app::VisibilityFlags f;
   f.add_to(app);
   py::dict all(kwargs);
   if (all.contains("from_")) throw py::type_error("visibility(): pass the viewpoint as `point`");
   all["from"] = point;
   parse_arguments(app, to_arguments(app, all, "visibility"));
   VisibilityResult out;
-  out.request = cli::visibility_request(f);
+  out.request = app::visibility_request(f);
   const MeshHandle mesh = mesh_argument(mesh_or_path, kwargs);
   {
     py::gil_scoped_release release;
-    out.report = cli::visibility_of(*mesh.mesh, out.request);
+    out.report = app::visibility_of(*mesh.mesh, out.request);
   }
   for (const auto& w : out.report.warnings) {
     if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();

@@ -8,7 +8,7 @@
 #include "core/planar/scene.hpp"
 #include "core/planner.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct PlanarViewText {
   std::string file;       // input file as the user gave it
@@ -23,4 +23,4 @@ struct PlanarViewText {
 void write_planar_views(const std::filesystem::path& outdir, const PlanarScene& scene,
                         const PlanarPlan& plan, const Plan& lifted, const PlanarViewText& text);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -11,7 +11,7 @@
 #include "core/planner.hpp"
 #include "render/plan_views.hpp"
 
-namespace sightline::render {
+namespace sightline::app {
 
 // What a folder records besides the plan: where the mesh came from and how pictures are drawn.
 struct PlanFolderOptions {
@@ -19,7 +19,7 @@ struct PlanFolderOptions {
   double scale = 1.0;  // metres per model unit applied at load
   double load_ms = 0.0;
   bool render = true;  // the pictures and report.html
-  PictureOptions pictures;
+  render::PictureOptions pictures;
 };
 
 // The configuration actually used, as TOML that `sightline plan --config` reads back.
@@ -33,4 +33,4 @@ std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
                                         const PlanOptions& options, const PlanFolderOptions& folder,
                                         const std::filesystem::path& outdir);
 
-}  // namespace sightline::render
+}  // namespace sightline::app

@@ -1,19 +1,23 @@
 #pragma once
-// One planning job: load a mesh, plan, write every output into a folder
-// (render/plan_folder.hpp). Shared by `sightline plan` and `sightline batch`.
+// One planning job: load a mesh or a floor plan, plan, write every output into a folder
+// (app/plan_folder.hpp, app/planar_plan_job.hpp). `sightline plan` (and so each input of
+// `sightline batch`) and the Python module's plan() build it with make_plan_job.
 #include <filesystem>
 #include <optional>
 #include <string>
 
+#include "app/plan_flags.hpp"
 #include "core/planar/sector.hpp"
 #include "core/planner.hpp"
 #include "io/mesh_loader.hpp"
+#include "io/planar_file.hpp"
 #include "render/plan_views.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct PlanJob {
-  std::string mesh;                 // as the user gave it (recorded in plan.json)
+  std::string mesh;                 // the input as the user gave it (recorded in plan.json)
+  io::InputKind kind = io::InputKind::Mesh;  // decided once, by make_plan_job's caller
   std::filesystem::path outdir;
   io::LoadOptions load;
   PlanOptions options;
@@ -39,8 +43,16 @@ struct PlanJobOutcome {
   double render_ms = 0.0;  // pictures and report; 0 when not drawn
 };
 
-// Throws InputError for bad files, ParameterError for bad options; expected outcomes are in
-// the outcome's status.
+// The job the plan flags ask for on `input` of `kind` (io::input_kind for a path), with every
+// check that can be made before loading and planning, so a typo costs no planning run: the
+// planner options (the floor plan's sector for a floor plan), --exterior (floor plans only) and
+// the picture flags. Progress goes to stderr unless --quiet. Throws ParameterError naming the
+// flag. outdir is left empty.
+PlanJob make_plan_job(const PlanFlags& flags, std::string input, io::InputKind kind);
+
+// Runs the job (the mesh or the floor-plan branch, by job.kind) and writes its folder. Throws
+// InputError for bad files, ParameterError for bad options; expected outcomes are in the
+// outcome's status.
 PlanJobOutcome run_plan_job(const PlanJob& job);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,13 +1,13 @@
-#include "tools/camera_flags.hpp"
+#include "app/camera_flags.hpp"
 
 #include <cmath>
 #include <cstdio>
 
+#include "app/cli_util.hpp"
 #include "core/error.hpp"
 #include "io/camera_file.hpp"
-#include "tools/cli_util.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 namespace {
 
 // --yaw: nullopt for "free", the angle for "fixed:DEG".
@@ -125,4 +125,4 @@ std::string describe(const CameraModel& camera, const SensorConstraints& sensor)
   return out;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

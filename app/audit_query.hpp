@@ -8,7 +8,7 @@
 #include "core/audit/coverage_audit.hpp"
 #include "core/geometry/mesh.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 // Coverability looks for viewpoints where the planner would: reachable free space (the
 // planner's voxels: connected to the outside, `clearance` metres from the surface) in the
@@ -17,4 +17,4 @@ namespace sightline::cli {
 AuditResult audit_viewpoints(const Mesh& mesh, std::span<const AuditViewpoint> views,
                              const AuditOptions& options, double clearance, std::string& warning);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "app/camera_flags.hpp"
+#include "app/cli_util.hpp"
+#include "app/sensor_flags.hpp"
 #include "core/planner.hpp"
-#include "tools/camera_flags.hpp"
-#include "tools/cli_util.hpp"
-#include "tools/sensor_flags.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct PlanFlags {
   std::string config;
@@ -76,4 +76,4 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set = {}
 // (`planar`) the camera flags are left to CameraFlags::sector().
 PlanOptions to_plan_options(const PlanFlags& f, bool planar = false);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -12,7 +12,7 @@
 #include "core/geometry/sensor.hpp"
 #include "core/planar/sector.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct CameraFlags {
   std::optional<std::string> fov;          // "H,V" degrees ("H" for floor plans)
@@ -40,4 +40,4 @@ std::string describe(const PlanarSector& sector);
 // "84 x 62 deg, pitch -90..30, yaw free, 2 mm/px up to 7.3 m (DJI ...)".
 std::string describe(const CameraModel& camera, const SensorConstraints& sensor);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

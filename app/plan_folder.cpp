@@ -1,4 +1,4 @@
-#include "render/plan_folder.hpp"
+#include "app/plan_folder.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -9,7 +9,7 @@
 #include "io/plan_json.hpp"
 #include "render/run_pictures.hpp"
 
-namespace sightline::render {
+namespace sightline::app {
 
 std::string effective_config(const PlanOptions& o, const Plan& plan,
                              const PlanFolderOptions& folder) {
@@ -59,11 +59,11 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
   if (o.voxel_size > 0) s << "voxel_size = " << o.voxel_size << "\n";
   if (o.max_voxels != PlanOptions{}.max_voxels) s << "max_voxels = " << o.max_voxels << "\n";
   if (!folder.render) s << "no_render = true\n";
-  const PictureOptions pictures_default;
+  const render::PictureOptions pictures_default;
   if (folder.pictures.views != pictures_default.views) {
     s << "views = \"";
     for (std::size_t i = 0; i < folder.pictures.views.size(); ++i) {
-      s << (i ? "," : "") << view_name(folder.pictures.views[i]);
+      s << (i ? "," : "") << render::view_name(folder.pictures.views[i]);
     }
     s << "\"\n";
   }
@@ -71,7 +71,7 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
       folder.pictures.height != pictures_default.height) {
     s << "size = \"" << folder.pictures.width << "x" << folder.pictures.height << "\"\n";
   }
-  if (folder.pictures.colour_by == ColourBy::Count) s << "colour_by = \"count\"\n";
+  if (folder.pictures.colour_by == render::ColourBy::Count) s << "colour_by = \"count\"\n";
   return s.str();
 }
 
@@ -89,10 +89,10 @@ std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
   io::write_file_atomically(outdir / "config.toml", effective_config(options, plan, folder));
   // Pictures before plan.json, so plan.json still marks a finished folder and records their time.
   const auto render_ms =
-      folder.render ? write_run_pictures(mesh, plan, json, {folder.pictures, "", true}, outdir)
+      folder.render ? render::write_run_pictures(mesh, plan, json, {folder.pictures, "", true}, outdir)
                     : std::nullopt;
   io::write_file_atomically(outdir / "plan.json", io::json_text(json));
   return render_ms;
 }
 
-}  // namespace sightline::render
+}  // namespace sightline::app

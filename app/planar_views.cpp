@@ -1,17 +1,17 @@
-#include "tools/planar_views.hpp"
+#include "app/planar_views.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "core/camera/camera_model.hpp"
-#include "render/atomic_output.hpp"
+#include "io/atomic_file.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/planar_walls.hpp"
 #include "render/png_writer.hpp"
 #include "render/render_scene.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 namespace {
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
@@ -83,8 +83,8 @@ void write_planar_views(const std::filesystem::path& outdir, const PlanarScene& 
   render::RenderOptions ro;  // 1600 x 1200
   ro.view = render::View::Top;
   const std::string png = render::encode_png(renderer.render(rs, ro).image);
-  render::write_atomically(outdir / "view_top.png", png);
-  render::write_atomically(outdir / "view_iso.png", png);
+  io::write_file_atomically(outdir / "view_top.png", png);
+  io::write_file_atomically(outdir / "view_iso.png", png);
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,16 +1,16 @@
-#include "tools/mission_flags.hpp"
+#include "app/mission_flags.hpp"
 
 #include <algorithm>
 #include <iostream>
 
+#include "app/cli_util.hpp"
+#include "app/locate_mesh.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/plan_reader.hpp"
-#include "tools/cli_util.hpp"
-#include "tools/locate_mesh.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 void MissionFlags::add_to(CLI::App& sub) {
   sub.add_option("--origin", origin,
@@ -102,4 +102,4 @@ void print_export_summary(const ExportOutcome& r) {
   for (const auto& f : r.files) std::cout << "wrote: " << f.string() << "\n";
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,8 +1,8 @@
-#include "tools/locate_mesh.hpp"
+#include "app/locate_mesh.hpp"
 
 #include "core/error.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 std::filesystem::path locate_mesh(const std::string& recorded, const std::filesystem::path& plan_file) {
   namespace fs = std::filesystem;
@@ -14,4 +14,4 @@ std::filesystem::path locate_mesh(const std::string& recorded, const std::filesy
                                  " not found (relative to the current folder or to the plan's)");
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,10 +1,10 @@
-#include "tools/plan_replay.hpp"
+#include "app/plan_replay.hpp"
 
 #include "core/error.hpp"
 #include "core/geometry/ray_caster.hpp"
 #include "core/geometry/visibility.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::string& plan_file) {
   if (mesh.triangle_count() != stored.triangles) {
@@ -69,4 +69,4 @@ Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::stri
   return plan;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

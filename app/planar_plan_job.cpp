@@ -1,19 +1,19 @@
-#include "tools/planar_plan_job.hpp"
+#include "app/planar_plan_job.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
+#include "app/planar_views.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/path_export.hpp"
 #include "io/plan_json.hpp"
 #include "io/planar_file.hpp"
 #include "render/render_error.hpp"
-#include "tools/planar_views.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t) {
@@ -182,4 +182,4 @@ PlanJobOutcome run_planar_plan_job(const PlanJob& job) {
   return out;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -5,7 +5,7 @@
 
 #include "core/geometry/sensor.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct SensorFlags {
   std::optional<double> max_range;
@@ -36,4 +36,4 @@ struct SensorFlags {
   }
 };
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,4 +1,4 @@
-#include "tools/visibility_query.hpp"
+#include "app/visibility_query.hpp"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 #include "core/geometry/ray_caster.hpp"
 #include "core/geometry/visibility.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 void VisibilityFlags::add_to(CLI::App& sub) {
   sub.add_option("--from", from, "Viewpoint X,Y,Z in metres")->required();
@@ -69,4 +69,4 @@ VisibilityReport visibility_of(const Mesh& mesh, const VisibilityRequest& reques
   return out;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -9,7 +9,7 @@
 #include "core/math.hpp"
 #include "io/mesh_loader.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 // Parses `count` comma-separated finite numbers; throws ParameterError(flag) otherwise.
 std::vector<double> parse_numbers(const std::string& text, std::size_t count,
@@ -33,4 +33,4 @@ std::string cpu_model();
 // Whether stderr is a terminal (progress output is only shown then).
 bool stderr_is_terminal();
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,4 +1,4 @@
-#include "tools/cli_util.hpp"
+#include "app/cli_util.hpp"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 
 #include "core/error.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 std::vector<double> parse_numbers(const std::string& text, std::size_t count,
                                   const std::string& flag) {
@@ -82,4 +82,4 @@ std::string cpu_model() {
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,17 +1,41 @@
-#include "tools/plan_job.hpp"
+#include "app/plan_job.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <utility>
 
+#include "app/cli_util.hpp"
+#include "app/plan_folder.hpp"
+#include "app/planar_plan_job.hpp"
 #include "core/error.hpp"
-#include "render/plan_folder.hpp"
-#include "tools/planar_plan_job.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
+
+PlanJob make_plan_job(const PlanFlags& f, std::string input, io::InputKind kind) {
+  PlanJob job;
+  job.mesh = std::move(input);
+  job.kind = kind;
+  const bool planar = kind == io::InputKind::FloorPlan;
+  job.options = to_plan_options(f, planar);
+  if (planar) job.sector = f.camera.sector();
+  job.load = f.mesh_flags.load_options();
+  job.render = !f.no_render;
+  job.exterior = f.exterior;
+  if (f.exterior && !planar) {
+    throw ParameterError("--exterior", "applies to planar files (GeoJSON, WKT) only; a mesh "
+                                       "is always inspected from outside");
+  }
+  job.pictures.views = render::parse_views(f.views);
+  render::parse_size(f.size, job.pictures.width, job.pictures.height);
+  job.pictures.colour_by = render::parse_colour_by(f.colour_by);
+  job.show_progress = !f.quiet && stderr_is_terminal();
+  job.progress_lines = !f.quiet && !stderr_is_terminal();
+  return job;
+}
 
 PlanJobOutcome run_plan_job(const PlanJob& job) {
-  if (io::is_planar_file(job.mesh)) return run_planar_plan_job(job);
+  if (job.kind == io::InputKind::FloorPlan) return run_planar_plan_job(job);
   const auto t0 = std::chrono::steady_clock::now();
   job.options.validate();
   const io::LoadedMesh loaded = io::load_mesh(job.mesh, job.load);
@@ -57,10 +81,10 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   if (job.show_progress) std::fprintf(stderr, "\n");
   for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
 
-  const render::PlanFolderOptions folder{job.mesh, job.load.scale, loaded.load_ms, job.render,
+  const PlanFolderOptions folder{job.mesh, job.load.scale, loaded.load_ms, job.render,
                                          job.pictures};
   const auto render_ms =
-      render::write_plan_folder(loaded.mesh, plan, job.options, folder, job.outdir);
+      write_plan_folder(loaded.mesh, plan, job.options, folder, job.outdir);
 
   PlanJobOutcome out;
   out.status = to_string(plan.guards.status);
@@ -76,4 +100,4 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   return out;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -1,8 +1,8 @@
-#include "tools/plan_flags.hpp"
+#include "app/plan_flags.hpp"
 
 #include "core/error.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
   // A flag given twice (config file, then command line) keeps its last value.
@@ -156,4 +156,4 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   return o;
 }
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "app/camera_flags.hpp"
+#include "app/cli_util.hpp"
+#include "app/sensor_flags.hpp"
 #include "core/camera/camera_model.hpp"
 #include "core/camera/frame.hpp"
 #include "core/geometry/mesh.hpp"
 #include "core/geometry/patches.hpp"
 #include "core/geometry/sensor.hpp"
-#include "tools/camera_flags.hpp"
-#include "tools/cli_util.hpp"
-#include "tools/sensor_flags.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct VisibilityFlags {
   std::string from;  // "X,Y,Z"
@@ -50,4 +50,4 @@ struct VisibilityReport {
 };
 VisibilityReport visibility_of(const Mesh& mesh, const VisibilityRequest& request);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -10,7 +10,7 @@
 #include "io/mission.hpp"
 #include "io/mission_formats.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 struct MissionFlags {
   std::optional<std::string> origin;  // "LAT,LON,ALT"
@@ -46,4 +46,4 @@ ExportOutcome export_mission(const std::filesystem::path& plan_file, const std::
 // The summary lines both commands print.
 void print_export_summary(const ExportOutcome& r);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

@@ -17,12 +17,12 @@
 #include <memory>
 #include <string>
 
+#include "app/plan_job.hpp"
 #include "core/planar/planner.hpp"
-#include "io/planar_file.hpp"  // is_planar_file, for run_plan_job's dispatch
+#include "io/planar_file.hpp"
 #include "io/planar_plan_json.hpp"
-#include "tools/plan_job.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 PlanJobOutcome run_planar_plan_job(const PlanJob& job);
 
@@ -50,4 +50,4 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job);
 std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
                                     const io::PlanarPlanSource& source);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app

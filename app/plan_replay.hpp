@@ -7,10 +7,10 @@
 #include "core/planner.hpp"
 #include "io/plan_reader.hpp"
 
-namespace sightline::cli {
+namespace sightline::app {
 
 // Throws InputError(plan_file, ...) when the mesh does not match the plan (triangle or patch
 // count differ: a different file, scale or version).
 Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::string& plan_file);
 
-}  // namespace sightline::cli
+}  // namespace sightline::app
