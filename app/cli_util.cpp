@@ -52,12 +52,23 @@ Aabb parse_box(const std::string& text, const std::string& flag) {
   return box;
 }
 
-void MeshFlags::add_to(CLI::App& sub) {
-  auto* s = sub.add_option("--scale", scale, "Multiply coordinates by S (file units to metres)");
-  auto* u = sub.add_option("--units", units, "File units: mm, cm, m, in or ft");
-  s->excludes(u);
-  sub.add_option("--max-triangles", max_triangles, "Refuse models with more triangles")
-      ->check(CLI::PositiveNumber);
+const std::vector<Setting<MeshFlags>>& MeshFlags::settings() {
+  using M = MeshFlags;
+  static const std::vector<Setting<M>> rows = {
+      {.key = "scale",
+       .slot = member(&M::scale),
+       .help = "Multiply coordinates by S (file units to metres)",
+       .range = above(0.0),
+       .excludes = "units",
+       .mesh = Record::WhenSet,
+       .floor = Record::WhenSet},
+      {.key = "units", .slot = member(&M::units), .help = "File units: mm, cm, m, in or ft"},
+      {.key = "max_triangles",
+       .slot = member(&M::max_triangles),
+       .help = "Refuse models with more triangles",
+       .range = at_least(1)},
+  };
+  return rows;
 }
 
 io::LoadOptions MeshFlags::load_options() const {

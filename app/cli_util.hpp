@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/setting.hpp"
 #include "core/math.hpp"
 #include "io/mesh_loader.hpp"
 
@@ -18,12 +19,13 @@ Vec3 parse_vec3(const std::string& text, const std::string& flag);
 // "xmin,ymin,zmin,xmax,ymax,zmax"
 Aabb parse_box(const std::string& text, const std::string& flag);
 
-// --scale / --units / --max-triangles, added to a sub-command.
+// The mesh-loading settings scale, units and max_triangles, added to a sub-command.
 struct MeshFlags {
   std::optional<double> scale;
   std::optional<std::string> units;
   std::size_t max_triangles = io::LoadOptions{}.max_triangles;
-  void add_to(CLI::App& sub);
+  static const std::vector<Setting<MeshFlags>>& settings();
+  void add_to(CLI::App& sub) { add_settings(sub, settings(), *this); }
   io::LoadOptions load_options() const;
 };
 

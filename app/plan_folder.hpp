@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "app/plan_flags.hpp"
 #include "core/geometry/mesh.hpp"
 #include "core/planner.hpp"
 #include "render/plan_views.hpp"
@@ -20,6 +21,7 @@ struct PlanFolderOptions {
   double load_ms = 0.0;
   bool render = true;  // the pictures and report.html
   render::PictureOptions pictures;
+  PlanFlags settings;  // as given: config.toml records them with what the plan resolved
 };
 
 // The configuration actually used, as TOML that `sightline plan --config` reads back.

@@ -16,6 +16,7 @@ PlanJob make_plan_job(const PlanFlags& f, std::string input, io::InputKind kind)
   PlanJob job;
   job.mesh = std::move(input);
   job.kind = kind;
+  job.settings = f;
   const bool planar = kind == io::InputKind::FloorPlan;
   job.options = to_plan_options(f, planar);
   if (planar) job.sector = f.camera.sector();
@@ -82,7 +83,7 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
 
   const PlanFolderOptions folder{job.mesh, job.load.scale, loaded.load_ms, job.render,
-                                         job.pictures};
+                                         job.pictures, job.settings};
   const auto render_ms =
       write_plan_folder(loaded.mesh, plan, job.options, folder, job.outdir);
 

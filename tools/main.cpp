@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
+  } catch (const sightline::ParameterError& e) {
+    // A setting's range check (app/setting.hpp) refuses a value while parsing.
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitUsage;
   }
   try {
     return runner ? runner() : kExitUsage;
