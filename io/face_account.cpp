@@ -22,17 +22,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool parse_count(const std::string& tok, std::uint64_t& out) {
-  if (tok.empty() || tok.size() > 19) return false;
-  std::uint64_t v = 0;
-  for (char c : tok) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + static_cast<std::uint64_t>(c - '0');
-  }
-  out = v;
-  return true;
-}
-
 void count_ply(const std::filesystem::path& path, FaceAccount& a) {
   std::optional<PlyHeader> header;
   try {
@@ -117,7 +106,7 @@ void count_off(const std::filesystem::path& path, FaceAccount& a) {
       continue;
     }
     std::uint64_t v = 0, f = 0;
-    if (!parse_count(tokens[i], v) || !parse_count(tokens[i + 1], f)) return;
+    if (!parse_header_count(tokens[i], v) || !parse_header_count(tokens[i + 1], f)) return;
     a.source = "OFF header";
     a.declared_vertices = v;
     a.declared_faces = f;
@@ -141,7 +130,7 @@ void count_off(const std::filesystem::path& path, FaceAccount& a) {
     }
     ++face_lines;
     std::uint64_t n = 0;
-    if (!parse_count(first, n)) {
+    if (!parse_header_count(first, n)) {
       a.triangle_rule = "not counted: face " + std::to_string(face_lines - 1) +
                         " does not start with its vertex count";
       return;

@@ -37,17 +37,6 @@ bool is_unsigned(PlyType t) {
   return t == PlyType::UInt8 || t == PlyType::UInt16 || t == PlyType::UInt32;
 }
 
-bool parse_count(const std::string& tok, std::uint64_t& out) {
-  if (tok.empty() || tok.size() > 19) return false;
-  std::uint64_t v = 0;
-  for (char c : tok) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + static_cast<std::uint64_t>(c - '0');
-  }
-  out = v;
-  return true;
-}
-
 bool host_is_little_endian() {
   const std::uint16_t one = 1;
   unsigned char first = 0;
@@ -139,7 +128,7 @@ std::optional<PlyHeader> read_ply_header(const std::filesystem::path& path) {
       PlyElement e;
       std::string count;
       words >> e.name >> count;
-      if (e.name.empty() || !parse_count(count, e.count)) return std::nullopt;
+      if (e.name.empty() || !parse_header_count(count, e.count)) return std::nullopt;
       h.elements.push_back(e);
     } else if (key == "property") {
       if (h.elements.empty()) return std::nullopt;
@@ -365,6 +354,17 @@ void PlyBodyReader::skip(const PlyElement& element, std::uint64_t row,
 
 void PlyBodyReader::skip_row(const PlyElement& element, std::uint64_t row) {
   for (const auto& p : element.properties) skip(element, row, p);
+}
+
+bool parse_header_count(const std::string& tok, std::uint64_t& out) {
+  if (tok.empty() || tok.size() > 19) return false;
+  std::uint64_t v = 0;
+  for (char c : tok) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  out = v;
+  return true;
 }
 
 }  // namespace sightline::io

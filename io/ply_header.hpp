@@ -52,6 +52,10 @@ std::optional<PlyHeader> read_ply_header(const std::filesystem::path& path);
 // Size in bytes of one binary value of type `t`.
 std::size_t ply_type_size(PlyType t);
 
+// A header count: decimal digits only (no sign, no space), at most 19 of them so it fits
+// 64 bits. False for anything else; `out` is then unchanged.
+bool parse_header_count(const std::string& tok, std::uint64_t& out);
+
 // Reads the body of a PLY file one element row at a time, in file order. Values come out as
 // double (scalars) or int64 (list items, list counts; a float list item is rounded toward
 // zero only if it is integral, else an error). In binary files an unsigned value with all bits
