@@ -93,7 +93,7 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   plan.unreachable_guards = drop_guards(kernel.patches(), roadmap.unreachable_guards, plan.guards);
   plan.unreachable_guards.insert(plan.unreachable_guards.begin(), dropped.begin(), dropped.end());
   if (plan.guards.status == CoverageStatus::Complete &&
-      plan.guards.fraction() < options.guards.coverage_target * (1 - 1e-12)) {
+      !meets_target(plan.guards.fraction(), options.guards.coverage_target)) {
     plan.guards.status = CoverageStatus::Partial;
   }
 }

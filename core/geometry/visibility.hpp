@@ -10,10 +10,10 @@
 
 #include "core/camera/frustum.hpp"
 #include "core/geometry/patch_bounds.hpp"
-#include "core/guards/patch_mask.hpp"
 #include "core/geometry/patches.hpp"
 #include "core/geometry/ray_caster.hpp"
 #include "core/geometry/sensor.hpp"
+#include "core/patch_mask.hpp"
 
 namespace sightline {
 

@@ -39,9 +39,9 @@
 #include <span>
 #include <vector>
 
-#include "core/guards/open_id_set.hpp"
-#include "core/guards/patch_mask.hpp"
+#include "core/open_id_set.hpp"
 #include "core/parallel.hpp"
+#include "core/patch_mask.hpp"
 #include "core/random.hpp"
 
 namespace sightline {
@@ -54,6 +54,13 @@ enum class CoverageStatus {
   Stopped,    // stopped by the caller (CoveringOptions::should_stop: Ctrl-C, a GUI's cancel)
 };
 const char* to_string(CoverageStatus status);
+
+// Whether a final coverage fraction meets the target, within the loop's relative tolerance
+// (1e-12). Every stage that re-tallies coverage after the loop (pruning, the merge step, guards
+// dropped as unreachable) turns a Complete result into Partial when this fails.
+inline bool meets_target(double fraction, double target) {
+  return fraction >= target * (1 - 1e-12);
+}
 
 // The loop's parameters, shared by every workspace.
 struct CoveringOptions {

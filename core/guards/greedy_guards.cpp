@@ -88,7 +88,7 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
   const CoverageStatus stop = result.status;
   finish_guards(kernel, options.prune, result);
   if (stop == CoverageStatus::Complete &&
-      result.fraction() < options.coverage_target * (1 - 1e-12)) {
+      !meets_target(result.fraction(), options.coverage_target)) {
     result.status = CoverageStatus::Partial;
   }
   return result;

@@ -134,7 +134,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     result.rays += result.merge.rays;
   }
   if (stop == CoverageStatus::Complete &&
-      result.fraction() < options.coverage_target * (1 - 1e-12)) {
+      !meets_target(result.fraction(), options.coverage_target)) {
     result.status = CoverageStatus::Partial;
   }
   return result;

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/guards/open_id_set.hpp"
+#include "core/open_id_set.hpp"
 #include "core/parallel.hpp"
 #include "core/planar/heading_choice.hpp"
 
@@ -200,8 +200,7 @@ PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
   }
   const CoverageStatus stop = result.status;
   finish_planar_guards(kernel, options.prune, result, sector);
-  if (stop == CoverageStatus::Complete &&
-      result.fraction() < options.coverage_target * (1 - 1e-12))
+  if (stop == CoverageStatus::Complete && !meets_target(result.fraction(), options.coverage_target))
     result.status = CoverageStatus::Partial;
   return result;
 }

@@ -163,7 +163,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
 
   plan.unreachable_guards = drop_planar_guards(kernel, keep, options.guards, plan.guards);
   if (plan.guards.status == CoverageStatus::Complete &&
-      plan.guards.fraction() < options.guards.coverage_target * (1 - 1e-12)) {
+      !meets_target(plan.guards.fraction(), options.guards.coverage_target)) {
     plan.guards.status = CoverageStatus::Partial;
   }
 }

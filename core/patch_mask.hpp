@@ -1,8 +1,9 @@
 #pragma once
-// A set of patches to leave out of visibility queries (e.g. those already guarded), with a
-// count of members per run of `kRun` consecutive patches, so that queries skip a fully masked
-// run without looking at its patches. Coverage in the guard loop grows to nearly all patches,
-// and then almost every run is skipped whole.
+// A set of element ids (surface patches, planar wall pieces) to leave out of visibility queries
+// (e.g. those already guarded), with a count of members per run of `kRun` consecutive ids, so
+// that queries skip a fully masked run without looking at its elements. Coverage in a covering
+// loop grows to nearly all elements, and then almost every run is skipped whole. Kept beside
+// the other generic helpers so geometry/ and guards/ can both use it.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
