@@ -1,5 +1,7 @@
 #include "io/path_export.hpp"
 
+#include "io/base64.hpp"
+
 #include <cstdio>
 #include <Eigen/Geometry>
 #include <cstring>
@@ -8,21 +10,6 @@
 
 namespace sightline::io {
 namespace {
-
-std::string base64(const std::vector<unsigned char>& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const unsigned v = (bytes[i] << 16) | ((i + 1 < bytes.size() ? bytes[i + 1] : 0) << 8) |
-                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
-    out += table[(v >> 18) & 63];
-    out += table[(v >> 12) & 63];
-    out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? table[v & 63] : '=';
-  }
-  return out;
-}
 
 // The view line's length: the pictures' frustum depth.
 double view_line_length(const Plan& plan) {
@@ -143,7 +130,7 @@ std::string path_to_gltf(const Plan& plan) {
     }
   }
   j["buffers"] = {{{"byteLength", bytes.size()},
-                   {"uri", "data:application/octet-stream;base64," + base64(bytes)}}};
+                   {"uri", "data:application/octet-stream;base64," + base64_encode(bytes)}}};
   j["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", bytes.size()}, {"target", 34962}}};
   j["accessors"] = {{{"bufferView", 0},
                      {"componentType", 5126},

@@ -1,13 +1,38 @@
 # sightline_render: off-screen OSMesa snapshots and HTML reports.
 file(GLOB SIGHTLINE_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(SIGHTLINE_RENDER_SOURCES)
-  add_library(sightline_render STATIC ${SIGHTLINE_RENDER_SOURCES})
-  # sightline_io: pictures and reports are written with io's atomic file output.
-  target_link_libraries(sightline_render
-    PUBLIC sightline_core sightline_io nlohmann_json::nlohmann_json
-    PRIVATE PkgConfig::OSMESA PNG::PNG)
-  sightline_target_warnings(sightline_render)
-else()
-  add_library(sightline_render INTERFACE)
-  target_link_libraries(sightline_render INTERFACE sightline_core)
+
+# The report's 3D view: three.js r111 from Debian's libjs-three, inlined into report.html (with
+# our viewer script) so the page needs no network; read at build time into viewer_scripts.cpp.
+find_path(SIGHTLINE_THREE_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH
+          DOC "folder of three.min.js (Debian libjs-three)")
+if(NOT SIGHTLINE_THREE_DIR OR NOT EXISTS ${SIGHTLINE_THREE_DIR}/examples/js/loaders/GLTFLoader.js)
+  message(FATAL_ERROR "three.js not found: install Debian libjs-three (scripts/setup.sh does)")
 endif()
+set(SIGHTLINE_VIEWER_SCRIPTS
+    three_js=${SIGHTLINE_THREE_DIR}/three.min.js
+    gltf_loader_js=${SIGHTLINE_THREE_DIR}/examples/js/loaders/GLTFLoader.js
+    orbit_controls_js=${SIGHTLINE_THREE_DIR}/examples/js/controls/OrbitControls.js
+    report_viewer_js=${CMAKE_CURRENT_SOURCE_DIR}/report_viewer.js)
+set(viewer_depends)
+foreach(entry ${SIGHTLINE_VIEWER_SCRIPTS})
+  string(REGEX REPLACE "^[^=]*=" "" file ${entry})
+  list(APPEND viewer_depends ${file})
+endforeach()
+set(viewer_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_scripts.cpp)
+string(REPLACE ";" "\\;" viewer_names "${SIGHTLINE_VIEWER_SCRIPTS}")
+add_custom_command(
+  OUTPUT ${viewer_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${viewer_cpp} -DNAMESPACE=sightline::render::viewer_scripts
+          "-DNAMES=${viewer_names}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${viewer_depends} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the report viewer's scripts")
+
+# Display-only simplification of large meshes in the 3D view.
+find_package(meshoptimizer REQUIRED)
+
+add_library(sightline_render STATIC ${SIGHTLINE_RENDER_SOURCES} ${viewer_cpp})
+# sightline_io: pictures and reports are written with io's atomic file output.
+target_link_libraries(sightline_render
+  PUBLIC sightline_core sightline_io nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::OSMESA PNG::PNG meshoptimizer::meshoptimizer)
+sightline_target_warnings(sightline_render)

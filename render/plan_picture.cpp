@@ -85,13 +85,15 @@ namespace {
 // coloured. Pieces come from one bisection, so neighbouring pieces share bit-identical corners.
 void append_patches(const Mesh& mesh, std::size_t t, const std::vector<std::array<Vec3, 3>>& pieces,
                     const std::vector<Patch>& patches, std::span<const std::uint32_t> ids,
-                    const std::vector<Rgb>& colour, Mesh& out, std::vector<Rgb>& out_colours) {
+                    const std::vector<Rgb>& colour, Mesh& out, std::vector<Rgb>& out_colours,
+                    std::vector<std::uint32_t>& out_patches) {
   for (const auto id : ids) {
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
     for (const Vec3& corner : pieces[patches[id].piece]) out.vertices.push_back(corner);
     out.triangles.push_back({base, base + 1, base + 2});
     out.normals.push_back(mesh.normals[t]);
     out_colours.push_back(colour[id]);
+    out_patches.push_back(id);
   }
 }
 
@@ -148,6 +150,7 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
   surface_.triangles.reserve(nt);
   surface_.normals.reserve(nt);
   scene.triangle_colours.reserve(nt);
+  triangle_patch.reserve(nt);
   std::size_t budget = max_drawn_triangles > nt ? max_drawn_triangles - nt : 0;
   for (std::size_t t = 0; t < nt; ++t) {
     const std::span<const std::uint32_t> own(ids.data() + first[t], first[t + 1] - first[t]);
@@ -158,12 +161,14 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
       if (pieces.size() == own.size()) {
         budget -= own.size() - 1;
         ++split_triangles;
-        append_patches(mesh, t, pieces, patches, own, colour, surface_, scene.triangle_colours);
+        append_patches(mesh, t, pieces, patches, own, colour, surface_, scene.triangle_colours,
+                       triangle_patch);
         continue;
       }
     }
     surface_.triangles.push_back(mesh.triangles[t]);
     surface_.normals.push_back(mesh.normals[t]);
+    triangle_patch.push_back(own.empty() ? kNoPatch : own[0]);
     if (uniform && !own.empty()) {
       scene.triangle_colours.push_back(colour[own[0]]);
     } else if (colour_by == ColourBy::Coverage || states[t] == CoverageState::Unreachable) {

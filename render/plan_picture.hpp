@@ -11,6 +11,7 @@
 // a hole in a large CAD face shows where it is instead of being averaged away. Above a budget of
 // drawn triangles, further mixed triangles take the colour of the state most of their area has
 // (ties to the worse state), which keeps huge patch sets drawable.
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,6 +51,11 @@ class PlanPicture {
 
   RenderScene scene;
   std::size_t split_triangles = 0;  // mesh triangles drawn as their patches
+  // Per drawn triangle (scene.mesh's order): the patch it shows, i.e. its piece's patch when
+  // split, else the first patch covering it (a whole triangle's patches share its colour), or
+  // kNoPatch for a triangle no patch covers.
+  static constexpr std::uint32_t kNoPatch = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> triangle_patch;
 
  private:
   Mesh surface_;

@@ -48,6 +48,12 @@ void parse_size(std::string_view text, int& width, int& height) {
   height = h;
 }
 
+bool parse_report_viewer(std::string_view value) {
+  if (value == "on") return true;
+  if (value == "off") return false;
+  throw ParameterError("--report-viewer", "'" + std::string(value) + "' is not one of on, off");
+}
+
 std::string view_file_name(View view) { return "view_" + view_name(view) + ".png"; }
 
 WrittenViews write_plan_views(const Mesh& mesh, const Plan& plan, const std::string& title,

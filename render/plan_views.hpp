@@ -20,7 +20,12 @@ struct PictureOptions {
   int width = 1600;
   int height = 1200;
   ColourBy colour_by = ColourBy::Coverage;
+  // report.html's interactive 3D view (--report-viewer on|off).
+  bool report_viewer = true;
 };
+
+// "on" or "off"; anything else is ParameterError("--report-viewer").
+bool parse_report_viewer(std::string_view value);
 
 // "iso,top,..." (duplicates dropped, order kept). ParameterError("--views") when empty or a
 // name is unknown.

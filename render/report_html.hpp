@@ -1,8 +1,12 @@
 #pragma once
-// A self-contained report.html: one file with inline CSS, no scripts and no network fetches, that
-// shows the pictures and tables of one run and links its other outputs by relative name. Every
-// string from the input is HTML-escaped, so a hostile mesh name injects nothing.
+// A self-contained report.html: one file with inline CSS and no network fetches, that shows the
+// pictures and tables of one run and links its other outputs by relative name. With a 3D view,
+// the page inlines three.js and its scene (a base64 GLB) and runs only those scripts; without,
+// it has no script at all. Its Content-Security-Policy forbids every request, so nothing in it
+// can reach the network. Every string from the input is HTML-escaped, so a hostile mesh name
+// injects nothing.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,8 +28,15 @@ struct ReportLink {
   std::string href;   // relative, e.g. "plan.json"
 };
 
+// The interactive 3D view (render/viewer_scene.hpp); the pictures and tables work without it.
+struct ReportViewer {
+  std::string glb;   // the scene, binary glTF
+  std::string note;  // shown under the view (e.g. how the surface was simplified for display)
+};
+
 struct Report {
   std::string title;  // normally the mesh name
+  std::optional<ReportViewer> viewer;
   std::vector<ReportImage> images;
   std::vector<ReportRow> metrics;
   std::vector<ReportRow> parameters;

@@ -22,8 +22,9 @@ struct RunPictureOptions {
 };
 
 // Draws the views, records their time as timings_ms.render in `plan_json` (so the caller can
-// write it into plan.json afterwards) and writes report.html from it. Returns the rendering time
-// in ms, or nullopt when the renderer was unavailable and optional.
+// write it into plan.json afterwards) and writes report.html from it, with the 3D view unless
+// options.pictures.report_viewer is off (its time as timings_ms.report_viewer). Returns the
+// rendering time in ms, or nullopt when the renderer was unavailable and optional.
 std::optional<double> write_run_pictures(const Mesh& mesh, const Plan& plan,
                                          nlohmann::ordered_json& plan_json,
                                          const RunPictureOptions& options,

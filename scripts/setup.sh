@@ -29,6 +29,9 @@ PACKAGES=(
   libminizip-dev zlib1g-dev
   # The Python module (python/) and its tests, for Debian's python3.
   pybind11-dev python3-dev python3-numpy python3-pytest
+  # report.html's 3D view: three.js r111 (inlined into the page) and meshoptimizer (display
+  # simplification of large meshes).
+  libjs-three libmeshoptimizer-dev
 )
 
 if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then

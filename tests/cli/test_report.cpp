@@ -185,7 +185,12 @@ TEST_CASE("a hostile mesh name injects nothing into report.html", "[report][cli]
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const std::string html = slurp(tmp.path() / "out" / "report.html");
-  CHECK(html.find("<script") == std::string::npos);
+  // The only scripts are the 3D view's: its scene data block and four inline scripts.
+  std::size_t scripts = 0;
+  for (auto at = html.find("<script"); at != std::string::npos; at = html.find("<script", at + 1))
+    ++scripts;
+  CHECK(scripts == 5);
+  CHECK(html.find("<script>x") == std::string::npos);
   CHECK(html.find("&lt;script&gt;x.stl") != std::string::npos);
 
   if (std::system("command -v chromium >/dev/null 2>&1") != 0) {
