@@ -240,7 +240,7 @@ TEST_CASE("a large surface is simplified for display within its budget, colours 
   CHECK(wrong == 0);
 }
 
-TEST_CASE("report.html with a 3D view inlines its scripts and scene; without, no script",
+TEST_CASE("report.html with a 3D view inlines its scripts and scene, without it no script",
           "[viewer][html]") {
   Report rep;
   rep.title = "<script>x.stl";
