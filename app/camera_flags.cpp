@@ -20,22 +20,40 @@ std::optional<double> parse_yaw(const std::string& yaw) {
 
 }  // namespace
 
-void CameraFlags::add_to(CLI::App& sub, bool gimbal) {
-  auto* f = sub.add_option("--fov", fov,
-                           "Camera field of view H,V in degrees (full angles); floor plans: one "
-                           "angle H in (0, 360], a sector; default: omnidirectional sensor");
-  auto* c = sub.add_option("--camera", camera_file,
-                           "Camera optics TOML (sensor_width_mm, sensor_height_mm, "
-                           "focal_length_mm, image_width_px, image_height_px): gives the FOV");
-  f->excludes(c);
-  sub.add_option("--gsd", gsd,
-                 "Ground sample distance needed, mm per pixel (with --camera): caps the range");
-  if (gimbal) {
-    sub.add_option("--pitch-range", pitch_range,
-                   "Gimbal pitch limits MIN,MAX in degrees from the horizontal (default -90,30)");
-    sub.add_option("--yaw", yaw, "Camera yaw (floor plans: the sector's heading): free (default) or "
-                   "fixed:DEG (from +x towards +y)");
-  }
+const std::vector<Setting<CameraFlags>>& CameraFlags::settings(bool gimbal) {
+  using C = CameraFlags;
+  static const std::vector<Setting<C>> all = {
+      {.key = "fov",
+       .slot = member(&C::fov),
+       .help = "Camera field of view H,V in degrees (full angles); floor plans: one angle H in "
+               "(0, 360], a sector; default: omnidirectional sensor",
+       .numbers = true,
+       .excludes = "camera",
+       .mesh = Record::WhenSet,
+       .floor = Record::WhenSet},
+      {.key = "camera",
+       .slot = member(&C::camera_file),
+       .help = "Camera optics TOML (sensor_width_mm, sensor_height_mm, focal_length_mm, "
+               "image_width_px, image_height_px): gives the FOV"},
+      {.key = "gsd",
+       .slot = member(&C::gsd),
+       .help = "Ground sample distance needed, mm per pixel (with --camera): caps the range",
+       .range = above(0.0)},
+      {.key = "pitch_range",
+       .slot = member(&C::pitch_range),
+       .help = "Gimbal pitch limits MIN,MAX in degrees from the horizontal (default -90,30)",
+       .numbers = true,
+       .mesh = Record::WhenSet},
+      {.key = "yaw",
+       .slot = member(&C::yaw),
+       .help = "Camera yaw (floor plans: the sector's heading): free (default) or fixed:DEG "
+               "(from +x towards +y)",
+       .mesh = Record::WhenChanged,
+       .floor = Record::WhenChanged},
+  };
+  // Without the gimbal (visibility: the pose is given), the first three.
+  static const std::vector<Setting<C>> optics(all.begin(), all.begin() + 3);
+  return gimbal ? all : optics;
 }
 
 std::optional<CameraModel> CameraFlags::model(SensorConstraints& sensor) const {

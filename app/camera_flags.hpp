@@ -6,6 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "app/setting.hpp"
 
 #include "core/camera/camera_model.hpp"
 #include "core/camera/optics.hpp"
@@ -21,8 +24,9 @@ struct CameraFlags {
   std::optional<std::string> pitch_range;  // "MIN,MAX" degrees
   std::string yaw = "free";                // free | fixed:DEG
 
-  // --fov, --camera, --gsd; with `gimbal` also --pitch-range and --yaw.
-  void add_to(CLI::App& sub, bool gimbal);
+  // fov, camera, gsd; with `gimbal` also pitch_range and yaw (rows in camera_flags.cpp).
+  static const std::vector<Setting<CameraFlags>>& settings(bool gimbal);
+  void add_to(CLI::App& sub, bool gimbal) { add_settings(sub, settings(gimbal), *this); }
 
   // The camera model (nullopt: omnidirectional). With --gsd, lowers sensor.max_range to the
   // range the optics allow for it. Throws ParameterError naming the flag, InputError for a bad

@@ -52,19 +52,31 @@ Aabb parse_box(const std::string& text, const std::string& flag) {
   return box;
 }
 
-void MeshFlags::add_to(CLI::App& sub) {
-  auto* s = sub.add_option("--scale", scale,
-                           "Metres per file unit (default: the unit the file states, FBX and "
-                           "COLLADA; else 1)");
-  auto* u =
-      sub.add_option("--units", units, "File units: mm, cm, m, in or ft (default: as --scale)");
-  s->excludes(u);
-  sub.add_option("--up", up,
-                 "The file's up axis: auto (default: from the file; glTF +y, FBX and COLLADA as "
-                 "they say, IFC +y, others +z), +x, -x, +y, -y, +z or -z. The model is turned "
-                 "so that it points along +z");
-  sub.add_option("--max-triangles", max_triangles, "Refuse models with more triangles")
-      ->check(CLI::PositiveNumber);
+const std::vector<Setting<MeshFlags>>& MeshFlags::settings() {
+  using M = MeshFlags;
+  static const std::vector<Setting<M>> rows = {
+      {.key = "scale",
+       .slot = member(&M::scale),
+       .help = "Metres per file unit (default: the unit the file states, FBX and COLLADA; else 1)",
+       .range = above(0.0),
+       .excludes = "units",
+       .mesh = Record::WhenSet,
+       .floor = Record::WhenSet},
+      {.key = "units",
+       .slot = member(&M::units),
+       .help = "File units: mm, cm, m, in or ft (default: as --scale)"},
+      {.key = "up",
+       .slot = member(&M::up),
+       .help = "The file's up axis: auto (default: from the file; glTF +y, FBX and COLLADA as "
+               "they say, IFC +y, others +z), +x, -x, +y, -y, +z or -z. The model is turned so "
+               "that it points along +z",
+       .mesh = Record::Always},
+      {.key = "max_triangles",
+       .slot = member(&M::max_triangles),
+       .help = "Refuse models with more triangles",
+       .range = at_least(1)},
+  };
+  return rows;
 }
 
 io::LoadOptions MeshFlags::load_options() const {

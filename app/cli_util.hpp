@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/setting.hpp"
 #include "core/math.hpp"
 #include "io/mesh_loader.hpp"
 
@@ -24,7 +25,9 @@ struct MeshFlags {
   std::optional<std::string> units;
   std::string up = "auto";
   std::size_t max_triangles = io::LoadOptions{}.max_triangles;
-  void add_to(CLI::App& sub);
+  // scale, units, up, max_triangles (rows in cli_util.cpp).
+  static const std::vector<Setting<MeshFlags>>& settings();
+  void add_to(CLI::App& sub) { add_settings(sub, settings(), *this); }
   io::LoadOptions load_options() const;
 };
 

@@ -1,100 +1,231 @@
 #include "app/plan_flags.hpp"
 
+#include <sstream>
+
 #include "core/error.hpp"
 
 namespace sightline::app {
+namespace {
+
+using P = PlanFlags;
+
+bool greedy(const PlanFlags& f) {
+  return f.guards == "greedy";
+}
+bool resolving(const PlanFlags& f) {
+  return f.resolve;
+}
+
+// Counts that size a buffer get an upper bound, so that a typo is refused by name instead of
+// failing on memory.
+constexpr double kMaxCount = 1e8;
+
+// The rows of `plan` after the sensor, camera and mesh ones, in `sightline plan --help` order.
+std::vector<Setting<P>> own_settings() {
+  return {
+      {.key = "coverage",
+       .slot = member(&P::coverage),
+       .help = "Coverage target, fraction of reachable area",
+       .range = between(0.0, 1.0, true),
+       .mesh = Record::Always,
+       .floor = Record::Always},
+      {.key = "candidates",
+       .slot = member(&P::candidates),
+       .help = "Candidates scored per round (k)",
+       .range = between(1, 1e6),
+       .mesh = Record::Always,
+       .floor = Record::Always},
+      {.key = "workspace",
+       .slot = member(&P::workspace),
+       .help = "xmin,ymin,zmin,xmax,ymax,zmax",
+       .numbers = true,
+       .excludes = "margin",
+       .mesh = Record::Always},
+      {.key = "margin",
+       .slot = member(&P::margin),
+       .help = "Workspace = bounding box grown by M metres (default: min(20% of diagonal, range))",
+       .floor = Record::WhenSet},
+      {.key = "clearance",
+       .slot = member(&P::clearance),
+       .help = "Distance kept from every surface by guards and path, metres (default: a quarter "
+               "of the patch size; 0 allowed)",
+       .range = at_least(0.0),
+       .mesh = Record::Always,
+       .floor = Record::Always},
+      {.key = "min_altitude",
+       .slot = member(&P::min_altitude),
+       .help = "No guard, roadmap node or path point below z = H metres (the plan frame, z up; "
+               "with --origin z = 0 is the origin's altitude): the workspace's floor is raised "
+               "to H",
+       .mesh = Record::WhenSet},
+      {.key = "voxel_size",
+       .slot = member(&P::voxel_size),
+       .help = "Reachable free-space voxel side, metres (default: the clearance)",
+       .range = at_least(0.0),
+       .mesh = Record::WhenChanged},
+      {.key = "max_voxels",
+       .slot = member(&P::max_voxels),
+       .help = "Voxel budget of the reachable free space; a default grid above it is coarsened "
+               "with a warning",
+       .range = at_least(1),
+       .mesh = Record::WhenChanged},
+      {.key = "enter_enclosed",
+       .slot = member(&P::enter_enclosed),
+       .help = "A robot from outside may enter space the surface encloses (winding number > "
+               "0.5) through gaps wider than it; default: such space is blocked",
+       .mesh = Record::WhenChanged},
+      {.key = "quiet", .slot = member(&P::quiet), .help = "No progress lines on stderr"},
+      {.key = "seed",
+       .slot = member(&P::seed),
+       .help = "Random seed",
+       .range = at_least(0),
+       .mesh = Record::Always,
+       .floor = Record::Always},
+      {.key = "threads",
+       .slot = member(&P::threads),
+       .help = "Worker threads (0 = all)",
+       .range = between(0, 4096)},
+      {.key = "max_guards",
+       .slot = member(&P::max_guards),
+       .help = "Stop after this many guards",
+       .range = at_least(1),
+       .mesh = Record::WhenSet,
+       .floor = Record::WhenSet},
+      {.key = "time_limit",
+       .slot = member(&P::time_limit),
+       .help = "Bound the whole plan (free space, guards, path) to S seconds; out of time it "
+               "ends with status time_limit",
+       .range = between(0.0, SettingRange::kInf, true),
+       .mesh = Record::WhenSet,
+       .floor = Record::WhenSet},
+      {.key = "guards",
+       .slot = member(&P::guards),
+       .help = "Guard method: randomized (default) or greedy",
+       .choices = {"randomized", "greedy"},
+       .mesh = Record::Always},
+      {.key = "sampling",
+       .slot = member(&P::sampling),
+       .help = "Candidate draws: rays (default) or rejection",
+       .choices = {"rays", "rejection"},
+       .mesh = Record::Always},
+      {.key = "scoring",
+       .slot = member(&P::scoring),
+       .help = "Candidate scores: estimate (sampled, the winner verified; default) or exact",
+       .choices = {"estimate", "exact"},
+       .mesh = Record::WhenChanged},
+      {.key = "pool",
+       .slot = member(&P::pool),
+       .help = "Greedy: approximate grid pool size",
+       .range = between(1, kMaxCount),
+       .mesh = Record::Always,
+       .record_if = greedy},
+      {.key = "no_prune",
+       .slot = member(&P::no_prune),
+       .help = "Keep redundant guards",
+       .mesh = Record::WhenChanged,
+       .floor = Record::WhenChanged},
+      {.key = "resolve",
+       .slot = member(&P::resolve),
+       .help = "Randomized, no camera: re-solve the cover over the runners-up the loop scored "
+               "(greedy + redundancy elimination); the loop's guards stay if it finds no fewer",
+       .mesh = Record::WhenChanged},
+      {.key = "resolve_per_round",
+       .slot = member(&P::resolve_per_round),
+       .help = "Runners-up kept per round for --resolve",
+       .range = between(1, kMaxCount),
+       .mesh = Record::WhenChanged,
+       .record_if = resolving},
+      {.key = "resolve_pool",
+       .slot = member(&P::resolve_pool),
+       .help = "Viewpoints drawn after the loop and added to the re-solve's pool (turns "
+               "--resolve on): more finds fewer guards, at the cost of their visible sets",
+       .range = between(0, kMaxCount),
+       .mesh = Record::WhenChanged},
+      {.key = "no_merge",
+       .slot = member(&P::no_merge),
+       .help = "Randomized, no camera: keep the loop's guards (no pair merge; no guard dropped "
+               "into the coverage above the target)",
+       .mesh = Record::WhenChanged},
+      {.key = "no_guard_bound",
+       .slot = member(&P::no_guard_bound),
+       .help = "Skip the lower bounds on the guard count (any-placement bounds and pool LP)",
+       .mesh = Record::WhenChanged},
+      {.key = "guard_bound_time",
+       .slot = member(&P::guard_bound_time),
+       .help = "Seconds the fractional witness bound may spend on its rounds (a shorter budget "
+               "gives a weaker, still valid bound; default: 15% of the plan's time)",
+       .range = at_least(0.0),
+       .mesh = Record::WhenSet},
+      {.key = "audit_points",
+       .slot = member(&P::audit_points),
+       .help = "Surface samples of the plan's own coverage audit (plan.json audit; 0 = none)",
+       .range = between(0, kMaxCount),
+       .mesh = Record::WhenChanged},
+      {.key = "start",
+       .slot = member(&P::start),
+       .help = "Path start X,Y,Z; only space reachable from it is inspected (default: from "
+               "outside, the free workspace-boundary point nearest the model's min corner)",
+       .numbers = true,
+       .mesh = Record::Always,
+       .floor = Record::Always},
+      {.key = "closed",
+       .slot = member(&P::closed),
+       .help = "Return to the start (closed tour)",
+       .mesh = Record::Always,
+       .floor = Record::Always},
+      {.key = "exterior",
+       .slot = member(&P::exterior),
+       .help = "Planar files: inspect the shapes' outside, inside an enclosing rectangle "
+               "--margin metres beyond them (default: a fifth of their diagonal)",
+       .floor = Record::Always},
+      {.key = "no_render",
+       .slot = member(&P::no_render),
+       .help = "Skip the PNG snapshots and report",
+       .mesh = Record::WhenChanged,
+       .floor = Record::WhenChanged},
+      {.key = "views",
+       .slot = member(&P::views),
+       .help = "Snapshots to draw, comma-separated: iso,top,front,side",
+       .mesh = Record::WhenChanged},
+      {.key = "size",
+       .slot = member(&P::size),
+       .help = "Snapshot size WxH in pixels (default 1600x1200)",
+       .mesh = Record::WhenChanged},
+      {.key = "colour_by",
+       .slot = member(&P::colour_by),
+       .help = "Surface colours: coverage (seen / not seen / unreachable) or count (guards "
+               "seeing it)",
+       .mesh = Record::WhenChanged},
+  };
+}
+
+}  // namespace
+
+const std::vector<Setting<PlanFlags>>& PlanFlags::settings() {
+  static const std::vector<Setting<P>> rows = [] {
+    std::vector<Setting<P>> all;
+    all.push_back({.key = "config",
+                   .slot = member(&P::config),
+                   .help = "TOML file of flag values (keys: flag names, '_' for '-'); flags "
+                           "given on the command line win"});
+    for (auto& r : nested(SensorFlags::settings(), &P::sensor)) all.push_back(std::move(r));
+    for (auto& r : nested(CameraFlags::settings(true), &P::camera)) all.push_back(std::move(r));
+    for (auto& r : nested(MeshFlags::settings(), &P::mesh_flags)) all.push_back(std::move(r));
+    for (auto& r : own_settings()) all.push_back(std::move(r));
+    return all;
+  }();
+  return rows;
+}
 
 PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
   // A flag given twice (config file, then command line) keeps its last value.
   sub.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  // Everything registered from here on is a plan flag; the options added before are the
-  // command's own (positional inputs, -o).
-  const std::size_t before = sub.get_options().size();
-  sub.add_option("--config", f.config,
-                 "TOML file of flag values (keys: flag names, '_' for '-'); flags given on the "
-                 "command line win");
-  f.sensor.add_to(sub);
-  f.camera.add_to(sub, true);
-  f.mesh_flags.add_to(sub);
-  sub.add_option("--coverage", f.coverage, "Coverage target, fraction of reachable area");
-  sub.add_option("--candidates", f.candidates, "Candidates scored per round (k)");
-  auto* ws = sub.add_option("--workspace", f.workspace, "xmin,ymin,zmin,xmax,ymax,zmax");
-  auto* margin = sub.add_option(
-      "--margin", f.margin,
-      "Workspace = bounding box grown by M metres (default: min(20% of diagonal, range))");
-  ws->excludes(margin);
-  sub.add_option("--clearance", f.clearance,
-                 "Distance kept from every surface by guards and path, metres (default: a "
-                 "quarter of the patch size; 0 allowed)");
-  sub.add_option("--min-altitude", f.min_altitude,
-                 "No guard, roadmap node or path point below z = H metres (the plan frame, z "
-                 "up; with --origin z = 0 is the origin's altitude): the workspace's floor is "
-                 "raised to H");
-  sub.add_option("--voxel-size", f.voxel_size,
-                 "Reachable free-space voxel side, metres (default: the clearance)");
-  sub.add_option("--max-voxels", f.max_voxels,
-                 "Voxel budget of the reachable free space; a default grid above it is coarsened "
-                 "with a warning");
-  sub.add_flag("--enter-enclosed", f.enter_enclosed,
-               "A robot from outside may enter space the surface encloses (winding number > "
-               "0.5) through gaps wider than it; default: such space is blocked");
-  sub.add_flag("--quiet", f.quiet, "No progress lines on stderr");
-  sub.add_option("--seed", f.seed, "Random seed");
-  sub.add_option("--threads", f.threads, "Worker threads (0 = all)");
-  sub.add_option("--max-guards", f.max_guards, "Stop after this many guards");
-  if (set.time_limit) {
-    sub.add_option("--time-limit", f.time_limit,
-                   "Bound the whole plan (free space, guards, path) to S seconds; out of time it "
-                   "ends with status time_limit");
+  std::vector<Setting<P>> rows;
+  for (const auto& r : PlanFlags::settings()) {
+    if (r.key == "time_limit" && !set.time_limit) continue;
+    rows.push_back(r);
   }
-  sub.add_option("--guards", f.guards, "Guard method: randomized (default) or greedy")
-      ->check(CLI::IsMember({"randomized", "greedy"}));
-  sub.add_option("--sampling", f.sampling, "Candidate draws: rays (default) or rejection")
-      ->check(CLI::IsMember({"rays", "rejection"}));
-  sub.add_option("--scoring", f.scoring,
-                 "Candidate scores: estimate (sampled, the winner verified; default) or exact")
-      ->check(CLI::IsMember({"estimate", "exact"}));
-  sub.add_option("--pool", f.pool, "Greedy: approximate grid pool size");
-  sub.add_flag("--no-prune", f.no_prune, "Keep redundant guards");
-  sub.add_flag("--resolve", f.resolve,
-               "Randomized, no camera: re-solve the cover over the runners-up the loop scored "
-               "(greedy + redundancy elimination); the loop's guards stay if it finds no fewer");
-  sub.add_option("--resolve-per-round", f.resolve_per_round,
-                 "Runners-up kept per round for --resolve")
-      ->check(CLI::PositiveNumber);
-  sub.add_option("--resolve-pool", f.resolve_pool,
-                 "Viewpoints drawn after the loop and added to the re-solve's pool (turns "
-                 "--resolve on): more finds fewer guards, at the cost of their visible sets");
-  sub.add_flag(
-      "--no-merge", f.no_merge,
-      "Randomized, no camera: keep the loop's guards (no pair merge; no guard dropped into "
-      "the coverage above the target)");
-  sub.add_flag("--no-guard-bound", f.no_guard_bound,
-               "Skip the lower bounds on the guard count (any-placement bounds and pool LP)");
-  sub.add_option("--guard-bound-time", f.guard_bound_time,
-                 "Seconds the fractional witness bound may spend on its rounds (a shorter "
-                 "budget gives a weaker, still valid bound; default: 15% of the plan's time)")
-      ->check(CLI::NonNegativeNumber);
-  sub.add_option("--audit-points", f.audit_points,
-                 "Surface samples of the plan's own coverage audit (plan.json audit; 0 = none)");
-  sub.add_option("--start", f.start,
-                 "Path start X,Y,Z; only space reachable from it is inspected (default: from "
-                 "outside, the free workspace-boundary point nearest the model's min corner)");
-  sub.add_flag("--closed", f.closed, "Return to the start (closed tour)");
-  sub.add_flag("--exterior", f.exterior,
-               "Planar files: inspect the shapes' outside, inside an enclosing rectangle "
-               "--margin metres beyond them (default: a fifth of their diagonal)");
-  sub.add_flag("--no-render", f.no_render, "Skip the PNG snapshots and report");
-  sub.add_option("--views", f.views, "Snapshots to draw, comma-separated: iso,top,front,side");
-  sub.add_option("--size", f.size, "Snapshot size WxH in pixels (default 1600x1200)");
-  sub.add_option("--colour-by", f.colour_by,
-                 "Surface colours: coverage (seen / not seen / unreachable) or count (guards "
-                 "seeing it)");
-
-  PlanFlagOptions out;
-  const auto all = sub.get_options();
-  out.options.assign(all.begin() + static_cast<std::ptrdiff_t>(before), all.end());
-  return out;
+  return {add_settings(sub, rows, f)};
 }
 
 std::vector<std::string> PlanFlagOptions::given_arguments() const {
@@ -164,6 +295,30 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.closed = f.closed;
   o.validate();
   return o;
+}
+
+std::string recorded_settings(const PlanFlags& used, io::InputKind kind) {
+  const PlanFlags defaults;
+  std::string out;
+  for (const auto& r : PlanFlags::settings()) {
+    const Record rule = kind == io::InputKind::Mesh ? r.mesh : r.floor;
+    const SettingSlot value = slot_of(r, used);
+    if (!recorded(rule, value, slot_of(r, defaults))) continue;
+    if (r.record_if && !r.record_if(used)) continue;
+    out += toml_line(r.key, value, r.numbers);
+  }
+  return out;
+}
+
+std::string numbers_text(std::initializer_list<double> values) {
+  std::ostringstream s;
+  s.precision(17);
+  const char* sep = "";
+  for (double v : values) {
+    s << sep << v;
+    sep = ",";
+  }
+  return s.str();
 }
 
 }  // namespace sightline::app

@@ -1,6 +1,8 @@
 #pragma once
-// The flags of `sightline plan`, shared with `sightline batch` so both commands take the same
-// plan options from one definition.
+// The settings of `sightline plan` (shared with `sightline batch` and the Python module's
+// plan()): one table (app/setting.hpp) gives the flags, the TOML keys, the Python keywords, the
+// range checks and what config.toml records. A new setting is one row in plan_flags.cpp (or in
+// the sensor, camera or mesh rows) plus the line of to_plan_options (or the stage) that reads it.
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
@@ -10,10 +12,13 @@
 #include "app/camera_flags.hpp"
 #include "app/cli_util.hpp"
 #include "app/sensor_flags.hpp"
+#include "app/setting.hpp"
 #include "core/planner.hpp"
+#include "io/planar_file.hpp"
 
 namespace sightline::app {
 
+// The values of the plan settings as given (defaults otherwise).
 struct PlanFlags {
   std::string config;
   SensorFlags sensor;
@@ -52,6 +57,9 @@ struct PlanFlags {
   std::optional<std::string> start;
   bool closed = false;
   bool exterior = false;
+
+  // The table, in the order of `sightline plan --help`.
+  static const std::vector<Setting<PlanFlags>>& settings();
 };
 
 // Which plan flags a command registers. `batch` has its own per-file --time-limit (a wall-clock
@@ -77,5 +85,12 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set = {}
 // Validated planner options; throws ParameterError naming the flag. For a floor plan
 // (`planar`) the camera flags are left to CameraFlags::sector().
 PlanOptions to_plan_options(const PlanFlags& f, bool planar = false);
+
+// config.toml's settings: `key = value` for every row whose rule for `kind` records it, in
+// table order. `used` holds the values the plan used (what it resolved filled in).
+std::string recorded_settings(const PlanFlags& used, io::InputKind kind);
+
+// "1.5,2,3": numbers as config.toml and the flags write them (17 significant digits).
+std::string numbers_text(std::initializer_list<double> values);
 
 }  // namespace sightline::app

@@ -1,7 +1,6 @@
 #include "app/plan_folder.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -18,69 +17,41 @@ io::PlanSource plan_source(const PlanFolderOptions& folder) {
 
 std::string effective_config(const PlanOptions& o, const Plan& plan,
                              const PlanFolderOptions& folder) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "# Effective configuration of this plan; `sightline plan MESH --config THIS` repeats it.\n";
-  if (std::isfinite(o.sensor.max_range)) s << "max_range = " << o.sensor.max_range << "\n";
-  s << "min_range = " << o.sensor.min_range << "\n"
-    << "max_incidence = " << o.sensor.max_incidence_deg << "\n"
-    << "two_sided = " << (o.sensor.two_sided ? "true" : "false") << "\n"
-    << "patch_size = " << plan.patches.patch_size << "\n"
-    << "coverage = " << o.guards.coverage_target << "\n"
-    << "candidates = " << o.guards.candidates << "\n"
-    << "workspace = [" << plan.workspace.min.x() << ", " << plan.workspace.min.y() << ", "
-    << plan.workspace.min.z() << ", " << plan.workspace.max.x() << ", " << plan.workspace.max.y()
-    << ", " << plan.workspace.max.z() << "]\n"
-    << "clearance = " << plan.clearance << "\n"
-    << "seed = " << o.guards.seed << "\n"
-    << "scale = " << folder.scale << "\n"
-    << "up = \"" << to_string(folder.up) << "\"\n"
-    << "guards = \"" << (o.method == GuardMethod::Greedy ? "greedy" : "randomized") << "\"\n"
-    << "sampling = \"" << (o.guards.sampling == CandidateSampling::Rejection ? "rejection" : "rays")
-    << "\"\n"
-    << "start = [" << plan.start.x() << ", " << plan.start.y() << ", " << plan.start.z() << "]\n"
-    << "closed = " << (o.closed ? "true" : "false") << "\n";
+  PlanFlags used = folder.settings;
+  used.sensor.max_range =
+      std::isfinite(o.sensor.max_range) ? std::optional(o.sensor.max_range) : std::nullopt;
+  used.sensor.patch_size = plan.patches.patch_size;
+  const Aabb& ws = plan.workspace;
+  used.workspace =
+      numbers_text({ws.min.x(), ws.min.y(), ws.min.z(), ws.max.x(), ws.max.y(), ws.max.z()});
+  used.clearance = plan.clearance;
+  used.mesh_flags.scale = folder.scale;
+  used.mesh_flags.up = to_string(folder.up);
+  used.start = numbers_text({plan.start.x(), plan.start.y(), plan.start.z()});
+  // The FOV the camera file gave and the range its GSD allowed (max_range above) repeat it.
+  used.camera.fov.reset();
+  used.camera.pitch_range.reset();
+  used.camera.yaw = "free";
   if (const auto& cam = o.guards.camera) {
-    // The FOV the camera file gave and the range its GSD allowed (max_range above) repeat it.
-    s << "fov = [" << cam->fov_h_deg << ", " << cam->fov_v_deg << "]\n"
-      << "pitch_range = [" << cam->pitch_min_deg << ", " << cam->pitch_max_deg << "]\n";
-    if (cam->fixed_yaw_deg) s << "yaw = \"fixed:" << *cam->fixed_yaw_deg << "\"\n";
+    used.camera.fov = numbers_text({cam->fov_h_deg, cam->fov_v_deg});
+    used.camera.pitch_range = numbers_text({cam->pitch_min_deg, cam->pitch_max_deg});
+    if (cam->fixed_yaw_deg) used.camera.yaw = "fixed:" + numbers_text({*cam->fixed_yaw_deg});
   }
-  if (o.guards.max_guards != GuardOptions{}.max_guards)
-    s << "max_guards = " << o.guards.max_guards << "\n";
-  if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
-  if (o.method == GuardMethod::Greedy) s << "pool = " << o.greedy_pool << "\n";
-  if (o.guards.scoring == CandidateScoring::Exact) s << "scoring = \"exact\"\n";
-  if (!o.guards.prune) s << "no_prune = true\n";
-  if (o.guards.resolve) {
-    s << "resolve = true\n";
-    if (o.guards.resolve_per_round != GuardOptions{}.resolve_per_round)
-      s << "resolve_per_round = " << o.guards.resolve_per_round << "\n";
+  used.max_guards = o.guards.max_guards != GuardOptions{}.max_guards
+                        ? std::optional(o.guards.max_guards)
+                        : std::nullopt;
+  used.time_limit =
+      std::isfinite(o.guards.time_limit_s) ? std::optional(o.guards.time_limit_s) : std::nullopt;
+  used.no_render = !folder.render;
+  used.views.clear();
+  for (std::size_t i = 0; i < folder.pictures.views.size(); ++i) {
+    used.views += (i ? "," : "") + render::view_name(folder.pictures.views[i]);
   }
-  if (o.guards.resolve_pool > 0) s << "resolve_pool = " << o.guards.resolve_pool << "\n";
-  if (!o.guards.merge) s << "no_merge = true\n";
-  if (!o.guard_bound) s << "no_guard_bound = true\n";
-  if (o.guard_bound_time_s >= 0.0) s << "guard_bound_time = " << o.guard_bound_time_s << "\n";
-  if (o.audit_samples != PlanOptions::kDefaultAuditSamples)
-    s << "audit_points = " << o.audit_samples << "\n";
-  if (o.min_altitude) s << "min_altitude = " << *o.min_altitude << "\n";
-  if (o.voxel_size > 0) s << "voxel_size = " << o.voxel_size << "\n";
-  if (o.max_voxels != PlanOptions{}.max_voxels) s << "max_voxels = " << o.max_voxels << "\n";
-  if (!folder.render) s << "no_render = true\n";
-  const render::PictureOptions pictures_default;
-  if (folder.pictures.views != pictures_default.views) {
-    s << "views = \"";
-    for (std::size_t i = 0; i < folder.pictures.views.size(); ++i) {
-      s << (i ? "," : "") << render::view_name(folder.pictures.views[i]);
-    }
-    s << "\"\n";
-  }
-  if (folder.pictures.width != pictures_default.width ||
-      folder.pictures.height != pictures_default.height) {
-    s << "size = \"" << folder.pictures.width << "x" << folder.pictures.height << "\"\n";
-  }
-  if (folder.pictures.colour_by == render::ColourBy::Count) s << "colour_by = \"count\"\n";
-  return s.str();
+  used.size = std::to_string(folder.pictures.width) + "x" + std::to_string(folder.pictures.height);
+  used.colour_by = folder.pictures.colour_by == render::ColourBy::Count ? "count" : "coverage";
+  return "# Effective configuration of this plan; `sightline plan MESH --config THIS` repeats "
+         "it.\n" +
+         recorded_settings(used, io::InputKind::Mesh);
 }
 
 std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "app/plan_flags.hpp"
 #include "core/geometry/mesh.hpp"
 #include "core/geometry/up_axis.hpp"
 #include "core/planner.hpp"
@@ -25,12 +26,15 @@ struct PlanFolderOptions {
   UpAxis up;                             // the file's up axis (plan.json input.up)
   std::string up_source = "default";     // io::LoadedMesh::up_source
   std::string scale_source = "default";  // io::LoadedMesh::scale_source
+  PlanFlags settings;  // as given: config.toml records them with what the plan resolved
 };
 
 // plan.json's record of where the mesh came from (its input section).
 io::PlanSource plan_source(const PlanFolderOptions& folder);
 
-// The configuration actually used, as TOML that `sightline plan --config` reads back.
+// The configuration actually used, as TOML that `sightline plan --config` reads back: the rows
+// of the settings table (app/plan_flags.hpp) the mesh plan records, the settings as given with
+// what the plan resolved (range, patch size, workspace, clearance, start, scale, up, camera).
 std::string effective_config(const PlanOptions& options, const Plan& plan,
                              const PlanFolderOptions& folder);
 

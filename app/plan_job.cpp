@@ -16,6 +16,7 @@ PlanJob make_plan_job(const PlanFlags& f, std::string input, io::InputKind kind)
   PlanJob job;
   job.mesh = std::move(input);
   job.kind = kind;
+  job.settings = f;
   const bool planar = kind == io::InputKind::FloorPlan;
   job.options = to_plan_options(f, planar);
   if (planar) job.sector = f.camera.sector();
@@ -84,8 +85,9 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   const auto loss = io::face_loss_warnings(loaded.faces);
   plan.warnings.insert(plan.warnings.begin(), loss.begin(), loss.end());
 
-  const PlanFolderOptions folder{job.mesh,     loaded.scale, loaded.load_ms,   job.render,
-                                 job.pictures, loaded.up,    loaded.up_source, loaded.scale_source};
+  const PlanFolderOptions folder{job.mesh,         loaded.scale,        loaded.load_ms,
+                                 job.render,       job.pictures,        loaded.up,
+                                 loaded.up_source, loaded.scale_source, job.settings};
   const auto render_ms =
       write_plan_folder(loaded.mesh, plan, job.options, folder, job.outdir);
 

@@ -27,6 +27,7 @@ struct PlanJob {
   bool progress_lines = false;      // plain progress lines every few seconds (logs, CI)
   bool exterior = false;            // planar files: inspect the shapes from outside
   std::optional<PlanarSector> sector;  // planar files: the guards' sector (nullopt: omni)
+  PlanFlags settings;                  // as given (config.toml records them)
 };
 
 // What a job produced, for the command's summary and the batch summary row.

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "app/planar_views.hpp"
 #include "core/error.hpp"
@@ -72,32 +71,35 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job) {
 
 std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
                                     const io::PlanarPlanSource& source) {
+  // The settings as given, with what the plan resolved (as the mesh job's config.toml).
   const PlanOptions& o = job.options;
-  std::ostringstream s;
-  s.precision(17);
-  s << "# Effective configuration of this plan; `sightline plan FILE --config THIS` repeats it.\n";
-  if (std::isfinite(o.sensor.max_range)) s << "max_range = " << o.sensor.max_range << "\n";
-  s << "min_range = " << o.sensor.min_range << "\n"
-    << "max_incidence = " << o.sensor.max_incidence_deg << "\n"
-    << "patch_size = " << plan.pieces.piece_length << "\n"
-    << "coverage = " << o.guards.coverage_target << "\n"
-    << "candidates = " << o.guards.candidates << "\n"
-    << "clearance = " << std::max(0.0, o.clearance) << "\n"
-    << "seed = " << o.guards.seed << "\n"
-    << "scale = " << job.load.scale.value_or(1.0) << "\n"
-    << "start = [" << plan.start.x() << ", " << plan.start.y() << ", 0]\n"
-    << "closed = " << (o.closed ? "true" : "false") << "\n"
-    << "exterior = " << (source.exterior ? "true" : "false") << "\n";
-  if (source.exterior) s << "margin = " << source.margin << "\n";
-  if (o.guards.max_guards != GuardOptions{}.max_guards) s << "max_guards = " << o.guards.max_guards << "\n";
-  if (std::isfinite(o.guards.time_limit_s)) s << "time_limit = " << o.guards.time_limit_s << "\n";
+  PlanFlags used = job.settings;
+  used.sensor.max_range =
+      std::isfinite(o.sensor.max_range) ? std::optional(o.sensor.max_range) : std::nullopt;
+  used.sensor.patch_size = plan.pieces.piece_length;
+  used.clearance = std::max(0.0, o.clearance);
+  used.mesh_flags.scale = job.load.scale.value_or(1.0);
+  used.start = numbers_text({plan.start.x(), plan.start.y(), 0.0});
+  used.exterior = source.exterior;
+  used.margin = source.exterior ? std::optional(source.margin) : std::nullopt;
+  used.max_guards = o.guards.max_guards != GuardOptions{}.max_guards
+                        ? std::optional(o.guards.max_guards)
+                        : std::nullopt;
+  used.time_limit =
+      std::isfinite(o.guards.time_limit_s) ? std::optional(o.guards.time_limit_s) : std::nullopt;
+  used.camera.fov.reset();
+  used.camera.yaw = "free";
   if (job.sector) {
-    s << "fov = " << job.sector->fov_deg << "\n";
-    if (job.sector->fixed_heading_deg) s << "yaw = \"fixed:" << *job.sector->fixed_heading_deg << "\"\n";
+    used.camera.fov = numbers_text({job.sector->fov_deg});
+    if (job.sector->fixed_heading_deg) {
+      used.camera.yaw = "fixed:" + numbers_text({*job.sector->fixed_heading_deg});
+    }
   }
-  if (!o.guards.prune) s << "no_prune = true\n";
-  if (!job.render) s << "no_render = true\n";
-  return s.str();
+  used.no_prune = !o.guards.prune;
+  used.no_render = !job.render;
+  return "# Effective configuration of this plan; `sightline plan FILE --config THIS` repeats "
+         "it.\n" +
+         recorded_settings(used, io::InputKind::FloorPlan);
 }
 
 PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCallback& progress) {

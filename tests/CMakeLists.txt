@@ -33,7 +33,7 @@ function(sightline_test_layer layer)
   endif()
   set(target sightline_${layer}_tests)
   add_executable(${target} ${sources} $<TARGET_OBJECTS:sightline_test_main>)
-  target_link_libraries(${target} PRIVATE sightline_core sightline_io sightline_render
+  target_link_libraries(${target} PRIVATE sightline_app sightline_core sightline_io sightline_render
     Catch2::Catch2 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
     pugixml::pugixml PkgConfig::GEOGRAPHICLIB)
   target_compile_definitions(${target} PRIVATE

@@ -11,6 +11,7 @@
 #include "app/cli_util.hpp"
 #include "app/locate_mesh.hpp"
 #include "app/sensor_flags.hpp"
+#include "app/setting.hpp"
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
 #include "io/plan_reader.hpp"
@@ -190,12 +191,14 @@ void register_audit(CLI::App& app, CommandRunner& runner) {
   sub->add_option("input", f->input, "Mesh file (with --viewpoints), or a plan.json")->required();
   sub->add_option("--viewpoints", f->viewpoints,
                   "CSV x,y,z[,yaw_deg,pitch_deg] (header allowed) or a plan.json");
-  sub->add_option("--points", f->points, "Surface samples (default 100000)");
-  sub->add_option("--seed", f->seed, "Sampling seed");
+  check_option(sub->add_option("--points", f->points, "Surface samples (default 100000)"), "points",
+               true, between(1, 1e8));
+  check_option(sub->add_option("--seed", f->seed, "Sampling seed"), "seed", true, at_least(0));
   sub->add_option("--fov", f->fov, "Camera frustum H,V full angles in degrees for viewpoints "
                                    "with yaw/pitch (default 84,62, or the plan's)");
-  sub->add_option("--clearance", f->clearance,
-                  "Distance viewpoints keep from surfaces, for coverability (metres)");
+  check_option(sub->add_option("--clearance", f->clearance,
+                               "Distance viewpoints keep from surfaces, for coverability (metres)"),
+               "clearance", false, at_least(0.0));
   sub->add_flag("--json", f->json_out, "Print JSON");
   sub->add_option("-o,--output", f->outdir, "Write audit_<view>.png pictures into this folder");
   f->sensor.add_to(*sub);

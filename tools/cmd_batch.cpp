@@ -211,11 +211,13 @@ void register_batch(CLI::App& app, CommandRunner& runner) {
                   "Output folder: one sub-folder per input, summary.csv, summary.json, index.html")
       ->required();
   f->plan_options = add_plan_flags(*sub, f->plan, PlanFlagSet{.time_limit = false});
-  sub->add_option("--jobs", f->jobs, "Inputs planned at once (default: all cores)");
-  sub->add_option("--time-limit", f->time_limit,
-                  "Per-input wall-clock budget, seconds: guard selection stops at half of it, "
-                  "and a job still running at the limit is killed (status timeout)")
-      ->check(CLI::PositiveNumber);
+  check_option(sub->add_option("--jobs", f->jobs, "Inputs planned at once (default: all cores)"),
+               "jobs", true, between(0, 1024));
+  check_option(sub->add_option("--time-limit", f->time_limit,
+                               "Per-input wall-clock budget, seconds: guard selection stops at "
+                               "half of it, and a job still running at the limit is killed "
+                               "(status timeout)"),
+               "time_limit", false, above(0.0));
   sub->add_flag("--force", f->force, "Plan every input again, even if unchanged since the last run");
   sub->add_option("--shard", f->shard,
                   "K/N: take only every N-th input starting at the K-th (of the sorted list); "

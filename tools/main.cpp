@@ -1,4 +1,5 @@
 // The `sightline` command line: parses, dispatches to one command, maps errors to exit codes.
+#include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -10,16 +11,34 @@
 
 namespace {
 
+// The keys a config file may hold for sub-command `name`: its long options, '_' for '-'.
+std::vector<std::string> config_keys(const CLI::App& app, const std::string& name) {
+  std::vector<std::string> keys;
+  const auto named = [&](const CLI::App* sub) { return sub->get_name() == name; };
+  for (const CLI::App* sub : app.get_subcommands(named)) {
+    for (const CLI::Option* o : sub->get_options()) {
+      for (std::string l : o->get_lnames()) {
+        std::replace(l.begin(), l.end(), '-', '_');
+        if (l != "help" && l != "config") keys.push_back(l);
+      }
+    }
+  }
+  return keys;
+}
+
 // `--config FILE` anywhere after the sub-command: the file's flags are inserted right after the
-// sub-command's name, so flags on the command line (parsed later) override them.
-std::vector<std::string> with_config_flags(int argc, char** argv) {
+// sub-command's name, so flags on the command line (parsed later) override them. A key the
+// sub-command does not take is an error naming the file and the key.
+std::vector<std::string> with_config_flags(int argc, char** argv, const CLI::App& app) {
   std::vector<std::string> args(argv, argv + argc);
+  const std::vector<std::string> known =
+      args.size() > 1 ? config_keys(app, args[1]) : std::vector<std::string>{};
   for (std::size_t i = 2; i < args.size(); ++i) {
     std::string file;
     if (args[i] == "--config" && i + 1 < args.size()) file = args[i + 1];
     else if (args[i].rfind("--config=", 0) == 0) file = args[i].substr(9);
     if (file.empty()) continue;
-    const auto extra = sightline::io::config_to_arguments(file);
+    const auto extra = sightline::io::config_to_arguments(file, known);
     args.insert(args.begin() + 2, extra.begin(), extra.end());
     break;
   }
@@ -46,7 +65,7 @@ int main(int argc, char** argv) {
   register_export(app, runner);
   std::vector<std::string> args;
   try {
-    args = with_config_flags(argc, argv);
+    args = with_config_flags(argc, argv, app);
   } catch (const sightline::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
@@ -58,6 +77,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
+  } catch (const sightline::ParameterError& e) {
+    // A setting's range check (app/setting.hpp) refuses a value while parsing.
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitUsage;
   }
   try {
     return runner ? runner() : kExitUsage;

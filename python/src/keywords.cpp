@@ -104,7 +104,9 @@ std::vector<std::string> to_arguments(const CLI::App& app, const py::dict& kwarg
     if (value.is_none()) continue;
     const std::string flag = "--" + o->get_lnames().front();
     if (keyword == "config") {
-      const auto extra = io::config_to_arguments(value_text(keyword, value));
+      std::vector<std::string> known = keywords_of(app);
+      known.erase(std::remove(known.begin(), known.end(), "config"), known.end());
+      const auto extra = io::config_to_arguments(value_text(keyword, value), known);
       args.insert(args.begin(), extra.begin(), extra.end());
       continue;
     }

@@ -60,10 +60,10 @@ PYBIND11_MODULE(sightline, m) {
   m.def(
       "plan_keywords",
       [] {
-        CLI::App app;
-        sightline::app::PlanFlags f;
-        add_plan_flags(app, f);
-        return keywords_of(app);
+        std::vector<std::string> keys;
+        for (const auto& row : sightline::app::PlanFlags::settings()) keys.push_back(row.key);
+        return keys;
       },
-      "The keywords plan() accepts besides progress: the flags of `sightline plan`.");
+      "The keywords plan() accepts besides progress: the keys of the plan settings table (the "
+      "flags of `sightline plan`).");
 }

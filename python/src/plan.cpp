@@ -56,6 +56,7 @@ py::object run_plan(const py::object& mesh_or_path, const py::object& progress,
   h.options = job.options;
   h.folder.render = job.render;
   h.folder.pictures = job.pictures;
+  h.folder.settings = job.settings;
   h.mesh = mesh_argument(mesh_or_path, kwargs);
   h.folder.mesh = h.mesh.source;
   h.folder.scale = h.mesh.scale;

@@ -277,7 +277,7 @@ def cli_error(*args):
 
 
 @pytest.mark.parametrize("keywords, flags, keyword", [
-    (dict(max_range=-1.0), ["--max-range", "-1"], "max_range"),
+    (dict(max_range=-1.0), ["--max-range", "-1.0"], "max_range"),
     (dict(coverage=1.5), ["--coverage", "1.5"], "coverage"),
     (dict(fov=(90, 70, 1)), ["--fov", "90,70,1"], "fov"),
     (dict(guards="bogus"), ["--guards", "bogus"], "guards"),
@@ -285,6 +285,10 @@ def cli_error(*args):
     (dict(views="iso,bogus"), ["--views", "iso,bogus"], "views"),
     (dict(workspace=(0, 0, 0, 1, 1, 1), margin=1.0), ["--workspace", "0,0,0,1,1,1", "--margin", "1"],
      "workspace"),
+    # Counts are range-checked by the settings table before any conversion (not wrapped round).
+    (dict(candidates=-1), ["--candidates", "-1"], "candidates"),
+    (dict(seed=10**20), ["--seed", "100000000000000000000"], "seed"),
+    (dict(max_guards=2.5), ["--max-guards", "2.5"], "max_guards"),
 ])
 def test_bad_keywords_raise_the_clis_message_naming_the_keyword(keywords, flags, keyword):
     with pytest.raises(sightline.ParameterError) as e:
@@ -294,9 +298,18 @@ def test_bad_keywords_raise_the_clis_message_naming_the_keyword(keywords, flags,
     # The CLI's text with each --flag written as its keyword.
     expected = cli_error(*flags)
     for flag in ["--max-range", "--coverage", "--fov", "--guards", "--gsd", "--views",
-                 "--workspace", "--margin", "--camera"]:
+                 "--workspace", "--margin", "--camera", "--candidates", "--seed", "--max-guards"]:
         expected = expected.replace(flag, flag[2:].replace("-", "_"))
     assert str(e.value) == expected
+
+
+def test_a_config_files_unknown_key_names_the_file_and_the_key(tmp_path):
+    config = tmp_path / "typo.toml"
+    config.write_text("max_range = 3\nmax_rnage = 4\n")
+    with pytest.raises(sightline.MeshError) as e:
+        sightline.plan(SCENE, config=config)
+    assert e.value.filename == str(config)
+    assert str(e.value) == f"{config}: line 2: unknown key 'max_rnage' (did you mean 'max_range'?)"
 
 
 def test_files_and_types_map_to_python_exceptions(tmp_path):
