@@ -196,6 +196,11 @@ std::vector<Setting<P>> own_settings() {
        .help = "Surface colours: coverage (seen / not seen / unreachable) or count (guards "
                "seeing it)",
        .mesh = Record::WhenChanged},
+      {.key = "report_viewer",
+       .slot = member(&P::report_viewer),
+       .help = "report.html's interactive 3D view (three.js and the scene inlined): on or off",
+       .choices = {"on", "off"},
+       .mesh = Record::WhenChanged},
   };
 }
 

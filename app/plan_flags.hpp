@@ -54,6 +54,7 @@ struct PlanFlags {
   std::string views = "iso,top,front,side";
   std::string size = "1600x1200";
   std::string colour_by = "coverage";
+  std::string report_viewer = "on";
   std::optional<std::string> start;
   bool closed = false;
   bool exterior = false;

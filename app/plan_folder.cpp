@@ -49,6 +49,7 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
   }
   used.size = std::to_string(folder.pictures.width) + "x" + std::to_string(folder.pictures.height);
   used.colour_by = folder.pictures.colour_by == render::ColourBy::Count ? "count" : "coverage";
+  used.report_viewer = folder.pictures.report_viewer ? "on" : "off";
   return "# Effective configuration of this plan; `sightline plan MESH --config THIS` repeats "
          "it.\n" +
          recorded_settings(used, io::InputKind::Mesh);

@@ -30,6 +30,7 @@ PlanJob make_plan_job(const PlanFlags& f, std::string input, io::InputKind kind)
   job.pictures.views = render::parse_views(f.views);
   render::parse_size(f.size, job.pictures.width, job.pictures.height);
   job.pictures.colour_by = render::parse_colour_by(f.colour_by);
+  job.pictures.report_viewer = render::parse_report_viewer(f.report_viewer);
   job.show_progress = !f.quiet && stderr_is_terminal();
   job.progress_lines = !f.quiet && !stderr_is_terminal();
   return job;

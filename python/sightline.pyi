@@ -244,6 +244,7 @@ def plan(
     views: Union[str, Sequence[str], None] = None,
     size: Union[str, Sequence[int], None] = None,
     colour_by: Optional[Literal["coverage", "count"]] = None,
+    report_viewer: Optional[Literal["on", "off"]] = None,
 ) -> Union[Plan, FloorPlan]: ...
 
 def plan_keywords() -> list[str]: ...

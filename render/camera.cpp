@@ -53,7 +53,7 @@ Eigen::Matrix4d Camera::clip_from_relative(const Vec3& origin) const {
 }
 
 Camera fit_camera(View view, const Aabb& content, int width, int height, const PixelRect& frame,
-                  double margin) {
+                  double margin, const Vec3& iso_forward) {
   Camera cam;
   cam.view = view;
   cam.image_width = std::max(width, 1);
@@ -71,7 +71,7 @@ Camera fit_camera(View view, const Aabb& content, int width, int height, const P
       cam.forward = -Vec3::UnitX();
       break;
     case View::Iso:
-      cam.forward = Vec3(-1.0, 1.0, -1.0).normalized();
+      cam.forward = iso_forward.normalized();
       break;
   }
   cam.right = cam.forward.cross(up_hint).normalized();

@@ -9,7 +9,8 @@
 //   front looks along +y from -y (x right, z up)
 //   side  looks along -x from +x (y right, z up)
 //   iso   looks from the (+x, -y, +z) octant along (-1, 1, -1)/sqrt(3), z up the picture, so it
-//         shows the front, the right side and the top at once
+//         shows the front, the right side and the top at once (or along `iso_forward`, e.g.
+//         render/iso_direction.hpp's choice for the model)
 #include <string>
 #include <string_view>
 
@@ -68,8 +69,10 @@ struct Camera {
 // centred, with `margin` (a fraction of the frame's smaller side) left free on every side.
 // An empty box is treated as the unit cube at the origin; a flat or point-like box is still
 // framed (a zero extent places no constraint on the scale).
+// `iso_forward`: the iso view's direction (unit, not vertical); ignored by the other views.
 // Preconditions: width, height > 0; frame lies inside the image with positive size.
 Camera fit_camera(View view, const Aabb& content, int width, int height, const PixelRect& frame,
-                  double margin = 0.05);
+                  double margin = 0.05,
+                  const Vec3& iso_forward = Vec3(-1.0, 1.0, -1.0).normalized());
 
 }  // namespace sightline::render

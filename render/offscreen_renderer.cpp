@@ -273,7 +273,7 @@ struct OffscreenRenderer::Impl {
 Camera scene_camera(const RenderScene& scene, const RenderOptions& options) {
   const PictureLayout layout = picture_layout(scene, options.width, options.height);
   return fit_camera(options.view, scene_bounds(scene), options.width, options.height,
-                    layout.model_frame);
+                    layout.model_frame, 0.05, options.iso_forward);
 }
 
 OffscreenRenderer::OffscreenRenderer() : impl_(std::make_unique<Impl>()) {
@@ -349,7 +349,7 @@ RenderResult OffscreenRenderer::render(const RenderScene& scene, const RenderOpt
   gl.make_current();
   const PictureLayout layout = picture_layout(scene, w, h);
   RenderResult result;
-  result.camera = fit_camera(options.view, scene_bounds(scene), w, h, layout.model_frame);
+  result.camera = scene_camera(scene, options);
   const SceneOverlays overlays = build_overlays(scene, result.camera, layout);
 
   const int samples = options.msaa_samples <= 1 ? 0 : std::min(options.msaa_samples, gl.max_samples);

@@ -16,6 +16,7 @@
 
 #include "render/camera.hpp"
 #include "render/image.hpp"
+#include "render/iso_direction.hpp"
 #include "render/render_scene.hpp"
 
 namespace sightline::render {
@@ -25,6 +26,7 @@ struct RenderOptions {
   int height = 1200;  // pixels, 1..max_image_size()
   View view = View::Iso;
   int msaa_samples = 8;  // lowered to what the driver supports; <= 1 disables multisampling
+  Vec3 iso_forward = default_iso_forward();  // the iso view's direction (iso_direction.hpp)
 };
 
 struct RenderResult {

@@ -206,8 +206,14 @@ PlanPicture::PlanPicture(const Mesh& mesh, const Plan& plan, const std::string& 
   if (plan.camera) {
     // Depth from the range, capped by the model's size (the workspace may be far larger).
     const double depth = frustum_marker_length(plan.sensor.max_range, mesh.bbox.diagonal());
+    const bool full = plan.guards.guards.size() <= kMaxFrustaDrawn;
     for (const Guard& g : plan.guards.guards) {
       const CameraFrame f = camera_frame(g.view);
+      if (!full) {
+        scene.view_outlines.push_back(
+            {g.position, g.position + kViewRayFraction * depth * f.forward});
+        continue;
+      }
       const double h = depth * plan.camera->tan_half_h(), v = depth * plan.camera->tan_half_v();
       const Vec3 c = g.position + depth * f.forward;
       scene.frusta.push_back({g.position,

@@ -39,6 +39,12 @@ std::vector<std::size_t> triangle_guard_counts(const Mesh& mesh, const Plan& pla
 // The first caption line: "<title>   (<view> view, <n> triangles)".
 std::string caption_title(const Mesh& mesh, const std::string& title, const std::string& view);
 
+// Camera guards draw full frusta up to this many guards; beyond, each draws a short view ray
+// (kViewRayFraction of the frustum's depth) along its optical axis, so dozens of guards do not
+// bury the model under wireframes.
+inline constexpr std::size_t kMaxFrustaDrawn = 12;
+inline constexpr double kViewRayFraction = 0.6;
+
 // One picture of `plan` over `mesh` (which must outlive it): the scene to render and the surface
 // it draws, which it owns (hence neither copyable nor movable: scene.mesh points into it).
 // `title` is the first caption line (normally the mesh's file name); `view` is named in it.

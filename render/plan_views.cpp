@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "render/iso_direction.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/png_writer.hpp"
 
@@ -65,6 +66,7 @@ WrittenViews write_plan_views(const Mesh& mesh, const Plan& plan, const std::str
   ro.width = options.width;
   ro.height = options.height;
   if (options.views.empty()) return out;
+  ro.iso_forward = widest_iso_forward(mesh);  // not edge-on
   // One scene for all views; only the caption's first line names the view.
   PlanPicture picture(mesh, plan, title, options.colour_by, view_name(options.views.front()));
   RenderScene& scene = picture.scene;

@@ -40,8 +40,9 @@ struct RenderScene {
   std::vector<Vec3> guards;
   // Camera guards' frusta, drawn as thin pyramids (faded where hidden).
   std::vector<FrustumMarker> frusta;
-  // Other view outlines (a floor-plan guard's sector: apex, arc, apex), drawn as polylines in
-  // the frusta's style.
+  // Other view outlines (a floor-plan guard's sector: apex, arc, apex; a camera guard's short
+  // view ray when there are too many guards for frusta), drawn as polylines in the frusta's
+  // style.
   std::vector<std::vector<Vec3>> view_outlines;
   // The robot's start, drawn as a distinct square marker labelled "S".
   std::optional<Vec3> start;

@@ -22,6 +22,9 @@ caption { text-align: left; font-weight: 600; padding: 4px 0; }
 th, td { border: 1px solid #c8ccd2; padding: 4px 10px; text-align: left; font-size: 14px; }
 th { background: #eef0f3; font-weight: 500; }
 ul.links { margin-top: 20px; }
+)";
+
+const char* kViewerStyle = R"(
 .viewer { background: #fff; border: 1px solid #c8ccd2; margin-bottom: 16px; }
 .viewer-bar { display: flex; flex-wrap: wrap; gap: 14px; align-items: center; padding: 6px 10px;
   font-size: 14px; border-bottom: 1px solid #c8ccd2; }
@@ -37,9 +40,12 @@ ul.links { margin-top: 20px; }
 // scripts.
 void viewer(std::string& out, const ReportViewer& v) {
   out += "<section class=\"viewer\">\n<div class=\"viewer-bar\"><strong>3D view</strong>";
-  for (const char* name : {"path", "guards", "frusta", "unreachable"}) {
+  for (const char* name : {"path", "guards", "numbers", "frusta", "unreachable"}) {
     out += std::string("<label><input type=\"checkbox\" id=\"sl-show-") + name + "\" checked> " +
-           (std::string(name) == "unreachable" ? "unreachable surface" : name) + "</label>";
+           (std::string(name) == "unreachable" ? "unreachable surface"
+            : std::string(name) == "numbers"   ? "guard numbers"
+                                               : name) +
+           "</label>";
   }
   out += "<span>drag: turn, right-drag: pan, wheel: zoom</span></div>\n";
   out +=
@@ -143,7 +149,8 @@ std::string report_html(const Report& report) {
   if (report.viewer) out += "; script-src 'unsafe-inline'";
   out += "\">\n";
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  out += "<title>Sightline report: " + title + "</title>\n<style>" + kStyle + "</style>\n";
+  out += "<title>Sightline report: " + title + "</title>\n<style>" + kStyle +
+         (report.viewer ? kViewerStyle : "") + "</style>\n";
   out += "</head>\n<body>\n<header><h1>Sightline inspection report: " + title +
          "</h1></header>\n<main>\n";
   if (report.viewer) viewer(out, *report.viewer);

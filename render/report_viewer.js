@@ -66,7 +66,7 @@
     var controls = new THREE.OrbitControls(camera, renderer.domElement);
     controls.screenSpacePanning = true;
 
-    var groups = {path: [], guards: [], frusta: [], unreachable: []};
+    var groups = {path: [], guards: [], numbers: [], frusta: [], unreachable: []};
     var surface = null, guards = [], runs = null, selected = null;
 
     function draw() { renderer.render(scene, camera); }
@@ -76,6 +76,11 @@
       camera.aspect = w / h;
       camera.updateProjectionMatrix();
       draw();
+    }
+
+    function numbersOn() {
+      var box = document.getElementById('sl-show-numbers');
+      return !box || box.checked;
     }
 
     function show(name, on) {
@@ -111,7 +116,10 @@
 
     var outline = null;
     function select(guard) {
-      if (selected) selected.scale.set(1, 1, 1);
+      if (selected) {
+        selected.scale.set(1, 1, 1);
+        selected.children[0].visible = numbersOn();
+      }
       if (outline) { scene.remove(outline); outline = null; }
       selected = guard;
       highlight(guard);
@@ -122,6 +130,7 @@
       }
       var d = guard.userData;
       guard.scale.set(2, 2, 2);
+      guard.children[0].visible = true;  // its number, even with the numbers hidden
       var text = 'Guard ' + d.number + ' (plan.json guards[' + d.id + ']) at ' + point(d.position) + ' m';
       if (d.yaw_deg !== undefined) text += ', yaw ' + fixed(d.yaw_deg, 1) + '°, pitch ' + fixed(d.pitch_deg, 1) + '°';
       text += '; sees ' + fixed(d.seen_area, 3) + ' m² (' + d.seen_patches + ' patches), highlighted.';
@@ -194,6 +203,7 @@
           o.material = new THREE.MeshBasicMaterial({color: 0xff9614});
           var l = label(String(o.userData.number));
           o.add(l);
+          groups.numbers.push(l);
           guards.push(o);
           groups.guards.push(o);
         } else if (name === 'start') {
@@ -208,7 +218,7 @@
           : gltf.parser.getDependency('bufferView', meta.seen_runs_view).then(function (b) { return new Uint32Array(b); });
       runs.then(function (r) {
         runs = r;
-        // The view from the upper (+x, -y) corner, as the iso picture.
+        // The view from where the iso picture looks (plan frame, z up; glTF is y up).
         var d = meta.diagonal || 1;
         camera.near = d / 1000;
         camera.far = d * 50;
@@ -217,9 +227,12 @@
         controls.target.set(0, 0, 0);
         controls.update();
         controls.addEventListener('change', draw);
-        ['path', 'guards', 'frusta', 'unreachable'].forEach(function (name) {
+        // Many guards: frusta and numbers start hidden (the tangle the pictures avoid too).
+        var many = {frusta: guards.length > 12, numbers: guards.length > 40};
+        ['path', 'guards', 'numbers', 'frusta', 'unreachable'].forEach(function (name) {
           var box = document.getElementById('sl-show-' + name);
           if (!box) return;
+          if (many[name]) box.checked = false;
           box.disabled = groups[name].length === 0;
           box.addEventListener('change', function () { show(name, box.checked); });
           show(name, box.checked);

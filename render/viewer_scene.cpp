@@ -9,6 +9,7 @@
 
 #include "core/camera/camera_model.hpp"
 #include "io/glb.hpp"
+#include "render/iso_direction.hpp"
 #include "render/palette.hpp"
 
 namespace sightline::render {
@@ -410,6 +411,7 @@ ViewerScene viewer_scene(const Mesh& mesh, const Plan& plan, const ViewerSceneOp
         {"path_points", plan.path.size()},
         {"camera", plan.camera.has_value()},
         {"colour_by", options.colour_by == ColourBy::Count ? "count" : "coverage"},
+        {"view_from", vec_json(-widest_iso_forward(mesh))},  // the iso picture's direction
         {"legend", std::move(legend)},
         {"seen_runs_view", runs.empty() ? json(nullptr) : json(runs_view)}}}};
   j["scene"] = 0;

@@ -26,6 +26,7 @@ struct RenderFlags {
   std::string views = "iso,top,front,side";
   std::string size = "1600x1200";
   std::string colour_by = "coverage";
+  std::string report_viewer = "on";
 };
 
 // The plan's folder as seen from the output folder, for the report's links to plan.json etc.
@@ -44,6 +45,7 @@ int run_render(const RenderFlags& f) {
   options.pictures.views = render::parse_views(f.views);
   render::parse_size(f.size, options.pictures.width, options.pictures.height);
   options.pictures.colour_by = render::parse_colour_by(f.colour_by);
+  options.pictures.report_viewer = render::parse_report_viewer(f.report_viewer);
   options.renderer_optional = false;  // drawing is this command's whole purpose
 
   const fs::path plan_file(f.plan);
@@ -74,6 +76,8 @@ void register_render(CLI::App& app, CommandRunner& runner) {
   sub->add_option("--views", f->views, "Views to draw, comma-separated: iso,top,front,side");
   sub->add_option("--size", f->size, "Picture size WxH in pixels (default 1600x1200)");
   sub->add_option("--colour-by", f->colour_by, "Surface colours: coverage or count");
+  sub->add_option("--report-viewer", f->report_viewer,
+                  "report.html's interactive 3D view: on or off");
   sub->callback([&runner, f] { runner = [f] { return run_render(*f); }; });
 }
 

@@ -154,6 +154,54 @@ TEST_CASE("report.html embeds the plan's 3D scene, counts as in plan.json, withi
   CHECK(surface_triangles >= 12);
 }
 
+TEST_CASE("report-viewer off leaves the 3D view out, and config.toml repeats it",
+          "[report][viewer][cli]") {
+  test::TempDir tmp;
+  const fs::path out = plan_cube(tmp, "--report-viewer off");
+  const std::string html = slurp(out / "report.html");
+  CHECK(html.find("<script") == std::string::npos);
+  CHECK(html.find("sl-view") == std::string::npos);       // nor its styles
+  CHECK(html.find("view_iso.png") != std::string::npos);  // the pictures stay
+  CHECK(fs::file_size(out / "report.html") < 100'000);
+  CHECK(slurp(out / "config.toml").find("report_viewer = \"off\"") != std::string::npos);
+  CHECK_FALSE(
+      nlohmann::json::parse(slurp(out / "plan.json"))["timings_ms"].contains("report_viewer"));
+  // `render` takes the flag too; the default draws the view again.
+  auto r = test::run_cli("render " + test::shell_quote((out / "plan.json").string()) + " -o " +
+                             test::shell_quote((tmp.path() / "again").string()) +
+                             " --size 320x240 --views iso",
+                         true, 120);
+  REQUIRE(r.exit_code == 0);
+  CHECK(slurp(tmp.path() / "again" / "report.html").find("id=\"sl-scene\"") != std::string::npos);
+  r = test::run_cli("plan " + test::shell_quote((tmp.path() / "cube.obj").string()) + " -o " +
+                        test::shell_quote((tmp.path() / "bad").string()) + " --report-viewer maybe",
+                    true);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--report-viewer") != std::string::npos);
+  CHECK_FALSE(fs::exists(tmp.path() / "bad"));
+}
+
+TEST_CASE("the batch index links each report in plain rows that need no script",
+          "[report][viewer][cli][batch]") {
+  test::TempDir tmp;
+  fs::create_directories(tmp.path() / "in");
+  tmp.write("in/cube.obj", kCubeObj);
+  const auto r = test::run_cli("batch " + test::shell_quote((tmp.path() / "in").string()) + " -o " +
+                                   test::shell_quote((tmp.path() / "out").string()) +
+                                   " --jobs 1 --views iso --size 320x240 --fov 70,55",
+                               true, 180);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string index = slurp(tmp.path() / "out" / "index.html");
+  const auto link = index.find("<a href=\"cube.obj/report.html\">");
+  REQUIRE(link != std::string::npos);
+  // The row is static HTML: the link comes before the (sorting) script, and the report it
+  // opens carries the 3D view.
+  CHECK(link < index.find("<script"));
+  CHECK(slurp(tmp.path() / "out" / "cube.obj" / "report.html").find("id=\"sl-scene\"") !=
+        std::string::npos);
+}
+
 TEST_CASE("browser: the 3D view loads offline with no console message and selects a guard",
           "[report][viewer][cli][browser]") {
   if (!have_chromium()) {
