@@ -15,6 +15,9 @@ bool greedy(const PlanFlags& f) {
 bool resolving(const PlanFlags& f) {
   return f.resolve;
 }
+bool multiview(const PlanFlags& f) {
+  return f.views_per_point >= 2;
+}
 
 // Counts that size a buffer get an upper bound, so that a typo is refused by name instead of
 // failing on memory.
@@ -161,6 +164,20 @@ std::vector<Setting<P>> own_settings() {
        .help = "Surface samples of the plan's own coverage audit (plan.json audit; 0 = none)",
        .range = between(0, kMaxCount),
        .mesh = Record::WhenChanged},
+      {.key = "views_per_point",
+       .slot = member(&P::views_per_point),
+       .help = "Photogrammetry coverage: a point counts as covered when K guards see it (every "
+               "single-view constraint) and, K >= 2, two of them subtend an angle within "
+               "--triangulation-angle at it (default 1: single coverage)",
+       .range = between(1, 1e6),
+       .mesh = Record::WhenChanged},
+      {.key = "triangulation_angle",
+       .slot = member(&P::triangulation_angle),
+       .help = "LO,HI degrees: the pair's angle at the point, used when --views-per-point >= 2 "
+               "(default 10,45)",
+       .numbers = true,
+       .mesh = Record::Always,
+       .record_if = multiview},
       {.key = "start",
        .slot = member(&P::start),
        .help = "Path start X,Y,Z; only space reachable from it is inspected (default: from "
@@ -278,6 +295,10 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.guard_bound = !f.no_guard_bound;
   if (f.guard_bound_time) o.guard_bound_time_s = *f.guard_bound_time;
   o.audit_samples = f.audit_points;
+  o.guards.views.views = f.views_per_point;
+  const auto angles = parse_numbers(f.triangulation_angle, 2, "--triangulation-angle");
+  o.guards.views.angle_lo_deg = angles[0];
+  o.guards.views.angle_hi_deg = angles[1];
   o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
   o.greedy_pool = f.pool;
   // PlanOptions reads 0 as "default"; a 0 the user typed is a mistake, not a request for it.

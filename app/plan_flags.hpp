@@ -50,6 +50,8 @@ struct PlanFlags {
   bool no_guard_bound = false;
   std::optional<double> guard_bound_time;
   std::size_t audit_points = PlanOptions::kDefaultAuditSamples;
+  std::size_t views_per_point = 1;
+  std::string triangulation_angle = "10,45";
   bool no_render = false;
   std::string views = "iso,top,front,side";
   std::string size = "1600x1200";

@@ -96,8 +96,8 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   out.status = to_string(plan.guards.status);
   out.triangles = loaded.mesh.triangle_count();
   out.surface_area = loaded.mesh.surface_area;
-  out.coverage = plan.guards.fraction();
-  out.coverage_of_reachable = plan.guards.fraction_of_reachable();
+  out.coverage = plan.guards.rule_fraction();
+  out.coverage_of_reachable = plan.guards.rule_fraction_of_reachable();
   out.guards = plan.guards.guards.size();
   out.unreachable_guards = plan.unreachable_guards.size();
   out.path_length = plan.path_length;

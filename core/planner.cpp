@@ -157,6 +157,10 @@ void PlanOptions::validate() const {
     }
   }
   if (guards.camera) guards.camera->validate();
+  guards.views.validate();
+  if (method == GuardMethod::Greedy && guards.views.multiview()) {
+    throw ParameterError("--views-per-point", "greedy selection covers each point once; use randomized");
+  }
   if (method == GuardMethod::Greedy && guards.camera) {
     throw ParameterError("--guards", "greedy selection has no camera orientation; use randomized");
   }
@@ -273,6 +277,14 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   // A stopped run ends here: the caller asked to be done, not for the path, bound or audit.
   const bool stopped = plan.guards.status == CoverageStatus::Stopped;
   if (options.connect && !stopped) connect_guards(space, kernel, options, remaining_s, plan);
+  if (options.guards.views.multiview()) {
+    // Guards the path does not reach left the plan: the rule's coverage is counted again.
+    tally_guard_views(plan.patches, options.guards.views, plan.guards);
+    if (plan.guards.status == CoverageStatus::Complete &&
+        plan.guards.rule_fraction() < options.guards.coverage_target * (1 - 1e-12)) {
+      plan.guards.status = CoverageStatus::Partial;
+    }
+  }
   if (options.guard_bound && !stopped) {
     GuardBoundOptions bo;
     bo.seed = options.guards.seed;

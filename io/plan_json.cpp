@@ -65,6 +65,12 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"clearance", plan.clearance}};
   // Only when given, so plans without it keep their bytes.
   if (options.min_altitude) j["constraints"]["min_altitude"] = *options.min_altitude;
+  const MultiViewRule& rule = options.guards.views;
+  if (rule.multiview()) {  // as min_altitude: single-view plans keep their bytes
+    j["constraints"]["views_per_point"] = rule.views;
+    j["constraints"]["triangulation_angle_deg"] =
+        json::array({rule.angle_lo_deg, rule.angle_hi_deg});
+  }
   if (const auto& cam = plan.camera) {
     json& c = j["constraints"];
     c["fov_h_deg"] = cam->fov_h_deg;
@@ -131,6 +137,18 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                    {"fraction_of_reachable", g.fraction_of_reachable()},
                    {"unreachable_patches", unreachable_patches},
                    {"unreachable_patch_runs", std::move(unreachable_runs)}};
+  if (rule.multiview()) {
+    // fraction, covered_area and fraction_of_reachable count the area meeting the rule.
+    json& c = j["coverage"];
+    c["fraction"] = g.rule_fraction();
+    c["covered_area"] = g.views.met_area;
+    c["fraction_of_reachable"] = g.rule_fraction_of_reachable();
+    c["single_view_fraction"] = g.fraction();
+    c["given_up_area"] = g.given_up_area;
+    json hist = json::array();
+    for (double a : g.views.histogram) hist.push_back(g.total_area > 0 ? a / g.total_area : 0.0);
+    c["views_histogram"] = std::move(hist);  // area fractions seen by 0, 1, ..., 9, >= 10 guards
+  }
   j["status"] = to_string(g.status);
   j["tour"] = plan.tour;
   json path = json::array();
@@ -186,6 +204,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"draws", g.draws},
                       {"rays", g.rays},
                       {"pruned", g.pruned}};
+  if (rule.multiview()) j["guard_stats"]["dropped_into_slack"] = g.view_prune.dropped;
   if (g.resolve.pool > 0) {
     j["guard_stats"]["resolve"] = {{"pool", g.resolve.pool},
                                    {"before", g.resolve.before},

@@ -39,6 +39,8 @@ struct AuditFlags {
   std::string outdir;
   MeshFlags mesh_flags;
   SensorFlags sensor;
+  std::optional<std::size_t> views_per_point;  // default: the plan's, else 1
+  std::optional<std::string> triangulation_angle;
 };
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -109,6 +111,11 @@ int run_audit(const AuditFlags& f) {
     if (c.contains("fov_v_deg") && c["fov_v_deg"].is_number()) options.fov_v_deg = c["fov_v_deg"].get<double>();
     views = io::plan_viewpoints(stored);
     title = stored.mesh;
+    if (c.contains("views_per_point")) {
+      options.views.views = c["views_per_point"].get<std::size_t>();
+      options.views.angle_lo_deg = c.at("triangulation_angle_deg").at(0).get<double>();
+      options.views.angle_hi_deg = c.at("triangulation_angle_deg").at(1).get<double>();
+    }
   } else {
     const io::LoadedMesh loaded = io::load_mesh(f.input, f.mesh_flags.load_options());
     for (const auto& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
@@ -120,6 +127,11 @@ int run_audit(const AuditFlags& f) {
   if (!f.fov.empty()) {
     const auto v = parse_numbers(f.fov, 2, "--fov");
     options.fov_h_deg = v[0], options.fov_v_deg = v[1];
+  }
+  if (f.views_per_point) options.views.views = *f.views_per_point;
+  if (f.triangulation_angle) {
+    const auto a = parse_numbers(*f.triangulation_angle, 2, "--triangulation-angle");
+    options.views.angle_lo_deg = a[0], options.views.angle_hi_deg = a[1];
   }
   options.validate();
   std::string warning;
@@ -153,6 +165,14 @@ int run_audit(const AuditFlags& f) {
                       {"nearest_distance", std::isfinite(g.nearest_distance) ? json(g.nearest_distance) : json(nullptr)}});
     }
     j["gaps"] = std::move(gaps);
+    if (r.views_counted) {
+      j["views_per_point"] = options.views.views;
+      j["triangulation_angle_deg"] =
+          json::array({options.views.angle_lo_deg, options.views.angle_hi_deg});
+      j["views_coverage"] = r.views_coverage;
+      j["views_standard_error"] = r.views_standard_error;
+      j["views_histogram"] = r.views_histogram;
+    }
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("coverage:   %.4f +- %.4f (binomial standard error, %zu samples)\n", r.coverage,
@@ -161,6 +181,16 @@ int run_audit(const AuditFlags& f) {
                 r.coverable_estimated ? "" : " (not estimated)");
     std::printf("viewpoints: %zu (%zu inside a solid, seeing nothing)\n", r.viewpoints,
                 r.viewpoints_inside_solid);
+    if (r.views_counted) {
+      std::printf("%zu views, pair %g-%g deg: %.4f +- %.4f\n", options.views.views,
+                  options.views.angle_lo_deg, options.views.angle_hi_deg, r.views_coverage,
+                  r.views_standard_error);
+      std::printf("views per point (area fraction):");
+      for (std::size_t b = 0; b < r.views_histogram.size(); ++b)
+        std::printf(" %s%zu: %.4f", b + 1 == r.views_histogram.size() ? ">=" : "", b,
+                    r.views_histogram[b]);
+      std::printf("\n");
+    }
     std::printf("\n%-32s %12s %9s %9s\n", "object", "area m^2", "covered", "coverable");
     for (const auto& o : r.objects)
       std::printf("%-32.32s %12.4g %8.2f%% %8.2f%%\n", o.name.c_str(), o.area, 100 * o.coverage,
@@ -199,6 +229,14 @@ void register_audit(CLI::App& app, CommandRunner& runner) {
   check_option(sub->add_option("--clearance", f->clearance,
                                "Distance viewpoints keep from surfaces, for coverability (metres)"),
                "clearance", false, at_least(0.0));
+  check_option(sub->add_option("--views-per-point", f->views_per_point,
+                               "Count the viewpoints seeing each sample: K >= 2 reports the area "
+                               "seen by K with a pair within --triangulation-angle (default: the "
+                               "plan's, else 1)"),
+               "views_per_point", true, between(1, 1e6));
+  sub->add_option("--triangulation-angle", f->triangulation_angle,
+                  "LO,HI degrees of the pair's angle at the point (default: the plan's, else "
+                  "10,45)");
   sub->add_flag("--json", f->json_out, "Print JSON");
   sub->add_option("-o,--output", f->outdir, "Write audit_<view>.png pictures into this folder");
   f->sensor.add_to(*sub);

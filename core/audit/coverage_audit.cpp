@@ -102,6 +102,7 @@ void AuditOptions::validate() const {
   if (samples == 0) throw ParameterError("--points", "must be at least 1");
   if (!(fov_h_deg > 0 && fov_h_deg < 180) || !(fov_v_deg > 0 && fov_v_deg < 180))
     throw ParameterError("--fov", "full angles must be in (0, 180) degrees");
+  views.validate();
 }
 
 double binomial_standard_error(double p, std::size_t n) {
@@ -135,9 +136,19 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
   const double cos_lim = s.cos_max_incidence(), cos2 = cos_lim * cos_lim;
   const double eps = caster.surface_epsilon();
   std::atomic<std::size_t> rays{0};
+  const bool count_views = options.views.multiview();
+  MultiViewRule rule = options.views;
+  rule.prepare();
+  if (count_views) {
+    r.views_counted = true;
+    r.view_count.assign(n, 0);
+    r.meets_views.assign(n, 0);
+  }
   parallel_for(n, [&](std::size_t i) {
     const SurfaceSample& q = r.points[i];
     std::size_t cast = 0;
+    thread_local std::vector<Vec3> dirs;
+    dirs.clear();
     for (std::size_t v = 0; v < views.size(); ++v) {
       const Vec3 d = views[v].position - q.position;
       const double d2 = d.squaredNorm();
@@ -150,8 +161,13 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
       ++cast;
       if (!caster.occluded(from, views[v].position)) {
         r.state[i] = SampleState::Covered;
-        break;
+        if (!count_views) break;
+        dirs.push_back(d / std::sqrt(d2));
       }
+    }
+    if (count_views) {
+      r.view_count[i] = static_cast<std::uint32_t>(dirs.size());
+      r.meets_views[i] = meets_rule(rule, dirs);
     }
     rays += cast;
   }, 256);
@@ -205,6 +221,16 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
   r.coverable = static_cast<double>(coverable) / static_cast<double>(n);
   r.standard_error = binomial_standard_error(r.coverage, n);
   r.coverable_standard_error = binomial_standard_error(r.coverable, n);
+  if (count_views) {
+    std::size_t met = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      met += r.meets_views[i];
+      r.views_histogram[std::min<std::size_t>(r.view_count[i], ViewCoverage::kBins - 1)] += 1.0;
+    }
+    for (double& h : r.views_histogram) h /= static_cast<double>(n);
+    r.views_coverage = static_cast<double>(met) / static_cast<double>(n);
+    r.views_standard_error = binomial_standard_error(r.views_coverage, n);
+  }
   // Uncovered samples within three mean spacings are one gap: a uniform sample has no neighbour
   // that close with probability about exp(-9 pi), so one connected uncovered region is one gap.
   const double link = 3.0 * std::sqrt(r.area_per_sample);

@@ -16,6 +16,7 @@
 #include "core/geometry/mesh.hpp"
 #include "core/geometry/ray_caster.hpp"
 #include "core/geometry/sensor.hpp"
+#include "core/guards/view_demand.hpp"
 
 namespace sightline {
 
@@ -39,6 +40,9 @@ struct AuditOptions {
   // for a free point within range that sees it. 0 = skip (coverable is then not estimated).
   std::size_t coverability_draws = 32;
   std::size_t max_gaps = 20;  // largest clusters reported
+  // Photogrammetry coverage (core/guards/view_demand.hpp): with K >= 2 every viewpoint seeing
+  // a sample is counted (not just the first) and the samples meeting the rule are reported.
+  MultiViewRule views;
 
   void validate() const;  // ParameterError naming the flag (--points, --fov, ...)
 };
@@ -77,6 +81,15 @@ struct AuditResult {
   double coverable_standard_error = 0.0;
   std::vector<AuditObject> objects;
   std::vector<AuditGap> gaps;   // largest first
+  // With options.views K >= 2 (views_counted): per sample, the viewpoints seeing it; the
+  // fraction of the area meeting the rule (K views and a pair within the angles) and its
+  // binomial standard error; the area fractions seen by 0, 1, ..., 9, >= 10 viewpoints.
+  bool views_counted = false;
+  std::vector<std::uint32_t> view_count;
+  std::vector<std::uint8_t> meets_views;
+  double views_coverage = 0.0;
+  double views_standard_error = 0.0;
+  std::array<double, ViewCoverage::kBins> views_histogram{};
 };
 
 // Binomial standard error of a fraction p estimated from n samples.

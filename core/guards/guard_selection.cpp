@@ -66,6 +66,74 @@ std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uin
   return removed;
 }
 
+void tally_guard_views(const PatchSet& set, const MultiViewRule& rule, GuardResult& result) {
+  std::vector<Vec3> centres, positions;
+  std::vector<double> area;
+  for (const auto& p : set.patches) {
+    centres.push_back(p.centre);
+    area.push_back(p.area);
+  }
+  std::vector<std::span<const std::uint32_t>> seen;
+  for (const auto& g : result.guards) {
+    positions.push_back(g.position);
+    seen.emplace_back(g.seen);
+  }
+  result.views = tally_views(rule, centres, area, positions, seen);
+}
+
+namespace {
+
+// K >= 2 views per point: the multi-view loop, full visible sets, the multi-view pruning and
+// drop into the slack, and the tally. `o` carries the classified unreachable patches and the
+// loop's share of the time limit.
+GuardResult select_multiview_guards(const VisibilityKernel& kernel, const SurfaceWorkspace& ws,
+                                    const GuardOptions& options, const GuardOptions& o,
+                                    const GuardProgressCallback& progress) {
+  const CameraModel* camera = options.camera ? &*options.camera : nullptr;
+  auto loop = run_multiview_loop(ws, options.views, o, o.prior_views, progress);
+  GuardResult result;
+  result.total_area = kernel.patches().total_area;
+  result.unreachable = std::move(loop.unreachable);
+  result.status = loop.status;
+  result.rounds = loop.rounds;
+  result.draws = loop.draws;
+  result.candidates_scored = loop.counters.candidates_scored;
+  result.rays = loop.counters.tests;
+  const auto& patches = kernel.patches().patches;
+  for (std::size_t i = 0; i < loop.given_up.size(); ++i)
+    if (loop.given_up[i]) result.given_up_area += patches[i].area;
+  for (std::size_t g = 0; g < loop.guards.size(); ++g) {
+    Guard guard;
+    guard.position = loop.guards[g].position;
+    if (camera) guard.view = loop.guards[g].view;
+    guard.new_area = loop.new_demand[g];
+    result.guards.push_back(std::move(guard));
+  }
+  const CoverageStatus stop = result.status;
+  finish_guards(kernel, false, result, camera);
+  // The new guards' tally: the slack drop keeps at least the target's share of it.
+  tally_guard_views(kernel.patches(), options.views, result);
+  double excluded = result.given_up_area;
+  for (std::size_t i = 0; i < result.unreachable.size(); ++i)
+    if (result.unreachable[i]) excluded += patches[i].area;
+  const double keep =
+      std::min(result.views.met_area,
+               options.coverage_target * (result.total_area - excluded) * (1.0 - 1e-12));
+  const bool slack = options.merge && stop == CoverageStatus::Complete && o.prior_views.empty();
+  result.view_prune = prune_view_guards(kernel.patches(), options.views, result.guards, keep,
+                                        options.prune && o.prior_views.empty(), slack);
+  result.pruned = result.view_prune.pruned;
+  recompute_coverage(kernel.patches(), result);
+  tally_guard_views(kernel.patches(), options.views, result);
+  if (stop == CoverageStatus::Complete &&
+      result.rule_fraction() < options.coverage_target * (1 - 1e-12)) {
+    result.status = CoverageStatus::Partial;
+  }
+  return result;
+}
+
+}  // namespace
+
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress) {
   const auto started = std::chrono::steady_clock::now();  // the time limit counts from here
@@ -80,6 +148,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     o.time_limit_s -= std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     o.time_limit_s = std::max(o.time_limit_s, 1e-3);
   }
+  if (options.views.multiview()) return select_multiview_guards(kernel, ws, options, o, progress);
   std::vector<ScoredCandidate> scored;
   const bool resolve = (options.resolve || options.resolve_pool > 0) && !camera;
   if (resolve) ws.record_scores(&scored);

@@ -17,7 +17,10 @@
 #include "core/guards/cover_resolve.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/guard_merge.hpp"
+#include "core/guards/multiview_loop.hpp"
 #include "core/guards/surface_workspace.hpp"
+#include "core/guards/view_demand.hpp"
+#include "core/guards/view_prune.hpp"
 #include "core/random.hpp"
 
 namespace sightline {
@@ -42,8 +45,16 @@ struct GuardOptions : CoveringOptions {
   // added to the re-solve's pool; > 0 turns the re-solve on (not with `accept`).
   std::size_t resolve_pool = 0;
   // Replace pairs of guards by one viewpoint and drop guards into the slack above the target
-  // (core/guards/guard_merge.hpp); omnidirectional only, not with `accept`.
+  // (core/guards/guard_merge.hpp); omnidirectional only, not with `accept`. With K >= 2 views
+  // per point: drop guards into the slack above the target (core/guards/view_prune.hpp).
   bool merge = true;
+  // Photogrammetry coverage (core/guards/view_demand.hpp): K views per point and, K >= 2, a
+  // pair within the triangulation angles. K = 1 is the single-view loop, unchanged; K >= 2
+  // runs core/guards/multiview_loop.hpp (no re-solve, no pair merge).
+  MultiViewRule views;
+  // K >= 2: views already taken (e.g. the guards kept when surface is handed back), counted
+  // towards every patch's demand before the loop; they must outlive the call.
+  std::vector<PriorView> prior_views;
 };
 
 struct Guard {
@@ -71,7 +82,19 @@ struct GuardResult {
   std::size_t pruned = 0;
   ResolveStats resolve;  // the cover re-solve (pool 0: not run)
   MergeStats merge;      // the pair merge (before 0: not run)
+  // Views per point (tally_guard_views); with K >= 2 the coverage that counts.
+  ViewCoverage views;
+  ViewPruneStats view_prune;  // K >= 2: guards pruned and dropped into the slack
+  double given_up_area = 0.0;  // K >= 2: surface the loop gave up on (seen, never paired)
+  // Single-view coverage (seen by some guard).
   double fraction() const { return total_area > 0 ? covered_area / total_area : 0.0; }
+  // The fraction meeting the plan's rule: K >= 2 views and a pair, else fraction().
+  double rule_fraction() const { return views.rule.multiview() ? views.fraction() : fraction(); }
+  double rule_fraction_of_reachable() const {
+    if (!views.rule.multiview()) return fraction_of_reachable();
+    const double r = total_area - unreachable_area;
+    return r > 0 ? views.met_area / r : 0.0;
+  }
   double fraction_of_reachable() const {
     const double r = total_area - unreachable_area;
     return r > 0 ? covered_area / r : 0.0;
@@ -89,6 +112,9 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
 // selectors.
 void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result,
                    const CameraModel* camera = nullptr);
+
+// Views per point of the result's guards (full visible sets) under `rule`, into result.views.
+void tally_guard_views(const PatchSet& patches, const MultiViewRule& rule, GuardResult& result);
 
 // Removes the guards with the given indices (ascending; e.g. guards no path can reach). The
 // surface only they saw becomes unreachable, and coverage and new areas are recomputed.

@@ -14,16 +14,24 @@ std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& s
   // That is what the dropped guards saw, and also what the first loop's slack left open: its
   // target counted the dropped guards' surface as reachable, so without them the kept guards
   // can fall short of the target on what is left.
+  // With K >= 2 views per point "covered" is the rule's, and the kept guards' views count
+  // towards the demand of what is left (prior views).
+  const bool multiview = options.views.multiview();
+  if (multiview) tally_guard_views(kernel.patches(), options.views, result);
+  const std::vector<std::uint8_t>& covered = multiview ? result.views.met : result.covered;
   options.known_unreachable.assign(n, 1);
   bool any = false;
   for (const Guard& g : gone) {
     for (auto id : g.seen) {
-      if (!result.covered[id]) any = true;
+      if (!covered[id]) any = true;
     }
   }
   for (std::size_t id = 0; id < n && any; ++id)
-    if (!result.covered[id] && !(id < given_up.size() && given_up[id]))
-      options.known_unreachable[id] = 0;
+    if (!covered[id] && !(id < given_up.size() && given_up[id])) options.known_unreachable[id] = 0;
+  options.prior_views.clear();
+  if (multiview) {
+    for (const Guard& g : result.guards) options.prior_views.push_back({g.position, g.seen});
+  }
   for (Guard& g : gone) removed.push_back(std::move(g));
   if (!any) return 0;
   options.accept = accept;
@@ -32,8 +40,21 @@ std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& s
   GuardResult extra = select_guards(kernel, space, options);
   if (extra.guards.empty()) return 0;
   const std::size_t added = extra.guards.size();
+  options.prior_views.clear();  // they point into result.guards, which grows now
   for (Guard& g : extra.guards) result.guards.push_back(std::move(g));
-  finish_guards(kernel, options.prune, result, options.camera ? &*options.camera : nullptr);
+  const CameraModel* camera = options.camera ? &*options.camera : nullptr;
+  if (multiview) {
+    finish_guards(kernel, false, result, camera);
+    if (options.prune) {
+      result.pruned += prune_view_guards(kernel.patches(), options.views, result.guards, 0.0,
+                                         true, false)
+                           .pruned;
+      finish_guards(kernel, false, result, camera);
+    }
+    tally_guard_views(kernel.patches(), options.views, result);
+  } else {
+    finish_guards(kernel, options.prune, result, camera);
+  }
   result.rounds += extra.rounds;
   result.draws += extra.draws;
   result.rays += extra.rays;

@@ -43,4 +43,46 @@ AreaEstimate estimate_seen_area(const VisibilityKernel& kernel, const Vec3& v,
   return e;
 }
 
+AreaEstimate estimate_seen_weight(const VisibilityKernel& kernel, const Vec3& v,
+                                  std::span<const std::uint32_t> ids,
+                                  std::span<const double> weight, double total,
+                                  std::size_t samples, Rng& rng,
+                                  std::vector<std::uint32_t>* exact_seen) {
+  AreaEstimate e;
+  thread_local std::vector<std::uint32_t> pick, seen;
+  if (ids.size() <= samples || !(total > 0.0)) {
+    kernel.unoccluded_from(v, ids, seen);
+    // seen is an ascending subset of ids: walk both.
+    std::size_t i = 0;
+    for (auto id : seen) {
+      while (ids[i] != id) ++i;
+      e.value += weight[i];
+    }
+    e.exact = true;
+    e.rays = ids.size();
+    if (exact_seen) *exact_seen = seen;
+    return e;
+  }
+  pick.clear();
+  const double slice = total / static_cast<double>(samples);
+  double next = rng.uniform() * slice, acc = 0.0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < ids.size() && j < samples; ++i) {
+    acc += weight[i];
+    while (j < samples && next < acc) {
+      pick.push_back(ids[i]);
+      ++j;
+      next = (static_cast<double>(j) + rng.uniform()) * slice;
+    }
+  }
+  while (j++ < samples) pick.push_back(ids.back());
+  kernel.unoccluded_from(v, pick, seen);
+  const double m = static_cast<double>(samples);
+  const double p = static_cast<double>(seen.size()) / m;
+  e.value = total * p;
+  e.sigma = total * std::sqrt(std::max(p * (1.0 - p), 1.0 / m) / m);
+  e.rays = samples;
+  return e;
+}
+
 }  // namespace sightline

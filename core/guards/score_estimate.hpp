@@ -34,4 +34,13 @@ AreaEstimate estimate_seen_area(const VisibilityKernel& kernel, const Vec3& v,
                                 double total, std::size_t samples, Rng& rng,
                                 std::vector<std::uint32_t>* exact_seen = nullptr);
 
+// The same with a weight per id (weight[i] for ids[i], summing to `total`) instead of areas
+// by id: the weight seen from v, e.g. the demand a view would meet (core/guards/view_demand.hpp).
+// Slices cut the cumulative weight; the bounds on sigma hold as above.
+AreaEstimate estimate_seen_weight(const VisibilityKernel& kernel, const Vec3& v,
+                                  std::span<const std::uint32_t> ids,
+                                  std::span<const double> weight, double total,
+                                  std::size_t samples, Rng& rng,
+                                  std::vector<std::uint32_t>* exact_seen = nullptr);
+
 }  // namespace sightline

@@ -13,6 +13,7 @@
 #include "core/guards/cover_resolve.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/covering_loop.hpp"
+#include "core/guards/view_demand.hpp"
 #include "core/guards/view_region.hpp"
 #include "core/random.hpp"
 
@@ -86,6 +87,7 @@ class SurfaceWorkspace {
   double measure(std::uint32_t id) const { return kernel_.patches().patches[id].area; }
   double total_measure() const { return kernel_.patches().total_area; }
   std::uint64_t stream() const { return 0; }
+  const VisibilityKernel& kernel() const { return kernel_; }
 
   // A position as draw_candidate gives; with a camera, one from which some orientation within
   // the gimbal limits has target in view.
@@ -107,6 +109,17 @@ class SurfaceWorkspace {
   std::size_t choose(std::span<Pose> cands, std::uint32_t target, const PatchMask& guarded,
                      std::vector<std::uint32_t>& seen, double& score,
                      LoopCounters& counters) const;
+
+  // The multi-view round (core/guards/multiview_loop.hpp): as choose(), but over the patches
+  // not in `met`, a candidate scores the demand it would meet (sum of area x units added /
+  // units, core/guards/view_demand.hpp; the units need no rays) and must add to the target's.
+  // Estimated or exact as choose() (exact with a camera, whose orientation then maximises the
+  // demand met). `seen` is the winner's whole visible set among the patches not in `met`
+  // (a view that meets nothing now may pair with a later one); counters as choose().
+  std::size_t choose_for_demand(std::span<Pose> cands, std::uint32_t target,
+                                const PatchMask& met, const ViewDemand& demand,
+                                std::vector<std::uint32_t>& seen, double& score,
+                                LoopCounters& counters) const;
 
  private:
   std::size_t choose_exact(std::span<Pose> cands, std::uint32_t target,

@@ -60,6 +60,11 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
                  "Camera frustum H,V for oriented viewpoints (default 84,62, or the plan's)");
   app.add_option("--clearance", clearance,
                  "Distance viewpoints keep from surfaces, for coverability");
+  std::optional<std::size_t> views_per_point;
+  std::optional<std::string> triangulation_angle;
+  app.add_option("--views-per-point", views_per_point,
+                 "K >= 2: the area seen by K viewpoints with a pair within the angles");
+  app.add_option("--triangulation-angle", triangulation_angle, "LO,HI degrees");
   sensor.add_to(app);
   mesh_flags.add_to(app);
   parse_arguments(app, to_arguments(app, kwargs, "audit"));
@@ -71,7 +76,8 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
     // Mesh, sensor, clearance and guards from the plan; only the sampling keywords apply.
     for (const auto& [key, value] : kwargs) {
       const std::string k = py::str(key);
-      if (!value.is_none() && k != "points" && k != "seed") {
+      if (!value.is_none() && k != "points" && k != "seed" && k != "views_per_point" &&
+          k != "triangulation_angle") {
         throw_parameter_error(k, "invalid " + k + ": comes from the plan when auditing a Plan");
       }
     }
@@ -81,6 +87,7 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
     mesh = plan.mesh;
     options.sensor = plan.plan.sensor;
     keep_clearance = plan.plan.clearance;  // the one used (options may say "default")
+    options.views = plan.plan.guards.views.rule;  // the plan's rule unless given
     if (plan.plan.camera) {
       options.fov_h_deg = plan.plan.camera->fov_h_deg;
       options.fov_v_deg = plan.plan.camera->fov_v_deg;
@@ -102,6 +109,11 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
       const auto v = app::parse_numbers(fov, 2, "--fov");
       options.fov_h_deg = v[0], options.fov_v_deg = v[1];
     }
+  }
+  if (views_per_point) options.views.views = *views_per_point;
+  if (triangulation_angle) {
+    const auto a = app::parse_numbers(*triangulation_angle, 2, "--triangulation-angle");
+    options.views.angle_lo_deg = a[0], options.views.angle_hi_deg = a[1];
   }
   options.validate();
   AuditRun run;
@@ -189,6 +201,29 @@ void register_audit(py::module_& m) {
             return out;
           },
           "uncovered clusters, largest first")
+      .def_property_readonly(
+          "views_coverage",
+          [](const AuditRun& a) {
+            return a.result.views_counted ? py::object(py::float_(a.result.views_coverage))
+                                          : py::object(py::none());
+          },
+          "views_per_point >= 2: fraction of the area seen by K viewpoints with a pair within "
+          "triangulation_angle (None otherwise)")
+      .def_property_readonly(
+          "views_standard_error",
+          [](const AuditRun& a) {
+            return a.result.views_counted ? py::object(py::float_(a.result.views_standard_error))
+                                          : py::object(py::none());
+          })
+      .def_property_readonly(
+          "views_histogram",
+          [](const AuditRun& a) {
+            return a.result.views_counted
+                       ? py::object(py::cast(std::vector<double>(a.result.views_histogram.begin(),
+                                                                 a.result.views_histogram.end())))
+                       : py::object(py::none());
+          },
+          "area fractions seen by 0, 1, ..., 9, >= 10 viewpoints (views_per_point >= 2)")
       .def("__repr__", [](const AuditRun& a) {
         return "<sightline.Audit coverage " + std::string(py::str(py::float_(a.result.coverage))) +
                " +- " + std::string(py::str(py::float_(a.result.standard_error))) + ", " +
@@ -203,7 +238,10 @@ samples tested against the viewpoints with plain rays (range, incidence, frustum
 `target` is a Plan (its mesh, sensor, camera FOV, clearance and guards), or a Mesh / path with
 `viewpoints`: an N x 3 array, N x 5 with yaw and pitch (oriented, seeing inside fov), or a CSV /
 plan.json path. With a mesh the keywords are `sightline audit`'s: points, seed, fov,
-clearance, max_range, min_range, max_incidence, two_sided, scale, units, max_triangles.)");
+clearance, max_range, min_range, max_incidence, two_sided, scale, units, max_triangles.
+views_per_point=K (default: the plan's, else 1) and triangulation_angle=(LO, HI) count every
+viewpoint seeing a sample: views_coverage is the area seen K times with a pair within the
+angles, views_histogram the area by view count.)");
 }
 
 }  // namespace sightline::python

@@ -126,6 +126,29 @@ void register_plan(py::module_& m) {
           "patch_seen", [](const PlanHandle& h) { return flags(h.plan.guards.covered); },
           "per patch: seen by some guard")
       .def_property_readonly(
+          "patch_views",
+          [](const PlanHandle& h) {
+            std::vector<std::uint32_t> count(h.plan.patches.count(), 0);
+            for (const auto& g : h.plan.guards.guards)
+              for (auto id : g.seen) ++count[id];
+            return column<std::uint32_t>(count.size(), [&](std::size_t i) { return count[i]; });
+          },
+          "per patch: guards seeing it (views per point)")
+      .def_property_readonly(
+          "single_view_coverage", [](const PlanHandle& h) { return h.plan.guards.fraction(); },
+          "fraction of the surface area seen by at least one guard")
+      .def_property_readonly(
+          "views_histogram",
+          [](const PlanHandle& h) -> py::object {
+            const auto& g = h.plan.guards;
+            if (!g.views.rule.multiview()) return py::none();
+            std::vector<double> out;
+            for (double a : g.views.histogram) out.push_back(g.total_area > 0 ? a / g.total_area : 0);
+            return py::cast(out);
+          },
+          "views_per_point >= 2: area fractions seen by 0, 1, ..., 9, >= 10 guards (plan.json's "
+          "coverage.views_histogram); None otherwise")
+      .def_property_readonly(
           "patch_unreachable", [](const PlanHandle& h) { return flags(h.plan.guards.unreachable); },
           "per patch: no viewpoint found")
       .def_property_readonly(
@@ -219,7 +242,7 @@ given to plan()), plan.json last. The same files `sightline plan MESH -o OUTDIR`
       .def("__repr__", [](const PlanHandle& h) {
         return "<sightline.Plan " + std::string(to_string(h.plan.guards.status)) + ", " +
                std::to_string(h.plan.guards.guards.size()) + " guards, coverage " +
-               std::string(py::str(py::float_(h.plan.guards.fraction()))) + ", path " +
+               std::string(py::str(py::float_(h.plan.guards.rule_fraction()))) + ", path " +
                std::string(py::str(py::float_(h.plan.path_length))) + " m>";
       });
 

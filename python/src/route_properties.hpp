@@ -60,10 +60,19 @@ void def_route_properties(py::class_<Handle>& c, PlanOf plan_of) {
                              [plan_of](const Handle& h) { return plan_of(h).path_length; })
       .def_property_readonly("closed", [plan_of](const Handle& h) { return plan_of(h).closed; })
       .def_property_readonly(
-          "coverage", [plan_of](const Handle& h) { return plan_of(h).guards.fraction(); },
-          "fraction of the surface area (floor plans: wall length) seen")
+          "coverage",
+          [plan_of](const Handle& h) {
+            const auto& g = plan_of(h).guards;
+            if constexpr (requires { g.rule_fraction(); }) return g.rule_fraction();
+            else return g.fraction();
+          },
+          "fraction of the surface area (floor plans: wall length) seen; with "
+          "views_per_point >= 2 the area meeting the rule (plan.json's coverage.fraction)")
       .def_property_readonly("coverage_of_reachable", [plan_of](const Handle& h) {
-        return plan_of(h).guards.fraction_of_reachable();
+        const auto& g = plan_of(h).guards;
+        if constexpr (requires { g.rule_fraction_of_reachable(); })
+          return g.rule_fraction_of_reachable();
+        else return g.fraction_of_reachable();
       });
 }
 
