@@ -101,6 +101,12 @@ class Plan:
     @property
     def patch_seen(self) -> npt.NDArray[np.bool_]: ...
     @property
+    def patch_views(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def single_view_coverage(self) -> float: ...
+    @property
+    def views_histogram(self) -> Optional[list[float]]: ...
+    @property
     def patch_unreachable(self) -> npt.NDArray[np.bool_]: ...
     @property
     def patch_area(self) -> npt.NDArray[np.float64]: ...
@@ -237,6 +243,8 @@ def plan(
     no_guard_bound: bool = False,
     guard_bound_time: Optional[float] = None,
     audit_points: Optional[int] = None,
+    views_per_point: Optional[int] = None,
+    triangulation_angle: Optional[Sequence[float]] = None,
     start: Optional[Vec3Like] = None,
     closed: bool = False,
     exterior: bool = False,
@@ -321,6 +329,12 @@ class Audit:
     def objects(self) -> list[dict[str, Any]]: ...
     @property
     def gaps(self) -> list[dict[str, Any]]: ...
+    @property
+    def views_coverage(self) -> Optional[float]: ...
+    @property
+    def views_standard_error(self) -> Optional[float]: ...
+    @property
+    def views_histogram(self) -> Optional[list[float]]: ...
 
 def audit(
     target: Union[Plan, Mesh, StrPath],
@@ -339,4 +353,6 @@ def audit(
     units: Optional[str] = None,
     up: Optional[str] = None,
     max_triangles: Optional[int] = None,
+    views_per_point: Optional[int] = None,
+    triangulation_angle: Optional[Sequence[float]] = None,
 ) -> Audit: ...

@@ -535,3 +535,29 @@ def test_export_writes_the_clis_files_and_splits_into_sorties(tmp_path):
         sightline.export(p, tmp_path / "bad", origin=(47.3977, 8.5456, 488), reserve=1.5,
                          max_flight_time=1)
     assert e.value.keyword == "reserve"
+
+
+def test_views_per_point_plans_and_audits_like_the_cli(tmp_path):
+    # Photogrammetry coverage: K = 3 views with a 10-45 degree pair; the Plan's coverage is the
+    # rule's, and audit() counts the same rule on its own samples.
+    p = sightline.plan(str(SCENE), config=SCENE_CONFIG, views_per_point=3,
+                       triangulation_angle=(10, 45), no_guard_bound=True, audit_points=0)
+    j = json.loads(p.to_json())
+    assert j["constraints"]["views_per_point"] == 3
+    assert j["constraints"]["triangulation_angle_deg"] == [10.0, 45.0]
+    assert p.coverage == j["coverage"]["fraction"]
+    assert p.single_view_coverage == j["coverage"]["single_view_fraction"]
+    assert p.views_histogram == j["coverage"]["views_histogram"]
+    assert p.coverage >= 0.99 * (1 - 1e-9)
+    views = p.patch_views
+    assert views.shape == (len(p.patch_area),)
+    # The area seen three or more times bounds the area meeting the rule.
+    assert p.patch_area[views >= 3].sum() / p.patch_area.sum() >= p.coverage - 1e-9
+    a = sightline.audit(p, points=20000)
+    assert a.views_coverage == pytest.approx(p.coverage, abs=0.01)
+    assert len(a.views_histogram) == 11
+    single = sightline.plan(str(SCENE), config=SCENE_CONFIG, no_guard_bound=True, audit_points=0)
+    assert single.views_histogram is None and len(single.guards) < len(p.guards)
+    assert sightline.audit(single).views_coverage is None
+    with pytest.raises(sightline.ParameterError, match="triangulation_angle"):
+        sightline.plan(str(SCENE), views_per_point=2, triangulation_angle=(50, 40))
