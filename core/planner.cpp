@@ -159,7 +159,8 @@ void PlanOptions::validate() const {
   if (guards.camera) guards.camera->validate();
   guards.views.validate();
   if (method == GuardMethod::Greedy && guards.views.multiview()) {
-    throw ParameterError("--views-per-point", "greedy selection covers each point once; use randomized");
+    throw ParameterError("--views-per-point",
+                         "greedy selection covers each point once; use randomized");
   }
   if (method == GuardMethod::Greedy && guards.camera) {
     throw ParameterError("--guards", "greedy selection has no camera orientation; use randomized");

@@ -112,7 +112,8 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
   const CoverageStatus stop = result.status;
   finish_guards(kernel, false, result, camera);
   // Pruning tries the guards that met least demand first (finish_guards counted single views).
-  for (std::size_t g = 0; g < result.guards.size(); ++g) result.guards[g].new_area = loop.new_demand[g];
+  for (std::size_t g = 0; g < result.guards.size(); ++g)
+    result.guards[g].new_area = loop.new_demand[g];
   // The new guards' tally: the slack drop keeps at least the target's share of it.
   tally_guard_views(kernel.patches(), options.views, result);
   double excluded = result.given_up_area;

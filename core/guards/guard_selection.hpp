@@ -84,7 +84,7 @@ struct GuardResult {
   MergeStats merge;      // the pair merge (before 0: not run)
   // Views per point (tally_guard_views); with K >= 2 the coverage that counts.
   ViewCoverage views;
-  ViewPruneStats view_prune;  // K >= 2: guards pruned and dropped into the slack
+  ViewPruneStats view_prune;   // K >= 2: guards pruned and dropped into the slack
   double given_up_area = 0.0;  // K >= 2: surface the loop gave up on (seen, never paired)
   // Single-view coverage (seen by some guard).
   double fraction() const { return total_area > 0 ? covered_area / total_area : 0.0; }

@@ -46,9 +46,9 @@ std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& s
   if (multiview) {
     finish_guards(kernel, false, result, camera);
     if (options.prune) {
-      result.pruned += prune_view_guards(kernel.patches(), options.views, result.guards, 0.0,
-                                         true, false)
-                           .pruned;
+      result.pruned +=
+          prune_view_guards(kernel.patches(), options.views, result.guards, 0.0, true, false)
+              .pruned;
       finish_guards(kernel, false, result, camera);
     }
     tally_guard_views(kernel.patches(), options.views, result);

@@ -142,8 +142,8 @@ std::size_t SurfaceWorkspace::choose_for_demand(std::span<Pose> poses, std::uint
     });
     std::size_t verified = 0;
     for (std::size_t c : ranked) {
-      if (best < nc && (verified >= 3 || est[c].value + est[c].sigma <= best_score ||
-                        bound[c] < best_score))
+      if (best < nc &&
+          (verified >= 3 || est[c].value + est[c].sigma <= best_score || bound[c] < best_score))
         break;
       if (est[c].exact) {
         visible = std::move(exact[c]);

@@ -90,10 +90,10 @@ MultiViewOutcome run_multiview_loop(const SurfaceWorkspace& ws, const MultiViewR
         if (valid[b + j]) chosen.push_back(draws[b + j]);
     }
     double score = 0.0;
-    const std::size_t best =
-        chosen.empty() ? 0
-                       : ws.choose_for_demand(std::span<Pose>(chosen), p, met, demand, seen,
-                                              score, out.counters);
+    const std::size_t best = chosen.empty()
+                                 ? 0
+                                 : ws.choose_for_demand(std::span<Pose>(chosen), p, met, demand,
+                                                        seen, score, out.counters);
     if (chosen.empty() || best >= chosen.size()) {
       // No viewpoint at all: unreachable, as in the single-view loop; viewpoints that add
       // nothing to p: given up for the rule.

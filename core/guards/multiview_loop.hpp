@@ -30,8 +30,8 @@ struct PriorView {
 };
 
 struct MultiViewOutcome {
-  std::vector<Pose> guards;             // in the order they were chosen
-  std::vector<double> new_demand;       // per guard: demand it met when chosen (m^2)
+  std::vector<Pose> guards;               // in the order they were chosen
+  std::vector<double> new_demand;         // per guard: demand it met when chosen (m^2)
   std::vector<std::uint8_t> unreachable;  // per patch: no valid candidate (single view)
   std::vector<std::uint8_t> given_up;     // per patch: candidates but none added to it
   CoverageStatus status = CoverageStatus::Complete;

@@ -45,9 +45,8 @@ AreaEstimate estimate_seen_area(const VisibilityKernel& kernel, const Vec3& v,
 
 AreaEstimate estimate_seen_weight(const VisibilityKernel& kernel, const Vec3& v,
                                   std::span<const std::uint32_t> ids,
-                                  std::span<const double> weight, double total,
-                                  std::size_t samples, Rng& rng,
-                                  std::vector<std::uint32_t>* exact_seen) {
+                                  std::span<const double> weight, double total, std::size_t samples,
+                                  Rng& rng, std::vector<std::uint32_t>* exact_seen) {
   AreaEstimate e;
   thread_local std::vector<std::uint32_t> pick, seen;
   if (ids.size() <= samples || !(total > 0.0)) {

@@ -39,8 +39,7 @@ AreaEstimate estimate_seen_area(const VisibilityKernel& kernel, const Vec3& v,
 // Slices cut the cumulative weight; the bounds on sigma hold as above.
 AreaEstimate estimate_seen_weight(const VisibilityKernel& kernel, const Vec3& v,
                                   std::span<const std::uint32_t> ids,
-                                  std::span<const double> weight, double total,
-                                  std::size_t samples, Rng& rng,
-                                  std::vector<std::uint32_t>* exact_seen = nullptr);
+                                  std::span<const double> weight, double total, std::size_t samples,
+                                  Rng& rng, std::vector<std::uint32_t>* exact_seen = nullptr);
 
 }  // namespace sightline

@@ -10,8 +10,8 @@
 #include "core/camera/camera_model.hpp"
 #include "core/camera/frame.hpp"
 #include "core/free_space/free_space.hpp"
-#include "core/guards/cover_resolve.hpp"
 #include "core/geometry/visibility.hpp"
+#include "core/guards/cover_resolve.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/view_demand.hpp"
 #include "core/guards/view_region.hpp"
@@ -116,10 +116,9 @@ class SurfaceWorkspace {
   // Estimated or exact as choose() (exact with a camera, whose orientation then maximises the
   // demand met). `seen` is the winner's whole visible set among the patches not in `met`
   // (a view that meets nothing now may pair with a later one); counters as choose().
-  std::size_t choose_for_demand(std::span<Pose> cands, std::uint32_t target,
-                                const PatchMask& met, const ViewDemand& demand,
-                                std::vector<std::uint32_t>& seen, double& score,
-                                LoopCounters& counters) const;
+  std::size_t choose_for_demand(std::span<Pose> cands, std::uint32_t target, const PatchMask& met,
+                                const ViewDemand& demand, std::vector<std::uint32_t>& seen,
+                                double& score, LoopCounters& counters) const;
 
  private:
   std::size_t choose_exact(std::span<Pose> cands, std::uint32_t target,

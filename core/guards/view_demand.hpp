@@ -19,8 +19,8 @@
 namespace sightline {
 
 struct MultiViewRule {
-  std::size_t views = 1;         // K, guards that must see each point; 1 = single coverage
-  double angle_lo_deg = 10.0;    // the pair's angle at the point, degrees, used when K >= 2
+  std::size_t views = 1;       // K, guards that must see each point; 1 = single coverage
+  double angle_lo_deg = 10.0;  // the pair's angle at the point, degrees, used when K >= 2
   double angle_hi_deg = 45.0;
 
   bool multiview() const { return views >= 2; }

@@ -64,8 +64,7 @@ ViewPruneStats prune_view_guards(const PatchSet& set, const MultiViewRule& given
     for (auto id : guards[g].seen) {
       std::size_t slot;
       const std::uint32_t with = pairs_with(id, g, slot);
-      if (meets(views[id].size(), pairs[id]) &&
-          !meets(views[id].size() - 1, pairs[id] - with))
+      if (meets(views[id].size(), pairs[id]) && !meets(views[id].size() - 1, pairs[id] - with))
         loss += patches[id].area;
     }
     return loss;

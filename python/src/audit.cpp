@@ -209,12 +209,12 @@ void register_audit(py::module_& m) {
           },
           "views_per_point >= 2: fraction of the area seen by K viewpoints with a pair within "
           "triangulation_angle (None otherwise)")
-      .def_property_readonly(
-          "views_standard_error",
-          [](const AuditRun& a) {
-            return a.result.views_counted ? py::object(py::float_(a.result.views_standard_error))
+      .def_property_readonly("views_standard_error",
+                             [](const AuditRun& a) {
+                               return a.result.views_counted
+                                          ? py::object(py::float_(a.result.views_standard_error))
                                           : py::object(py::none());
-          })
+                             })
       .def_property_readonly(
           "views_histogram",
           [](const AuditRun& a) {

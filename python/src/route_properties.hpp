@@ -63,8 +63,10 @@ void def_route_properties(py::class_<Handle>& c, PlanOf plan_of) {
           "coverage",
           [plan_of](const Handle& h) {
             const auto& g = plan_of(h).guards;
-            if constexpr (requires { g.rule_fraction(); }) return g.rule_fraction();
-            else return g.fraction();
+            if constexpr (requires { g.rule_fraction(); })
+              return g.rule_fraction();
+            else
+              return g.fraction();
           },
           "fraction of the surface area (floor plans: wall length) seen; with "
           "views_per_point >= 2 the area meeting the rule (plan.json's coverage.fraction)")
@@ -72,7 +74,8 @@ void def_route_properties(py::class_<Handle>& c, PlanOf plan_of) {
         const auto& g = plan_of(h).guards;
         if constexpr (requires { g.rule_fraction_of_reachable(); })
           return g.rule_fraction_of_reachable();
-        else return g.fraction_of_reachable();
+        else
+          return g.fraction_of_reachable();
       });
 }
 

@@ -28,14 +28,14 @@ TEST_CASE("views CLI: K = 3 plans record the rule, histogram and an audit that a
           "[views][cli]") {
   test::TempDir dir;
   const std::string d = test::shell_quote(dir.path().string());
-  const std::string scene = test::shell_quote(
-      (fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.obj").string());
-  const std::string config = test::shell_quote(
-      (fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.toml").string());
-  const auto one = test::run_cli("plan " + scene + " --config " + config +
-                                     " --no-render --no-guard-bound --audit-points 0 -o " + d +
-                                     "/one",
-                                 true);
+  const std::string scene =
+      test::shell_quote((fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.obj").string());
+  const std::string config =
+      test::shell_quote((fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.toml").string());
+  const auto one =
+      test::run_cli("plan " + scene + " --config " + config +
+                        " --no-render --no-guard-bound --audit-points 0 -o " + d + "/one",
+                    true);
   REQUIRE(one.exit_code == 0);
   const auto single = read_json(dir.path() / "one/plan.json");
   CHECK_FALSE(single["constraints"].contains("views_per_point"));
@@ -43,8 +43,8 @@ TEST_CASE("views CLI: K = 3 plans record the rule, histogram and an audit that a
 
   const auto three = test::run_cli(
       "plan " + scene + " --config " + config +
-          " --views-per-point 3 --triangulation-angle 10,40 --no-render --no-guard-bound -o " +
-          d + "/three",
+          " --views-per-point 3 --triangulation-angle 10,40 --no-render --no-guard-bound -o " + d +
+          "/three",
       true);
   REQUIRE(three.exit_code == 0);
   const auto j = read_json(dir.path() / "three/plan.json");
@@ -74,8 +74,7 @@ TEST_CASE("views CLI: K = 3 plans record the rule, histogram and an audit that a
   REQUIRE(audit.exit_code == 0);
   const auto a = nlohmann::json::parse(audit.output.substr(audit.output.find('{')));
   CHECK(a["views_per_point"] == 3);
-  CHECK(a["views_coverage"].get<double>() ==
-        Approx(c["fraction"].get<double>()).margin(0.01));
+  CHECK(a["views_coverage"].get<double>() == Approx(c["fraction"].get<double>()).margin(0.01));
   // Asking for fewer views on the same viewpoints can only count more area.
   const auto two = test::run_cli(
       "audit " + d + "/three/plan.json --points 20000 --json --views-per-point 2", false);
@@ -87,10 +86,12 @@ TEST_CASE("views CLI: K = 3 plans record the rule, histogram and an audit that a
 TEST_CASE("views CLI: bad rule parameters name their flag", "[views][cli]") {
   test::TempDir dir;
   const std::string d = test::shell_quote(dir.path().string());
-  const std::string scene = test::shell_quote(
-      (fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.obj").string());
-  const auto bad = test::run_cli("plan " + scene + " --views-per-point 2 --triangulation-angle "
-                                 "50,40 --no-render -o " + d + "/p",
+  const std::string scene =
+      test::shell_quote((fs::path(SIGHTLINE_SOURCE_DIR) / "scenes/two_cubes.obj").string());
+  const auto bad = test::run_cli("plan " + scene +
+                                     " --views-per-point 2 --triangulation-angle "
+                                     "50,40 --no-render -o " +
+                                     d + "/p",
                                  true);
   CHECK(bad.exit_code != 0);
   CHECK_THAT(bad.output, Contains("--triangulation-angle"));

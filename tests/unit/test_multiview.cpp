@@ -148,8 +148,7 @@ TEST_CASE("a plane seen by guards on a circle: the tally accepts a pair in [lo, 
   }
 }
 
-TEST_CASE("multi-view plans: the claim agrees with a brute-force count within 1%",
-          "[multiview]") {
+TEST_CASE("multi-view plans: the claim agrees with a brute-force count within 1%", "[multiview]") {
   SensorConstraints s;
   s.max_incidence_deg = 60;
   s.max_range = 4.0;
@@ -241,7 +240,8 @@ TEST_CASE("K = 1 is the single-view loop; K >= 2 plans are deterministic across 
   const GuardResult a = select_guards(st.kernel, st.space, base);
   const GuardResult b = select_guards(st.kernel, st.space, one);
   REQUIRE(a.guards.size() == b.guards.size());
-  for (std::size_t g = 0; g < a.guards.size(); ++g) CHECK(a.guards[g].position == b.guards[g].position);
+  for (std::size_t g = 0; g < a.guards.size(); ++g)
+    CHECK(a.guards[g].position == b.guards[g].position);
   CHECK(a.rays == b.rays);
 
   GuardOptions three = base;
@@ -256,7 +256,8 @@ TEST_CASE("K = 1 is the single-view loop; K >= 2 plans are deterministic across 
     t2 = select_guards(st.kernel, st.space, three);
   }
   REQUIRE(t1.guards.size() == t2.guards.size());
-  for (std::size_t g = 0; g < t1.guards.size(); ++g) CHECK(t1.guards[g].position == t2.guards[g].position);
+  for (std::size_t g = 0; g < t1.guards.size(); ++g)
+    CHECK(t1.guards[g].position == t2.guards[g].position);
   CHECK(t1.views.met_area == t2.views.met_area);
   // More views per point need more guards than one.
   CHECK(t1.guards.size() > a.guards.size());
