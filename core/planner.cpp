@@ -282,7 +282,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     // Guards the path does not reach left the plan: the rule's coverage is counted again.
     tally_guard_views(plan.patches, options.guards.views, plan.guards);
     if (plan.guards.status == CoverageStatus::Complete &&
-        plan.guards.rule_fraction() < options.guards.coverage_target * (1 - 1e-12)) {
+        !meets_target(plan.guards.rule_fraction(), options.guards.coverage_target)) {
       plan.guards.status = CoverageStatus::Partial;
     }
   }

@@ -204,7 +204,16 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"draws", g.draws},
                       {"rays", g.rays},
                       {"pruned", g.pruned}};
-  if (rule.multiview()) j["guard_stats"]["dropped_into_slack"] = g.view_prune.dropped;
+  if (rule.multiview()) {
+    j["guard_stats"]["dropped_into_slack"] = g.view_prune.dropped;
+    if (g.multicover.pool > 0) {
+      j["guard_stats"]["multicover"] = {{"pool", g.multicover.pool},
+                                        {"loop_guards", g.multicover.loop_guards},
+                                        {"greedy_guards", g.multicover.greedy_guards},
+                                        {"used", g.multicover.used},
+                                        {"rays", g.multicover.rays}};
+    }
+  }
   if (g.resolve.pool > 0) {
     j["guard_stats"]["resolve"] = {{"pool", g.resolve.pool},
                                    {"before", g.resolve.before},

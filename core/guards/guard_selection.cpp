@@ -88,6 +88,7 @@ namespace {
 // loop's share of the time limit.
 GuardResult select_multiview_guards(const VisibilityKernel& kernel, const SurfaceWorkspace& ws,
                                     const GuardOptions& options, const GuardOptions& o,
+                                    const std::vector<Pose>& pool,
                                     const GuardProgressCallback& progress) {
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   auto loop = run_multiview_loop(ws, options.views, o, o.prior_views, progress);
@@ -126,10 +127,46 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
   result.view_prune = prune_view_guards(kernel.patches(), options.views, result.guards, keep,
                                         options.prune && o.prior_views.empty(), slack);
   result.pruned = result.view_prune.pruned;
+  if (slack && !pool.empty()) {
+    // Greedy multicover over every candidate the loop drew (the loop's guards among them).
+    const auto t0 = std::chrono::steady_clock::now();
+    MulticoverStats& ms = result.multicover;
+    ms.pool = pool.size();
+    ms.loop_guards = result.guards.size();
+    std::vector<Vec3> positions;
+    std::vector<Frustum> views;
+    for (const Pose& p : pool) {
+      positions.push_back(p.position);
+      if (camera) views.emplace_back(p, *camera);
+    }
+    auto sets = kernel.visible_from_each(positions, nullptr, &ms.rays, views);
+    const MulticoverChoice choice =
+        greedy_multicover(kernel.patches(), options.views, positions, sets, keep);
+    std::vector<Guard> alt;
+    for (std::size_t i = 0; i < choice.chosen.size(); ++i) {
+      Guard g;
+      g.position = pool[choice.chosen[i]].position;
+      if (camera) g.view = pool[choice.chosen[i]].view;
+      g.new_area = choice.gain[i];
+      g.seen = std::move(sets[choice.chosen[i]]);
+      alt.push_back(std::move(g));
+    }
+    const ViewPruneStats alt_prune =
+        prune_view_guards(kernel.patches(), options.views, alt, keep, options.prune, true);
+    ms.greedy_guards = alt.size();
+    if (choice.met_area >= keep && alt.size() < result.guards.size()) {
+      result.guards = std::move(alt);
+      result.view_prune = alt_prune;
+      result.pruned = alt_prune.pruned;
+      ms.used = true;
+    }
+    result.rays += ms.rays;
+    ms.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
   recompute_coverage(kernel.patches(), result);
   tally_guard_views(kernel.patches(), options.views, result);
   if (stop == CoverageStatus::Complete &&
-      result.rule_fraction() < options.coverage_target * (1 - 1e-12)) {
+      !meets_target(result.rule_fraction(), options.coverage_target)) {
     result.status = CoverageStatus::Partial;
   }
   return result;
@@ -151,7 +188,11 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     o.time_limit_s -= std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     o.time_limit_s = std::max(o.time_limit_s, 1e-3);
   }
-  if (options.views.multiview()) return select_multiview_guards(kernel, ws, options, o, progress);
+  if (options.views.multiview()) {
+    std::vector<Pose> pool;
+    if (options.merge && o.prior_views.empty()) ws.record_pool(&pool);
+    return select_multiview_guards(kernel, ws, options, o, pool, progress);
+  }
   std::vector<ScoredCandidate> scored;
   const bool resolve = (options.resolve || options.resolve_pool > 0) && !camera;
   if (resolve) ws.record_scores(&scored);

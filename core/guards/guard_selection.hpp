@@ -16,6 +16,7 @@
 #include "core/geometry/visibility.hpp"
 #include "core/guards/cover_resolve.hpp"
 #include "core/guards/covering_loop.hpp"
+#include "core/guards/greedy_multicover.hpp"
 #include "core/guards/guard_merge.hpp"
 #include "core/guards/multiview_loop.hpp"
 #include "core/guards/surface_workspace.hpp"
@@ -46,7 +47,8 @@ struct GuardOptions : CoveringOptions {
   std::size_t resolve_pool = 0;
   // Replace pairs of guards by one viewpoint and drop guards into the slack above the target
   // (core/guards/guard_merge.hpp); omnidirectional only, not with `accept`. With K >= 2 views
-  // per point: drop guards into the slack above the target (core/guards/view_prune.hpp).
+  // per point: drop guards into the slack above the target (core/guards/view_prune.hpp) and
+  // re-solve by greedy multicover over the loop's candidates (core/guards/greedy_multicover.hpp).
   bool merge = true;
   // Photogrammetry coverage (core/guards/view_demand.hpp): K views per point and, K >= 2, a
   // pair within the triangulation angles. K = 1 is the single-view loop, unchanged; K >= 2
@@ -85,6 +87,7 @@ struct GuardResult {
   // Views per point (tally_guard_views); with K >= 2 the coverage that counts.
   ViewCoverage views;
   ViewPruneStats view_prune;   // K >= 2: guards pruned and dropped into the slack
+  MulticoverStats multicover;  // K >= 2: greedy multicover over the loop's candidates
   double given_up_area = 0.0;  // K >= 2: surface the loop gave up on (seen, never paired)
   // Single-view coverage (seen by some guard).
   double fraction() const { return total_area > 0 ? covered_area / total_area : 0.0; }

@@ -69,6 +69,16 @@ std::size_t SurfaceWorkspace::choose_for_demand(std::span<Pose> poses, std::uint
   double best_score = -1.0;
   std::vector<std::uint32_t> visible;
   std::vector<double> w;
+  std::vector<std::uint8_t> posed(nc, 0);  // a camera orientation was chosen for it
+  auto record_pool = [&] {
+    if (!pool_) return;
+    for (std::size_t c = 0; c < nc; ++c) {
+      if (camera_ && !posed[c])
+        poses[c].view =
+            orientation_grid(*camera_, patches[target].centre - poses[c].position).front();
+      pool_->push_back(poses[c]);
+    }
+  };
   // The exact demand c meets (sets the camera's orientation); -1 when it misses the target.
   auto exact_score = [&](std::size_t c, const std::vector<std::uint32_t>& vis) -> double {
     if (!std::binary_search(vis.begin(), vis.end(), target)) return -1.0;  // round-off
@@ -85,6 +95,7 @@ std::size_t SurfaceWorkspace::choose_for_demand(std::span<Pose> poses, std::uint
         best_orientation(*camera_, patches[target].centre - poses[c].position, offsets, w);
     if (!view) return -1.0;
     poses[c].view = *view;
+    posed[c] = 1;
     const Frustum frustum({poses[c].position, *view}, *camera_);
     for (std::size_t i = 0; i < vis.size(); ++i)
       if (frustum.contains_offset(offsets[i])) a += w[i];
@@ -157,6 +168,7 @@ std::size_t SurfaceWorkspace::choose_for_demand(std::span<Pose> poses, std::uint
       if (a > best_score || (a == best_score && c < best)) best_score = a, best = c;
     }
   }
+  record_pool();
   if (best >= nc || !(best_score > 0.0)) return nc;
   score = best_score;
   // Every view counts later (a pair may form with it): the winner's whole visible set among

@@ -80,6 +80,9 @@ class SurfaceWorkspace {
   // Every choose() appends each candidate with its score (core/guards/cover_resolve.hpp) to
   // `out` (nullptr: no record). Rounds are numbered by choose() calls.
   void record_scores(std::vector<ScoredCandidate>* out) { record_ = out; }
+  // Every choose_for_demand() appends its round's candidates to `out` (nullptr: no record),
+  // posed as scored, or, with a camera, aimed at the round's target when never scored.
+  void record_pool(std::vector<Pose>* out) { pool_ = out; }
   // Draws must also pass `accept` (thread-safe; empty: no filter), e.g. "a path reaches it".
   void accept_only(std::function<bool(const Vec3&)> accept) { accept_ = std::move(accept); }
 
@@ -137,6 +140,7 @@ class SurfaceWorkspace {
   void record(std::span<const Pose> cands, std::span<const double> scores) const;
 
   std::vector<ScoredCandidate>* record_ = nullptr;
+  std::vector<Pose>* pool_ = nullptr;
   std::function<bool(const Vec3&)> accept_;
   std::vector<double> area_;  // per patch, contiguous (the sampling pass reads it by id)
 };
