@@ -16,7 +16,8 @@ MulticoverChoice greedy_multicover(const PatchSet& set, const MultiViewRule& rul
   const double units = static_cast<double>(rule.units());
   auto gain_of = [&](std::size_t c) {
     double g = 0.0;
-    for (auto id : seen[c]) g += patches[id].area * static_cast<double>(demand.gain(id, positions[c]));
+    for (auto id : seen[c])
+      g += patches[id].area * static_cast<double>(demand.gain(id, positions[c]));
     return g / units;
   };
   struct Entry {

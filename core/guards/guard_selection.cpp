@@ -161,7 +161,8 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
       ms.used = true;
     }
     result.rays += ms.rays;
-    ms.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ms.ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   recompute_coverage(kernel.patches(), result);
   tally_guard_views(kernel.patches(), options.views, result);
