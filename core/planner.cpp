@@ -126,12 +126,15 @@ PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace&
   ao.samples = options.audit_samples;
   ao.seed = options.guards.seed;
   ao.coverability_draws = 0;
+  ao.views = options.guards.views;
   if (plan.camera) ao.fov_h_deg = plan.camera->fov_h_deg, ao.fov_v_deg = plan.camera->fov_v_deg;
   std::vector<AuditViewpoint> views;
   for (const auto& g : plan.guards.guards)
     views.push_back({g.position, plan.camera.has_value(), g.view.yaw_deg, g.view.pitch_deg});
   const AuditResult r = audit_coverage(mesh, caster, space, views, ao);
-  return {r.coverage, r.standard_error, r.samples, r.rays, ms_since(t)};
+  return {r.coverage,        r.standard_error,   r.samples,
+          r.rays,            ms_since(t),        r.views_counted,
+          r.views_coverage,  r.views_standard_error};
 }
 
 }  // namespace

@@ -90,6 +90,11 @@ struct PlanAudit {
   std::size_t samples = 0;      // 0: not audited
   std::size_t rays = 0;
   double ms = 0.0;
+  // With views_per_point K >= 2: the fraction meeting the rule (K views, a pair within the
+  // angles) on the same samples, and its binomial standard error.
+  bool views_counted = false;
+  double views_coverage = 0.0;
+  double views_standard_error = 0.0;
 };
 
 struct TourStats {

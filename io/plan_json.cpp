@@ -197,6 +197,10 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                   {"standard_error", plan.audit.standard_error},
                   {"samples", plan.audit.samples},
                   {"rays", plan.audit.rays}};
+    if (plan.audit.views_counted) {
+      j["audit"]["views_coverage"] = plan.audit.views_coverage;
+      j["audit"]["views_standard_error"] = plan.audit.views_standard_error;
+    }
   }
   j["seed"] = options.guards.seed;
   j["guard_stats"] = {{"rounds", g.rounds},

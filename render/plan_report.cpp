@@ -127,6 +127,23 @@ Report plan_report(const json& plan, const std::vector<View>& views,
       {"roadmap", text(field(plan, {"roadmap", "nodes"})) + " nodes, " +
                       text(field(plan, {"roadmap", "edges"})) + " edges"},
   };
+  // Photogrammetry coverage (views_per_point >= 2): the rule, and the area by view count.
+  if (const json& hist = cov("views_histogram"); hist.is_array()) {
+    const json& angles = field(plan, {"constraints", "triangulation_angle_deg"});
+    std::string bins;
+    for (std::size_t b = 0; b < hist.size(); ++b) {
+      bins += (b ? ", " : "") + std::string(b + 1 == hist.size() ? "≥" : "") + std::to_string(b) +
+              ": " + percent(hist[b]);
+    }
+    const std::vector<ReportRow> rows = {
+        {"coverage rule", text(field(plan, {"constraints", "views_per_point"})) + " views per point, a pair " +
+                              number(angles.is_array() ? angles[0] : json(), "%g") + "–" +
+                              number(angles.is_array() ? angles[1] : json(), "%g", "°") +
+                              " apart; seen at least once: " + percent(cov("single_view_fraction"))},
+        {"views per point (area)", bins},
+    };
+    r.metrics.insert(r.metrics.begin() + 2, rows.begin(), rows.end());
+  }
   const json& timings = field(plan, {"timings_ms"});
   if (timings.is_object()) {
     for (const auto& [stage, ms] : timings.items()) {
