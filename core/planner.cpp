@@ -132,9 +132,8 @@ PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace&
   for (const auto& g : plan.guards.guards)
     views.push_back({g.position, plan.camera.has_value(), g.view.yaw_deg, g.view.pitch_deg});
   const AuditResult r = audit_coverage(mesh, caster, space, views, ao);
-  return {r.coverage,        r.standard_error,   r.samples,
-          r.rays,            ms_since(t),        r.views_counted,
-          r.views_coverage,  r.views_standard_error};
+  return {r.coverage,  r.standard_error, r.samples,        r.rays,
+          ms_since(t), r.views_counted,  r.views_coverage, r.views_standard_error};
 }
 
 }  // namespace

@@ -136,10 +136,11 @@ Report plan_report(const json& plan, const std::vector<View>& views,
               ": " + percent(hist[b]);
     }
     const std::vector<ReportRow> rows = {
-        {"coverage rule", text(field(plan, {"constraints", "views_per_point"})) + " views per point, a pair " +
-                              number(angles.is_array() ? angles[0] : json(), "%g") + "–" +
-                              number(angles.is_array() ? angles[1] : json(), "%g", "°") +
-                              " apart; seen at least once: " + percent(cov("single_view_fraction"))},
+        {"coverage rule",
+         text(field(plan, {"constraints", "views_per_point"})) + " views per point, a pair " +
+             number(angles.is_array() ? angles[0] : json(), "%g") + "–" +
+             number(angles.is_array() ? angles[1] : json(), "%g", "°") +
+             " apart; seen at least once: " + percent(cov("single_view_fraction"))},
         {"views per point (area)", bins},
     };
     r.metrics.insert(r.metrics.begin() + 2, rows.begin(), rows.end());
