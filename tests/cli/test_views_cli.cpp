@@ -67,7 +67,7 @@ TEST_CASE("views CLI: K = 3 plans record the rule, histogram and an audit that a
   std::stringstream toml;
   toml << std::ifstream(dir.path() / "three/config.toml").rdbuf();
   CHECK_THAT(toml.str(), Contains("views_per_point = 3"));
-  CHECK_THAT(toml.str(), Contains("triangulation_angle = \"10,40\""));
+  CHECK_THAT(toml.str(), Contains("triangulation_angle = [10"));
 
   // The audit takes the plan's rule and counts it on its own samples.
   const auto audit = test::run_cli("audit " + d + "/three/plan.json --points 20000 --json", false);

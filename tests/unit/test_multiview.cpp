@@ -117,7 +117,7 @@ TEST_CASE("the pair rule accepts and rejects at the stated angles", "[multiview]
   CHECK(meets_rule(rule, same));
 }
 
-TEST_CASE("a plane seen by guards on a circle: the tally accepts a pair in [lo, hi] only",
+TEST_CASE("a plane seen by guards on a circle: the tally accepts a pair between lo and hi only",
           "[multiview]") {
   SensorConstraints s;
   s.max_incidence_deg = 80;
@@ -226,7 +226,7 @@ TEST_CASE("multi-view pruning keeps every patch meeting the rule", "[multiview]"
     if (met[i]) CHECK(r.views.met[i]);
 }
 
-TEST_CASE("K = 1 is the single-view loop; K >= 2 plans are deterministic across threads",
+TEST_CASE("K = 1 is the single-view loop, K >= 2 plans are deterministic across threads",
           "[multiview]") {
   SensorConstraints s;
   s.max_incidence_deg = 60;
