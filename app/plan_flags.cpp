@@ -155,8 +155,9 @@ std::vector<Setting<P>> own_settings() {
        .mesh = Record::WhenChanged},
       {.key = "guard_bound_time",
        .slot = member(&P::guard_bound_time),
-       .help = "Seconds the fractional witness bound may spend on its rounds (a shorter budget "
-               "gives a weaker, still valid bound; default: 15% of the plan's time)",
+       .help = "Wall-clock cap in seconds on the fractional witness bound (a binding cap gives "
+               "a weaker, still valid bound that depends on the machine; default: none, its "
+               "budget is counted work, the same on every machine)",
        .range = at_least(0.0),
        .mesh = Record::WhenSet},
       {.key = "audit_points",

@@ -3,6 +3,7 @@
 // selects guards (randomized loop or greedy set cover) and reports every stage's time.
 // Expected outcomes (partial coverage, unreachable surface, limits) are statuses in the plan;
 // only invalid parameters throw (ParameterError naming the flag).
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -59,11 +60,16 @@ struct PlanOptions {
   // reports; may be empty.
   std::function<void(const char* stage)> on_stage;
   bool guard_bound = false;     // compute Plan::guard_bound (witness and pool LP bounds; the CLI does)
-  // Seconds the bound's fractional witness rounds may take (they stop at it, still valid);
-  // < 0 = kDefaultBoundShare of the plan's time before the bound (at least kMinBoundSeconds).
+  // The fractional witness bound's budget is counted work, not time, so it is the same on
+  // every machine: kBoundWorkPerRay work units (core/guards/fractional_witness.hpp) per
+  // occlusion ray of the guard loop, clamped to [kMinBoundWork, kMaxBoundWork] (about 0.05 to
+  // 2 s on one core). guard_bound_time_s >= 0
+  // adds a wall-clock cap in seconds (it stops there, still valid, but then depends on the
+  // machine); < 0 = no cap beyond the whole run's time limit.
   double guard_bound_time_s = -1.0;
-  static constexpr double kDefaultBoundShare = 0.15;
-  static constexpr double kMinBoundSeconds = 0.05;
+  static constexpr double kBoundWorkPerRay = 100.0;
+  static constexpr std::uint64_t kMinBoundWork = 4'000'000;
+  static constexpr std::uint64_t kMaxBoundWork = 150'000'000;
   // Audit the plan's coverage on independent surface samples (Plan::audit); 0 = no audit. The
   // CLI asks for kDefaultAuditSamples.
   std::size_t audit_samples = 0;

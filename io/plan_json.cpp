@@ -189,6 +189,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
         {"uncertified_boxes", fw.uncertified},
         {"sample_rows", fw.rows},
         {"rounds", fw.rounds},
+        {"work", fw.work},
+        {"out_of_work", fw.out_of_work},
         {"timed_out", fw.timed_out}}},
       {"pool_lp",
        {{"bound", gb.pool_lp}, {"value", gb.pool_lp_value}, {"pool", gb.pool}, {"rays", gb.rays}}}};

@@ -39,7 +39,8 @@ struct HeavyBox {
 struct RootResult {
   double max_weight = 0.0;
   std::size_t boxes = 0, uncertified = 0;
-  bool timed_out = false;
+  std::uint64_t work = 0;
+  bool out_of_work = false, timed_out = false;
   std::vector<HeavyBox> heavy;
 };
 
@@ -48,7 +49,7 @@ struct RootResult {
 RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const double> w,
                        const Aabb& root, std::span<const Index> all, double min_box,
                        std::size_t budget, std::size_t heavy, std::size_t stop_after,
-                       const Deadline& deadline) {
+                       const Deadline& deadline, std::uint64_t work) {
   RootResult out;
   std::priority_queue<OpenBox> open;
   std::size_t stored = 0;
@@ -56,6 +57,7 @@ RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const doubl
     OpenBox b{0.0, box, {}};
     const Vec3 c = box.centre();
     const double r = 0.5 * box.extent().norm();
+    out.work += from.size();
     for (Index i : from)
       if (w[i] > 0.0 && may_see(enc[i], c, r)) b.seen.push_back(i), b.weight += w[i];
     ++out.boxes;
@@ -67,6 +69,10 @@ RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const doubl
   std::size_t visited = 0;
   while (!open.empty()) {
     if (visited >= budget || stored > kMaxStoredIndices || out.uncertified >= stop_after) break;
+    if (out.work >= work) {
+      out.out_of_work = true;
+      break;
+    }
     if ((visited & 255) == 0 && deadline.expired()) {
       out.timed_out = true;
       break;
@@ -91,7 +97,7 @@ RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const doubl
     make(lo, b.seen);
     make(hi, b.seen);
   }
-  // Open boxes left (budget or time): uncertified at their weight.
+  // Open boxes left (budget, work or time): uncertified at their weight.
   while (!open.empty()) {
     const OpenBox& b = open.top();
     out.max_weight = std::max(out.max_weight, b.weight);
@@ -102,47 +108,104 @@ RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const doubl
   return out;
 }
 
-// Weights maximising their sum with every row (a set of enclosure indices) seeing <= 1, within
-// `seconds`. Primal simplex from y = 0 keeps the rows satisfied, so a solve stopped by the time
-// limit still gives usable weights (validity never rests on the LP: the certificate checks
-// them). Returns false only when CLP reports the problem infeasible or unbounded.
-bool solve_packing_lp(std::size_t columns, const std::vector<std::vector<Index>>& rows,
-                      double seconds, std::vector<double>& y, double& value) {
-  std::vector<std::vector<int>> col_rows(columns);
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    for (Index c : rows[r]) col_rows[c].push_back(static_cast<int>(r));
-  std::vector<CoinBigIndex> start(columns + 1, 0);
-  std::vector<int> index;
-  for (std::size_t c = 0; c < columns; ++c) {
-    index.insert(index.end(), col_rows[c].begin(), col_rows[c].end());
-    start[c + 1] = static_cast<CoinBigIndex>(index.size());
+// The packing LP: weights maximising their sum with every row (a set of enclosure indices)
+// seeing <= 1. Rows only grow from round to round (cutting planes), so one CLP model is kept
+// and re-solved warm: the first solve is primal simplex from y = 0; after new rows are added the
+// old optimum stays dual feasible, so dual simplex restarts from it in a few iterations instead
+// of solving the whole LP again. Validity never rests on the LP (the certificate checks and
+// scales the weights), so a solve cut short by `seconds` (kInf: none; CLP is then
+// deterministic) still gives usable weights.
+class PackingLp {
+ public:
+  explicit PackingLp(std::size_t columns) : columns_(columns) { model_.setLogLevel(0); }
+
+  // Solves over rows[0 .. rows.size()); rows before the last call's size must be unchanged.
+  // Returns false only when CLP reports the problem infeasible or unbounded.
+  // `work` caps the solve (in the work units of FractionalWitnessOptions::work: a simplex
+  // iteration costs about nonzeros / kNonzerosPerWork of them); work() is what it used.
+  bool solve(const std::vector<std::vector<Index>>& rows, double seconds, std::uint64_t work,
+             std::vector<double>& y, double& value) {
+    if (std::isfinite(seconds)) model_.setMaximumSeconds(std::max(0.01, seconds));
+    else model_.setMaximumSeconds(-1.0);
+    if (!loaded_) load(rows);
+    else add(rows);
+    const double per_iteration =
+        std::max(1.0, static_cast<double>(model_.getNumElements()) / kNonzerosPerWork);
+    const double iterations = static_cast<double>(work) / per_iteration;
+    model_.setMaximumIterations(
+        static_cast<int>(std::clamp(iterations, static_cast<double>(kMinIterations), 1e9)));
+    if (first_) model_.primal();
+    else model_.dual();
+    first_ = false;
+    work_ = static_cast<std::uint64_t>(per_iteration * model_.numberIterations());
+    if (model_.status() == 1 || model_.status() == 2) return false;
+    const double* x = model_.primalColumnSolution();
+    y.assign(x, x + columns_);
+    value = 0.0;
+    for (double& v : y) {
+      v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
+      value += v;
+    }
+    return true;
   }
-  const std::vector<double> value1(index.size(), 1.0), col_lo(columns, 0.0), col_hi(columns, 1.0),
-      obj(columns, -1.0), row_lo(rows.size(), -COIN_DBL_MAX), row_hi(rows.size(), 1.0);
-  ClpSimplex model;
-  model.setLogLevel(0);
-  model.loadProblem(static_cast<int>(columns), static_cast<int>(rows.size()), start.data(),
-                    index.data(), value1.data(), col_lo.data(), col_hi.data(), obj.data(),
-                    row_lo.data(), row_hi.data());
-  model.setMaximumSeconds(std::max(0.01, seconds));
-  model.primal();
-  if (model.status() == 1 || model.status() == 2) return false;
-  const double* x = model.primalColumnSolution();
-  y.assign(x, x + columns);
-  value = 0.0;
-  for (double& v : y) {
-    v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
-    value += v;
+
+  std::uint64_t work() const { return work_; }
+
+ private:
+  // Measured: a dual simplex iteration over these 0/1 rows takes 3-8 ns per nonzero, an
+  // enclosure test about 4-8 ns, so a work unit is about eight nonzeros of one iteration.
+  static constexpr double kNonzerosPerWork = 8.0;
+  static constexpr int kMinIterations = 50;
+
+  void load(const std::vector<std::vector<Index>>& rows) {
+    std::vector<std::vector<int>> col_rows(columns_);
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      for (Index c : rows[r]) col_rows[c].push_back(static_cast<int>(r));
+    std::vector<CoinBigIndex> start(columns_ + 1, 0);
+    std::vector<int> index;
+    for (std::size_t c = 0; c < columns_; ++c) {
+      index.insert(index.end(), col_rows[c].begin(), col_rows[c].end());
+      start[c + 1] = static_cast<CoinBigIndex>(index.size());
+    }
+    const std::vector<double> ones(index.size(), 1.0), col_lo(columns_, 0.0),
+        col_hi(columns_, 1.0), obj(columns_, -1.0), row_lo(rows.size(), -COIN_DBL_MAX),
+        row_hi(rows.size(), 1.0);
+    model_.loadProblem(static_cast<int>(columns_), static_cast<int>(rows.size()), start.data(),
+                       index.data(), ones.data(), col_lo.data(), col_hi.data(), obj.data(),
+                       row_lo.data(), row_hi.data());
+    loaded_ = true;
+    rows_ = rows.size();
   }
-  return true;
-}
+
+  void add(const std::vector<std::vector<Index>>& rows) {
+    if (rows.size() <= rows_) return;
+    std::vector<CoinBigIndex> start{0};
+    std::vector<int> index;
+    for (std::size_t r = rows_; r < rows.size(); ++r) {
+      for (Index c : rows[r]) index.push_back(static_cast<int>(c));
+      start.push_back(static_cast<CoinBigIndex>(index.size()));
+    }
+    const std::size_t n = rows.size() - rows_;
+    const std::vector<double> ones(index.size(), 1.0), lo(n, -COIN_DBL_MAX), hi(n, 1.0);
+    model_.addRows(static_cast<int>(n), lo.data(), hi.data(), start.data(), index.data(),
+                   ones.data());
+    rows_ = rows.size();
+  }
+
+  std::size_t columns_;
+  std::size_t rows_ = 0;
+  bool loaded_ = false, first_ = true;
+  std::uint64_t work_ = 0;
+  ClpSimplex model_;
+};
 
 }  // namespace
 
 WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
                                   std::span<const double> weights, const Aabb& workspace,
                                   double min_box, std::size_t max_boxes, std::size_t heavy,
-                                  const Deadline& deadline, std::size_t stop_after) {
+                                  const Deadline& deadline, std::size_t stop_after,
+                                  std::uint64_t work) {
   WeightCertificate cert;
   // Fixed root boxes: the workspace halved along its longest side three times.
   std::vector<Aabb> roots{workspace};
@@ -169,13 +232,15 @@ WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
         enclosures, weights, roots[k], all, min_box,
         std::max<std::size_t>(1, max_boxes / roots.size()), heavy,
         stop_after == SIZE_MAX ? SIZE_MAX : std::max<std::size_t>(1, stop_after / roots.size()),
-        deadline);
+        deadline, work == UINT64_MAX ? UINT64_MAX : std::max<std::uint64_t>(1, work / roots.size()));
   });
   std::vector<HeavyBox> heavy_all;
   for (RootResult& r : results) {
     cert.max_weight = std::max(cert.max_weight, r.max_weight);
     cert.boxes += r.boxes;
     cert.uncertified += r.uncertified;
+    cert.work += r.work;
+    cert.out_of_work = cert.out_of_work || r.out_of_work;
     cert.timed_out = cert.timed_out || r.timed_out;
     for (auto& h : r.heavy) heavy_all.push_back(std::move(h));
   }
@@ -244,6 +309,7 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   };
   // A row per ball: every witness the ball may see (radius 0: a point).
   auto add_rows = [&](std::span<const Ball> balls) {
+    out.work += static_cast<std::uint64_t>(balls.size()) * m;
     std::vector<std::vector<Index>> seen(balls.size());
     parallel_for(
         balls.size(),
@@ -257,14 +323,23 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   };
   add_rows(points);
 
-  // Exploring rounds (in the first 60% of the time) stop each search once enough heavy
-  // boxes are found, to add them as rows; the last LP's weights are then certified in full.
+  // Exploring rounds (in the first 60% of the work and time) stop each search once enough
+  // heavy boxes are found, to add them as rows; the last LP's weights are then certified in
+  // full with what is left.
   const auto t0 = Deadline::Clock::now();
   const Deadline explore_end = Deadline::after(t0, 0.6 * options.time_s);
   const Deadline end = Deadline::after(t0, options.time_s);
   auto seconds_to = [&](double share) {
+    if (!std::isfinite(options.time_s)) return kInf;
     return share * options.time_s -
            std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
+  };
+  const bool capped = options.work != UINT64_MAX;
+  const std::uint64_t explore_work =
+      capped ? static_cast<std::uint64_t>(0.6 * static_cast<double>(options.work)) : UINT64_MAX;
+  auto work_left = [&](std::uint64_t until) -> std::uint64_t {
+    if (until == UINT64_MAX) return UINT64_MAX;
+    return out.work >= until ? 0 : until - out.work;
   };
   std::vector<double> y;
   auto keep_if_best = [&](const WeightCertificate& cert, double value) {
@@ -284,19 +359,27 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
       if (y[i] > 0.0) out.ids.push_back(ids[i]), out.weights.push_back(y[i] * scale);
     out.witnesses = out.ids.size();
   };
+  PackingLp lp(m);
   bool certified = false, rows_added = true;
   for (std::size_t round = 0; round < options.rounds; ++round) {
     if (round > 0 && explore_end.expired()) {
       out.timed_out = true;
       break;
     }
+    if (round > 0 && work_left(explore_work) == 0) {
+      out.out_of_work = true;
+      break;
+    }
     double value = 0.0;
-    if (!solve_packing_lp(m, rows, seconds_to(0.6), y, value)) return out;
+    if (!lp.solve(rows, seconds_to(0.6), work_left(explore_work) / 2, y, value)) return out;
+    out.work += lp.work();
     ++out.rounds;
     out.rows = rows.size();
     const WeightCertificate cert =
         certify_weights(enc, y, workspace, min_box, options.max_boxes, options.heavy_per_round,
-                        explore_end, options.heavy_per_round);
+                        explore_end, options.heavy_per_round, work_left(explore_work));
+    out.work += cert.work;
+    out.out_of_work = out.out_of_work || cert.out_of_work;
     keep_if_best(cert, value);
     rows_added = false;
     if (cert.uncertified == 0) {
@@ -311,14 +394,22 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   if (!certified) {
     double value = 0.0;
     if (rows_added) {
-      if (!solve_packing_lp(m, rows, seconds_to(0.8), y, value)) return out;
+      if (!lp.solve(rows, seconds_to(0.8), work_left(options.work) / 2, y, value)) return out;
+      out.work += lp.work();
       ++out.rounds;
       out.rows = rows.size();
     } else {
       value = out.lp_sum;
     }
-    const WeightCertificate cert = certify_weights(enc, y, workspace, min_box, options.max_boxes,
-                                                   options.heavy_per_round, end);
+    // The final certification gets what is left of the whole budget (at least a tenth of it,
+    // so a heavy exploration cannot starve it).
+    const std::uint64_t final_work =
+        capped ? std::max(work_left(options.work), options.work / 10) : UINT64_MAX;
+    const WeightCertificate cert =
+        certify_weights(enc, y, workspace, min_box, options.max_boxes, options.heavy_per_round,
+                        end, SIZE_MAX, final_work);
+    out.work += cert.work;
+    out.out_of_work = out.out_of_work || cert.out_of_work;
     out.timed_out = out.timed_out || cert.timed_out;
     keep_if_best(cert, value);
   }

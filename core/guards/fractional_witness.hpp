@@ -28,14 +28,20 @@
 namespace sightline {
 
 struct FractionalWitnessOptions {
-  std::size_t max_witnesses = 600;      // witness patches, taken from the given order
+  std::size_t max_witnesses = 200;      // witness patches, taken from the given order
   std::size_t samples = 3'000;          // first sample points (view regions and uniform)
   std::size_t rounds = 24;              // LP + certification rounds at most
   std::size_t max_boxes = 400'000;      // boxes visited per certification
   std::size_t heavy_per_round = 1'500;  // uncertified box centres added as samples per round
   double min_box = 0.0;  // metres: boxes this small are not split (0 = min(diagonal, range) / 96)
-  // Seconds: exploring rounds take up to 60% of it, the final certification the rest; a box
-  // search cut by it leaves its open boxes uncertified (the result stays valid, but weaker).
+  // Work budget, in work units: one enclosure test (one may_see of one witness against one
+  // ball), or about eight nonzeros of one simplex iteration of the LP. Exploring
+  // rounds take up to 60% of it, the final certification the rest; a box search cut by it
+  // leaves its open boxes uncertified (the result stays valid, but weaker). Counted, not
+  // timed, so the bound is the same on every machine and thread count.
+  std::uint64_t work = UINT64_MAX;
+  // Seconds, a wall-clock safety cap on top of `work` (kInf: none). When it binds
+  // (`timed_out`), the result depends on the machine's speed.
   double time_s = kInf;
   std::uint64_t seed = 1;
 };
@@ -50,7 +56,9 @@ struct FractionalWitness {
   std::size_t uncertified = 0;  // of them, left above weight 1
   std::size_t rows = 0;         // sample rows of the last LP (after merging identical ones)
   std::size_t rounds = 0;
-  bool timed_out = false;
+  std::uint64_t work = 0;       // work units spent (enclosure tests and LP iterations)
+  bool out_of_work = false;     // a search or round stopped at the work budget
+  bool timed_out = false;       // ... or at the wall-clock cap
   std::vector<std::uint32_t> ids;  // the certified weights (scaled), by patch id
   std::vector<double> weights;
 };
@@ -65,6 +73,8 @@ struct WeightCertificate {
   double max_weight = 0.0;  // the most weight an uncertified box may see (0: none left)
   std::size_t boxes = 0;    // leaves
   std::size_t uncertified = 0;
+  std::uint64_t work = 0;  // enclosure tests done
+  bool out_of_work = false;
   bool timed_out = false;
   // The heaviest uncertified boxes, heaviest first: those at the smallest size as their ball
   // (what it may see is a conservative sample row), those left open by the budget as their
@@ -72,14 +82,16 @@ struct WeightCertificate {
   std::vector<Ball> heavy;
 };
 
-// `enclosures[i]` carries weight `weights[i]` >= 0. Visits at most `max_boxes` boxes (split
-// evenly over a fixed number of root boxes, so the answer does not depend on thread count),
+// `enclosures[i]` carries weight `weights[i]` >= 0. Visits at most `max_boxes` boxes and does at
+// most `work` enclosure tests (both split evenly over a fixed number of root boxes, so the
+// answer does not depend on thread count),
 // and stops once `stop_after` boxes are left uncertified at the smallest size (to collect
 // rows; the open boxes then count as uncertified too).
 WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
                                   std::span<const double> weights, const Aabb& workspace,
                                   double min_box, std::size_t max_boxes, std::size_t heavy,
-                                  const Deadline& deadline = {}, std::size_t stop_after = SIZE_MAX);
+                                  const Deadline& deadline = {}, std::size_t stop_after = SIZE_MAX,
+                                  std::uint64_t work = UINT64_MAX);
 
 // The bound for covering patches `order` (the witness candidates, tried first to last; e.g.
 // certified-disjoint ones first, then others spread over the surface).

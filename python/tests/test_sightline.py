@@ -70,11 +70,8 @@ def without_timings(value):
 def comparable(plan_json_text):
     j = json.loads(plan_json_text)
     j.pop("version")
-    # The fractional witness bound stops at a time cap (--guard-bound-time), so its fields,
-    # and lower / method / gap that follow from it, are wall-clock results too.
-    if "guard_bound" in j:
-        for k in ("fractional_witness", "lower", "method", "gap"):
-            j["guard_bound"].pop(k, None)
+    # The guard bound's budget is counted work, not time (no --guard-bound-time here), so its
+    # fields compare too.
     return without_timings(j)
 
 

@@ -23,11 +23,9 @@ std::string plan_without_timings(const test::TempDir& dir, const std::string& na
   const auto r = test::run_cli("plan " + test::shell_quote(kScene + ".obj") + " --config " +
                                    test::shell_quote(kScene + ".toml") + " -o " +
                                    test::shell_quote(out.string()) +
-                                   " --no-render --seed 7 --threads " + std::to_string(threads) +
-                                   // The guard bound's fractional rounds stop at a time cap,
-                                   // so its fields may differ between runs; guards and path
-                                   // never depend on it.
-                                   " --no-guard-bound",
+                                   // The guard bound is included: its budget is counted
+                                   // work, not time, so it must be identical too.
+                                   " --no-render --seed 7 --threads " + std::to_string(threads),
                                true, 280);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
@@ -51,4 +49,6 @@ TEST_CASE("plan.json is byte-identical across thread counts and runs", "[cli][de
   const auto j = nlohmann::json::parse(one);
   CHECK(j["guards"].size() >= 2);
   CHECK(j["path"].size() >= 2);
+  CHECK(j["guard_bound"]["lower"].get<int>() >= 1);
+  CHECK(j["guard_bound"]["fractional_witness"]["work"].get<double>() > 0);
 }

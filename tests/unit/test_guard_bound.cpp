@@ -220,7 +220,9 @@ TEST_CASE("fractional witness bound reaches the optimum of separated cubes at 45
     const Instance in = separated_cubes(k, 45.0);
     const PatchSet patches = make_patches(in.mesh, 0.25);
     const auto ids = all_ids(patches);
-    const FractionalWitness f = fractional_witness_bound(patches, ids, in.sensor, in.box);
+    FractionalWitnessOptions every;  // all 96 patches a cube as witnesses (default: 200 at most)
+    every.max_witnesses = ids.size();
+    const FractionalWitness f = fractional_witness_bound(patches, ids, in.sensor, in.box, every);
     CHECK(f.bound == static_cast<std::size_t>(6 * k));
     CHECK(f.sum <= 6.0 * k + 1e-6);
     CHECK(f.boxes > 0);
@@ -310,4 +312,30 @@ TEST_CASE("certify_weights finds an overweight point and scales by at most its e
   const WeightCertificate ok = certify_weights(enc, half, box, 0.01, 200'000, 10);
   CHECK(ok.max_weight == 0.0);
   CHECK(ok.uncertified == 0);
+}
+
+TEST_CASE("fractional witness bound: a work budget stops it, still valid, the same each run",
+          "[bound]") {
+  // Two cubes 10 m apart at 45 degrees: the optimum is 12 (6 a cube). With no budget the
+  // bound reaches it; a budget too small for one full certification stops it early
+  // (out_of_work), below the optimum, never above; it counts what it spent, and since the
+  // budget is counted, not timed, two runs agree exactly.
+  const Instance in = separated_cubes(2, 45.0);
+  const PatchSet patches = make_patches(in.mesh, 0.25);
+  const auto ids = all_ids(patches);
+  const FractionalWitness full = fractional_witness_bound(patches, ids, in.sensor, in.box);
+  CHECK(full.bound == 12);
+  CHECK_FALSE(full.out_of_work);
+  CHECK(full.work > 0);
+  FractionalWitnessOptions small;
+  small.work = full.work / 20;
+  const FractionalWitness a = fractional_witness_bound(patches, ids, in.sensor, in.box, small);
+  const FractionalWitness b = fractional_witness_bound(patches, ids, in.sensor, in.box, small);
+  CHECK(a.out_of_work);
+  CHECK(a.bound <= 12);
+  CHECK(a.work < full.work);
+  CHECK(a.sum == b.sum);
+  CHECK(a.work == b.work);
+  CHECK(a.boxes == b.boxes);
+  CHECK(a.weights == b.weights);
 }
