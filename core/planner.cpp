@@ -296,10 +296,10 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     // time budget.
     bo.ray_budget = std::max<std::size_t>(kMinBoundRays, plan.guards.rays / 10);
     bo.max_lp_rows = kBoundLpRows;
-    bo.fractional.work = std::clamp<std::uint64_t>(
-        static_cast<std::uint64_t>(PlanOptions::kBoundWorkPerRay *
-                                   static_cast<double>(plan.guards.rays)),
-        PlanOptions::kMinBoundWork, PlanOptions::kMaxBoundWork);
+    bo.fractional.work =
+        std::clamp<std::uint64_t>(static_cast<std::uint64_t>(PlanOptions::kBoundWorkPerRay *
+                                                             static_cast<double>(plan.guards.rays)),
+                                  PlanOptions::kMinBoundWork, PlanOptions::kMaxBoundWork);
     double bound_s = options.guard_bound_time_s >= 0.0 ? options.guard_bound_time_s : kInf;
     if (std::isfinite(limit_s)) bound_s = std::min(bound_s, std::max(0.0, remaining_s()));
     bo.time_s = bound_s;

@@ -125,17 +125,23 @@ class PackingLp {
   // iteration costs about nonzeros / kNonzerosPerWork of them); work() is what it used.
   bool solve(const std::vector<std::vector<Index>>& rows, double seconds, std::uint64_t work,
              std::vector<double>& y, double& value) {
-    if (std::isfinite(seconds)) model_.setMaximumSeconds(std::max(0.01, seconds));
-    else model_.setMaximumSeconds(-1.0);
-    if (!loaded_) load(rows);
-    else add(rows);
+    if (std::isfinite(seconds))
+      model_.setMaximumSeconds(std::max(0.01, seconds));
+    else
+      model_.setMaximumSeconds(-1.0);
+    if (!loaded_)
+      load(rows);
+    else
+      add(rows);
     const double per_iteration =
         std::max(1.0, static_cast<double>(model_.getNumElements()) / kNonzerosPerWork);
     const double iterations = static_cast<double>(work) / per_iteration;
     model_.setMaximumIterations(
         static_cast<int>(std::clamp(iterations, static_cast<double>(kMinIterations), 1e9)));
-    if (first_) model_.primal();
-    else model_.dual();
+    if (first_)
+      model_.primal();
+    else
+      model_.dual();
     first_ = false;
     work_ = static_cast<std::uint64_t>(per_iteration * model_.numberIterations());
     if (model_.status() == 1 || model_.status() == 2) return false;
@@ -167,9 +173,8 @@ class PackingLp {
       index.insert(index.end(), col_rows[c].begin(), col_rows[c].end());
       start[c + 1] = static_cast<CoinBigIndex>(index.size());
     }
-    const std::vector<double> ones(index.size(), 1.0), col_lo(columns_, 0.0),
-        col_hi(columns_, 1.0), obj(columns_, -1.0), row_lo(rows.size(), -COIN_DBL_MAX),
-        row_hi(rows.size(), 1.0);
+    const std::vector<double> ones(index.size(), 1.0), col_lo(columns_, 0.0), col_hi(columns_, 1.0),
+        obj(columns_, -1.0), row_lo(rows.size(), -COIN_DBL_MAX), row_hi(rows.size(), 1.0);
     model_.loadProblem(static_cast<int>(columns_), static_cast<int>(rows.size()), start.data(),
                        index.data(), ones.data(), col_lo.data(), col_hi.data(), obj.data(),
                        row_lo.data(), row_hi.data());
@@ -232,7 +237,8 @@ WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
         enclosures, weights, roots[k], all, min_box,
         std::max<std::size_t>(1, max_boxes / roots.size()), heavy,
         stop_after == SIZE_MAX ? SIZE_MAX : std::max<std::size_t>(1, stop_after / roots.size()),
-        deadline, work == UINT64_MAX ? UINT64_MAX : std::max<std::uint64_t>(1, work / roots.size()));
+        deadline,
+        work == UINT64_MAX ? UINT64_MAX : std::max<std::uint64_t>(1, work / roots.size()));
   });
   std::vector<HeavyBox> heavy_all;
   for (RootResult& r : results) {
@@ -406,8 +412,8 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
     const std::uint64_t final_work =
         capped ? std::max(work_left(options.work), options.work / 10) : UINT64_MAX;
     const WeightCertificate cert =
-        certify_weights(enc, y, workspace, min_box, options.max_boxes, options.heavy_per_round,
-                        end, SIZE_MAX, final_work);
+        certify_weights(enc, y, workspace, min_box, options.max_boxes, options.heavy_per_round, end,
+                        SIZE_MAX, final_work);
     out.work += cert.work;
     out.out_of_work = out.out_of_work || cert.out_of_work;
     out.timed_out = out.timed_out || cert.timed_out;

@@ -56,9 +56,9 @@ struct FractionalWitness {
   std::size_t uncertified = 0;  // of them, left above weight 1
   std::size_t rows = 0;         // sample rows of the last LP (after merging identical ones)
   std::size_t rounds = 0;
-  std::uint64_t work = 0;       // work units spent (enclosure tests and LP iterations)
-  bool out_of_work = false;     // a search or round stopped at the work budget
-  bool timed_out = false;       // ... or at the wall-clock cap
+  std::uint64_t work = 0;          // work units spent (enclosure tests and LP iterations)
+  bool out_of_work = false;        // a search or round stopped at the work budget
+  bool timed_out = false;          // ... or at the wall-clock cap
   std::vector<std::uint32_t> ids;  // the certified weights (scaled), by patch id
   std::vector<double> weights;
 };
