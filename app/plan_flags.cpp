@@ -31,10 +31,12 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
                  "up; with --origin z = 0 is the origin's altitude): the workspace's floor is "
                  "raised to H");
   sub.add_option("--voxel-size", f.voxel_size,
-                 "Reachable free-space voxel side, metres (default: the clearance)");
-  sub.add_option("--max-voxels", f.max_voxels,
-                 "Voxel budget of the reachable free space; a default grid above it is coarsened "
-                 "with a warning");
+                 "Reachable free-space voxel side near surfaces, metres (default: a quarter of "
+                 "the clearance; openings wider than 2 clearance + 2 dip + 1.73 voxels pass)");
+  sub.add_option("--free-space-memory", f.free_space_memory_mb,
+                 "Memory budget of the sparse free space, MB (default 4000); a grid above it is "
+                 "an error, never coarsened");
+  sub.add_option("--max-voxels", f.max_voxels, "Deprecated (free space is sparse): an error");
   sub.add_flag("--enter-enclosed", f.enter_enclosed,
                "A robot from outside may enter space the surface encloses (winding number > "
                "0.5) through gaps wider than it; default: such space is blocked");
@@ -157,7 +159,14 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   }
   o.min_altitude = f.min_altitude;
   o.voxel_size = f.voxel_size;
-  o.max_voxels = f.max_voxels;
+  if (f.max_voxels) {
+    throw ParameterError("--max-voxels", "is gone: free space is sparse and never coarsened; "
+                                         "its budget is --free-space-memory (MB)");
+  }
+  if (!(f.free_space_memory_mb >= 1.0) || !std::isfinite(f.free_space_memory_mb)) {
+    throw ParameterError("--free-space-memory", "must be at least 1 MB");
+  }
+  o.free_space_memory = static_cast<std::size_t>(f.free_space_memory_mb * 1e6);
   o.enter_enclosed = f.enter_enclosed;
   o.threads = f.threads;
   if (f.start) o.start = parse_vec3(*f.start, "--start");

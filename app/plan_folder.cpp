@@ -65,7 +65,8 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
     s << "audit_points = " << o.audit_samples << "\n";
   if (o.min_altitude) s << "min_altitude = " << *o.min_altitude << "\n";
   if (o.voxel_size > 0) s << "voxel_size = " << o.voxel_size << "\n";
-  if (o.max_voxels != PlanOptions{}.max_voxels) s << "max_voxels = " << o.max_voxels << "\n";
+  if (o.free_space_memory != PlanOptions{}.free_space_memory)
+    s << "free_space_memory = " << static_cast<double>(o.free_space_memory) / 1e6 << "\n";
   if (!folder.render) s << "no_render = true\n";
   const render::PictureOptions pictures_default;
   if (folder.pictures.views != pictures_default.views) {
