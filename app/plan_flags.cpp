@@ -31,7 +31,7 @@ PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set) {
                  "up; with --origin z = 0 is the origin's altitude): the workspace's floor is "
                  "raised to H");
   sub.add_option("--voxel-size", f.voxel_size,
-                 "Reachable free-space voxel side near surfaces, metres (default: a quarter of "
+                 "Reachable free-space voxel side near surfaces, metres (default: half "
                  "the clearance; openings wider than 2 clearance + 2 dip + 1.73 voxels pass)");
   sub.add_option("--free-space-memory", f.free_space_memory_mb,
                  "Memory budget of the sparse free space, MB (default 4000); a grid above it is "
