@@ -160,8 +160,9 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.min_altitude = f.min_altitude;
   o.voxel_size = f.voxel_size;
   if (f.max_voxels) {
-    throw ParameterError("--max-voxels", "is gone: free space is sparse and never coarsened; "
-                                         "its budget is --free-space-memory (MB)");
+    throw ParameterError("--max-voxels",
+                         "is gone: free space is sparse and never coarsened; "
+                         "its budget is --free-space-memory (MB)");
   }
   if (!(f.free_space_memory_mb >= 1.0) || !std::isfinite(f.free_space_memory_mb)) {
     throw ParameterError("--free-space-memory", "must be at least 1 MB");
