@@ -277,21 +277,21 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.greedy_pool = f.pool;
   // PlanOptions reads 0 as "default"; a 0 the user typed is a mistake, not a request for it.
   if (f.sensor.patch_size && !(*f.sensor.patch_size > 0.0)) {
-    throw ParameterError("--patch-size", "must be a positive number of metres");
+    throw ParameterError("patch_size", "must be a positive number of metres");
   }
   o.patch_size = f.sensor.patch_size.value_or(0.0);
-  if (f.workspace) o.workspace = parse_box(*f.workspace, "--workspace");
+  if (f.workspace) o.workspace = parse_box(*f.workspace, "workspace");
   o.margin = f.margin.value_or(-1.0);
   o.clearance = f.clearance.value_or(-1.0);
   if (f.clearance && !(*f.clearance >= 0.0)) {
-    throw ParameterError("--clearance", "must be a finite number >= 0");
+    throw ParameterError("clearance", "must be a finite number >= 0");
   }
   o.min_altitude = f.min_altitude;
   o.voxel_size = f.voxel_size;
   o.max_voxels = f.max_voxels;
   o.enter_enclosed = f.enter_enclosed;
   o.threads = f.threads;
-  if (f.start) o.start = parse_vec3(*f.start, "--start");
+  if (f.start) o.start = parse_vec3(*f.start, "start");
   o.closed = f.closed;
   o.validate();
   return o;

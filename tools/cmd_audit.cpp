@@ -118,7 +118,7 @@ int run_audit(const AuditFlags& f) {
     title = f.input;
   }
   if (!f.fov.empty()) {
-    const auto v = parse_numbers(f.fov, 2, "--fov");
+    const auto v = parse_numbers(f.fov, 2, "fov");
     options.fov_h_deg = v[0], options.fov_v_deg = v[1];
   }
   options.validate();

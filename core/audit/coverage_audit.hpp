@@ -40,7 +40,7 @@ struct AuditOptions {
   std::size_t coverability_draws = 32;
   std::size_t max_gaps = 20;  // largest clusters reported
 
-  void validate() const;  // ParameterError naming the flag (--points, --fov, ...)
+  void validate() const;  // ParameterError naming the setting (points, fov, ...)
 };
 
 enum class SampleState : std::uint8_t { Covered, Uncovered, NotCoverable };

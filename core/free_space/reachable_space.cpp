@@ -66,10 +66,10 @@ std::vector<VoxelIndex> boundary_seeds(const VoxelGrid& blocked, const Vec3& anc
 
 void ReachableOptions::validate() const {
   if (!std::isfinite(voxel_size) || voxel_size < 0.0) {
-    throw ParameterError("--voxel-size", "must be a finite number of metres >= 0 (0 = automatic)");
+    throw ParameterError("voxel_size", "must be a finite number of metres >= 0 (0 = automatic)");
   }
-  if (max_voxels < 1) throw ParameterError("--max-voxels", "must be at least 1");
-  if (start && !start->allFinite()) throw ParameterError("--start", "must be finite");
+  if (max_voxels < 1) throw ParameterError("max_voxels", "must be at least 1");
+  if (start && !start->allFinite()) throw ParameterError("start", "must be finite");
 }
 
 ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double clearance,
@@ -79,7 +79,7 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   const auto t0 = std::chrono::steady_clock::now();
   if (workspace.empty() || !workspace.min.allFinite() || !workspace.max.allFinite() ||
       !(workspace.extent().minCoeff() > 0.0)) {
-    throw ParameterError("--workspace", "the box is empty or not finite");
+    throw ParameterError("workspace", "the box is empty or not finite");
   }
   Aabb grid_box = workspace;
   if (options.region) {
@@ -101,11 +101,10 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   VoxelIndex dims = dims_for(grid_box, h);
   if (product(dims) > budget) {
     if (options.voxel_size > 0.0) {
-      throw ParameterError("--voxel-size",
-                           "a voxel size of " + metres(h) + " needs " +
-                               std::to_string(static_cast<long long>(product(dims))) +
-                               " voxels over the workspace, more than --max-voxels " +
-                               std::to_string(options.max_voxels));
+      throw ParameterError("voxel_size", "a voxel size of " + metres(h) + " needs " +
+                                             std::to_string(static_cast<long long>(product(dims))) +
+                                             " voxels over the workspace, more than {max_voxels} " +
+                                             std::to_string(options.max_voxels));
     }
     // Grow the cells until the grid fits (ceil can need a few steps).
     while (product(dims) > budget) {
@@ -123,7 +122,7 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   VoxelIndex s;
   if (options.start &&
       (!workspace.contains(*options.start) || !blocked_.locate(*options.start, s))) {
-    throw ParameterError("--start", "the start lies outside the workspace");
+    throw ParameterError("start", "the start lies outside the workspace");
   }
   DeadlineLatch deadline(options.deadline);
   rasterise_surface(mesh, clearance, blocked_, &deadline);
@@ -133,9 +132,11 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
     // Nothing below runs: the grid is incomplete.
   } else if (options.start) {
     if (blocked_.test(s)) {
-      throw ParameterError("--start", "the start is in blocked space: within --clearance (" +
-                                          metres(clearance) + ") of a surface at a voxel size "
-                                          "of " + metres(blocked_.cell().maxCoeff()));
+      throw ParameterError("start", "the start is in blocked space: within {clearance} (" +
+                                        metres(clearance) +
+                                        ") of a surface at a voxel size "
+                                        "of " +
+                                        metres(blocked_.cell().maxCoeff()));
     }
     seeds.push_back(s);
     start_ = *options.start;

@@ -48,7 +48,7 @@ struct ReachableOptions {
   // empty (nothing reachable, no start) and stats().timed_out is set, so nothing is ever
   // placed in space that was not verified. Default: never.
   Deadline deadline;
-  // Throws ParameterError("--voxel-size" / "--max-voxels") for a value out of range.
+  // Throws ParameterError("voxel_size" / "max_voxels") for a value out of range.
   void validate() const;
 };
 
@@ -71,9 +71,9 @@ using RayInterval = std::pair<double, double>;
 
 class ReachableSpace {
  public:
-  // Throws ParameterError("--start") when the start is outside the workspace or in a blocked
-  // voxel (not checked once the deadline has passed), ParameterError("--voxel-size") when an explicit voxel size needs more than
-  // max_voxels voxels, ParameterError("--workspace") for an empty box.
+  // Throws ParameterError("start") when the start is outside the workspace or in a blocked
+  // voxel (not checked once the deadline has passed), ParameterError("voxel_size") when an explicit
+  // voxel size needs more than max_voxels voxels, ParameterError("workspace") for an empty box.
   ReachableSpace(const Mesh& mesh, const Aabb& workspace, double clearance,
                  const ReachableOptions& options);
 

@@ -99,7 +99,7 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
     mesh = mesh_argument(target, kwargs);
     views = viewpoints_of(viewpoints);
     if (!fov.empty()) {
-      const auto v = app::parse_numbers(fov, 2, "--fov");
+      const auto v = app::parse_numbers(fov, 2, "fov");
       options.fov_h_deg = v[0], options.fov_v_deg = v[1];
     }
   }

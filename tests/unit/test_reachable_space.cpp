@@ -206,7 +206,7 @@ TEST_CASE("a box with a hole smaller than the clearance is sealed, a doorway let
     try {
       ReachableSpace(mesh, ws, 0.05, o);
     } catch (const ParameterError& e) {
-      CHECK(std::string(e.what()).find("--start") != std::string::npos);
+      CHECK(e.key() == "start");
     }
     o.start = Vec3(9, 9, 9);
     CHECK_THROWS_AS(ReachableSpace(mesh, ws, 0.05, o), ParameterError);
