@@ -6,6 +6,7 @@
 
 #include "app/cli_util.hpp"
 #include "app/locate_mesh.hpp"
+#include "app/setting.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_loader.hpp"
@@ -17,10 +18,17 @@ void MissionFlags::add_to(CLI::App& sub) {
   sub.add_option("--origin", origin,
                  "LAT,LON,ALT: WGS84 degrees and metres above mean sea level of the model "
                  "frame's origin (x east, y north, z up)");
-  sub.add_option("--speed", speed, "Flight speed, m/s (default 3)");
-  sub.add_option("--takeoff-alt", takeoff_alt,
-                 "Takeoff altitude above home, metres (default: the path start's, at least 2)");
-  sub.add_option("--hold", hold, "Seconds held at each guard before its photo (default 1)");
+  // Limits no inspection flight reaches, so that a typo is refused by name (docs/missions.md).
+  check_option(sub.add_option("--speed", speed, "Flight speed, m/s (default 3; at most 100)"),
+               "speed", false, between(0.0, 100.0, true));
+  check_option(sub.add_option("--takeoff-alt", takeoff_alt,
+                              "Takeoff altitude above home, metres (default: the path start's, at "
+                              "least 2; at most 10000)"),
+               "takeoff_alt", false, between(0.0, 10000.0));
+  check_option(sub.add_option("--hold", hold,
+                              "Seconds held at each guard before its photo (default 1; at most "
+                              "3600)"),
+               "hold", false, between(0.0, 3600.0));
   sub.add_option("--heading-mode", heading_mode,
                  "guard: the vehicle turns to each guard's view (default); path: it faces along "
                  "the path and the gimbal yaws")

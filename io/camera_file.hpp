@@ -12,8 +12,9 @@
 
 namespace sightline::io {
 
-// Throws InputError(file, reason) for a missing file, a syntax error or a missing, non-numeric
-// or non-positive key (the reason names the key).
+// Throws InputError(file, reason) for a missing file, a syntax error, an unknown key ("line L:
+// unknown key 'K' (did you mean 'k'?)"), a missing, non-numeric or non-positive key, or pixel
+// counts that are not integers (the reason names the key and its line).
 Optics read_camera_file(const std::filesystem::path& file);
 
 }  // namespace sightline::io

@@ -18,6 +18,12 @@ void validate_geo_point(const GeoPoint& p, const std::string& flag) {
   if (p.lon < -180.0 || p.lon > 180.0) {
     throw ParameterError(flag, "longitude " + std::to_string(p.lon) + " is outside [-180, 180]");
   }
+  // From below the Dead Sea shore to far above any drone: beyond it the altitude is a typo, and
+  // a far one puts the mission's frame at the antipode or collapses it.
+  if (p.alt < kMinAltitude || p.alt > kMaxAltitude) {
+    throw ParameterError(flag,
+                         "altitude " + std::to_string(p.alt) + " m is outside [-1000, 100000]");
+  }
 }
 
 struct LocalFrame::Impl {

@@ -19,8 +19,12 @@ struct GeoPoint {
   double alt = 0.0;
 };
 
-// Throws ParameterError(flag) unless lat is in [-90, 90], lon in [-180, 180] and all three are
-// finite.
+// The altitudes (metres above mean sea level) a geo point may have.
+inline constexpr double kMinAltitude = -1000.0;
+inline constexpr double kMaxAltitude = 100000.0;
+
+// Throws ParameterError(flag) unless lat is in [-90, 90], lon in [-180, 180], alt in
+// [kMinAltitude, kMaxAltitude] and all three are finite.
 void validate_geo_point(const GeoPoint& p, const std::string& flag);
 
 class LocalFrame {

@@ -21,6 +21,7 @@
 #include "io/assimp_log_capture.hpp"
 #include "io/file_frame.hpp"
 #include "io/format_precheck.hpp"
+#include "io/obj_vertex_scan.hpp"
 #include "io/ply_strips.hpp"
 
 namespace sightline::io {
@@ -323,6 +324,15 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
   try {
     out.mesh = build_mesh(std::move(raw), build);
   } catch (const GeometryError& e) {
+    // A bad OBJ vertex is named by the file's line and numbering (the importer renumbers).
+    const std::string ext = fs::path(file).extension().string();
+    if (ext == ".obj" || ext == ".OBJ") {
+      if (auto bad = find_bad_obj_vertex(file, out.scale)) {
+        if (e.triangle() != GeometryError::npos)
+          *bad += " (triangle " + std::to_string(e.triangle()) + ")";
+        throw InputError(file, *bad);
+      }
+    }
     throw InputError(file, e.what());  // what() keeps "(triangle N)"
   }
   out.load_ms =

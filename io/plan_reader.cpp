@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/geometry/coordinate_limit.hpp"
 
 namespace sightline::io {
 namespace {
@@ -101,6 +102,22 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     p.closed = j.at("closed").get<bool>();
   } catch (const std::exception& e) {  // json::exception, or a malformed point from vec()
     throw InputError(path.string(), "field '" + field + "': " + e.what());
+  }
+  // Every point before any reaches the ray caster (Embree aborts on huge coordinates).
+  const auto check_points = [&](const std::vector<Vec3>& points, const std::string& name,
+                                const std::string& member) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (within_coordinate_limit(points[i])) continue;
+      throw InputError(path.string(), "field '" + name + "[" + std::to_string(i) + "]" + member +
+                                          "': the point has " + coordinate_limit_reason(points[i]));
+    }
+  };
+  check_points(p.guards, "guards", ".position");
+  check_points(p.unreachable_guards, "unreachable_guards", ".position");
+  check_points(p.path, "path", "");
+  if (!within_coordinate_limit(p.start)) {
+    throw InputError(path.string(),
+                     "field 'start': the point has " + coordinate_limit_reason(p.start));
   }
   for (auto id : p.tour) {
     if (id >= p.guards.size()) throw InputError(path.string(), "field 'tour': guard id out of range");

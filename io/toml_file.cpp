@@ -1,8 +1,10 @@
 #include "io/toml_file.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/did_you_mean.hpp"
 
 namespace sightline::io {
 
@@ -16,6 +18,15 @@ toml::table read_toml_file(const std::filesystem::path& file, const std::string&
           << e.source().begin.column << ": " << e.description();
     throw InputError(file.string(), where.str());
   }
+}
+
+void check_toml_key(const std::filesystem::path& file, const std::string& key,
+                    const toml::node& node, const std::vector<std::string>& known) {
+  std::string name = key;
+  std::replace(name.begin(), name.end(), '-', '_');
+  if (std::find(known.begin(), known.end(), name) != known.end()) return;
+  throw InputError(file.string(), "line " + std::to_string(node.source().begin.line) + ": " +
+                                      unknown_name_reason("key", key, known));
 }
 
 }  // namespace sightline::io

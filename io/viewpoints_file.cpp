@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/geometry/coordinate_limit.hpp"
 
 namespace sightline::io {
 namespace {
@@ -40,6 +41,19 @@ bool parse_row(const std::string& line, std::vector<double>& out, std::string& w
   return true;
 }
 
+// A header row: no field reads as a number ("x,y,z", "X, Y, Z, yaw, pitch").
+bool is_header(const std::string& line) {
+  std::stringstream ss(line);
+  std::string field;
+  while (std::getline(ss, field, ',')) {
+    const std::string f = trim(field);
+    double v = 0;
+    const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
+    if (!f.empty() && r.ec == std::errc() && r.ptr == f.data() + f.size()) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::vector<AuditViewpoint> read_viewpoints_csv(const std::filesystem::path& path) {
@@ -53,7 +67,9 @@ std::vector<AuditViewpoint> read_viewpoints_csv(const std::filesystem::path& pat
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     const bool ok = parse_row(t, v, why);
-    if (first && !ok) {  // a header row
+    // A header names columns: no field of it is a number. A first row with a number in it is
+    // data, and a bad one is refused like any other row.
+    if (first && !ok && is_header(t)) {
       first = false;
       continue;
     }
@@ -65,11 +81,18 @@ std::vector<AuditViewpoint> read_viewpoints_csv(const std::filesystem::path& pat
                                           std::to_string(v.size()) + " fields)");
     AuditViewpoint p;
     p.position = Vec3(v[0], v[1], v[2]);
+    if (!within_coordinate_limit(p.position))
+      throw InputError(path.string(),
+                       where + "the viewpoint has " + coordinate_limit_reason(p.position));
     if (v.size() == 5) {
       if (v[4] < -90 || v[4] > 90) throw InputError(path.string(), where + "pitch_deg must be in [-90, 90]");
       p.oriented = true, p.yaw_deg = v[3], p.pitch_deg = v[4];
     }
     out.push_back(p);
+  }
+  if (out.empty()) {
+    throw InputError(path.string(),
+                     "no viewpoints (expected rows x,y,z or x,y,z,yaw_deg,pitch_deg)");
   }
   return out;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Viewpoints for `sightline audit`: a CSV of `x,y,z[,yaw_deg,pitch_deg]` per row (a first row
-// that is not numbers is a header; blank lines and lines starting with '#' are skipped), or a
+// in which no field is a number is a header; blank lines and lines starting with '#' are
+// skipped; coordinates within +-1e15 m, core/geometry/coordinate_limit.hpp), or a
 // plan.json (its reachable guards, with their yaw_deg/pitch_deg when the plan has a camera).
 #include <filesystem>
 #include <vector>
@@ -10,7 +11,7 @@
 
 namespace sightline::io {
 
-// Throws InputError(path, reason): missing file, or a bad row ("line N: ...").
+// Throws InputError(path, reason): missing file, a bad row ("line N: ..."), or no viewpoint.
 std::vector<AuditViewpoint> read_viewpoints_csv(const std::filesystem::path& path);
 
 // The guards of a stored plan as viewpoints (oriented when the guards carry yaw_deg/pitch_deg).

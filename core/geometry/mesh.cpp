@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "core/error.hpp"
+#include "core/geometry/coordinate_limit.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
@@ -108,13 +109,13 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
                         std::to_string(options.max_triangles));
   }
   for (std::size_t i = 0; i < raw.vertices.size(); ++i) {
-    if (!raw.vertices[i].allFinite()) {
-      // Name the first triangle using it, if any, so the user can find it.
+    if (!within_coordinate_limit(raw.vertices[i])) {
+      // Name the first triangle using it, if any, so the user can find it. The vertex's index
+      // is the loader's (a format importer may renumber), so it is not named.
       for (std::size_t t = 0; t < raw.triangles.size(); ++t) {
         const auto& tri = raw.triangles[t];
         if (tri[0] == i || tri[1] == i || tri[2] == i) {
-          throw GeometryError("vertex " + std::to_string(i) + " has a NaN or infinite coordinate",
-                              t);
+          throw GeometryError("a vertex has " + coordinate_limit_reason(raw.vertices[i]), t);
         }
       }
     }

@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/cpu_time.hpp"
 #include "core/error.hpp"
+#include "core/geometry/coordinate_limit.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
@@ -55,6 +57,15 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+// Embree aborts (an assertion) on a ray it cannot represent, so every point is checked here
+// first: a bad point is a GeometryError naming it, whoever the caller.
+void check_point(const Vec3& p, const char* what) {
+  if (within_coordinate_limit(p)) return;
+  char text[160];
+  std::snprintf(text, sizeof text, "%s (%g, %g, %g) has ", what, p.x(), p.y(), p.z());
+  throw GeometryError(text + coordinate_limit_reason(p));
+}
+
 }  // namespace
 
 struct RayCaster::Impl {
@@ -96,6 +107,9 @@ RayCaster::RayCaster(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   // Float round-off of recentred coordinates is ~6e-8 of the half-extent; 1e-5 of the diagonal
   // clears it with a wide margin and stays far below any patch size.
   epsilon_ = std::max(1e-5 * mesh.bbox.diagonal(), 1e-30);
+
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    check_point(mesh.vertices[i], "a mesh vertex");
 
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) {
@@ -146,6 +160,8 @@ std::size_t RayCaster::triangle_count() const {
 namespace {
 
 void fill_segment_ray(RTCRay& r, const Vec3& from, const Vec3& to, const Vec3& offset) {
+  check_point(from, "a segment end");
+  check_point(to, "a segment end");
   const Vec3 o = from - offset;
   const Vec3 d = to - from;
   r.org_x = static_cast<float>(o.x());
@@ -163,6 +179,11 @@ void fill_segment_ray(RTCRay& r, const Vec3& from, const Vec3& to, const Vec3& o
 }
 
 void fill_ray(RTCRay& r, const Ray& ray, const Vec3& offset) {
+  check_point(ray.origin, "a ray origin");
+  if (!ray.direction.allFinite() || !(ray.t_near >= 0.0) || !(ray.t_near <= kMaxCoordinate) ||
+      std::isnan(ray.t_far)) {
+    throw GeometryError("a ray has a direction or range Embree cannot take");
+  }
   const Vec3 o = ray.origin - offset;
   r.org_x = static_cast<float>(o.x());
   r.org_y = static_cast<float>(o.y());
@@ -252,6 +273,9 @@ void RayCaster::occluded(std::span<const Segment> segments, std::span<std::uint8
 void RayCaster::occluded_to_local(const Vec3& target_local, std::span<const Vec3f> origins,
                                   std::span<std::uint8_t> blocked) const {
   prepare_thread();
+  // Local coordinates: a point within the limit is within twice the limit of the centre.
+  check_point(target_local + offset_, "a segment end");
+  constexpr float kLocalMax = static_cast<float>(2 * kMaxCoordinate);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   constexpr std::size_t kBlock = 2048;
@@ -263,6 +287,9 @@ void RayCaster::occluded_to_local(const Vec3& target_local, std::span<const Vec3
     for (std::size_t i = 0; i < m; ++i) {
       RTCRay& r = rays[i];
       const Vec3f& o = origins[b + i];
+      if (!(o.cwiseAbs().maxCoeff() <= kLocalMax)) {
+        check_point(o.cast<double>() + offset_, "a segment end");
+      }
       r.org_x = o.x(), r.org_y = o.y(), r.org_z = o.z();
       r.dir_x = static_cast<float>(target_local.x() - o.x());
       r.dir_y = static_cast<float>(target_local.y() - o.y());
@@ -355,6 +382,7 @@ bool nearest_callback(RTCPointQueryFunctionArguments* args) {
 
 double RayCaster::distance_to_surface(const Vec3& p, double max_distance) const {
   prepare_thread();
+  check_point(p, "a query point");
   NearestQuery q{impl_->vertices, impl_->indices, p - offset_};
   RTCPointQuery query;
   query.x = static_cast<float>(q.point.x());

@@ -1,0 +1,153 @@
+// Hardening II (issue 30) through the CLI: coordinates beyond the limit refused by file and row
+// before they reach Embree (the 2e18 viewpoint used to abort with exit 134), viewpoint files
+// without viewpoints, export limits, an OBJ vertex named by the file's own numbering.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <string>
+
+#include "tests/cli_run.hpp"
+#include "tests/temp_dir.hpp"
+
+using namespace sightline;
+
+namespace {
+
+// A closed unit cube, outward-wound (vertices 1..8 in OBJ numbering).
+const char* kCube =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "f 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+    "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+
+std::string q(const std::filesystem::path& p) {
+  return test::shell_quote(p.string());
+}
+
+test::CliResult audit(const test::TempDir& dir, const std::string& csv) {
+  const auto mesh = dir.write("cube.obj", kCube);
+  const auto views = dir.write("views.csv", csv);
+  return test::run_cli("audit " + q(mesh) + " --viewpoints " + q(views) + " --points 500", true);
+}
+
+}  // namespace
+
+TEST_CASE("a viewpoint beyond the coordinate limit is refused by file and line",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  // The crash regression: 2e18 aborted inside Embree (exit 134); 1e18 was accepted.
+  for (const char* x : {"2e18", "1e18", "-1.5e15"}) {
+    const auto r = audit(dir, std::string("x,y,z\n2,0.5,0.5\n") + x + ",0.5,0.5\n");
+    CAPTURE(x, r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output,
+               Catch::Contains("views.csv: line 3") && Catch::Contains("beyond +-1e15 m"));
+  }
+  const auto ok = audit(dir, "9e14,0.5,0.5\n2,0.5,0.5\n");  // within the limit: audited
+  CHECK(ok.exit_code == 0);
+}
+
+TEST_CASE("a viewpoint file without viewpoints is an error, a bad first row is not a header",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  for (const char* text : {"", "x,y,z\n", "# only a comment\n\n"}) {
+    const auto r = audit(dir, text);
+    CAPTURE(text, r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Contains("views.csv: no viewpoints"));
+  }
+  const auto bad = audit(dir, "abc,0.5,0.5\n2,0.5,0.5\n");
+  CHECK(bad.exit_code == 1);
+  CHECK_THAT(bad.output, Catch::Contains("views.csv: line 1: field 1 ('abc') is not a number"));
+  const auto header = audit(dir, "X, Y, Z\n2,0.5,0.5\n");  // a header: no field is a number
+  CHECK(header.exit_code == 0);
+}
+
+TEST_CASE("a plan.json point beyond the coordinate limit is refused by field", "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  const auto out = dir.path() / "p";
+  REQUIRE(
+      test::run_cli("plan " + q(mesh) + " -o " + q(out) +
+                        " --no-render --quiet --max-range 3 --patch-size 0.5 --max-voxels 20000",
+                    true, 120)
+          .exit_code == 0);
+  std::ifstream in(out / "plan.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The first guard's position [x, ...] -> [1e300, ...].
+  const auto at = text.find("\"position\"");
+  REQUIRE(at != std::string::npos);
+  const auto open = text.find('[', at);
+  text.replace(open + 1, text.find(',', open) - open - 1, "1e300");
+  const auto bad = dir.write("bad.json", text);
+  const auto r = test::run_cli("audit " + q(bad), true);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("bad.json: field 'guards[0].position'") &&
+                           Catch::Contains("beyond +-1e15 m"));
+  const auto e =
+      test::run_cli("export " + q(bad) + " -o " + q(dir.path() / "m") + " --origin 47,8,400", true);
+  CHECK(e.exit_code == 1);
+  CHECK_THAT(e.output, Catch::Contains("field 'guards[0].position'"));
+}
+
+TEST_CASE("export refuses origins, speeds, altitudes and holds beyond their limits",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  const auto plan = dir.write("plan.json", "{}");  // the flags are checked before the plan is read
+  const struct {
+    const char* flags;
+    const char* named;
+  } cases[] = {{"--origin 47,8,-1e9", "--origin"},
+               {"--origin 47,8,1e30", "--origin"},
+               {"--origin 47,8,0 --speed 1e9", "--speed"},
+               {"--origin 47,8,0 --speed 0", "--speed"},
+               {"--origin 47,8,0 --takeoff-alt 1e9", "--takeoff-alt"},
+               {"--origin 47,8,0 --hold 1e9", "--hold"}};
+  for (const auto& c : cases) {
+    const auto r =
+        test::run_cli("export " + q(plan) + " -o " + q(dir.path() / "m") + " " + c.flags, true);
+    CAPTURE(c.flags, r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Catch::Contains(std::string("invalid ") + c.named));
+  }
+}
+
+TEST_CASE("a bad OBJ vertex is named by the file's line and numbering", "[cli][hardening]") {
+  test::TempDir dir;
+  std::string text = kCube;
+  const auto v7 = text.find("v 1 1 1");
+  for (const char* value : {"v 1 nan 1", "v 1 1e300 1"}) {
+    std::string bad = text;
+    bad.replace(v7, 7, value);
+    const auto mesh = dir.write("bad.obj", bad);
+    const auto views = dir.write("views.csv", "2,0.5,0.5\n");
+    const auto r = test::run_cli("audit " + q(mesh) + " --viewpoints " + q(views), true);
+    CAPTURE(value, r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output,
+               Catch::Contains("bad.obj: line 7: vertex 7") && Catch::Contains("(triangle 2)"));
+  }
+}
+
+TEST_CASE("a camera file's unknown key and a fractional pixel count are refused by line",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  const std::string good =
+      "name = \"test\"\nsensor_width_mm = 13.2\nsensor_height_mm = 8.8\nfocal_length_mm = 8.8\n"
+      "image_width_px = 5472\nimage_height_px = 3648\n";
+  const struct {
+    std::string from, to, message;
+  } cases[] = {
+      {"focal_length_mm", "focal_lenght_mm",
+       "cam.toml: line 4: unknown key 'focal_lenght_mm' (did you mean 'focal_length_mm'?)"},
+      {"5472", "5472.5", "cam.toml: line 5: key image_width_px must be an integer (pixels)"}};
+  for (const auto& c : cases) {
+    std::string text = good;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    const auto cam = dir.write("cam.toml", text);
+    const auto r = test::run_cli(
+        "plan " + q(mesh) + " -o " + q(dir.path() / "p") + " --no-render --camera " + q(cam), true);
+    CAPTURE(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Contains(c.message));
+  }
+}
