@@ -63,15 +63,21 @@ std::vector<Setting<P>> own_settings() {
        .mesh = Record::WhenSet},
       {.key = "voxel_size",
        .slot = member(&P::voxel_size),
-       .help = "Reachable free-space voxel side, metres (default: the clearance)",
+       .help = "Reachable free-space voxel side near surfaces, metres (default: half the "
+               "clearance; openings wider than 2 clearance + 2 dip + 1.73 voxels pass)",
        .range = at_least(0.0),
+       .mesh = Record::WhenChanged},
+      {.key = "free_space_memory",
+       .slot = member(&P::free_space_memory_mb),
+       .help = "Memory budget of the sparse free space, MB (default 4000); a grid above it is "
+               "an error, never coarsened",
+       .range = at_least(1.0),
        .mesh = Record::WhenChanged},
       {.key = "max_voxels",
        .slot = member(&P::max_voxels),
-       .help = "Voxel budget of the reachable free space; a default grid above it is coarsened "
-               "with a warning",
-       .range = at_least(1),
-       .mesh = Record::WhenChanged},
+       .help = "Gone (free space is sparse, never coarsened): an error naming "
+               "--free-space-memory",
+       .range = at_least(1)},
       {.key = "enter_enclosed",
        .slot = member(&P::enter_enclosed),
        .help = "A robot from outside may enter space the surface encloses (winding number > "
@@ -315,7 +321,12 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   }
   o.min_altitude = f.min_altitude;
   o.voxel_size = f.voxel_size;
-  o.max_voxels = f.max_voxels;
+  if (f.max_voxels) {
+    throw ParameterError("--max-voxels",
+                         "is gone: free space is sparse and never coarsened; "
+                         "its budget is --free-space-memory (MB)");
+  }
+  o.free_space_memory = static_cast<std::size_t>(f.free_space_memory_mb * 1e6);
   o.enter_enclosed = f.enter_enclosed;
   o.threads = f.threads;
   if (f.start) o.start = parse_vec3(*f.start, "--start");

@@ -31,7 +31,8 @@ struct PlanFlags {
   std::optional<double> clearance;
   std::optional<double> min_altitude;
   double voxel_size = 0.0;
-  std::size_t max_voxels = ReachableOptions{}.max_voxels;
+  double free_space_memory_mb = ReachableOptions::kDefaultMemoryBudget / 1e6;
+  std::optional<std::size_t> max_voxels;  // deprecated: an error naming its replacement
   bool enter_enclosed = false;
   bool quiet = false;
   std::uint64_t seed = 1;

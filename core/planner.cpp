@@ -151,7 +151,7 @@ void PlanOptions::validate() const {
   if (!std::isfinite(voxel_size) || voxel_size < 0.0) {
     throw ParameterError("--voxel-size", "must be a finite number of metres >= 0 (0 = automatic)");
   }
-  if (max_voxels < 1) throw ParameterError("--max-voxels", "must be at least 1");
+  if (free_space_memory < 1) throw ParameterError("--free-space-memory", "must be at least 1 MB");
   if (workspace) {
     if (!workspace->min.allFinite() || !workspace->max.allFinite() || workspace->empty() ||
         !(workspace->extent().minCoeff() > 0.0)) {
@@ -223,7 +223,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   ReachableOptions ro =
       reachable_options(mesh, options.sensor, plan.clearance, plan.patches.patch_size);
   ro.voxel_size = options.voxel_size;
-  ro.max_voxels = options.max_voxels;
+  ro.memory_budget = options.free_space_memory;
   ro.start = options.start;
   ro.block_enclosed = !options.enter_enclosed;
   // The stage stops at the run's deadline: a plan cannot place a guard before it is done.
@@ -248,7 +248,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     // surface neither covered nor unreachable, status time_limit.
     plan.warnings.push_back(
         "free space: not finished within --time-limit; no guard was placed (raise --time-limit, "
-        "or lower --max-voxels for a coarser, faster grid)");
+        "or raise --voxel-size for a coarser, faster grid)");
     plan.guards.covered.assign(plan.patches.count(), 0);
     plan.guards.unreachable.assign(plan.patches.count(), 0);
     finish_guards(kernel, false, plan.guards);

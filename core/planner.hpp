@@ -39,11 +39,12 @@ struct PlanOptions {
   // Metres kept from every surface by guards, roadmap and path; < 0 = default_clearance()
   // (a quarter of the patch size); 0 is allowed (paths may then graze surfaces).
   double clearance = -1.0;
-  // Reachable free space (see core/free_space/reachable_space.hpp): voxel side in metres
-  // (0 = the clearance, or a quarter of the patch size when the clearance is 0) and the
-  // voxel budget beyond which the default grid is coarsened (with a warning in Plan::warnings).
+  // Reachable free space (see core/free_space/reachable_space.hpp): voxel side near surfaces in
+  // metres (0 = a quarter of the clearance, or of a quarter of the patch size when the
+  // clearance is 0) and its memory budget in bytes (over it: ParameterError naming
+  // --free-space-memory; the grid is never coarsened).
   double voxel_size = 0.0;
-  std::size_t max_voxels = ReachableOptions{}.max_voxels;
+  std::size_t free_space_memory = ReachableOptions::kDefaultMemoryBudget;
   // A robot from outside may enter space the surface encloses through gaps wider than it
   // (off by default: see core/free_space/enclosed_space.hpp; --enter-enclosed).
   bool enter_enclosed = false;
@@ -132,8 +133,7 @@ struct Plan {
   PlanAudit audit;               // with PlanOptions::audit_samples
   RoadmapStats roadmap;
   PlanTimings timings;
-  // e.g. the default patch size grown to fit the budget, the voxel grid coarsened to fit its
-  // budget
+  // e.g. the default patch size grown to fit the budget, objects flipped to face the robot
   std::vector<std::string> warnings;
 };
 

@@ -90,7 +90,10 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"reachable_voxels", fs.reachable_voxels},
                      {"enclosed_voxels", fs.enclosed_voxels},
                      {"blocked_voxels", fs.blocked_voxels},
-                     {"coarsened", fs.coarsened},
+                     {"resolution", fs.resolution},
+                     {"free_distance", fs.free_distance},
+                     {"active_voxels", fs.active_voxels},
+                     {"memory_bytes", fs.memory_bytes},
                      {"timed_out", fs.timed_out}};
   j["warnings"] = plan.warnings;
   j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};

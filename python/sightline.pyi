@@ -224,6 +224,7 @@ def plan(
     clearance: Optional[float] = None,
     min_altitude: Optional[float] = None,
     voxel_size: Optional[float] = None,
+    free_space_memory: Optional[float] = None,
     max_voxels: Optional[int] = None,
     enter_enclosed: bool = False,
     quiet: bool = False,

@@ -126,6 +126,12 @@ Report plan_report(const json& plan, const std::vector<View>& views,
        number(field(plan, {"tour_stats", "lower_bound"}), "%.3f", " m")},
       {"roadmap", text(field(plan, {"roadmap", "nodes"})) + " nodes, " +
                       text(field(plan, {"roadmap", "edges"})) + " edges"},
+      {"free space: narrowest opening that passes",
+       number(field(plan, {"free_space", "resolution"}), "%.4g", " m") + " (voxels " +
+           number(field(plan, {"free_space", "voxel_size"}), "%.4g", " m") + ")"},
+      {"free space: active voxels",
+       text(field(plan, {"free_space", "active_voxels"})) + " (" +
+           number(field(plan, {"free_space", "memory_bytes"}), "%.4g", " bytes") + ")"},
   };
   // Photogrammetry coverage (views_per_point >= 2): the rule, and the area by view count.
   if (const json& hist = cov("views_histogram"); hist.is_array()) {

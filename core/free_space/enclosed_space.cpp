@@ -1,6 +1,8 @@
 #include "core/free_space/enclosed_space.hpp"
 
-#include <atomic>
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 
 #include "core/geometry/winding_number.hpp"
@@ -9,8 +11,7 @@
 namespace sightline {
 
 std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
-                           const VoxelGrid& reachable, VoxelGrid& blocked,
-                           DeadlineLatch* deadline) {
+                           SparseFreeGrid& grid, DeadlineLatch* deadline) {
   std::vector<std::uint8_t> open(mesh.triangle_count(), 0);
   bool any_open = false;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
@@ -18,9 +19,12 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
     open[t] = !(o < mesh.object_closed.size() && mesh.object_closed[o]);
     any_open = any_open || open[t];
   }
-  const Aabb& grid = reachable.box();
-  const bool grid_holds_mesh = (grid.min.array() < mesh.bbox.min.array()).all() &&
-                               (grid.max.array() > mesh.bbox.max.array()).all();
+  const Aabb& box = grid.box();
+  const bool grid_holds_mesh = (box.min.array() < mesh.bbox.min.array()).all() &&
+                               (box.max.array() > mesh.bbox.max.array()).all();
+  // The scale the rule is read at: a voxel, but no finer than the free distance (the old dense
+  // grid's voxels), so that finer voxels do not multiply the winding pieces.
+  const double scale = std::max(grid.cell().maxCoeff(), grid.free_distance());
   // The closed objects' winding on the flooded region: exact at the start, 0 from a boundary
   // outside all of them; otherwise (the grid cuts the model) every triangle is evaluated.
   double closed_part = 0.0;
@@ -37,43 +41,99 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
   if (!any_open || (deadline && deadline->expired())) return 0;
   // Pieces of at most two voxels, so that clusters near a voxel are small and far ones count
   // by their dipole.
-  const WindingNumber winding(mesh, open, 2.0 * reachable.cell().maxCoeff());
+  const WindingNumber winding(mesh, open, 2.0 * scale);
   if (start && std::abs(closed_part + winding.at(*start)) > 0.5) return 0;
 
   // Only where |winding| can exceed 0.5 (when closed_part is 0): within the open part's box.
   // Outside it the open part lies in a half-space: a skin with gaps reads about 0 there, and any
   // surface subtends at most area / d^2 at distance d from its box.
-  Aabb zone = grid;
+  Aabb zone = box;
   if (closed_part == 0.0) {
     const double reach = std::sqrt(winding.area() / (2.0 * kPi));
-    zone = winding.box().grown(std::min(reach, reachable.cell().maxCoeff()));
+    zone = winding.box().grown(std::min(reach, scale));
   }
-  VoxelIndex lo, hi;
-  for (int i = 0; i < 3; ++i) {
-    if (zone.max[i] < grid.min[i] || zone.min[i] > grid.max[i]) return 0;
-    lo[i] = reachable.clamp_axis(i, zone.min[i]);
-    hi[i] = reachable.clamp_axis(i, zone.max[i]);
-  }
-  const std::size_t ny = static_cast<std::size_t>(hi[1] - lo[1] + 1);
-  const std::size_t rows = ny * static_cast<std::size_t>(hi[2] - lo[2] + 1);
+  // Leaf groups of g^3 voxels: two free centres in one group are at most (g - 1) sqrt(3) L
+  // apart, less than twice the free distance, so no surface lies between them.
+  int g = 8;
+  while (g > 1 && (g - 1) * std::sqrt(3.0) * grid.cell().maxCoeff() >= 2.0 * grid.free_distance()) g /= 2;
+  struct Point {
+    GridUnit unit;
+    std::array<std::uint64_t, 8> mask;
+    bool leaf;
+    Vec3 at;
+  };
+  std::vector<Point> points;
+  grid.for_each_reached(g, [&](const GridUnit& u, const std::uint64_t* mask) {
+    Point p{u, {}, mask != nullptr, Vec3::Zero()};
+    if (mask) std::copy(mask, mask + 8, p.mask.begin());
+    const Aabb b = grid.unit_box(u);
+    p.at = mask ? grid.centre(u.lo) : Vec3(0.5 * (b.min + b.max));
+    if (zone.contains(p.at)) points.push_back(p);
+  });
   VoxelIndex start_voxel{-1, -1, -1};
-  if (start) reachable.locate(*start, start_voxel);
-  std::atomic<std::size_t> marked{0};
-  // One row per item: rows own whole words, so plain writes to `blocked` do not race.
-  parallel_for(rows, [&](std::size_t r) {
+  if (start) grid.locate(*start, start_voxel);
+  std::vector<std::uint8_t> enclosed(points.size(), 0);
+  // A leaf group whose reading is near the threshold is read voxel by voxel (the winding
+  // changes fastest near gaps, where the decision matters); `mask` then keeps only the voxels
+  // that read above it.
+  constexpr double kNearThreshold = 0.2;
+  parallel_for(points.size(), [&](std::size_t i) {
     if (deadline && deadline->expired()) return;
-    VoxelIndex v{0, lo[1] + static_cast<std::int64_t>(r % ny), lo[2] + static_cast<std::int64_t>(r / ny)};
-    std::size_t here = 0;
-    for (v[0] = lo[0]; v[0] <= hi[0]; ++v[0]) {
-      if (!reachable.test(v) || v == start_voxel) continue;
-      if (std::abs(closed_part + winding.at(reachable.centre(v))) > 0.5) {
-        blocked.set(v);
-        ++here;
+    Point& p = points[i];
+    const double w = std::abs(closed_part + winding.at(p.at));
+    if (std::abs(w - 0.5) >= kNearThreshold) {
+      enclosed[i] = w > 0.5;
+      return;
+    }
+    if (!p.leaf) {
+      // A homogeneous unit is blocked whole when any of its voxel centres (every one of a
+      // tile, every 8th of a block) reads above the threshold: it seals a little more, never
+      // less.
+      const std::int64_t step = p.unit.kind == GridUnit::Tile ? 1 : 8;
+      VoxelIndex v;
+      for (v[2] = p.unit.lo[2]; v[2] < p.unit.hi[2] && !enclosed[i]; v[2] += step)
+        for (v[1] = p.unit.lo[1]; v[1] < p.unit.hi[1] && !enclosed[i]; v[1] += step)
+          for (v[0] = p.unit.lo[0]; v[0] < p.unit.hi[0] && !enclosed[i]; v[0] += step)
+            enclosed[i] = std::abs(closed_part + winding.at(grid.centre(v))) > 0.5;
+      return;
+    }
+    const VoxelIndex base{p.unit.lo[0] - p.unit.lo[0] % SparseFreeGrid::kTile,
+                          p.unit.lo[1] - p.unit.lo[1] % SparseFreeGrid::kTile,
+                          p.unit.lo[2] - p.unit.lo[2] % SparseFreeGrid::kTile};
+    for (std::size_t z = 0; z < 8; ++z) {
+      for (std::uint64_t bits = p.mask[z]; bits; bits &= bits - 1) {
+        const int b = std::countr_zero(bits);
+        const VoxelIndex v{base[0] + b % 8, base[1] + b / 8, base[2] + static_cast<std::int64_t>(z)};
+        if (std::abs(closed_part + winding.at(grid.centre(v))) <= 0.5)
+          p.mask[z] &= ~(std::uint64_t{1} << b);
+      }
+      enclosed[i] = enclosed[i] || p.mask[z] != 0;
+    }
+  }, 64);
+  if (deadline && deadline->hit()) return 0;
+  std::size_t marked = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!enclosed[i]) continue;
+    Point& p = points[i];
+    // The start's own voxel stays free (a start reading exactly 0.5 is not walled in).
+    if (start && grid.inside(start_voxel)) {
+      const GridUnit at_start = grid.unit_at(start_voxel);
+      if (at_start.key() == p.unit.key() && !p.leaf) continue;
+      if (p.leaf && at_start.kind == GridUnit::Voxel && at_start.index / 512 == p.unit.index / 512) {
+        const std::size_t bit = at_start.index % 512;
+        p.mask[bit / 64] &= ~(std::uint64_t{1} << (bit % 64));
       }
     }
-    if (here) marked += here;
-  });
-  return marked.load();
+    std::size_t n = 0;
+    if (p.leaf) {
+      for (auto w : p.mask) n += static_cast<std::size_t>(std::popcount(w));
+    } else {
+      n = p.unit.voxel_count();
+    }
+    grid.block(p.unit, p.leaf ? p.mask.data() : nullptr);
+    marked += n;
+  }
+  return marked;
 }
 
 }  // namespace sightline

@@ -11,21 +11,23 @@
 #include <optional>
 
 #include "core/deadline.hpp"
-#include "core/free_space/voxel_grid.hpp"
+#include "core/free_space/sparse_grid.hpp"
 #include "core/geometry/mesh.hpp"
 
 namespace sightline {
 
-// Adds to `blocked` every voxel of `reachable` whose centre has |winding| > 0.5 (see above),
-// and returns how many. `reachable` is the flood from the start (when given) or from the grid
-// boundary. Closed objects are integer-valued and constant on each flooded region, so only the
-// open objects' triangles are evaluated per voxel: closed ones count once, at the start (or as 0
-// when the grid box holds the whole mesh, so the boundary lies outside every closed object).
-// Returns 0 at once when the start is inside or no object is open. Parallel over voxel rows.
-// With a deadline, stops early once it has passed (checked per row): then deadline->hit() and
-// `blocked` is incomplete (not to be used).
+// Blocks every reached unit of `grid` whose winding number reads |winding| > 0.5 (see above)
+// and returns how many voxels it blocked (the reach is then stale: flood again). The winding
+// is read at the centre of homogeneous units and at the first reached voxel of each group of
+// leaf voxels small enough that no surface passes between two of its free voxel centres
+// (both are at least the free distance from it). `grid` is flooded from the start (when
+// given) or from the grid boundary. Closed objects are integer-valued and constant on each
+// flooded region, so only the open objects' triangles are evaluated per point: closed ones
+// count once, at the start (or as 0 when the grid box holds the whole mesh, so the boundary
+// lies outside every closed object). Returns 0 at once when the start is inside or no object
+// is open. Parallel over points. With a deadline, stops early once it has passed: then
+// deadline->hit() and the grid is not to be used.
 std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
-                           const VoxelGrid& reachable, VoxelGrid& blocked,
-                           DeadlineLatch* deadline = nullptr);
+                           SparseFreeGrid& grid, DeadlineLatch* deadline = nullptr);
 
 }  // namespace sightline

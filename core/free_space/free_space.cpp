@@ -44,7 +44,18 @@ bool FreeSpace::is_free(const Vec3& p) const {
   if (!p.allFinite() || !in_workspace(p)) return false;
   // A reachable voxel is clear by construction (its box grown by the clearance meets no
   // triangle) and connected to the start, which also rules out every enclosed cavity.
-  if (reachable_) return reachable_->contains(p);
+  // Exact clearance on top: a point of a reachable leaf voxel may lie closer to the surface than
+  // its voxel's centre.
+  if (reachable_) {
+    if (!reachable_->contains(p)) return false;
+    // Every point of a homogeneous tile or block (and of the workspace beyond the grid, further
+    // than the range from every surface) is clear; only leaf voxels need the query.
+    VoxelIndex v;
+    const SparseFreeGrid& grid = reachable_->grid();
+    if (clearance_ <= 0.0 || !grid.locate(p, v) || grid.unit_at(v).kind != GridUnit::Voxel)
+      return true;
+    return caster_.distance_to_surface(p, clearance_) >= clearance_;
+  }
   if (clearance_ > 0.0 && caster_.distance_to_surface(p, clearance_) < clearance_) return false;
   return !inside_solid(p);
 }

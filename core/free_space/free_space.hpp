@@ -1,8 +1,9 @@
 #pragma once
 // Free-space validity (OMPL's "state validity checker"): where the robot may be and which
 // straight moves it may make. With a ReachableSpace (what the planner uses) a point is free
-// when it lies in a reachable voxel: inside the workspace, at least `clearance` from the
-// surface and connected to the start, whatever the mesh's closedness. Without one (the legacy
+// when it lies in a reachable voxel (inside the workspace and connected to the start, whatever
+// the mesh's closedness) and is itself at least `clearance` from every triangle (exact: an
+// Embree point query). Without one (the legacy
 // rule, kept for unit tests of the roadmap) it is free when inside the workspace, outside every
 // closed solid and at least `clearance` from the surface.
 #include <cstddef>

@@ -1,22 +1,25 @@
 #pragma once
 // Reachable free space: the part of the workspace a robot of radius `clearance` can get to
-// from the start, on a voxel grid.
+// from the start, on a sparse voxel grid (core/free_space/sparse_grid.hpp).
 //
-//   blocked   = voxels whose box grown by the clearance meets a triangle (exact overlap test;
-//               works on any triangle soup: open, non-manifold, nested or interpenetrating)
-//   reachable = 6-connected flood fill of the unblocked voxels from the start's voxel, or,
-//               without a start (the robot comes from outside), from every unblocked voxel on
-//               the workspace boundary
+//   free      = voxels whose centre is at least clearance + dip from every triangle (exact
+//               Euclidean distance; dip = sqrt(c^2 + L^2 / 4) - c for the largest cell side L),
+//               whole tiles and blocks further than that from every triangle; works on any
+//               triangle soup: open, non-manifold, nested or interpenetrating
+//   reachable = 6-connected flood fill of the free units from the start's voxel, or, without a
+//               start (the robot comes from outside), from every free voxel on the grid boundary
 //   enclosed  = (block_enclosed, a start outside) flooded voxels the surface encloses by
 //               winding number, even behind gaps wider than the robot: blocked, and flooded again
-// A hole narrower than the clearance (plus up to one voxel) seals; a wider passage lets the
-// flood through. Every point of a reachable voxel is at least `clearance` from the surface
-// (Euclidean), and two face-adjacent reachable voxels form a box that is clear as a whole, so
-// the voxel graph is a certificate of connectivity, not a guess.
+// Every reachable voxel centre (and every point of a reachable tile or block) is at least
+// clearance + dip from the surface, and the segment between the centres of two face-adjacent
+// reachable voxels keeps the clearance along its length, so the voxel graph is a certificate
+// of connectivity, not a guess. An opening narrower than 2 clearance always seals; a planar
+// slot wider than stats().resolution = 2 (clearance + dip) + sqrt(3) L always lets the flood
+// through (it holds a 6-connected layer of free voxel centres).
 //
-// Resolution: `voxel_size` (0 = the clearance, or `fallback_voxel_size` when the clearance is
-// 0). When that would need more than `max_voxels` voxels the voxels are coarsened until the
-// grid fits, with a warning: coarser voxels only seal more, they never leak.
+// Resolution: `voxel_size` (0 = the clearance / kVoxelsPerClearance, or `fallback_voxel_size`
+// when the clearance is 0). Never coarsened: a grid that needs more than `memory_budget` bytes
+// is a ParameterError naming --free-space-memory.
 //
 // Queries are const and lock-free: safe from any number of threads.
 #include <cstddef>
@@ -26,15 +29,22 @@
 #include <vector>
 
 #include "core/deadline.hpp"
-#include "core/free_space/voxel_grid.hpp"
+#include "core/free_space/sparse_grid.hpp"
 #include "core/geometry/mesh.hpp"
 
 namespace sightline {
 
 struct ReachableOptions {
+  // Automatic voxels: this many per clearance (the narrowest opening that passes is then about
+  // 2.45 clearances).
+  static constexpr double kVoxelsPerClearance = 4.0;
+  // Default memory budget: 4 GB, a sixth of a 24 GB machine. About 0.3 MB per million active
+  // (leaf) voxels, 5 bytes per 64^3 voxels of the grid box, 8 bytes per (triangle, tile) pair
+  // while building (SparseFreeGrid::memory_bytes).
+  static constexpr std::size_t kDefaultMemoryBudget = std::size_t{4'000'000'000};
   double voxel_size = 0.0;           // metres; 0 = automatic (see above)
   double fallback_voxel_size = 0.0;  // metres; used when voxel_size and clearance are both 0
-  std::size_t max_voxels = std::size_t{1} << 20;  // 128 KB per bit grid
+  std::size_t memory_budget = kDefaultMemoryBudget;  // bytes (--free-space-memory)
   std::optional<Vec3> start;         // none: the flood comes from the workspace boundary
   // Where voxels matter (e.g. the model's box grown by the sensor range): the grid covers only
   // workspace and this box (and the start). Space of the workspace outside the grid has no
@@ -48,32 +58,35 @@ struct ReachableOptions {
   // empty (nothing reachable, no start) and stats().timed_out is set, so nothing is ever
   // placed in space that was not verified. Default: never.
   Deadline deadline;
-  // Throws ParameterError("--voxel-size" / "--max-voxels") for a value out of range.
+  // Throws ParameterError("--voxel-size" / "--free-space-memory") for a value out of range.
   void validate() const;
 };
 
 struct ReachableStats {
   double voxel_size = 0.0;            // metres (largest cell side)
-  double requested_voxel_size = 0.0;  // before coarsening
+  double requested_voxel_size = 0.0;  // the side asked for (cells are at most this)
+  // Metres: the narrowest planar opening that surely lets the robot through,
+  // 2 (clearance + dip) + sqrt(3) voxel_size; anything narrower than 2 clearance seals.
+  double resolution = 0.0;
+  double free_distance = 0.0;         // clearance + dip: voxel centres free beyond it (metres)
   VoxelIndex dims{0, 0, 0};
-  std::size_t voxels = 0;
+  std::size_t voxels = 0;             // of the grid box (most of them in homogeneous units)
+  std::size_t active_voxels = 0;      // in leaves (classified one by one)
+  std::size_t memory_bytes = 0;       // the grid's memory
   std::size_t blocked_voxels = 0;
   std::size_t reachable_voxels = 0;
   std::size_t enclosed_voxels = 0;    // blocked as enclosed by the surface (block_enclosed)
   double reachable_volume = 0.0;  // m^3
-  bool coarsened = false;
   bool timed_out = false;  // ReachableOptions::deadline passed: the space is empty
   double build_ms = 0.0;
 };
 
-// A closed parameter interval [first, second] along a ray.
-using RayInterval = std::pair<double, double>;
-
 class ReachableSpace {
  public:
   // Throws ParameterError("--start") when the start is outside the workspace or in a blocked
-  // voxel (not checked once the deadline has passed), ParameterError("--voxel-size") when an explicit voxel size needs more than
-  // max_voxels voxels, ParameterError("--workspace") for an empty box.
+  // voxel (not checked once the deadline has passed), ParameterError("--free-space-memory")
+  // when the grid needs more than the memory budget, ParameterError("--workspace") for an
+  // empty box.
   ReachableSpace(const Mesh& mesh, const Aabb& workspace, double clearance,
                  const ReachableOptions& options);
 
@@ -90,8 +103,8 @@ class ReachableSpace {
   // The path's start: the given one, or the centre of the free boundary voxel nearest the
   // anchor (the model's bounding-box minimum corner). Empty when nothing is reachable.
   const std::optional<Vec3>& start() const { return start_; }
-  const VoxelGrid& blocked() const { return blocked_; }
-  const VoxelGrid& reachable() const { return reachable_; }
+  // The voxels: free / blocked and reached units.
+  const SparseFreeGrid& grid() const { return grid_; }
   const ReachableStats& stats() const { return stats_; }
   double clearance() const { return clearance_; }
   const Aabb& workspace() const { return workspace_; }
@@ -100,17 +113,11 @@ class ReachableSpace {
   bool all_free_reachable() const {
     return stats_.reachable_voxels + stats_.blocked_voxels == stats_.voxels;
   }
-  // Non-empty when the grid was coarsened (what and why, for the user).
+  // Kept for callers: the grid is never coarsened, so this is empty.
   const std::string& warning() const { return warning_; }
 
  private:
-  // Amanatides-Woo walk of the grid over [ta, tb] (inside the grid box), appending reachable
-  // parts to out (merged with its last interval when they touch).
-  void walk_grid(const Vec3& origin, const Vec3& direction, double ta, double tb,
-                 std::vector<RayInterval>& out, bool first_only) const;
-
-  VoxelGrid blocked_;
-  VoxelGrid reachable_;
+  SparseFreeGrid grid_;
   std::optional<Vec3> start_;
   Aabb workspace_;
   bool outside_reachable_ = false;  // the workspace outside the grid (see region)

@@ -6,6 +6,8 @@
 #include <memory>
 #include <nanoflann.hpp>
 #include <numeric>
+#include <optional>
+#include <queue>
 #include <unordered_map>
 #include <utility>
 
@@ -58,6 +60,10 @@ class DisjointSets {
  private:
   std::vector<std::uint32_t> parent_;
 };
+
+// Units a voxel link may visit before it gives up on a guard (which then goes back to the
+// guard loop, core/guards/hand_back.hpp).
+constexpr std::size_t kMaxUnitsPerLink = 4'000'000;
 
 // Purposes for Rng::for_item: one stream per (round, sample).
 constexpr std::uint64_t kSamplePurpose = 0x524f41444d4150ull;  // "ROADMAP"
@@ -183,72 +189,85 @@ struct Builder {
     const std::vector<std::uint32_t> targets = unconnected_guards();
     if (targets.empty()) return;
     sets.grow(map.nodes.size());
-    const VoxelGrid& grid = rs->reachable();
-    const VoxelIndex& d = grid.dims();
-    auto flat = [&](const VoxelIndex& v) {
-      return static_cast<std::size_t>((v[2] * d[1] + v[1]) * d[0] + v[0]);
+    const SparseFreeGrid& grid = rs->grid();
+    // Per guard: a best-first search over reached units (homogeneous tiles and blocks, leaf
+    // voxels), ordered by distance to the start, from the guard's unit until it meets the unit
+    // of a node of the start's component. Per unit found: the unit it was reached from and a
+    // point on the face they share. Best-first rather than breadth-first: fine leaf voxels
+    // near surfaces are numerous, and a search that heads for the start visits few of them.
+    struct Step {
+      GridUnit from;
+      Vec3 face = Vec3::Zero();
+      bool first = false;
     };
-    auto unflat = [&](std::size_t i) {
-      const auto x = static_cast<std::int64_t>(i);
-      return VoxelIndex{x % d[0], (x / d[0]) % d[1], x / (d[0] * d[1])};
+    std::unordered_map<std::uint64_t, std::uint32_t> source_node;  // source unit -> its node
+    auto unit_of = [&](const Vec3& p, GridUnit& u) {
+      VoxelIndex c;
+      if (!grid.locate(p, c)) return false;
+      u = grid.unit_at(c);
+      return u.reached;
     };
-    static constexpr int kStep[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
-                                        {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
-    constexpr std::uint8_t kSource = 7;
-    // from[v]: 0 unvisited, 1..6 reached from the neighbour in direction from - 1 (inverse
-    // step), kSource a voxel of a connected node.
-    std::vector<std::uint8_t> from(grid.voxel_count(), 0);
-    std::unordered_map<std::size_t, std::uint32_t> source_node;  // source voxel -> its node
-    std::vector<std::size_t> queue;
     for (std::uint32_t v = 0; v < map.nodes.size(); ++v) {
-      VoxelIndex c;
-      if (!valid[v] || sets.find(v) != 0 || !grid.locate(map.nodes[v], c) || !grid.test(c)) continue;
-      const std::size_t i = flat(c);
-      if (from[i]) continue;
-      from[i] = kSource;
-      queue.push_back(i);
-      source_node.emplace(i, v);
+      GridUnit u;
+      if (!valid[v] || sets.find(v) != 0 || !unit_of(map.nodes[v], u)) continue;
+      source_node.emplace(u.key(), v);
     }
-    std::size_t left = 0;
-    std::vector<std::size_t> target_voxel(targets.size(), SIZE_MAX);
-    for (std::size_t k = 0; k < targets.size(); ++k) {
-      VoxelIndex c;
-      if (grid.locate(map.nodes[targets[k]], c) && grid.test(c)) target_voxel[k] = flat(c), ++left;
-    }
-    // Breadth-first until every target voxel is reached (or the component is exhausted).
-    auto reached = [&] {
-      std::size_t n = 0;
-      for (auto t : target_voxel) n += t != SIZE_MAX && from[t] != 0;
-      return n;
+    const Vec3 goal = map.nodes[0];
+    auto priority = [&](const GridUnit& u) {
+      const Aabb b = grid.unit_box(u);
+      return (b.min.cwiseMax(goal.cwiseMin(b.max)) - goal).norm();
     };
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      if ((head & 0xffff) == 0 && reached() == left) break;
-      const VoxelIndex u = unflat(queue[head]);
-      for (int s = 0; s < 6; ++s) {
-        const VoxelIndex w{u[0] + kStep[s][0], u[1] + kStep[s][1], u[2] + kStep[s][2]};
-        if (!grid.inside(w) || !grid.test(w)) continue;
-        const std::size_t i = flat(w);
-        if (from[i]) continue;
-        from[i] = static_cast<std::uint8_t>(s + 1);
-        queue.push_back(i);
-      }
-    }
+    std::vector<std::pair<GridUnit, Vec3>> next;
     for (std::size_t k = 0; k < targets.size(); ++k) {
-      if (target_voxel[k] == SIZE_MAX || !from[target_voxel[k]]) continue;
-      // The chain of voxel centres from the guard to a source voxel, then that voxel's node.
-      std::vector<Vec3> pts{map.nodes[targets[k]]};
-      std::size_t i = target_voxel[k];
-      while (from[i] != kSource) {
-        pts.push_back(grid.centre(unflat(i)));
-        const VoxelIndex u = unflat(i);
-        const int s = from[i] - 1;
-        i = flat({u[0] - kStep[s][0], u[1] - kStep[s][1], u[2] - kStep[s][2]});
+      GridUnit first;
+      if (!unit_of(map.nodes[targets[k]], first)) continue;
+      std::unordered_map<std::uint64_t, Step> found;
+      using Entry = std::pair<double, std::uint64_t>;  // (priority, key): a fixed order
+      std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+      std::unordered_map<std::uint64_t, GridUnit> units;
+      found.emplace(first.key(), Step{first, Vec3::Zero(), true});
+      units.emplace(first.key(), first);
+      open.emplace(priority(first), first.key());
+      std::optional<GridUnit> hit;
+      for (std::size_t pops = 0; !open.empty() && pops < kMaxUnitsPerLink; ++pops) {
+        const GridUnit u = units.at(open.top().second);
+        open.pop();
+        if (source_node.count(u.key())) {
+          hit = u;
+          break;
+        }
+        grid.neighbours(u, next);
+        for (const auto& [w, face] : next) {
+          if (!w.reached || !found.emplace(w.key(), Step{u, face, false}).second) continue;
+          units.emplace(w.key(), w);
+          open.emplace(priority(w), w.key());
+        }
       }
-      pts.push_back(grid.centre(unflat(i)));
-      const std::uint32_t end_node = source_node.at(i);
+      if (!hit) continue;
+      // The chain from the source unit back to the guard, reversed: through the centre of
+      // every leaf voxel on the way (only voxel centres are known free there) and the face
+      // points between units (segments inside a homogeneous unit lie in a free box).
+      std::vector<Vec3> back;
+      GridUnit u = *hit;
+      for (;;) {
+        if (u.kind == GridUnit::Voxel) back.push_back(grid.centre(u.lo));
+        const Step& st = found.at(u.key());
+        if (st.first) break;
+        back.push_back(st.face);
+        u = st.from;
+      }
+      std::vector<Vec3> pts{map.nodes[targets[k]]};
+      pts.insert(pts.end(), back.rbegin(), back.rend());
+      const std::uint32_t end_node = source_node.at(hit->key());
       pts.push_back(map.nodes[end_node]);
+      // The two end steps join a node to its unit's centre; the grid certifies only what lies
+      // between centres and in homogeneous units, so these are checked.
+      if (!space.segment_free(pts[0], pts[1]) ||
+          !space.segment_free(pts[pts.size() - 2], pts.back())) {
+        continue;
+      }
       // Shorten: from each kept point jump as far ahead (up to 64 points) as a free segment
-      // allows; a single step is always free (same or adjacent voxels).
+      // allows; a single step is free by the grid's certificate (see sparse_grid.hpp).
       std::uint32_t prev = targets[k];
       for (std::size_t a = 0; a + 1 < pts.size();) {
         std::size_t b = a + 1;

@@ -201,7 +201,7 @@ void register_plan(py::module_& m) {
       .def_property_readonly(
           "free_space", [](const PlanHandle& h) { return plan_json_section(h, "free_space"); },
           "the reachable voxels: plan.json's free_space (voxel_size, reachable_volume, voxels, "
-          "dims, reachable_voxels, blocked_voxels, coarsened)")
+          "dims, reachable_voxels, blocked_voxels, resolution, active_voxels, memory_bytes)")
       .def_property_readonly(
           "guard_bound", [](const PlanHandle& h) { return plan_json_section(h, "guard_bound"); },
           "lower bounds on the guard count: plan.json's guard_bound. lower (the gap's bound, "

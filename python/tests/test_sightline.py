@@ -131,18 +131,18 @@ def test_a_loaded_mesh_plans_like_its_path_and_write_draws_the_cli_pictures(tmp_
 
 
 def test_config_toml_repeats_a_plan_made_with_the_newer_plan_options(tmp_path):
-    # resolve, resolve_pool, no_merge, no_guard_bound, audit_points, voxel_size and max_voxels
+    # resolve, resolve_pool, no_merge, no_guard_bound, audit_points, voxel_size and free_space_memory
     # are recorded in config.toml, and planning again with it gives the same plan.
     args = dict(max_range=3.0, max_incidence=45, margin=1.0, seed=4, resolve=True,
                 resolve_per_round=3, resolve_pool=50, no_merge=True, no_guard_bound=True,
-                audit_points=500, voxel_size=0.1, max_voxels=1_000_000, no_render=True)
+                audit_points=500, voxel_size=0.1, free_space_memory=1000, no_render=True)
     p = sightline.plan(SCENE, **args)
     p.write(tmp_path)
     lines = (tmp_path / "config.toml").read_text().splitlines()
     for line in ["resolve = true", "resolve_per_round = 3", "resolve_pool = 50", "no_merge = true",
                  "no_guard_bound = true",
                  "audit_points = 500", "voxel_size = 0.10000000000000001",
-                 "max_voxels = 1000000"]:
+                 "free_space_memory = 1000"]:
         assert line in lines
     assert p.guard_bound["lower"] == 0 and p.audit["samples"] > 0
     assert p.free_space["voxel_size"] == pytest.approx(0.1)

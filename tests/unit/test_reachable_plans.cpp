@@ -96,9 +96,8 @@ TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its insi
           "[reachable][planner]") {
   const Mesh mesh = room_scene(0.001);
   PlanOptions o = room_options(0.005);
-  o.max_voxels = 32'000'000;  // 5 mm voxels: 400 x 280 x 280
+  o.voxel_size = 0.005;
   const Plan plan = plan_inspection(mesh, o);
-  CHECK_FALSE(plan.free_space.coarsened);
   CHECK(plan.free_space.voxel_size == Approx(0.005));
   for (const auto& g : plan.guards.guards) {
     CHECK_FALSE(((g.position.array() > 0.0).all() && (g.position.array() < 1.0).all()));

@@ -9,9 +9,8 @@
 
 #include "core/error.hpp"
 #include "core/free_space/enclosed_space.hpp"
-#include "core/free_space/flood_fill.hpp"
 #include "core/free_space/reachable_space.hpp"
-#include "core/free_space/surface_raster.hpp"
+#include "core/free_space/sparse_grid.hpp"
 #include "core/free_space/triangle_box.hpp"
 #include "core/geometry/winding_number.hpp"
 #include "core/random.hpp"
@@ -70,98 +69,105 @@ TEST_CASE("triangle-box overlap agrees with polygon clipping", "[free_space]") {
                              {3.1, 3.1, -2}));
 }
 
-TEST_CASE("scanline flood fill equals a plain BFS on random grids", "[free_space]") {
-  for (std::uint64_t trial = 0; trial < 6; ++trial) {
+TEST_CASE("sparse grid: free voxels are those beyond the free distance, the flood equals a plain "
+          "BFS",
+          "[free_space]") {
+  // Random triangles in a box whose grid has homogeneous blocks, homogeneous tiles, leaves and
+  // partial units at its far faces: every voxel's free state against the brute-force distance
+  // over all triangles, and the reach against a BFS over voxels.
+  for (std::uint64_t trial = 0; trial < 3; ++trial) {
     Rng rng = Rng::for_item(11, 2, trial);
-    const VoxelIndex dims{static_cast<std::int64_t>(1 + rng.below(130)),
-                          static_cast<std::int64_t>(1 + rng.below(20)),
-                          static_cast<std::int64_t>(1 + rng.below(12))};
-    const Aabb box{Vec3::Zero(), Vec3::Ones()};
-    VoxelGrid blocked(box, dims);
-    const double density = 0.2 + 0.1 * static_cast<double>(trial % 3);
-    VoxelIndex v;
-    for (v[2] = 0; v[2] < dims[2]; ++v[2])
-      for (v[1] = 0; v[1] < dims[1]; ++v[1])
-        for (v[0] = 0; v[0] < dims[0]; ++v[0])
-          if (rng.uniform() < density) blocked.set(v);
-    std::vector<VoxelIndex> seeds;
-    for (int s = 0; s < 3; ++s) {
-      seeds.push_back({static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(dims[0]))),
-                       static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(dims[1]))),
-                       static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(dims[2])))});
+    RawMesh raw;
+    for (int t = 0; t < 12; ++t) {
+      const Vec3 c(rng.uniform(0.2, 1.0), rng.uniform(0.2, 0.8), rng.uniform(0.1, 0.5));
+      const double s = rng.uniform(0.02, 0.3);
+      RawMesh tri;
+      tri.vertices = {c, c + s * rng.unit_vector(), c + s * rng.unit_vector()};
+      tri.triangles = {{0, 1, 2}};
+      test::append(raw, tri);
     }
-    const VoxelGrid filled = flood_fill(blocked, seeds);
-
-    VoxelGrid seen(box, dims);
+    const Mesh mesh = build_mesh(raw);
+    const Aabb box{Vec3::Zero(), Vec3(1.3, 1.01, 0.61)};
+    const double h = 0.01, r = 0.03 + 0.01 * static_cast<double>(trial);
+    const SparseFreeGrid grid(mesh, box, h, r, std::size_t{1} << 30, "--free-space-memory");
+    const VoxelIndex n = grid.dims();
+    REQUIRE(n == VoxelIndex{130, 101, 61});
+    CHECK(grid.active_voxels() > 0);
+    CHECK(grid.active_voxels() < grid.voxel_count() / 2);
+    std::vector<std::uint8_t> free(grid.voxel_count());
+    auto flat = [&](const VoxelIndex& v) {
+      return static_cast<std::size_t>((v[2] * n[1] + v[1]) * n[0] + v[0]);
+    };
+    VoxelIndex v;
+    std::size_t blocked = 0;
+    for (v[2] = 0; v[2] < n[2]; ++v[2])
+      for (v[1] = 0; v[1] < n[1]; ++v[1])
+        for (v[0] = 0; v[0] < n[0]; ++v[0]) {
+          const Vec3 c = grid.centre(v);
+          double d2 = kInf;
+          for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+            d2 = std::min(d2, point_triangle_distance2(c, mesh.corner(t, 0), mesh.corner(t, 1),
+                                                       mesh.corner(t, 2)));
+          free[flat(v)] = d2 >= r * r;
+          blocked += !free[flat(v)];
+          INFO(c.transpose() << " distance " << std::sqrt(d2));
+          REQUIRE(grid.voxel_free(v) == (free[flat(v)] != 0));
+        }
+    CHECK(blocked > 1000);
+    SparseFreeGrid flooded = grid;
+    std::optional<Vec3> start;
+    flooded.flood_from_boundary(Vec3::Zero(), start, nullptr);
+    REQUIRE(start);
+    std::vector<std::uint8_t> seen(free.size(), 0);
     std::deque<VoxelIndex> queue;
-    for (const auto& s : seeds)
-      if (!blocked.test(s) && !seen.test(s)) seen.set(s), queue.push_back(s);
+    for (v[2] = 0; v[2] < n[2]; ++v[2])
+      for (v[1] = 0; v[1] < n[1]; ++v[1])
+        for (v[0] = 0; v[0] < n[0]; ++v[0]) {
+          const bool face = v[0] == 0 || v[1] == 0 || v[2] == 0 || v[0] == n[0] - 1 ||
+                            v[1] == n[1] - 1 || v[2] == n[2] - 1;
+          if (face && free[flat(v)]) seen[flat(v)] = 1, queue.push_back(v);
+        }
     while (!queue.empty()) {
       const VoxelIndex u = queue.front();
       queue.pop_front();
-      for (int axis = 0; axis < 3; ++axis) {
+      for (int axis = 0; axis < 3; ++axis)
         for (int d : {-1, 1}) {
           VoxelIndex w = u;
           w[axis] += d;
-          if (!blocked.inside(w) || blocked.test(w) || seen.test(w)) continue;
-          seen.set(w);
+          if (!grid.inside(w) || !free[flat(w)] || seen[flat(w)]) continue;
+          seen[flat(w)] = 1;
           queue.push_back(w);
         }
-      }
     }
-    REQUIRE(filled.words() == seen.words());
+    std::size_t reached = 0;
+    for (v[2] = 0; v[2] < n[2]; ++v[2])
+      for (v[1] = 0; v[1] < n[1]; ++v[1])
+        for (v[0] = 0; v[0] < n[0]; ++v[0]) {
+          INFO(grid.centre(v).transpose());
+          REQUIRE(flooded.voxel_reached(v) == (seen[flat(v)] != 0));
+          reached += seen[flat(v)];
+        }
+    CHECK(flooded.reached_voxels() == reached);
+    // A seed inside: the same component as the BFS from the boundary (every free voxel here
+    // touches the outside).
+    SparseFreeGrid seeded = grid;
+    seeded.flood({{65, 50, 30}});
+    CHECK(seeded.reached_voxels() == reached);
   }
 }
 
-TEST_CASE("rasterised voxels are exactly those near the surface", "[free_space]") {
-  // A square in z = 0.5 over a 10^3 grid of the unit box, clearance 0.12: a voxel is blocked
-  // when its box grown by 0.12 meets the square (no voxel face lies on a threshold).
-  const Mesh mesh = build_mesh(test::plane_raw(0.25, 0.5));
-  VoxelGrid blocked(Aabb{Vec3(-0.5, -0.5, 0), Vec3(0.5, 0.5, 1)}, {10, 10, 10});
-  rasterise_surface(mesh, 0.12, blocked);
-  VoxelIndex v;
-  for (v[2] = 0; v[2] < 10; ++v[2])
-    for (v[1] = 0; v[1] < 10; ++v[1])
-      for (v[0] = 0; v[0] < 10; ++v[0]) {
-        const Vec3 c = blocked.centre(v);
-        const bool near_z = std::abs(c.z() - 0.5) <= 0.05 + 0.12;
-        const bool near_xy = std::abs(c.x()) <= 0.25 + 0.17 && std::abs(c.y()) <= 0.25 + 0.17;
-        INFO(c.transpose());
-        REQUIRE(blocked.test(v) == (near_z && near_xy));
-      }
-}
-
-TEST_CASE("rasterising random triangles marks exactly the voxels the overlap test accepts",
-          "[free_space]") {
-  // Long triangles askew to the axes, whose bounding boxes hold far more voxels than their
-  // planes cross: the per-row plane interval must not drop one.
-  const Aabb box{Vec3::Zero(), Vec3::Ones()};
-  for (std::uint64_t trial = 0; trial < 8; ++trial) {
-    Rng rng = Rng::for_item(11, 3, trial);
-    RawMesh raw;
-    for (int k = 0; k < 3; ++k) raw.vertices.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
-    if (trial == 7) for (auto& p : raw.vertices) p.x() = 0.4;  // in a plane x = const
-    if (trial == 6) {  // an edge along x: the normal's x component is exactly 0
-      raw.vertices[1].y() = raw.vertices[0].y();
-      raw.vertices[1].z() = raw.vertices[0].z();
-    }
-    raw.triangles = {{0, 1, 2}};
-    const Mesh mesh = build_mesh(raw);
-    const double clearance = 0.01 + 0.05 * rng.uniform();
-    const VoxelIndex dims{17, 23, 19};
-    VoxelGrid fast(box, dims), brute(box, dims);
-    rasterise_surface(mesh, clearance, fast);
-    const Vec3 half = 0.5 * brute.cell() + Vec3::Constant(clearance);
-    VoxelIndex v;
-    for (v[2] = 0; v[2] < dims[2]; ++v[2])
-      for (v[1] = 0; v[1] < dims[1]; ++v[1])
-        for (v[0] = 0; v[0] < dims[0]; ++v[0])
-          if (triangle_box_overlap(brute.centre(v), half, mesh.corner(0, 0), mesh.corner(0, 1),
-                                   mesh.corner(0, 2)))
-            brute.set(v);
-    INFO("trial " << trial);
-    CHECK(brute.count() > 0);
-    REQUIRE(fast.words() == brute.words());
+TEST_CASE("point-triangle distance agrees with dense sampling of the triangle", "[free_space]") {
+  Rng rng = Rng::for_item(7, 9, 0);
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 a = rng.unit_vector(), b = rng.unit_vector(), c = rng.unit_vector();
+    const Vec3 p = 1.5 * rng.unit_vector() * rng.uniform();
+    double best = kInf;
+    for (int u = 0; u <= 200; ++u)
+      for (int w = 0; u + w <= 200; ++w)
+        best = std::min(best, (a + (b - a) * (u / 200.0) + (c - a) * (w / 200.0) - p).norm());
+    const double d = std::sqrt(point_triangle_distance2(p, a, b, c));
+    REQUIRE(d <= best + 1e-12);
+    REQUIRE(d >= best - 0.02);
   }
 }
 
@@ -173,10 +179,9 @@ TEST_CASE("a box with a hole smaller than the clearance is sealed, a doorway let
     const Mesh mesh = build_mesh(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.001));
     const Aabb tight{Vec3::Constant(-0.2), Vec3::Constant(1.4)};  // 320^3 voxels of 5 mm
     ReachableOptions o;
-    o.max_voxels = 320 * 320 * 320;
+    o.voxel_size = 0.005;
     const ReachableSpace space(mesh, tight, 0.005, o);
     CHECK(space.stats().voxel_size == Approx(0.005));
-    CHECK_FALSE(space.stats().coarsened);
     CHECK(space.contains(outside));
     CHECK_FALSE(space.contains(inside));
     // Reachable volume: the workspace less the box (1 m^3) and the blocked shell.
@@ -227,20 +232,27 @@ TEST_CASE("the default start is the free boundary voxel nearest the model's min 
   CHECK(space.contains(*space.start()));
 }
 
-TEST_CASE("the voxel budget coarsens the default grid and refuses an explicit voxel size",
+TEST_CASE("over the memory budget the grid is an error naming the flag, never coarsened",
           "[free_space]") {
   const Mesh mesh = build_mesh(test::box_raw(Vec3::Zero(), Vec3::Ones()));
   const Aabb ws{Vec3::Constant(-1), Vec3::Constant(2)};
   ReachableOptions o;
-  o.max_voxels = 30 * 30 * 30;
-  const ReachableSpace space(mesh, ws, 0.01, o);  // 300^3 wanted
-  CHECK(space.stats().coarsened);
-  CHECK(space.stats().voxels <= o.max_voxels);
-  CHECK(space.stats().voxel_size >= 0.1);
-  CHECK_FALSE(space.warning().empty());
-  CHECK_FALSE(space.contains(Vec3::Constant(0.5)));  // still sealed
-  o.voxel_size = 0.01;
+  o.memory_budget = 100'000;  // 100 kB: the leaves along the box's faces need more
   CHECK_THROWS_AS(ReachableSpace(mesh, ws, 0.01, o), ParameterError);
+  try {
+    ReachableSpace(mesh, ws, 0.01, o);
+  } catch (const ParameterError& e) {
+    CHECK(std::string(e.what()).find("--free-space-memory") != std::string::npos);
+  }
+  o.memory_budget = ReachableOptions::kDefaultMemoryBudget;
+  const ReachableSpace space(mesh, ws, 0.01, o);
+  CHECK(space.stats().voxel_size == Approx(0.0025));  // a quarter of the clearance
+  CHECK(space.stats().memory_bytes > 100'000);
+  CHECK(space.stats().memory_bytes < 200'000'000);
+  CHECK(space.stats().active_voxels < space.stats().voxels / 10);
+  CHECK(space.warning().empty());
+  CHECK_FALSE(space.contains(Vec3::Constant(0.5)));
+  CHECK(space.contains(Vec3::Constant(1.5)));
 }
 
 TEST_CASE("reachable intervals along rays agree with point queries", "[free_space]") {
@@ -317,7 +329,7 @@ TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the windi
   const Aabb ws{Vec3::Constant(-0.3), Vec3::Constant(1.3)};
   const Vec3 inside(0.5, 0.5, 0.5), outside(1.2, 0.5, 0.5);
   ReachableOptions o;
-  o.max_voxels = 1u << 21;
+  o.voxel_size = 0.005;
   // {outside reached, inside reached, something blocked as enclosed}
   auto reaches = [&](double clearance) {
     const ReachableSpace s(mesh, ws, clearance, o);
@@ -338,12 +350,12 @@ TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the windi
     CHECK_FALSE(space.contains(Vec3(0.9, 0.5, 0.5)));  // just inside the slit
     CHECK(space.stats().enclosed_voxels > 0);
     // Every reachable voxel reads <= 0.5 by the exact sum (a sample of them).
-    const VoxelGrid& r = space.reachable();
+    const SparseFreeGrid& r = space.grid();
     std::size_t checked = 0;
     for (std::int64_t z = 0; z < r.dims()[2]; z += 7)
       for (std::int64_t y = 0; y < r.dims()[1]; y += 7)
         for (std::int64_t x = 0; x < r.dims()[0]; x += 7)
-          if (r.test({x, y, z}) && ++checked)
+          if (r.voxel_reached({x, y, z}) && ++checked)
             REQUIRE(std::abs(test::winding_number(mesh, r.centre({x, y, z}))) <= 0.5);
     CHECK(checked > 100);
   }
@@ -371,24 +383,25 @@ TEST_CASE("a deadline that has passed stops every step of the free-space build, 
   const Aabb ws{Vec3::Constant(-0.3), Vec3::Constant(1.3)};
   const Vec3 outside(1.2, 0.5, 0.5), near(1.09, 0.5, 0.5);
   SECTION("each step stops at its first check") {
-    VoxelGrid blocked(ws, {32, 32, 32});
-    DeadlineLatch raster(Deadline::passed());
-    rasterise_surface(mesh, 0.01, blocked, &raster);
-    CHECK(raster.hit());  // (workers may have marked a few triangles before their first check)
-    VoxelGrid empty(ws, {32, 32, 32});
+    DeadlineLatch build(Deadline::passed());
+    const SparseFreeGrid cut(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "--free-space-memory",
+                             &build);
+    CHECK(build.hit());
+    SparseFreeGrid grid(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "--free-space-memory");
+    std::optional<Vec3> start;
     DeadlineLatch flood(Deadline::passed());
-    CHECK(flood_fill(empty, {{0, 0, 0}}, &flood).count() == 0);
+    grid.flood_from_boundary(mesh.bbox.min, start, &flood);
     CHECK(flood.hit());
-    const VoxelGrid everything = flood_fill(empty, {{0, 0, 0}});
-    REQUIRE(everything.count() == everything.voxel_count());
+    grid.clear_reach();
+    grid.flood_from_boundary(mesh.bbox.min, start);
+    const std::size_t reached = grid.reached_voxels();
+    REQUIRE(reached > 0);
     DeadlineLatch enclosed(Deadline::passed());
-    CHECK(block_enclosed(mesh, std::nullopt, everything, empty, &enclosed) == 0);
+    CHECK(block_enclosed(mesh, std::nullopt, grid, &enclosed) == 0);
     CHECK(enclosed.hit());
-    CHECK(empty.count() == 0);
-    // Without a deadline the same calls do their work.
-    rasterise_surface(mesh, 0.01, blocked);
-    CHECK(blocked.count() > 0);
-    CHECK(block_enclosed(mesh, std::nullopt, everything, empty) > 0);
+    CHECK(grid.reached_voxels() == reached);
+    // Without a deadline the same call does its work.
+    CHECK(block_enclosed(mesh, std::nullopt, grid) > 0);
   }
   SECTION("the space is empty and says it timed out, with or without a start") {
     ReachableOptions o;
