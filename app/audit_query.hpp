@@ -12,7 +12,7 @@ namespace sightline::app {
 
 // Coverability looks for viewpoints where the planner would: reachable free space (the
 // planner's voxels: connected to the outside, `clearance` metres from the surface) in the
-// bounding box grown by the default margin. A coarsened voxel grid's note goes to `warning`
+// bounding box grown by the default margin. Free-space notes (none today) go to `warning`
 // (empty when none). `options` must be validated.
 AuditResult audit_viewpoints(const Mesh& mesh, std::span<const AuditViewpoint> views,
                              const AuditOptions& options, double clearance, std::string& warning);

@@ -144,8 +144,9 @@ class SparseFreeGrid {
   void walk(const Vec3& origin, const Vec3& direction, double ta, double tb,
             std::vector<RayInterval>& out, bool first_only) const;
 
-  // Face-adjacent units of u (each once, in a fixed order) and for each a point on the face
-  // they share: the midpoint of the centres of one adjacent voxel pair.
+  // Face-adjacent units of u (in a fixed order; a large unit may be listed more than once) and
+  // for each a point on the face they share: the midpoint of the centres of one adjacent voxel
+  // pair.
   void neighbours(const GridUnit& u, std::vector<std::pair<GridUnit, Vec3>>& out) const;
 
  private:
