@@ -40,7 +40,7 @@ struct PlanOptions {
   // (a quarter of the patch size); 0 is allowed (paths may then graze surfaces).
   double clearance = -1.0;
   // Reachable free space (see core/free_space/reachable_space.hpp): voxel side near surfaces in
-  // metres (0 = a quarter of the clearance, or of a quarter of the patch size when the
+  // metres (0 = half the clearance, or a quarter of the patch size when the
   // clearance is 0) and its memory budget in bytes (over it: ParameterError naming
   // --free-space-memory; the grid is never coarsened).
   double voxel_size = 0.0;

@@ -35,9 +35,11 @@
 namespace sightline {
 
 struct ReachableOptions {
-  // Automatic voxels: this many per clearance (the narrowest opening that passes is then about
-  // 2.45 clearances).
-  static constexpr double kVoxelsPerClearance = 4.0;
+  // Automatic voxels: this many per clearance. Two: an opening wider than about 2.93
+  // clearances always passes (2.56 when it is aligned with the grid), while the cost of the
+  // band near the surface (area / voxel^2 times its thickness in voxels) stays an eighth of
+  // what four per clearance cost.
+  static constexpr double kVoxelsPerClearance = 2.0;
   // Default memory budget: 4 GB, a sixth of a 24 GB machine. About 0.3 MB per million active
   // (leaf) voxels, 5 bytes per 64^3 voxels of the grid box, 8 bytes per (triangle, tile) pair
   // while building (SparseFreeGrid::memory_bytes).

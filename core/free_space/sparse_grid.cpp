@@ -84,6 +84,35 @@ void dilate(std::array<std::uint64_t, 8>& reach, const std::array<std::uint64_t,
   }
 }
 
+// The infinite prism over a triangle along its normal: points whose projection onto the
+// triangle's plane falls inside it (with a relative margin, so that points on an edge go to the
+// exact test). Empty for a degenerate triangle (unit normal zero).
+struct TrianglePrism {
+  std::array<Vec3, 3> inward;  // edge normals in the plane, pointing into the triangle
+  std::array<double, 3> offset;
+  bool valid = false;
+  TrianglePrism(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& unit) {
+    if (unit.squaredNorm() == 0.0) return;
+    const std::array<Vec3, 3> p{a, b, c};
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& s = p[static_cast<std::size_t>(i)];
+      const Vec3& e = p[static_cast<std::size_t>((i + 1) % 3)];
+      Vec3 n = unit.cross(e - s);  // counter-clockwise about `unit`: points inward
+      const double l = n.norm();
+      if (!(l > 0.0)) return;
+      n /= l;
+      inward[static_cast<std::size_t>(i)] = n;
+      // 1e-9 of the edge length inside: points on the boundary take the exact route.
+      offset[static_cast<std::size_t>(i)] = n.dot(s) + 1e-9 * (e - s).norm();
+    }
+    valid = true;
+  }
+  bool contains(const Vec3& q) const {
+    return valid && inward[0].dot(q) >= offset[0] && inward[1].dot(q) >= offset[1] &&
+           inward[2].dot(q) >= offset[2];
+  }
+};
+
 constexpr std::uint64_t item(GridUnit::Kind kind, std::uint64_t index) {
   return (std::uint64_t{kind} << 62) | index;
 }
@@ -284,6 +313,12 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
       const Vec3 nrm = (b - a).cross(c - a);
       const double len = nrm.norm();
       const Vec3 unit = len > 0.0 ? Vec3(nrm / len) : Vec3::Zero();
+      const double plane_offset = unit.dot(a);
+      const TrianglePrism prism(a, b, c, unit);
+      int rx = 0;
+      for (int i = 1; i < 3; ++i)
+        if (std::abs(unit[i]) < std::abs(unit[rx])) rx = i;
+      const int ra = (rx + 1) % 3, rb = (rx + 2) % 3;
       VoxelIndex lo, hi;
       if (!centre_range(t, lo, hi)) continue;
       for_each_tile(t, [&](const VoxelIndex& tile) {
@@ -295,34 +330,82 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
           v0[i] = std::max(lo[i], tile[i] * kTile);
           v1[i] = std::min(hi[i], tile[i] * kTile + kTile - 1);
         }
+        // Rows along the axis the triangle's plane is steepest in (smallest normal component),
+        // so that a row runs inside the plane's r-slab for as long as possible and the row
+        // overhead is paid per run, not per voxel.
         VoxelIndex v;
-        for (v[2] = v0[2]; v[2] <= v1[2]; ++v[2]) {
-          std::atomic_ref<std::uint64_t> word(leaf.free[static_cast<std::size_t>(v[2] % 8)]);
-          for (v[1] = v0[1]; v[1] <= v1[1]; ++v[1]) {
-            std::int64_t x0 = v0[0], x1 = v1[0];
+        for (v[rb] = v0[rb]; v[rb] <= v1[rb]; ++v[rb]) {
+          for (v[ra] = v0[ra]; v[ra] <= v1[ra]; ++v[ra]) {
+            std::int64_t x0 = v0[rx], x1 = v1[rx];
+            // Voxels of the row certainly over the triangle's interior and within r of its
+            // plane (by a voxel's margin): blocked without a distance test.
+            std::int64_t run_lo = 1, run_hi = 0;
             if (len > 0.0) {
-              // Only centres within r of the triangle's plane: an x interval per row.
-              const Vec3 p = centre({0, v[1], v[2]});
-              const double rest = unit[1] * p[1] + unit[2] * p[2] - unit.dot(a);
-              const double slack = 1e-9 * (r + std::abs(unit.dot(a)) + box_.extent().maxCoeff());
-              if (std::abs(unit[0]) > 1e-12) {
-                double xa = (-r - slack - rest) / unit[0], xb = (r + slack - rest) / unit[0];
+              v[rx] = 0;
+              const Vec3 p = centre(v);
+              const double rest = unit[ra] * p[ra] + unit[rb] * p[rb] - plane_offset;
+              const double slack = 1e-9 * (r + std::abs(plane_offset) + box_.extent().maxCoeff());
+              // Only centres within r of the triangle's plane: an interval along the row.
+              if (std::abs(unit[rx]) > 1e-12) {
+                double xa = (-r - slack - rest) / unit[rx], xb = (r + slack - rest) / unit[rx];
                 if (xa > xb) std::swap(xa, xb);
-                const double ia = std::ceil((xa - box_.min[0]) / cell_[0] - 0.5) - 1.0;
-                const double ib = std::floor((xb - box_.min[0]) / cell_[0] - 0.5) + 1.0;
+                const double ia = std::ceil((xa - box_.min[rx]) / cell_[rx] - 0.5) - 1.0;
+                const double ib = std::floor((xb - box_.min[rx]) / cell_[rx] - 0.5) + 1.0;
                 x0 = std::max(x0, static_cast<std::int64_t>(std::max(ia, -1.0)));
                 x1 = std::min(x1, static_cast<std::int64_t>(std::min(ib, 9.0e18)));
               } else if (std::abs(rest) > r + slack) {
                 continue;
               }
+              if (prism.valid && x0 <= x1) {
+                double xlo = -kInf, xhi = kInf;
+                // alpha x + beta >= 0 along the row.
+                auto limit = [&](double alpha, double beta) {
+                  if (alpha > 0.0) xlo = std::max(xlo, -beta / alpha);
+                  else if (alpha < 0.0) xhi = std::min(xhi, -beta / alpha);
+                  else if (beta <= 0.0) xlo = kInf;
+                };
+                for (std::size_t j = 0; j < 3; ++j)
+                  limit(prism.inward[j][rx], prism.inward[j][ra] * p[ra] +
+                                                 prism.inward[j][rb] * p[rb] - prism.offset[j]);
+                const double inner = r * (1.0 - 1e-9);  // strictly within r of the plane
+                limit(unit[rx], rest + inner);
+                limit(-unit[rx], inner - rest);
+                if (xlo < xhi) {
+                  const double m = 4.0 * cell_[rx];
+                  const double lo_f = (std::max(xlo, box_.min[rx] - m) - box_.min[rx]) / cell_[rx];
+                  const double hi_f = (std::min(xhi, box_.max[rx] + m) - box_.min[rx]) / cell_[rx];
+                  run_lo = static_cast<std::int64_t>(std::ceil(lo_f - 0.5)) + 1;
+                  run_hi = static_cast<std::int64_t>(std::floor(hi_f - 0.5)) - 1;
+                }
+              }
             }
-            const std::uint64_t row_bits = word.load(std::memory_order_relaxed);
-            for (v[0] = x0; v[0] <= x1; ++v[0]) {
+            if (x0 > x1) continue;
+            std::array<std::uint64_t, 8> clear{};  // per z-word: voxels found blocked
+            for (v[rx] = x0; v[rx] <= x1; ++v[rx]) {
+              const auto z = static_cast<std::size_t>(v[2] % 8);
               const std::uint64_t bit = std::uint64_t{1} << (v[0] % 8 + 8 * (v[1] % 8));
-              if (!(row_bits & bit)) continue;  // blocked already (or outside the grid)
-              if (point_triangle_distance2(centre(v), a, b, c) < r2)
-                word.fetch_and(~bit, std::memory_order_relaxed);
+              if (v[rx] >= run_lo && v[rx] <= run_hi) {
+                clear[z] |= bit;
+                continue;
+              }
+              if (!(std::atomic_ref<std::uint64_t>(leaf.free[z]).load(std::memory_order_relaxed) & bit))
+                continue;  // blocked already (or outside the grid)
+              const Vec3 q = centre(v);
+              // Over the triangle's interior the distance is the plane distance; near its edges
+              // and corners, the exact Voronoi-region distance.
+              bool near;
+              if (prism.contains(q)) {
+                const double h = unit.dot(q) - plane_offset;
+                near = h * h < r2;
+              } else {
+                near = point_triangle_distance2(q, a, b, c) < r2;
+              }
+              if (near) clear[z] |= bit;
             }
+            // One atomic and-not per word touched: the result does not depend on the order.
+            for (std::size_t z = 0; z < 8; ++z)
+              if (clear[z])
+                std::atomic_ref<std::uint64_t>(leaf.free[z]).fetch_and(~clear[z], std::memory_order_relaxed);
           }
         }
       });
@@ -755,7 +838,7 @@ void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double t
   VoxelIndex v;
   for (int i = 0; i < 3; ++i) v[i] = clamp_axis(i, p[i]);
   for (std::size_t guard = 0; guard < (std::size_t{1} << 40); ++guard) {
-    const GridUnit u = unit_at(v);
+    const GridUnit u = walk_unit_at(v);
     const Aabb ub = unit_box(u);
     double t_exit = kInf;
     int axis = -1;
@@ -779,6 +862,28 @@ void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double t
     v[axis] = d[axis] > 0.0 ? u.hi[axis] : u.lo[axis] - 1;
     if (!inside(v)) return;
   }
+}
+
+GridUnit SparseFreeGrid::walk_unit_at(const VoxelIndex& v) const {
+  const std::uint32_t bv = block_[block_id({v[0] / kBlock, v[1] / kBlock, v[2] / kBlock})];
+  if (bv != kFree && bv != kBlocked) {
+    const std::uint32_t tv = nodes_[bv].tile[static_cast<std::size_t>(
+        (v[0] / kTile) % 8 + 8 * ((v[1] / kTile) % 8) + 64 * ((v[2] / kTile) % 8))];
+    if (tv != kFree && tv != kBlocked) {
+      const Leaf& leaf = leaves_[tv];
+      std::uint64_t any = 0;
+      for (std::uint64_t w : leaf.reach) any |= w;
+      if (!any) {
+        // Nothing reached in this leaf: one step over the whole tile.
+        GridUnit u;
+        u.kind = GridUnit::Tile;
+        for (int i = 0; i < 3; ++i)
+          u.lo[i] = v[i] - v[i] % kTile, u.hi[i] = std::min(u.lo[i] + kTile, dims_[i]);
+        return u;
+      }
+    }
+  }
+  return unit_at(v);
 }
 
 void SparseFreeGrid::neighbours(const GridUnit& u,

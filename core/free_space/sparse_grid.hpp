@@ -171,6 +171,8 @@ class SparseFreeGrid {
   // Allocates and classifies the leaves; returns the bytes the grid needs (it stops, leaving
   // the grid unusable, once that exceeds the budget).
   double classify(const Mesh& mesh, double budget, DeadlineLatch* deadline);
+  // unit_at for walk(): a leaf with no reached voxel comes as its whole tile (not reached).
+  GridUnit walk_unit_at(const VoxelIndex& v) const;
   void enter_tile(const VoxelIndex& t, int axis, int side, std::uint64_t face,
                   std::vector<std::uint64_t>& stack);
   void process(std::uint64_t item, std::vector<std::uint64_t>& stack);

@@ -76,15 +76,17 @@ TEST_CASE("openings wider than 2c + tolerance pass, narrower than 2c seal, in a 
   };
   ReachableStats stats;
   REQUIRE_FALSE(gets_out(2 * c * 0.99, &stats));
-  CHECK(stats.voxel_size == Approx(c / 4).epsilon(1e-6));
+  CHECK(stats.voxel_size == Approx(c / 2).epsilon(1e-6));
   CHECK(stats.voxels > 5'000'000'000ull);
   CHECK(stats.active_voxels < 20'000'000);
   CHECK(stats.memory_bytes < 200'000'000);
-  // The stated resolution: 2 (c + dip) + sqrt(3) voxels, about 2.45 c.
+  // The stated resolution: 2 (c + dip) + sqrt(3) voxels, about 2.93 c.
   CHECK(stats.resolution == Approx(2 * stats.free_distance + std::sqrt(3.0) * stats.voxel_size));
   CHECK(stats.resolution > 2 * c);
-  CHECK(stats.resolution < 2.5 * c);
-  for (double delta : {0.5, 0.7, 1.0}) {
+  CHECK(stats.resolution < 3.0 * c);
+  // An axis-aligned square hole passes once its side exceeds 2 (c + dip) + one voxel (2.56 c):
+  // then a row of voxel centres through it is free wherever the grid falls.
+  for (double delta : {0.6, 0.8, 1.0}) {
     INFO("pass at 2c + " << delta << " c");
     CHECK(gets_out(2 * c + delta * c));
   }
@@ -106,7 +108,7 @@ TEST_CASE("a hollow box entered through a door just wider than the robot is insp
   o.workspace = Aabb{Vec3::Constant(-40.0), Vec3::Constant(50.0)};
   o.audit_samples = 0;
   const Plan plan = plan_inspection(mesh, o);
-  CHECK(plan.free_space.voxel_size == Approx(0.05).epsilon(1e-3));
+  CHECK(plan.free_space.voxel_size == Approx(0.1).epsilon(1e-3));
   for (const auto& w : plan.warnings) CHECK(w.find("free space") == std::string::npos);
   double inside = 0.0, seen = 0.0;
   for (std::size_t i = 0; i < plan.patches.count(); ++i) {

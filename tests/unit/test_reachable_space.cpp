@@ -246,7 +246,7 @@ TEST_CASE("over the memory budget the grid is an error naming the flag, never co
   }
   o.memory_budget = ReachableOptions::kDefaultMemoryBudget;
   const ReachableSpace space(mesh, ws, 0.01, o);
-  CHECK(space.stats().voxel_size == Approx(0.0025));  // a quarter of the clearance
+  CHECK(space.stats().voxel_size == Approx(0.005));  // half the clearance
   CHECK(space.stats().memory_bytes > 100'000);
   CHECK(space.stats().memory_bytes < 200'000'000);
   CHECK(space.stats().active_voxels < space.stats().voxels / 10);
