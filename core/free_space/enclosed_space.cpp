@@ -52,23 +52,51 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
     const double reach = std::sqrt(winding.area() / (2.0 * kPi));
     zone = winding.box().grown(std::min(reach, scale));
   }
-  // Leaf groups of g^3 voxels: two free centres in one group are at most (g - 1) sqrt(3) L
-  // apart, less than twice the free distance, so no surface lies between them.
-  int g = 8;
-  while (g > 1 && (g - 1) * std::sqrt(3.0) * grid.cell().maxCoeff() >= 2.0 * grid.free_distance()) g /= 2;
+  // Read per homogeneous unit, and per connected part of a leaf's reached voxels: the voxels of
+  // one part are joined by segments between free centres that cross no surface, so the winding
+  // number changes continuously across the part. It is read at the part's first and last voxel;
+  // when the two disagree or either is near the threshold, voxel by voxel (below). Cost: a few
+  // readings per leaf, not one per few voxels.
   struct Point {
     GridUnit unit;
     std::array<std::uint64_t, 8> mask;
     bool leaf;
-    Vec3 at;
+    Vec3 at, at_last;
   };
   std::vector<Point> points;
-  grid.for_each_reached(g, [&](const GridUnit& u, const std::uint64_t* mask) {
-    Point p{u, {}, mask != nullptr, Vec3::Zero()};
-    if (mask) std::copy(mask, mask + 8, p.mask.begin());
-    const Aabb b = grid.unit_box(u);
-    p.at = mask ? grid.centre(u.lo) : Vec3(0.5 * (b.min + b.max));
-    if (zone.contains(p.at)) points.push_back(p);
+  grid.for_each_reached(8, [&](const GridUnit& u, const std::uint64_t* mask) {
+    if (!mask) {
+      const Aabb b = grid.unit_box(u);
+      const Vec3 c = 0.5 * (b.min + b.max);
+      if (zone.contains(c)) points.push_back({u, {}, false, c, c});
+      return;
+    }
+    const VoxelIndex base{u.lo[0] - u.lo[0] % SparseFreeGrid::kTile,
+                          u.lo[1] - u.lo[1] % SparseFreeGrid::kTile,
+                          u.lo[2] - u.lo[2] % SparseFreeGrid::kTile};
+    const std::uint64_t leaf = u.index / 512;
+    auto voxel = [&](int z, int b) {
+      return VoxelIndex{base[0] + b % 8, base[1] + b / 8, base[2] + z};
+    };
+    std::array<std::uint64_t, 8> rest;
+    std::copy(mask, mask + 8, rest.begin());
+    for (int z0 = 0; z0 < 8; ++z0) {
+      while (rest[static_cast<std::size_t>(z0)]) {
+        const int b0 = std::countr_zero(rest[static_cast<std::size_t>(z0)]);
+        std::array<std::uint64_t, 8> part{};
+        part[static_cast<std::size_t>(z0)] = std::uint64_t{1} << b0;
+        dilate_in_leaf(part, rest);
+        int z1 = 7;
+        while (!part[static_cast<std::size_t>(z1)]) --z1;
+        const int b1 = 63 - std::countl_zero(part[static_cast<std::size_t>(z1)]);
+        for (std::size_t z = 0; z < 8; ++z) rest[z] &= ~part[z];
+        Point p{u, part, true, grid.centre(voxel(z0, b0)), grid.centre(voxel(z1, b1))};
+        p.unit.lo = voxel(z0, b0);
+        p.unit.hi = {p.unit.lo[0] + 1, p.unit.lo[1] + 1, p.unit.lo[2] + 1};
+        p.unit.index = leaf * 512 + static_cast<std::uint64_t>(z0 * 64 + b0);
+        if (zone.contains(p.at) || zone.contains(p.at_last)) points.push_back(p);
+      }
+    }
   });
   VoxelIndex start_voxel{-1, -1, -1};
   if (start) grid.locate(*start, start_voxel);
@@ -81,7 +109,9 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
     if (deadline && deadline->expired()) return;
     Point& p = points[i];
     const double w = std::abs(closed_part + winding.at(p.at));
-    if (std::abs(w - 0.5) >= kNearThreshold) {
+    const double w_last = p.at_last == p.at ? w : std::abs(closed_part + winding.at(p.at_last));
+    if (std::abs(w - 0.5) >= kNearThreshold && std::abs(w_last - 0.5) >= kNearThreshold &&
+        (w > 0.5) == (w_last > 0.5)) {
       enclosed[i] = w > 0.5;
       return;
     }

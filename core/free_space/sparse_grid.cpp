@@ -69,20 +69,6 @@ std::array<std::uint64_t, 8> place_face(std::uint64_t face, int axis, int k) {
   return m;
 }
 
-// Grows `reach` inside `free` (6-connected) until nothing changes.
-void dilate(std::array<std::uint64_t, 8>& reach, const std::array<std::uint64_t, 8>& free) {
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (std::size_t z = 0; z < 8; ++z) {
-      const std::uint64_t r = reach[z];
-      std::uint64_t n = r | ((r << 1) & ~kColumnX0) | ((r >> 1) & ~kColumnX7) | (r << 8) | (r >> 8);
-      if (z > 0) n |= reach[z - 1];
-      if (z < 7) n |= reach[z + 1];
-      n &= free[z];
-      if (n != r) reach[z] = n, changed = true;
-    }
-  }
-}
 
 // The infinite prism over a triangle along its normal: points whose projection onto the
 // triangle's plane falls inside it (with a relative margin, so that points on an edge go to the
@@ -118,6 +104,20 @@ constexpr std::uint64_t item(GridUnit::Kind kind, std::uint64_t index) {
 }
 
 }  // namespace
+
+void dilate_in_leaf(std::array<std::uint64_t, 8>& reach, const std::array<std::uint64_t, 8>& free) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t z = 0; z < 8; ++z) {
+      const std::uint64_t r = reach[z];
+      std::uint64_t n = r | ((r << 1) & ~kColumnX0) | ((r >> 1) & ~kColumnX7) | (r << 8) | (r >> 8);
+      if (z > 0) n |= reach[z - 1];
+      if (z < 7) n |= reach[z + 1];
+      n &= free[z];
+      if (n != r) reach[z] = n, changed = true;
+    }
+  }
+}
 
 double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   // Voronoi regions of the triangle (Ericson, Real-Time Collision Detection, 5.1.5).
@@ -554,7 +554,7 @@ void SparseFreeGrid::process(std::uint64_t it, std::vector<std::uint64_t>& stack
   } else {
     Leaf& leaf = leaves_[index];
     leaf_queued_[index] = 0;
-    dilate(leaf.reach, leaf.free);
+    dilate_in_leaf(leaf.reach, leaf.free);
     const VoxelIndex& t = leaf_tile_[index];
     for (int a = 0; a < 3; ++a)
       for (int s = -1; s <= 1; s += 2) {

@@ -193,6 +193,10 @@ class SparseFreeGrid {
   std::vector<std::uint8_t> leaf_queued_;  // flood bookkeeping
 };
 
+// Grows `reach` inside `free` (6-connected, within one leaf: word z, bit x + 8 y) until nothing
+// changes.
+void dilate_in_leaf(std::array<std::uint64_t, 8>& reach, const std::array<std::uint64_t, 8>& free);
+
 // Squared distance from p to the closed triangle (a, b, c).
 double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
