@@ -118,22 +118,28 @@ int main(int argc, char** argv) {
   }
   g.lo = box.min;
   g.state.assign(static_cast<std::size_t>(g.n[0] * g.n[1] * g.n[2]), 0);
-  parallel_for(mesh.triangle_count(), [&](std::size_t t) {
-    const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), cc = mesh.corner(t, 2);
-    std::int64_t i0[3], i1[3];
-    for (int k = 0; k < 3; ++k) {
-      const double mn = std::min({a[k], b[k], cc[k]}) - c, mx = std::max({a[k], b[k], cc[k]}) + c;
-      i0[k] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((mn - g.lo[k]) / g.cell[k])));
-      i1[k] = std::min<std::int64_t>(g.n[k] - 1, static_cast<std::int64_t>(std::floor((mx - g.lo[k]) / g.cell[k])));
-    }
-    for (std::int64_t z = i0[2]; z <= i1[2]; ++z)
-      for (std::int64_t y = i0[1]; y <= i1[1]; ++y)
-        for (std::int64_t x = i0[0]; x <= i1[0]; ++x)
-          if (tri_dist2(g.centre(x, y, z), a, b, cc) < c * c) {
-            // Races write the same value.
-            reinterpret_cast<volatile std::uint8_t&>(g.state[g.at(x, y, z)]) = 1;
-          }
-  }, 64);
+  parallel_for(
+      mesh.triangle_count(),
+      [&](std::size_t t) {
+        const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), cc = mesh.corner(t, 2);
+        std::int64_t i0[3], i1[3];
+        for (int k = 0; k < 3; ++k) {
+          const double mn = std::min({a[k], b[k], cc[k]}) - c,
+                       mx = std::max({a[k], b[k], cc[k]}) + c;
+          i0[k] = std::max<std::int64_t>(
+              0, static_cast<std::int64_t>(std::floor((mn - g.lo[k]) / g.cell[k])));
+          i1[k] = std::min<std::int64_t>(
+              g.n[k] - 1, static_cast<std::int64_t>(std::floor((mx - g.lo[k]) / g.cell[k])));
+        }
+        for (std::int64_t z = i0[2]; z <= i1[2]; ++z)
+          for (std::int64_t y = i0[1]; y <= i1[1]; ++y)
+            for (std::int64_t x = i0[0]; x <= i1[0]; ++x)
+              if (tri_dist2(g.centre(x, y, z), a, b, cc) < c * c) {
+                // Races write the same value.
+                reinterpret_cast<volatile std::uint8_t&>(g.state[g.at(x, y, z)]) = 1;
+              }
+      },
+      64);
   {
     std::vector<std::size_t> stack;
     auto seed = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -149,7 +155,8 @@ int main(int argc, char** argv) {
       const std::size_t i = stack.back();
       stack.pop_back();
       const auto x = static_cast<std::int64_t>(i % static_cast<std::size_t>(g.n[0]));
-      const auto y = static_cast<std::int64_t>((i / static_cast<std::size_t>(g.n[0])) % static_cast<std::size_t>(g.n[1]));
+      const auto y = static_cast<std::int64_t>((i / static_cast<std::size_t>(g.n[0])) %
+                                               static_cast<std::size_t>(g.n[1]));
       const auto z = static_cast<std::int64_t>(i / static_cast<std::size_t>(g.n[0] * g.n[1]));
       if (x > 0) seed(x - 1, y, z);
       if (y > 0) seed(x, y - 1, z);
@@ -172,8 +179,9 @@ int main(int argc, char** argv) {
   std::vector<Sample> pts;
   for (std::size_t i = 0; i < samples; ++i) {
     const double r = u01(rng) * total;
-    const std::size_t t = std::min(mesh.triangle_count() - 1,
-                                   static_cast<std::size_t>(std::lower_bound(cum.begin(), cum.end(), r) - cum.begin()));
+    const std::size_t t = std::min(
+        mesh.triangle_count() - 1,
+        static_cast<std::size_t>(std::lower_bound(cum.begin(), cum.end(), r) - cum.begin()));
     double s1 = u01(rng), s2 = u01(rng);
     if (s1 + s2 > 1) s1 = 1 - s1, s2 = 1 - s2;
     const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), cc = mesh.corner(t, 2);
@@ -187,56 +195,60 @@ int main(int argc, char** argv) {
   const double eps = caster.surface_epsilon();
   const double reach_far = std::min(rmax, ws.diagonal());
   std::vector<std::uint8_t> vis(pts.size(), 0), seen(pts.size(), 0);
-  parallel_for(pts.size(), [&](std::size_t i) {
-    const Sample& s = pts[i];
-    auto sees = [&](const Vec3& p) {
-      const Vec3 d = p - s.p;
-      const double l = d.norm();
-      if (!(l >= rmin && l <= rmax) || d.dot(s.n) < cos_inc * l) return false;
-      return !caster.occluded(s.p + eps * s.n, p);
-    };
-    for (const Vec3& q : guards)
-      if (sees(q)) {
-        seen[i] = 1;
-        break;
-      }
-    // Directions over the cone about the normal (Fibonacci spiral in cos theta).
-    Vec3 e1 = std::abs(s.n.x()) < 0.9 ? Vec3::UnitX().cross(s.n) : Vec3::UnitY().cross(s.n);
-    e1.normalize();
-    const Vec3 e2 = s.n.cross(e1);
-    for (std::size_t k = 0; k < dirs && !vis[i]; ++k) {
-      const double ct = 1.0 - (1.0 - cos_inc) * (k + 0.5) / static_cast<double>(dirs);
-      const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
-      const double ph = static_cast<double>(k) * 2.399963229728653;
-      const Vec3 d = ct * s.n + st * (std::cos(ph) * e1 + std::sin(ph) * e2);
-      const Vec3 o = s.p + eps * s.n;
-      const Hit hit = caster.first_hit({o, d, 0.0, reach_far});
-      const double t_end = hit.hit() ? std::min(hit.distance, reach_far) : reach_far;
-      for (double t = std::max(rmin, 0.5 * h); t <= t_end; t += 0.5 * h) {
-        const Vec3 p = o + t * d;
-        if (!ws.contains(p)) break;
-        const int st_v = g.lookup(p);
-        if (st_v == -1) {
-          vis[i] = 1;  // beyond the grid: free and reached
-          break;
+  parallel_for(
+      pts.size(),
+      [&](std::size_t i) {
+        const Sample& s = pts[i];
+        auto sees = [&](const Vec3& p) {
+          const Vec3 d = p - s.p;
+          const double l = d.norm();
+          if (!(l >= rmin && l <= rmax) || d.dot(s.n) < cos_inc * l) return false;
+          return !caster.occluded(s.p + eps * s.n, p);
+        };
+        for (const Vec3& q : guards)
+          if (sees(q)) {
+            seen[i] = 1;
+            break;
+          }
+        // Directions over the cone about the normal (Fibonacci spiral in cos theta).
+        Vec3 e1 = std::abs(s.n.x()) < 0.9 ? Vec3::UnitX().cross(s.n) : Vec3::UnitY().cross(s.n);
+        e1.normalize();
+        const Vec3 e2 = s.n.cross(e1);
+        for (std::size_t k = 0; k < dirs && !vis[i]; ++k) {
+          const double ct = 1.0 - (1.0 - cos_inc) * (k + 0.5) / static_cast<double>(dirs);
+          const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
+          const double ph = static_cast<double>(k) * 2.399963229728653;
+          const Vec3 d = ct * s.n + st * (std::cos(ph) * e1 + std::sin(ph) * e2);
+          const Vec3 o = s.p + eps * s.n;
+          const Hit hit = caster.first_hit({o, d, 0.0, reach_far});
+          const double t_end = hit.hit() ? std::min(hit.distance, reach_far) : reach_far;
+          for (double t = std::max(rmin, 0.5 * h); t <= t_end; t += 0.5 * h) {
+            const Vec3 p = o + t * d;
+            if (!ws.contains(p)) break;
+            const int st_v = g.lookup(p);
+            if (st_v == -1) {
+              vis[i] = 1;  // beyond the grid: free and reached
+              break;
+            }
+            if (st_v == 2 && caster.distance_to_surface(p, c) >= c) {
+              vis[i] = 1;
+              break;
+            }
+          }
         }
-        if (st_v == 2 && caster.distance_to_surface(p, c) >= c) {
-          vis[i] = 1;
-          break;
-        }
-      }
-    }
-  }, 16);
+      },
+      16);
   std::size_t nv = 0, ns = 0, nboth = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     nv += vis[i];
     ns += seen[i];
     nboth += vis[i] && seen[i];
   }
-  std::printf("samples %zu robot_visible %.4f plan_seen %.4f plan_seen_of_visible %.4f "
-              "(grid %lldx%lldx%lld at %.4g)\n",
-              pts.size(), double(nv) / pts.size(), double(ns) / pts.size(),
-              nv ? double(nboth) / nv : 1.0, static_cast<long long>(g.n[0]),
-              static_cast<long long>(g.n[1]), static_cast<long long>(g.n[2]), h);
+  std::printf(
+      "samples %zu robot_visible %.4f plan_seen %.4f plan_seen_of_visible %.4f "
+      "(grid %lldx%lldx%lld at %.4g)\n",
+      pts.size(), double(nv) / pts.size(), double(ns) / pts.size(), nv ? double(nboth) / nv : 1.0,
+      static_cast<long long>(g.n[0]), static_cast<long long>(g.n[1]),
+      static_cast<long long>(g.n[2]), h);
   return 0;
 }

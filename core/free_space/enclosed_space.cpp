@@ -10,8 +10,8 @@
 
 namespace sightline {
 
-std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
-                           SparseFreeGrid& grid, DeadlineLatch* deadline) {
+std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, SparseFreeGrid& grid,
+                           DeadlineLatch* deadline) {
   std::vector<std::uint8_t> open(mesh.triangle_count(), 0);
   bool any_open = false;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
@@ -105,41 +105,45 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
   // changes fastest near gaps, where the decision matters); `mask` then keeps only the voxels
   // that read above it.
   constexpr double kNearThreshold = 0.2;
-  parallel_for(points.size(), [&](std::size_t i) {
-    if (deadline && deadline->expired()) return;
-    Point& p = points[i];
-    const double w = std::abs(closed_part + winding.at(p.at));
-    const double w_last = p.at_last == p.at ? w : std::abs(closed_part + winding.at(p.at_last));
-    if (std::abs(w - 0.5) >= kNearThreshold && std::abs(w_last - 0.5) >= kNearThreshold &&
-        (w > 0.5) == (w_last > 0.5)) {
-      enclosed[i] = w > 0.5;
-      return;
-    }
-    if (!p.leaf) {
-      // A homogeneous unit is blocked whole when any of its voxel centres (every one of a
-      // tile, every 8th of a block) reads above the threshold: it seals a little more, never
-      // less.
-      const std::int64_t step = p.unit.kind == GridUnit::Tile ? 1 : 8;
-      VoxelIndex v;
-      for (v[2] = p.unit.lo[2]; v[2] < p.unit.hi[2] && !enclosed[i]; v[2] += step)
-        for (v[1] = p.unit.lo[1]; v[1] < p.unit.hi[1] && !enclosed[i]; v[1] += step)
-          for (v[0] = p.unit.lo[0]; v[0] < p.unit.hi[0] && !enclosed[i]; v[0] += step)
-            enclosed[i] = std::abs(closed_part + winding.at(grid.centre(v))) > 0.5;
-      return;
-    }
-    const VoxelIndex base{p.unit.lo[0] - p.unit.lo[0] % SparseFreeGrid::kTile,
-                          p.unit.lo[1] - p.unit.lo[1] % SparseFreeGrid::kTile,
-                          p.unit.lo[2] - p.unit.lo[2] % SparseFreeGrid::kTile};
-    for (std::size_t z = 0; z < 8; ++z) {
-      for (std::uint64_t bits = p.mask[z]; bits; bits &= bits - 1) {
-        const int b = std::countr_zero(bits);
-        const VoxelIndex v{base[0] + b % 8, base[1] + b / 8, base[2] + static_cast<std::int64_t>(z)};
-        if (std::abs(closed_part + winding.at(grid.centre(v))) <= 0.5)
-          p.mask[z] &= ~(std::uint64_t{1} << b);
-      }
-      enclosed[i] = enclosed[i] || p.mask[z] != 0;
-    }
-  }, 64);
+  parallel_for(
+      points.size(),
+      [&](std::size_t i) {
+        if (deadline && deadline->expired()) return;
+        Point& p = points[i];
+        const double w = std::abs(closed_part + winding.at(p.at));
+        const double w_last = p.at_last == p.at ? w : std::abs(closed_part + winding.at(p.at_last));
+        if (std::abs(w - 0.5) >= kNearThreshold && std::abs(w_last - 0.5) >= kNearThreshold &&
+            (w > 0.5) == (w_last > 0.5)) {
+          enclosed[i] = w > 0.5;
+          return;
+        }
+        if (!p.leaf) {
+          // A homogeneous unit is blocked whole when any of its voxel centres (every one of a
+          // tile, every 8th of a block) reads above the threshold: it seals a little more, never
+          // less.
+          const std::int64_t step = p.unit.kind == GridUnit::Tile ? 1 : 8;
+          VoxelIndex v;
+          for (v[2] = p.unit.lo[2]; v[2] < p.unit.hi[2] && !enclosed[i]; v[2] += step)
+            for (v[1] = p.unit.lo[1]; v[1] < p.unit.hi[1] && !enclosed[i]; v[1] += step)
+              for (v[0] = p.unit.lo[0]; v[0] < p.unit.hi[0] && !enclosed[i]; v[0] += step)
+                enclosed[i] = std::abs(closed_part + winding.at(grid.centre(v))) > 0.5;
+          return;
+        }
+        const VoxelIndex base{p.unit.lo[0] - p.unit.lo[0] % SparseFreeGrid::kTile,
+                              p.unit.lo[1] - p.unit.lo[1] % SparseFreeGrid::kTile,
+                              p.unit.lo[2] - p.unit.lo[2] % SparseFreeGrid::kTile};
+        for (std::size_t z = 0; z < 8; ++z) {
+          for (std::uint64_t bits = p.mask[z]; bits; bits &= bits - 1) {
+            const int b = std::countr_zero(bits);
+            const VoxelIndex v{base[0] + b % 8, base[1] + b / 8,
+                               base[2] + static_cast<std::int64_t>(z)};
+            if (std::abs(closed_part + winding.at(grid.centre(v))) <= 0.5)
+              p.mask[z] &= ~(std::uint64_t{1} << b);
+          }
+          enclosed[i] = enclosed[i] || p.mask[z] != 0;
+        }
+      },
+      64);
   if (deadline && deadline->hit()) return 0;
   std::size_t marked = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -149,7 +153,8 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
     if (start && grid.inside(start_voxel)) {
       const GridUnit at_start = grid.unit_at(start_voxel);
       if (at_start.key() == p.unit.key() && !p.leaf) continue;
-      if (p.leaf && at_start.kind == GridUnit::Voxel && at_start.index / 512 == p.unit.index / 512) {
+      if (p.leaf && at_start.kind == GridUnit::Voxel &&
+          at_start.index / 512 == p.unit.index / 512) {
         const std::size_t bit = at_start.index % 512;
         p.mask[bit / 64] &= ~(std::uint64_t{1} << (bit % 64));
       }

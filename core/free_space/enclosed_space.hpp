@@ -27,7 +27,7 @@ namespace sightline {
 // lies outside every closed object). Returns 0 at once when the start is inside or no object
 // is open. Parallel over points. With a deadline, stops early once it has passed: then
 // deadline->hit() and the grid is not to be used.
-std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start,
-                           SparseFreeGrid& grid, DeadlineLatch* deadline = nullptr);
+std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, SparseFreeGrid& grid,
+                           DeadlineLatch* deadline = nullptr);
 
 }  // namespace sightline

@@ -55,7 +55,8 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   // adjacent centres (see the header).
   double cell = 0.0;
   for (int i = 0; i < 3; ++i)
-    cell = std::max(cell, grid_box.extent()[i] / std::max(1.0, std::ceil(grid_box.extent()[i] / h * (1.0 - 1e-12))));
+    cell = std::max(cell, grid_box.extent()[i] /
+                              std::max(1.0, std::ceil(grid_box.extent()[i] / h * (1.0 - 1e-12))));
   const double dip = std::sqrt(clearance * clearance + 0.25 * cell * cell) - clearance;
   const double free_distance = clearance + dip * (1.0 + 1e-9);
   if (options.start && !workspace.contains(*options.start)) {
@@ -72,10 +73,12 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
     // Nothing below runs: the grid is incomplete.
   } else if (options.start) {
     if (!grid_.voxel_free(s)) {
-      throw ParameterError("--start", "the start is in blocked space: its voxel centre is within "
-                                      "--clearance (" + metres(clearance) + ") plus " +
-                                          metres(dip) + " of a surface at a voxel size of " +
-                                          metres(grid_.cell().maxCoeff()));
+      throw ParameterError("--start",
+                           "the start is in blocked space: its voxel centre is within "
+                           "--clearance (" +
+                               metres(clearance) + ") plus " + metres(dip) +
+                               " of a surface at a voxel size of " +
+                               metres(grid_.cell().maxCoeff()));
     }
     start_ = *options.start;
     grid_.flood({s}, &deadline);

@@ -70,15 +70,15 @@ struct ReachableStats {
   // Metres: the narrowest planar opening that surely lets the robot through,
   // 2 (clearance + dip) + sqrt(3) voxel_size; anything narrower than 2 clearance seals.
   double resolution = 0.0;
-  double free_distance = 0.0;         // clearance + dip: voxel centres free beyond it (metres)
+  double free_distance = 0.0;  // clearance + dip: voxel centres free beyond it (metres)
   VoxelIndex dims{0, 0, 0};
-  std::size_t voxels = 0;             // of the grid box (most of them in homogeneous units)
-  std::size_t active_voxels = 0;      // in leaves (classified one by one)
-  std::size_t memory_bytes = 0;       // the grid's memory
+  std::size_t voxels = 0;         // of the grid box (most of them in homogeneous units)
+  std::size_t active_voxels = 0;  // in leaves (classified one by one)
+  std::size_t memory_bytes = 0;   // the grid's memory
   std::size_t blocked_voxels = 0;
   std::size_t reachable_voxels = 0;
   std::size_t enclosed_voxels = 0;    // blocked as enclosed by the surface (block_enclosed)
-  double reachable_volume = 0.0;  // m^3
+  double reachable_volume = 0.0;      // m^3
   bool timed_out = false;  // ReachableOptions::deadline passed: the space is empty
   double build_ms = 0.0;
 };

@@ -69,7 +69,6 @@ std::array<std::uint64_t, 8> place_face(std::uint64_t face, int axis, int k) {
   return m;
 }
 
-
 // The infinite prism over a triangle along its normal: points whose projection onto the
 // triangle's plane falls inside it (with a relative margin, so that points on an edge go to the
 // exact test). Empty for a degenerate triangle (unit normal zero).
@@ -280,7 +279,8 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
     n.reach.fill(0);
     nodes_.push_back(n);
     const auto bi = static_cast<std::int64_t>(b);
-    node_block_.push_back({bi % bdims_[0], (bi / bdims_[0]) % bdims_[1], bi / (bdims_[0] * bdims_[1])});
+    node_block_.push_back(
+        {bi % bdims_[0], (bi / bdims_[0]) % bdims_[1], bi / (bdims_[0] * bdims_[1])});
   }
   leaves_.resize(keys.size());
   leaf_queued_.assign(keys.size(), 0);
@@ -324,7 +324,7 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
       for_each_tile(t, [&](const VoxelIndex& tile) {
         const Node& n = nodes_[block_[block_id({tile[0] / 8, tile[1] / 8, tile[2] / 8})]];
         Leaf& leaf = leaves_[n.tile[static_cast<std::size_t>(tile[0] % 8 + 8 * (tile[1] % 8) +
-                                                            64 * (tile[2] % 8))]];
+                                                             64 * (tile[2] % 8))]];
         VoxelIndex v0, v1;
         for (int i = 0; i < 3; ++i) {
           v0[i] = std::max(lo[i], tile[i] * kTile);
@@ -360,9 +360,12 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
                 double xlo = -kInf, xhi = kInf;
                 // alpha x + beta >= 0 along the row.
                 auto limit = [&](double alpha, double beta) {
-                  if (alpha > 0.0) xlo = std::max(xlo, -beta / alpha);
-                  else if (alpha < 0.0) xhi = std::min(xhi, -beta / alpha);
-                  else if (beta <= 0.0) xlo = kInf;
+                  if (alpha > 0.0)
+                    xlo = std::max(xlo, -beta / alpha);
+                  else if (alpha < 0.0)
+                    xhi = std::min(xhi, -beta / alpha);
+                  else if (beta <= 0.0)
+                    xlo = kInf;
                 };
                 for (std::size_t j = 0; j < 3; ++j)
                   limit(prism.inward[j][rx], prism.inward[j][ra] * p[ra] +
@@ -388,7 +391,8 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
                 clear[z] |= bit;
                 continue;
               }
-              if (!(std::atomic_ref<std::uint64_t>(leaf.free[z]).load(std::memory_order_relaxed) & bit))
+              if (!(std::atomic_ref<std::uint64_t>(leaf.free[z]).load(std::memory_order_relaxed) &
+                    bit))
                 continue;  // blocked already (or outside the grid)
               const Vec3 q = centre(v);
               // Over the triangle's interior the distance is the plane distance; near its edges
@@ -405,7 +409,8 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
             // One atomic and-not per word touched: the result does not depend on the order.
             for (std::size_t z = 0; z < 8; ++z)
               if (clear[z])
-                std::atomic_ref<std::uint64_t>(leaf.free[z]).fetch_and(~clear[z], std::memory_order_relaxed);
+                std::atomic_ref<std::uint64_t>(leaf.free[z])
+                    .fetch_and(~clear[z], std::memory_order_relaxed);
           }
         }
       });
@@ -436,8 +441,8 @@ Aabb SparseFreeGrid::unit_box(const GridUnit& u) const {
   Aabb b;
   for (int i = 0; i < 3; ++i) {
     b.min[i] = box_.min[i] + static_cast<double>(u.lo[i]) * cell_[i];
-    b.max[i] = u.hi[i] == dims_[i] ? box_.max[i]
-                                   : box_.min[i] + static_cast<double>(u.hi[i]) * cell_[i];
+    b.max[i] =
+        u.hi[i] == dims_[i] ? box_.max[i] : box_.min[i] + static_cast<double>(u.hi[i]) * cell_[i];
   }
   return b;
 }
@@ -451,7 +456,8 @@ GridUnit SparseFreeGrid::unit_at(const VoxelIndex& v) const {
   if (bv == kFree || bv == kBlocked) {
     u.kind = GridUnit::Block;
     u.index = b;
-    for (int i = 0; i < 3; ++i) u.lo[i] = bc[i] * kBlock, u.hi[i] = std::min(u.lo[i] + kBlock, dims_[i]);
+    for (int i = 0; i < 3; ++i)
+      u.lo[i] = bc[i] * kBlock, u.hi[i] = std::min(u.lo[i] + kBlock, dims_[i]);
     u.free = bv == kFree;
     u.reached = block_reach_[b] != 0;
     return u;
@@ -462,7 +468,8 @@ GridUnit SparseFreeGrid::unit_at(const VoxelIndex& v) const {
   if (tv == kFree || tv == kBlocked) {
     u.kind = GridUnit::Tile;
     u.index = std::uint64_t{bv} * 512 + slot;
-    for (int i = 0; i < 3; ++i) u.lo[i] = t[i] * kTile, u.hi[i] = std::min(u.lo[i] + kTile, dims_[i]);
+    for (int i = 0; i < 3; ++i)
+      u.lo[i] = t[i] * kTile, u.hi[i] = std::min(u.lo[i] + kTile, dims_[i]);
     u.free = tv == kFree;
     u.reached = (n.reach[slot / 64] >> (slot % 64)) & 1u;
     return u;
@@ -627,7 +634,8 @@ void SparseFreeGrid::flood_from_boundary(const Vec3& anchor, std::optional<Vec3>
             VoxelIndex v;
             v[a] = plane;
             for (int i : {u, w})
-              v[i] = std::clamp(av[i], bc[i] * kBlock, std::min(bc[i] * kBlock + kBlock, dims_[i]) - 1);
+              v[i] = std::clamp(av[i], bc[i] * kBlock,
+                                std::min(bc[i] * kBlock + kBlock, dims_[i]) - 1);
             consider(v);
             seed_voxel(v, stack);
             continue;
@@ -644,13 +652,15 @@ void SparseFreeGrid::flood_from_boundary(const Vec3& anchor, std::optional<Vec3>
               v[a] = plane;
               if (tv == kFree) {
                 for (int i : {u, w})
-                  v[i] = std::clamp(av[i], t[i] * kTile, std::min(t[i] * kTile + kTile, dims_[i]) - 1);
+                  v[i] =
+                      std::clamp(av[i], t[i] * kTile, std::min(t[i] * kTile + kTile, dims_[i]) - 1);
                 consider(v);
                 seed_voxel(v, stack);
                 continue;
               }
               for (std::int64_t i = t[u] * kTile; i < std::min(t[u] * kTile + kTile, dims_[u]); ++i)
-                for (std::int64_t j = t[w] * kTile; j < std::min(t[w] * kTile + kTile, dims_[w]); ++j) {
+                for (std::int64_t j = t[w] * kTile; j < std::min(t[w] * kTile + kTile, dims_[w]);
+                     ++j) {
                   v[u] = i, v[w] = j;
                   const Leaf& leaf = leaves_[tv];
                   const std::size_t z = static_cast<std::size_t>(v[2] % 8);
@@ -680,7 +690,8 @@ GridUnit block_unit(std::size_t b, const VoxelIndex& bc, const VoxelIndex& dims,
   u.kind = GridUnit::Block;
   u.index = b;
   for (int i = 0; i < 3; ++i)
-    u.lo[i] = bc[i] * SparseFreeGrid::kBlock, u.hi[i] = std::min(u.lo[i] + SparseFreeGrid::kBlock, dims[i]);
+    u.lo[i] = bc[i] * SparseFreeGrid::kBlock,
+    u.hi[i] = std::min(u.lo[i] + SparseFreeGrid::kBlock, dims[i]);
   u.free = free;
   u.reached = reached;
   return u;
@@ -731,7 +742,8 @@ void SparseFreeGrid::for_each_reached(
                 bool any = false;
                 int first = -1;
                 for (int z = gz; z < gz + g; ++z) {
-                  mask[static_cast<std::size_t>(z)] = slab & leaf.reach[static_cast<std::size_t>(z)];
+                  mask[static_cast<std::size_t>(z)] =
+                      slab & leaf.reach[static_cast<std::size_t>(z)];
                   if (mask[static_cast<std::size_t>(z)]) {
                     any = true;
                     if (first < 0)
@@ -764,7 +776,8 @@ void SparseFreeGrid::block(const GridUnit& u, const std::uint64_t* mask) {
   } else {
     Leaf& leaf = leaves_[u.index / 512];
     for (std::size_t z = 0; z < 8; ++z) {
-      const std::uint64_t m = mask ? mask[z] : (z == (u.index % 512) / 64 ? std::uint64_t{1} << (u.index % 64) : 0);
+      const std::uint64_t m =
+          mask ? mask[z] : (z == (u.index % 512) / 64 ? std::uint64_t{1} << (u.index % 64) : 0);
       leaf.free[z] &= ~m;
       leaf.reach[z] &= ~m;
     }
@@ -793,7 +806,8 @@ std::size_t SparseFreeGrid::free_voxels() const {
           if (tv == kFree) {
             std::size_t c = 1;
             for (int i = 0; i < 3; ++i)
-              c *= static_cast<std::size_t>(std::min(t[i] * kTile + kTile, dims_[i]) - t[i] * kTile);
+              c *=
+                  static_cast<std::size_t>(std::min(t[i] * kTile + kTile, dims_[i]) - t[i] * kTile);
             n += c;
             continue;
           }
@@ -844,15 +858,20 @@ void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double t
     int axis = -1;
     for (int i = 0; i < 3; ++i) {
       double te;
-      if (d[i] > 0.0) te = (ub.max[i] - origin[i]) / d[i];
-      else if (d[i] < 0.0) te = (ub.min[i] - origin[i]) / d[i];
-      else continue;
+      if (d[i] > 0.0)
+        te = (ub.max[i] - origin[i]) / d[i];
+      else if (d[i] < 0.0)
+        te = (ub.min[i] - origin[i]) / d[i];
+      else
+        continue;
       if (te < t_exit) t_exit = te, axis = i;
     }
     t_exit = std::min(tb, std::max(t, t_exit));
     if (u.reached) {
-      if (!out.empty() && out.back().second >= t) out.back().second = std::max(out.back().second, t_exit);
-      else out.emplace_back(t, t_exit);
+      if (!out.empty() && out.back().second >= t)
+        out.back().second = std::max(out.back().second, t_exit);
+      else
+        out.emplace_back(t, t_exit);
       if (first_only) return;
     }
     if (axis < 0 || t_exit >= tb) return;

@@ -97,9 +97,9 @@ class SparseFreeGrid {
   bool locate(const Vec3& p, VoxelIndex& out) const;  // false outside the box or not finite
   std::int64_t clamp_axis(int axis, double x) const;
   Vec3 centre(const VoxelIndex& v) const {
-    return box_.min + cell_.cwiseProduct(Vec3(static_cast<double>(v[0]) + 0.5,
-                                              static_cast<double>(v[1]) + 0.5,
-                                              static_cast<double>(v[2]) + 0.5));
+    return box_.min +
+           cell_.cwiseProduct(Vec3(static_cast<double>(v[0]) + 0.5, static_cast<double>(v[1]) + 0.5,
+                                   static_cast<double>(v[2]) + 0.5));
   }
   // World box of voxel indices [lo, hi).
   Aabb unit_box(const GridUnit& u) const;
@@ -133,8 +133,8 @@ class SparseFreeGrid {
   // (g = group, a power of two <= 8): `f(unit, mask)` gets, for a leaf group, the first reached
   // voxel as the unit and the group's reached bits as an 8-word mask; for homogeneous units an
   // empty mask pointer.
-  void for_each_reached(int group,
-                        const std::function<void(const GridUnit&, const std::uint64_t* mask)>& f) const;
+  void for_each_reached(
+      int group, const std::function<void(const GridUnit&, const std::uint64_t* mask)>& f) const;
   // Turns a homogeneous unit blocked, or clears the given bits of a leaf (unit.kind == Voxel:
   // the unit's leaf, index / 512). Not thread-safe.
   void block(const GridUnit& unit, const std::uint64_t* mask);
@@ -157,7 +157,7 @@ class SparseFreeGrid {
     std::array<std::uint64_t, 8> reach;   // per slot: a homogeneous free tile is reached
   };
   struct Leaf {
-    std::array<std::uint64_t, 8> free;   // word z, bit x + 8 y
+    std::array<std::uint64_t, 8> free;  // word z, bit x + 8 y
     std::array<std::uint64_t, 8> reach;
   };
 
@@ -187,7 +187,7 @@ class SparseFreeGrid {
   std::vector<std::uint32_t> block_;       // per block: kFree, kBlocked or a node id
   std::vector<std::uint8_t> block_reach_;  // per block: a homogeneous free block is reached
   std::vector<Node> nodes_;
-  std::vector<VoxelIndex> node_block_;     // block coordinates per node
+  std::vector<VoxelIndex> node_block_;  // block coordinates per node
   std::vector<Leaf> leaves_;
   std::vector<VoxelIndex> leaf_tile_;      // tile coordinates per leaf
   std::vector<std::uint8_t> leaf_queued_;  // flood bookkeeping

@@ -22,8 +22,8 @@ namespace {
 double distance_to_mesh(const Mesh& mesh, const Vec3& p) {
   double d2 = kInf;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
-    d2 = std::min(d2, point_triangle_distance2(p, mesh.corner(t, 0), mesh.corner(t, 1),
-                                               mesh.corner(t, 2)));
+    d2 = std::min(
+        d2, point_triangle_distance2(p, mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)));
   return std::sqrt(d2);
 }
 
@@ -122,7 +122,8 @@ TEST_CASE("a hollow box entered through a door just wider than the robot is insp
   // Some guard is inside the cavity and the path reaches it.
   bool guard_inside = false;
   for (const auto& g : plan.guards.guards)
-    guard_inside = guard_inside || ((g.position.array() > 0.2).all() && (g.position.array() < 9.8).all());
+    guard_inside =
+        guard_inside || ((g.position.array() > 0.2).all() && (g.position.array() < 9.8).all());
   CHECK(guard_inside);
   CHECK(plan.unreachable_guards.empty());
 }
@@ -143,7 +144,8 @@ TEST_CASE("every guard, roadmap node and path point keeps the clearance (brute f
   const double tol = 1e-5 * mesh.bbox.diagonal();
   auto check_plan = [&](const Plan& plan) {
     REQUIRE_FALSE(plan.guards.guards.empty());
-    for (const auto& g : plan.guards.guards) REQUIRE(distance_to_mesh(mesh, g.position) >= o.clearance - tol);
+    for (const auto& g : plan.guards.guards)
+      REQUIRE(distance_to_mesh(mesh, g.position) >= o.clearance - tol);
     REQUIRE(plan.path.size() >= 2);
     for (std::size_t i = 0; i + 1 < plan.path.size(); ++i) {
       const Vec3 a = plan.path[i], b = plan.path[i + 1];

@@ -69,9 +69,10 @@ TEST_CASE("triangle-box overlap agrees with polygon clipping", "[free_space]") {
                              {3.1, 3.1, -2}));
 }
 
-TEST_CASE("sparse grid: free voxels are those beyond the free distance, the flood equals a plain "
-          "BFS",
-          "[free_space]") {
+TEST_CASE(
+    "sparse grid: free voxels are those beyond the free distance, the flood equals a plain "
+    "BFS",
+    "[free_space]") {
   // Random triangles in a box whose grid has homogeneous blocks, homogeneous tiles, leaves and
   // partial units at its far faces: every voxel's free state against the brute-force distance
   // over all triangles, and the reach against a BFS over voxels.
