@@ -18,9 +18,10 @@ namespace sightline {
 
 // Blocks every reached unit of `grid` whose winding number reads |winding| > 0.5 (see above)
 // and returns how many voxels it blocked (the reach is then stale: flood again). The winding
-// is read at the centre of homogeneous units and at the first reached voxel of each group of
-// leaf voxels small enough that no surface passes between two of its free voxel centres
-// (both are at least the free distance from it). `grid` is flooded from the start (when
+// is read at the centre of homogeneous units and, per connected part of a leaf's reached voxels
+// (6-connected inside the leaf: no surface passes between two adjacent free centres, both at
+// least the free distance from it), at the part's first and last voxel; voxel by voxel when
+// the two disagree or either is near 0.5. `grid` is flooded from the start (when
 // given) or from the grid boundary. Closed objects are integer-valued and constant on each
 // flooded region, so only the open objects' triangles are evaluated per point: closed ones
 // count once, at the start (or as 0 when the grid box holds the whole mesh, so the boundary

@@ -302,11 +302,15 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   // The heavy job is frozen (SIGSTOP) as soon as it runs, so it cannot finish however fast the
   // machine is: only the batch's kill can end it. Its slow load gives the test time to find it.
   // The limit leaves the cubes (about 3 s each under sanitizers, two at once) room on a loaded
-  // machine; the frozen job costs wall time only.
+  // machine; the frozen job costs wall time only. Patches of 0.25 m keep the cubes' plans small
+  // (about 50k active voxels of free space, 6 guards) whatever the defaults cost, so
+  // that only the frozen job can reach the limit.
   const double limit = 12;
   CliResult r;
   std::thread batch_thread([&] {
-    r = run_cli(batch(out, shell_quote((t.path() / "in").string())) + " --time-limit 12", false);
+    r = run_cli(
+        batch(out, shell_quote((t.path() / "in").string())) + " --patch-size 0.25 --time-limit 12",
+        false);
   });
   const std::string needle = (out / "heavy").string();
   pid_t heavy = 0;
