@@ -202,3 +202,27 @@ TEST_CASE("settings: config.toml's lines read back to the values recorded", "[se
   CHECK(defaults.find("coverage = 0.98999999999999999\n") != std::string::npos);
   CHECK(defaults.find("candidates = 30\n") != std::string::npos);
 }
+
+TEST_CASE("settings: the free-space memory budget is MB, --max-voxels an error naming it",
+          "[settings]") {
+  CHECK(refusal({"--free-space-memory", "0.5"}) ==
+        "invalid --free-space-memory: must be a number >= 1 (got '0.5')");
+  CHECK(to_plan_options(parse_plan({"--free-space-memory", "250"}), false).free_space_memory ==
+        std::size_t{250'000'000});
+  CHECK(to_plan_options(PlanFlags{}, false).free_space_memory ==
+        ReachableOptions::kDefaultMemoryBudget);
+  try {
+    to_plan_options(parse_plan({"--max-voxels", "50000000"}), false);
+    FAIL("no error");
+  } catch (const ParameterError& e) {
+    CHECK(std::string(e.what()).find("--max-voxels") != std::string::npos);
+    CHECK(std::string(e.what()).find("--free-space-memory") != std::string::npos);
+  }
+  // config.toml records the budget only when it is not the default.
+  PlanFlags used;
+  CHECK(recorded_settings(used, io::InputKind::Mesh).find("free_space_memory") ==
+        std::string::npos);
+  used.free_space_memory_mb = 250;
+  CHECK(recorded_settings(used, io::InputKind::Mesh).find("free_space_memory = 250\n") !=
+        std::string::npos);
+}
