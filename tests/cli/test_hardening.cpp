@@ -65,11 +65,10 @@ TEST_CASE("a plan.json point beyond the coordinate limit is refused by field", "
   test::TempDir dir;
   const auto mesh = dir.write("cube.obj", kCube);
   const auto out = dir.path() / "p";
-  REQUIRE(
-      test::run_cli("plan " + q(mesh) + " -o " + q(out) +
-                        " --no-render --quiet --max-range 3 --patch-size 0.5 --max-voxels 20000",
-                    true, 120)
-          .exit_code == 0);
+  REQUIRE(test::run_cli("plan " + q(mesh) + " -o " + q(out) +
+                            " --no-render --quiet --max-range 3 --patch-size 0.5",
+                        true, 120)
+              .exit_code == 0);
   std::ifstream in(out / "plan.json");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // The first guard's position [x, ...] -> [1e300, ...].
