@@ -515,7 +515,9 @@ void SparseFreeGrid::enter_tile(const VoxelIndex& t, int axis, int side, std::ui
     const std::uint64_t s = seed[z] & leaf.free[z] & ~leaf.reach[z];
     if (s) leaf.reach[z] |= s, any = true;
   }
-  if (any && !leaf_queued_[tv]) leaf_queued_[tv] = 1, stack.push_back(item(GridUnit::Voxel, tv));
+  if (!any) return;
+  n.reach[slot / 64] |= std::uint64_t{1} << (slot % 64);  // the leaf's summary bit (walk())
+  if (!leaf_queued_[tv]) leaf_queued_[tv] = 1, stack.push_back(item(GridUnit::Voxel, tv));
 }
 
 void SparseFreeGrid::process(std::uint64_t it, std::vector<std::uint64_t>& stack) {
@@ -595,6 +597,10 @@ void SparseFreeGrid::seed_voxel(const VoxelIndex& v, std::vector<std::uint64_t>&
   } else {
     const std::size_t leaf = u.index / 512, bit = u.index % 512;
     leaves_[leaf].reach[bit / 64] |= std::uint64_t{1} << (bit % 64);
+    const VoxelIndex& t = leaf_tile_[leaf];
+    const std::size_t slot = static_cast<std::size_t>(t[0] % 8 + 8 * (t[1] % 8) + 64 * (t[2] % 8));
+    nodes_[block_[block_id({t[0] / 8, t[1] / 8, t[2] / 8})]].reach[slot / 64] |=
+        std::uint64_t{1} << (slot % 64);  // the leaf's summary bit (walk())
     if (leaf_queued_[leaf]) return;
     leaf_queued_[leaf] = 1;
     stack.push_back(item(GridUnit::Voxel, leaf));
@@ -883,23 +889,34 @@ void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double t
   }
 }
 
+// A node's reach word holds, besides the reached homogeneous tiles, a summary bit per leaf: set
+// whenever the flood adds voxels to the leaf (enter_tile, seed_voxel) and kept when block()
+// clears some, so a clear bit means "nothing reached in this leaf" and a node whose eight words
+// are all zero has nothing reached at all. unit_at and for_each_reached read the word for
+// homogeneous tiles only, so the leaf bits change nothing there.
 GridUnit SparseFreeGrid::walk_unit_at(const VoxelIndex& v) const {
-  const std::uint32_t bv = block_[block_id({v[0] / kBlock, v[1] / kBlock, v[2] / kBlock})];
+  const VoxelIndex bc{v[0] / kBlock, v[1] / kBlock, v[2] / kBlock};
+  const std::uint32_t bv = block_[block_id(bc)];
   if (bv != kFree && bv != kBlocked) {
-    const std::uint32_t tv = nodes_[bv].tile[static_cast<std::size_t>(
-        (v[0] / kTile) % 8 + 8 * ((v[1] / kTile) % 8) + 64 * ((v[2] / kTile) % 8))];
-    if (tv != kFree && tv != kBlocked) {
-      const Leaf& leaf = leaves_[tv];
-      std::uint64_t any = 0;
-      for (std::uint64_t w : leaf.reach) any |= w;
-      if (!any) {
-        // Nothing reached in this leaf: one step over the whole tile.
-        GridUnit u;
-        u.kind = GridUnit::Tile;
-        for (int i = 0; i < 3; ++i)
-          u.lo[i] = v[i] - v[i] % kTile, u.hi[i] = std::min(u.lo[i] + kTile, dims_[i]);
-        return u;
-      }
+    const Node& n = nodes_[bv];
+    GridUnit u;  // not reached
+    if (!(n.reach[0] | n.reach[1] | n.reach[2] | n.reach[3] | n.reach[4] | n.reach[5] | n.reach[6] |
+          n.reach[7])) {
+      // Nothing reached in this block: one step over the whole block (64 voxels).
+      u.kind = GridUnit::Block;
+      for (int i = 0; i < 3; ++i)
+        u.lo[i] = bc[i] * kBlock, u.hi[i] = std::min(u.lo[i] + kBlock, dims_[i]);
+      return u;
+    }
+    const std::size_t slot = static_cast<std::size_t>(
+        (v[0] / kTile) % 8 + 8 * ((v[1] / kTile) % 8) + 64 * ((v[2] / kTile) % 8));
+    const std::uint32_t tv = n.tile[slot];
+    if (tv != kFree && tv != kBlocked && !((n.reach[slot / 64] >> (slot % 64)) & 1u)) {
+      // Nothing reached in this leaf: one step over the whole tile.
+      u.kind = GridUnit::Tile;
+      for (int i = 0; i < 3; ++i)
+        u.lo[i] = v[i] - v[i] % kTile, u.hi[i] = std::min(u.lo[i] + kTile, dims_[i]);
+      return u;
     }
   }
   return unit_at(v);

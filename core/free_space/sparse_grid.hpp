@@ -154,7 +154,7 @@ class SparseFreeGrid {
   static constexpr std::uint32_t kBlocked = 0xfffffffeu;
   struct Node {
     std::array<std::uint32_t, 512> tile;  // kFree, kBlocked or a leaf id
-    std::array<std::uint64_t, 8> reach;   // per slot: a homogeneous free tile is reached
+    std::array<std::uint64_t, 8> reach;   // per slot: tile reached (a leaf: maybe; walk())
   };
   struct Leaf {
     std::array<std::uint64_t, 8> free;  // word z, bit x + 8 y
