@@ -57,8 +57,9 @@ install(CODE "
     endif()
   endif()
   message(STATUS \"sightline: installing the Python module into \${dest}\")
+  # The renderer's OSMesa module beside the module that loads it (render/gl_module.hpp).
   file(INSTALL \"$<TARGET_FILE:sightline_python>\" \"${PROJECT_BINARY_DIR}/python/sightline.pyi\"
-    DESTINATION \"\${dest}\")
+    \"$<TARGET_FILE:sightline_osmesa>\" DESTINATION \"\${dest}\")
 " COMPONENT python)
 
 if(SIGHTLINE_BUILD_TESTS)

@@ -31,8 +31,25 @@ add_custom_command(
 find_package(meshoptimizer REQUIRED)
 
 add_library(sightline_render STATIC ${SIGHTLINE_RENDER_SOURCES} ${viewer_cpp})
-# sightline_io: pictures and reports are written with io's atomic file output.
+# sightline_io: pictures and reports are written with io's atomic file output. ${CMAKE_DL_LIBS}:
+# the OpenGL backend is a module loaded on the first picture (gl_module.cpp).
 target_link_libraries(sightline_render
   PUBLIC sightline_core sightline_io nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OSMESA PNG::PNG meshoptimizer::meshoptimizer)
+  PRIVATE PNG::PNG meshoptimizer::meshoptimizer ${CMAKE_DL_LIBS})
 sightline_target_warnings(sightline_render)
+
+# The OSMesa backend (osmesa/): its own module, so OSMesa and what it pulls in (LLVM, z3, ICU)
+# load only in runs that draw. Put at the top of the build tree, beside `sightline`; the loader
+# also knows this folder, for the Python module and the tests built elsewhere in the tree.
+add_library(sightline_osmesa MODULE ${CMAKE_CURRENT_SOURCE_DIR}/osmesa/osmesa_backend.cpp)
+target_include_directories(sightline_osmesa PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sightline_osmesa PRIVATE PkgConfig::OSMESA)
+set_target_properties(sightline_osmesa PROPERTIES
+  PREFIX "" OUTPUT_NAME sightline_osmesa
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+sightline_target_warnings(sightline_osmesa)
+# Whatever links the renderer can draw: build the module with it.
+add_dependencies(sightline_render sightline_osmesa)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/gl_module.cpp PROPERTIES
+  COMPILE_DEFINITIONS "SIGHTLINE_GL_MODULE_BUILD_DIR=\"${PROJECT_BINARY_DIR}\"")

@@ -1,7 +1,9 @@
 #pragma once
 // Draws a RenderScene into an RGB image without a display: Mesa's OSMesa gives an OpenGL 4.5
 // core-profile context in memory (llvmpipe on the CPU), the picture is drawn into a multisampled
-// framebuffer object (antialiasing) and resolved before read-back.
+// framebuffer object (antialiasing) and resolved before read-back. OSMesa lives in a module
+// loaded on the first OffscreenRenderer (render/gl_module.hpp), so programs that never draw
+// neither load it nor need it installed.
 //
 // What one picture contains, back to front:
 //   - the mesh, flat-shaded per triangle (two-sided directional key + fill light), coloured by
@@ -40,8 +42,9 @@ Camera scene_camera(const RenderScene& scene, const RenderOptions& options);
 
 class OffscreenRenderer {
  public:
-  // Creates the OSMesa context and compiles the shaders. Throws RenderError with the reason when
-  // no GL 4.5 core context can be had or a shader fails to build.
+  // Loads the OSMesa module (first time only), creates the context and compiles the shaders.
+  // Throws RenderError with the reason when the module or libOSMesa is missing, no GL 4.5 core
+  // context can be had or a shader fails to build.
   OffscreenRenderer();
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;

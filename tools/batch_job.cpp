@@ -83,7 +83,7 @@ void fill_from_plan(io::BatchRow& row, const nlohmann::json& plan) {
 
 }  // namespace
 
-io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s) {
+io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s, BatchJobCost* cost) {
   io::BatchRow row;
   row.index = input.index;
   row.input = input.path.string();
@@ -135,6 +135,7 @@ io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s) {
   const fs::path log = dir / "plan.log";
   const ChildOutcome child = run_self(args, log, s.time_limit_s, s.grace_s);
   row.seconds = child.seconds;
+  if (cost) *cost = {child.cpu_seconds, child.peak_rss_bytes};
 
   using Kind = ChildOutcome::Kind;
   if (child.kind == Kind::NotStarted) {

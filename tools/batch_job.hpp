@@ -21,8 +21,15 @@ struct BatchJobSettings {
   bool force = false;          // ignore earlier outputs
 };
 
+// What the job's child process cost (all zero when an earlier result was reused).
+struct BatchJobCost {
+  double cpu_seconds = 0.0;        // user + system
+  std::size_t peak_rss_bytes = 0;  // largest resident set
+};
+
 // Never throws for a bad input: every failure becomes the row's status and error.
 // Writes OUTDIR/<name>/batch.json (hash, parameters, row) after the child finished.
-io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& settings);
+io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& settings,
+                           BatchJobCost* cost = nullptr);
 
 }  // namespace sightline::cli

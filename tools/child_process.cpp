@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -68,11 +69,12 @@ ChildOutcome run_self(const std::vector<std::string>& args, const std::filesyste
                                      std::chrono::duration<double>(std::max(grace_s, 0.0)));
   bool termed = false, killed = false;
   int status = 0;
+  struct rusage usage {};
   // Polling with a short, growing sleep: waitpid cannot time out, and a SIGCHLD handler would
   // be process-global state that a library-like command should not install.
   auto nap = std::chrono::milliseconds(1);
   for (;;) {
-    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    const pid_t r = ::wait4(pid, &status, WNOHANG, &usage);
     if (r == pid) break;
     if (r < 0 && errno != EINTR) {
       out.error = std::string("lost the child process: ") + std::strerror(errno);
@@ -91,6 +93,11 @@ ChildOutcome run_self(const std::vector<std::string>& args, const std::filesyste
     nap = std::min(nap * 2, std::chrono::milliseconds(20));
   }
   out.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  const auto secs = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec;
+  };
+  out.cpu_seconds = secs(usage.ru_utime) + secs(usage.ru_stime);
+  out.peak_rss_bytes = static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // Linux: kilobytes
   if (WIFEXITED(status)) {
     out.kind = ChildOutcome::Kind::Exited;
     out.code = WEXITSTATUS(status);

@@ -1,6 +1,7 @@
 #pragma once
 // Running one `sightline` sub-command as a child process with a wall-clock limit, so a crash,
 // hang or runaway allocation in one batch job cannot take the batch (or other jobs) with it.
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@ struct ChildOutcome {
   Kind kind = Kind::NotStarted;
   int code = 0;          // exit status (Exited) or signal number (Signaled, TimedOut)
   double seconds = 0.0;  // wall time from start to reaping
+  double cpu_seconds = 0.0;        // the child's user + system time (its threads included)
+  std::size_t peak_rss_bytes = 0;  // the child's largest resident set
   std::string error;     // NotStarted: why
 };
 

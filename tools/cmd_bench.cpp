@@ -1,5 +1,5 @@
 // `sightline bench visibility MESH`: the visibility kernel's ray throughput against bare Embree
-// on the same segments, side by side in one run.
+// on the same segments, side by side in one run. (`bench plan` is in cmd_bench_plan.cpp.)
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -165,6 +165,7 @@ void register_bench(CLI::App& app, CommandRunner& runner) {
   opt->sensor.add_to(*sub);
   opt->mesh_flags.add_to(*sub);
   sub->callback([&runner, opt] { runner = [opt] { return run_bench_visibility(*opt); }; });
+  register_bench_plan(*bench, runner);
 }
 
 }  // namespace sightline::cli

@@ -26,6 +26,7 @@ using CommandRunner = std::function<int()>;
 void register_info(CLI::App& app, CommandRunner& runner);        // tools/cmd_info.cpp
 void register_visibility(CLI::App& app, CommandRunner& runner);  // tools/cmd_visibility.cpp
 void register_bench(CLI::App& app, CommandRunner& runner);       // tools/cmd_bench.cpp
+void register_bench_plan(CLI::App& bench, CommandRunner& runner);  // tools/cmd_bench_plan.cpp
 void register_plan(CLI::App& app, CommandRunner& runner);        // tools/cmd_plan.cpp
 void register_render(CLI::App& app, CommandRunner& runner);      // tools/cmd_render.cpp
 void register_batch(CLI::App& app, CommandRunner& runner);       // tools/cmd_batch.cpp

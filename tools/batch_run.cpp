@@ -1,0 +1,180 @@
+#include "tools/batch_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <sstream>
+
+#include "app/cli_util.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "io/planar_file.hpp"
+
+namespace sightline::cli {
+namespace fs = std::filesystem;
+using namespace sightline::app;
+namespace {
+
+// Guard selection inside a job may use this share of --time-limit; the rest is for loading
+// before and the path after, so a slow file usually ends partial instead of killed.
+constexpr double kGuardShareOfTimeLimit = 0.5;
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+bool is_true(const std::string& v) {
+  return v == "1" || v == "true" || v == "yes" || v == "TRUE" || v == "True" || v == "YES";
+}
+bool is_false(const std::string& v) {
+  return v == "0" || v == "false" || v == "no" || v == "FALSE" || v == "False" || v == "NO";
+}
+
+// The option a manifest column sets: "max_range" -> --max-range. Throws ParameterError.
+CLI::Option* column_option(const PlanFlagOptions& plan, const std::string& column) {
+  std::string name = column;
+  std::replace(name.begin(), name.end(), '_', '-');
+  CLI::Option* o = plan.find(name);
+  if (o == nullptr || name == "config" || name == "threads") {
+    throw ParameterError("manifest column '" + column + "'",
+                         "is not a per-file plan option (use plan flag names, e.g. max_range)");
+  }
+  return o;
+}
+
+bool names_option(const std::string& arg, const CLI::Option* o) {
+  for (const auto& l : o->get_lnames()) {
+    const std::string flag = "--" + l;
+    if (arg == flag || arg.rfind(flag + "=", 0) == 0) return true;
+  }
+  return false;
+}
+
+// The `plan` flags for one input: the batch's plan flags, the per-file guard time limit, then
+// the manifest's cells, which replace the batch's value (and the flags it excludes, so a
+// per-file `units` can replace a batch-wide --scale).
+std::vector<std::string> plan_parameters(const BatchFlags& f, const BatchInput& in) {
+  std::vector<std::string> args = f.plan_options.given_arguments();
+  const CLI::Option* threads = f.plan_options.find("threads");
+  std::erase_if(args, [&](const std::string& a) { return names_option(a, threads); });
+  if (f.time_limit) {
+    args.push_back("--time-limit=" + number_text(kGuardShareOfTimeLimit * *f.time_limit));
+  }
+  for (const auto& [column, value] : in.overrides) {
+    CLI::Option* o = column_option(f.plan_options, column);
+    std::erase_if(args, [&](const std::string& a) {
+      if (names_option(a, o)) return true;
+      for (const CLI::Option* x : o->get_excludes()) {
+        if (names_option(a, x)) return true;
+      }
+      return false;
+    });
+    const std::string flag = "--" + o->get_lnames().front();
+    if (o->get_expected_max() == 0) {
+      if (is_true(value))
+        args.push_back(flag);
+      else if (!is_false(value)) {
+        throw ParameterError("manifest column '" + column + "'",
+                             "expects true or false, got '" + value + "'");
+      }
+    } else {
+      args.push_back(flag + "=" + value);
+    }
+  }
+  return args;
+}
+
+}  // namespace
+
+void add_batch_flags(CLI::App& sub, BatchFlags& f) {
+  sub.add_option("inputs", f.inputs,
+                 "Mesh files, folders (every mesh format inside, recursively; hidden entries "
+                 "skipped) or manifests (.csv with a 'path' column and optional per-file plan "
+                 "flag columns such as max_range, max_incidence, scale, units)")
+      ->required();
+  f.plan_options = add_plan_flags(sub, f.plan, PlanFlagSet{.time_limit = false});
+  check_option(sub.add_option("--jobs", f.jobs, "Inputs planned at once (default: all cores)"),
+               "jobs", true, between(0, 1024));
+  check_option(sub.add_option("--time-limit", f.time_limit,
+                              "Per-input wall-clock budget, seconds: guard selection stops at "
+                              "half of it, and a job still running at the limit is killed "
+                              "(status timeout)"),
+               "time_limit", false, above(0.0));
+}
+
+BatchRun run_batch_plans(BatchFlags& f, const BatchPlanSettings& settings,
+                         const std::function<void(const std::vector<io::BatchRow>&)>& started,
+                         const std::function<void(const std::vector<io::BatchRow>&, std::size_t,
+                                                  std::size_t)>& finished) {
+  // Bad plan flags are the user's mistake, reported once here rather than once per input.
+  (void)f.plan.mesh_flags.load_options();
+  const fs::path& outdir = settings.outdir;
+  std::error_code ec;
+  fs::create_directories(outdir, ec);
+  if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
+
+  const std::vector<BatchInput> all = collect_batch_inputs(f.inputs, outdir);
+  if (all.empty()) throw ParameterError("INPUT", "no mesh files found");
+  // The camera flags read differently for meshes (--fov H,V) and floor plans (--fov H).
+  bool meshes = false, floor_plans = false;
+  for (const auto& in : all) (io::is_planar_file(in.path) ? floor_plans : meshes) = true;
+  if (meshes) (void)to_plan_options(f.plan);
+  if (floor_plans) {
+    (void)to_plan_options(f.plan, /*planar=*/true);
+    (void)f.plan.camera.sector();
+  }
+  BatchRun run;
+  run.all_inputs = all.size();
+  std::vector<std::vector<std::string>> parameters;
+  for (const auto& in : all) {
+    if (!settings.shard.takes(in.index)) continue;
+    parameters.push_back(plan_parameters(f, in));  // validates manifest columns up front
+    run.inputs.push_back(in);
+  }
+  const std::vector<BatchInput>& mine = run.inputs;
+
+  const std::size_t cores = hardware_threads();
+  const std::size_t jobs = std::max<std::size_t>(1, f.jobs ? f.jobs : cores);
+  BatchJobSettings base;
+  base.outdir = outdir;
+  // Without oversubscription: jobs running at once share the cores.
+  base.threads =
+      f.plan_options.find("threads")->count() > 0
+          ? f.plan.threads
+          : std::max<std::size_t>(1, cores / std::min(jobs, std::max<std::size_t>(mine.size(), 1)));
+  base.time_limit_s = f.time_limit.value_or(0.0);
+  base.force = settings.force;
+
+  for (const auto& in : mine) {
+    io::BatchRow r;
+    r.index = in.index;
+    r.input = in.path.string();
+    r.name = in.name;
+    run.rows.push_back(r);
+  }
+  run.costs.assign(mine.size(), BatchJobCost{});
+  started(run.rows);
+
+  std::mutex mutex;
+  std::size_t done = 0, bad = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  run_concurrently(mine.size(), jobs, [&](std::size_t i) {
+    BatchJobSettings s = base;
+    s.parameters = parameters[i];
+    BatchJobCost cost;
+    io::BatchRow row = run_batch_job(mine[i], s, &cost);
+    std::lock_guard lock(mutex);
+    run.rows[i] = std::move(row);
+    run.costs[i] = cost;
+    ++done;
+    if (run.rows[i].status == "failed" || run.rows[i].status == "timeout") ++bad;
+    finished(run.rows, done, bad);
+  });
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+}  // namespace sightline::cli
