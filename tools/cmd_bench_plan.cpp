@@ -77,15 +77,16 @@ double plan_rays(const nlohmann::json& plan) {
   return rays;
 }
 
-// A failure's reason without the file's own path, so equal causes group together.
+// A failure's reason without the file's own path ("<file>" where it is quoted inside), so equal
+// causes group together.
 std::string reason_of(const io::BatchRow& row) {
   if (row.status == "timeout") return "timeout";
   std::string e = row.error;
+  if (!row.input.empty() && e.rfind(row.input + ": ", 0) == 0) e.erase(0, row.input.size() + 2);
   for (std::size_t at; !row.input.empty() && (at = e.find(row.input)) != std::string::npos;) {
-    e.erase(at, row.input.size());
+    e.replace(at, row.input.size(), "<file>");
   }
-  const std::size_t start = e.find_first_not_of(": ");
-  e = start == std::string::npos ? std::string() : e.substr(start);
+  while (!e.empty() && (e.back() == ' ' || e.back() == ':')) e.pop_back();
   return e.empty() ? "failed" : e;
 }
 
