@@ -201,14 +201,48 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
     return true;
   };
   // Calls f(tile) for every tile whose voxel centres, grown by r, meet triangle t.
+  // Only tiles whose box of voxel centres, grown by r, meets the triangle's plane can meet the
+  // triangle. Along the axis the normal is largest in, those tiles form a short interval per
+  // column, so a triangle visits tiles in proportion to its area, not to the volume of its
+  // bounding box (a large slanted triangle spans many tiles of box); the exact test decides.
   auto for_each_tile = [&](std::size_t t, const auto& f) {
     VoxelIndex lo, hi;
     if (!centre_range(t, lo, hi)) return;
     const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
+    const Vec3 nrm = (b - a).cross(c - a);
+    const double len = nrm.norm();
+    const Vec3 unit = len > 0.0 ? Vec3(nrm / len) : Vec3::Zero();
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(unit[i]) > std::abs(unit[k])) k = i;
+    const int p = (k + 1) % 3, q = (k + 2) % 3;
+    const double offset = unit.dot(a);
+    // A whole tile's centres span kTile - 1 cells per axis; its grown box lies within `reach`
+    // of its middle along the normal (a tile cut by the grid's end lies inside that box).
+    double reach = 0.0;
+    for (int i = 0; i < 3; ++i)
+      reach += std::abs(unit[i]) * (0.5 * static_cast<double>(kTile - 1) * cell_[i] + r);
+    reach = reach * (1.0 + 1e-9) + 1e-9 * (std::abs(offset) + box_.extent().maxCoeff());
+    const double tile_k = static_cast<double>(kTile) * cell_[k];
     VoxelIndex tile;
-    for (tile[2] = lo[2] / kTile; tile[2] <= hi[2] / kTile; ++tile[2])
-      for (tile[1] = lo[1] / kTile; tile[1] <= hi[1] / kTile; ++tile[1])
-        for (tile[0] = lo[0] / kTile; tile[0] <= hi[0] / kTile; ++tile[0]) {
+    for (tile[q] = lo[q] / kTile; tile[q] <= hi[q] / kTile; ++tile[q])
+      for (tile[p] = lo[p] / kTile; tile[p] <= hi[p] / kTile; ++tile[p]) {
+        double k0 = static_cast<double>(lo[k] / kTile), k1 = static_cast<double>(hi[k] / kTile);
+        if (len > 0.0 && std::abs(unit[k]) > 0.0) {
+          // Tile middles: box_.min + (tile + 1/2) kTile cells; plane distance within reach.
+          double rest = -offset;
+          for (int i : {p, q})
+            rest += unit[i] * (box_.min[i] + (static_cast<double>(tile[i]) + 0.5) *
+                                                 static_cast<double>(kTile) * cell_[i]);
+          double ta = ((-reach - rest) / unit[k] - box_.min[k]) / tile_k - 0.5;
+          double tb = ((reach - rest) / unit[k] - box_.min[k]) / tile_k - 0.5;
+          if (ta > tb) std::swap(ta, tb);
+          k0 = std::max(k0, std::floor(ta) - 1.0);
+          k1 = std::min(k1, std::ceil(tb) + 1.0);
+          if (!(k0 <= k1)) continue;
+        }
+        for (tile[k] = static_cast<std::int64_t>(k0); tile[k] <= static_cast<std::int64_t>(k1);
+             ++tile[k]) {
           VoxelIndex first, last;
           for (int i = 0; i < 3; ++i) {
             first[i] = tile[i] * kTile;
@@ -218,6 +252,7 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* 
           if (triangle_box_overlap(0.5 * (c0 + c1), 0.5 * (c1 - c0) + Vec3::Constant(r), a, b, c))
             f(tile);
         }
+      }
   };
   auto tile_key = [&](const VoxelIndex& t) {
     return static_cast<std::uint64_t>((t[2] * tdims_[1] + t[1]) * tdims_[0] + t[0]);
