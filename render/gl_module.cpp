@@ -17,7 +17,9 @@ namespace {
 
 std::atomic<bool> loaded{false};
 
-// The folder of the executable or shared object this function is linked into.
+// The folder of the shared object this function is linked into (the Python module), when it is
+// not the executable itself: glibc names the executable by its argv[0], which a PATH lookup or
+// the batch's children ("sightline" run through /proc/self/exe) leave relative.
 fs::path own_folder() {
   Dl_info info{};
   if (::dladdr(reinterpret_cast<const void*>(&own_folder), &info) == 0 || !info.dli_fname) {
@@ -28,13 +30,21 @@ fs::path own_folder() {
   return ec ? fs::path() : self.parent_path();
 }
 
+fs::path executable_folder() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : self.parent_path();
+}
+
 std::vector<fs::path> candidates() {
   std::vector<fs::path> out;
   if (const char* env = std::getenv("SIGHTLINE_RENDER_MODULE"); env && *env) {
     out.emplace_back(env);  // an explicit choice: nothing else is tried
     return out;
   }
-  if (const fs::path here = own_folder(); !here.empty()) out.push_back(here / gl::kModuleFileName);
+  for (const fs::path& here : {executable_folder(), own_folder()}) {
+    if (!here.empty()) out.push_back(here / gl::kModuleFileName);
+  }
 #ifdef SIGHTLINE_GL_MODULE_BUILD_DIR
   out.push_back(fs::path(SIGHTLINE_GL_MODULE_BUILD_DIR) / gl::kModuleFileName);
 #endif

@@ -3,8 +3,8 @@
 // per process, and never unloads it (Mesa keeps threads and state that outlive a context).
 //
 // The module file (gl::kModuleFileName) is looked for, in this order: the file named by the
-// environment variable SIGHTLINE_RENDER_MODULE; beside the program or shared object that holds
-// this code (the `sightline` executable, the Python module); the build tree's output folder.
+// environment variable SIGHTLINE_RENDER_MODULE; beside the executable (`sightline`); beside the
+// shared object that holds this code (the Python module); the build tree's output folder.
 #include <memory>
 
 #include "render/gl_backend.hpp"
