@@ -14,8 +14,8 @@ namespace {
 std::optional<double> parse_yaw(const std::string& yaw) {
   if (yaw == "free") return std::nullopt;
   const std::string prefix = "fixed:";
-  if (yaw.rfind(prefix, 0) != 0) throw ParameterError("--yaw", "must be free or fixed:DEG");
-  return parse_numbers(yaw.substr(prefix.size()), 1, "--yaw")[0];
+  if (yaw.rfind(prefix, 0) != 0) throw ParameterError("yaw", "must be free or fixed:DEG");
+  return parse_numbers(yaw.substr(prefix.size()), 1, "yaw")[0];
 }
 
 }  // namespace
@@ -58,17 +58,17 @@ const std::vector<Setting<CameraFlags>>& CameraFlags::settings(bool gimbal) {
 
 std::optional<CameraModel> CameraFlags::model(SensorConstraints& sensor) const {
   if (!fov && !camera_file) {
-    if (gsd) throw ParameterError("--gsd", "needs --camera (the optics give the range)");
-    if (pitch_range) throw ParameterError("--pitch-range", "needs --fov or --camera");
-    if (yaw != "free") throw ParameterError("--yaw", "needs --fov or --camera");
+    if (gsd) throw ParameterError("gsd", "needs {camera} (the optics give the range)");
+    if (pitch_range) throw ParameterError("pitch_range", "needs {fov} or {camera}");
+    if (yaw != "free") throw ParameterError("yaw", "needs {fov} or {camera}");
     return std::nullopt;
   }
   CameraModel m;
   if (fov) {
-    const auto hv = parse_numbers(*fov, 2, "--fov");
+    const auto hv = parse_numbers(*fov, 2, "fov");
     m.fov_h_deg = hv[0];
     m.fov_v_deg = hv[1];
-    if (gsd) throw ParameterError("--gsd", "needs --camera (the optics give the range)");
+    if (gsd) throw ParameterError("gsd", "needs {camera} (the optics give the range)");
   } else {
     const Optics optics = io::read_camera_file(*camera_file);
     m.fov_h_deg = optics.fov_h_deg();
@@ -76,14 +76,14 @@ std::optional<CameraModel> CameraFlags::model(SensorConstraints& sensor) const {
     m.name = optics.name.empty() ? *camera_file : optics.name;
     if (gsd) {
       if (!std::isfinite(*gsd) || !(*gsd > 0.0)) {
-        throw ParameterError("--gsd", "must be a positive number of millimetres per pixel");
+        throw ParameterError("gsd", "must be a positive number of millimetres per pixel");
       }
       m.gsd_mm_per_px = *gsd;
       sensor.max_range = std::min(sensor.max_range, optics.range_for_gsd(*gsd));
     }
   }
   if (pitch_range) {
-    const auto p = parse_numbers(*pitch_range, 2, "--pitch-range");
+    const auto p = parse_numbers(*pitch_range, 2, "pitch_range");
     m.pitch_min_deg = p[0];
     m.pitch_max_deg = p[1];
   }
@@ -95,18 +95,18 @@ std::optional<CameraModel> CameraFlags::model(SensorConstraints& sensor) const {
 
 std::optional<PlanarSector> CameraFlags::sector() const {
   const char* why = "applies to meshes only (floor plans take --fov H and --yaw)";
-  if (camera_file) throw ParameterError("--camera", why);
-  if (gsd) throw ParameterError("--gsd", why);
-  if (pitch_range) throw ParameterError("--pitch-range", why);
+  if (camera_file) throw ParameterError("camera", why);
+  if (gsd) throw ParameterError("gsd", why);
+  if (pitch_range) throw ParameterError("pitch_range", why);
   if (!fov) {
-    if (yaw != "free") throw ParameterError("--yaw", "needs --fov");
+    if (yaw != "free") throw ParameterError("yaw", "needs {fov}");
     return std::nullopt;
   }
   if (fov->find(',') != std::string::npos) {
-    throw ParameterError("--fov", "floor plans take one angle H (a sector), not H,V");
+    throw ParameterError("fov", "floor plans take one angle H (a sector), not H,V");
   }
   PlanarSector s;
-  s.fov_deg = parse_numbers(*fov, 1, "--fov")[0];
+  s.fov_deg = parse_numbers(*fov, 1, "fov")[0];
   s.fixed_heading_deg = parse_yaw(yaw);
   s.validate();
   return s;

@@ -29,10 +29,10 @@ struct CameraFlags {
   void add_to(CLI::App& sub, bool gimbal) { add_settings(sub, settings(gimbal), *this); }
 
   // The camera model (nullopt: omnidirectional). With --gsd, lowers sensor.max_range to the
-  // range the optics allow for it. Throws ParameterError naming the flag, InputError for a bad
+  // range the optics allow for it. Throws ParameterError naming the setting, InputError for a bad
   // camera file.
   std::optional<CameraModel> model(SensorConstraints& sensor) const;
-  // The floor-plan sector (nullopt: omnidirectional). Throws ParameterError naming the flag;
+  // The floor-plan sector (nullopt: omnidirectional). Throws ParameterError naming the setting;
   // --camera, --gsd and --pitch-range are refused (they describe a rectangular sensor).
   std::optional<PlanarSector> sector() const;
 };

@@ -83,7 +83,7 @@ io::LoadOptions MeshFlags::load_options() const {
   io::LoadOptions o;
   if (units) o.scale = io::units_to_metres(*units);
   if (scale) o.scale = *scale;
-  if (up != "auto") o.up = parse_up_axis(up, "--up");
+  if (up != "auto") o.up = parse_up_axis(up, "up");
   o.max_triangles = max_triangles;
   return o;
 }

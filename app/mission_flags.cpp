@@ -48,18 +48,18 @@ void MissionFlags::add_to(CLI::App& sub) {
 }
 
 io::MissionOptions MissionFlags::options() const {
-  if (!origin) throw ParameterError("--origin", "is required: LAT,LON,ALT of the model origin");
+  if (!origin) throw ParameterError("origin", "is required: LAT,LON,ALT of the model origin");
   io::MissionOptions o;
-  const auto g = parse_numbers(*origin, 3, "--origin");
+  const auto g = parse_numbers(*origin, 3, "origin");
   o.origin = {g[0], g[1], g[2]};
   o.speed = speed;
   o.takeoff_alt = takeoff_alt.value_or(-1.0);
-  if (takeoff_alt && *takeoff_alt < 0.0) throw ParameterError("--takeoff-alt", "must be >= 0 metres");
+  if (takeoff_alt && *takeoff_alt < 0.0) throw ParameterError("takeoff_alt", "must be >= 0 metres");
   o.hold_s = hold;
   o.heading = heading_mode == "path" ? io::HeadingMode::Path : io::HeadingMode::Guard;
   o.end = end == "land" ? io::MissionEnd::Land : io::MissionEnd::ReturnToLaunch;
   o.firmware = firmware == "ardupilot" ? io::Firmware::ArduPilot : io::Firmware::Px4;
-  const auto p = parse_numbers(gimbal_pitch, 2, "--gimbal-pitch");
+  const auto p = parse_numbers(gimbal_pitch, 2, "gimbal_pitch");
   o.pitch_min_deg = p[0];
   o.pitch_max_deg = p[1];
   sorties.apply(o);

@@ -29,7 +29,7 @@ struct MissionFlags {
   // --origin, --speed, --takeoff-alt, --hold, --heading-mode, --end, --firmware, --gimbal-pitch,
   // --footprint, --allow-below-origin
   void add_to(CLI::App& sub);
-  // Validated options; throws ParameterError naming the flag (--origin when it is missing).
+  // Validated options; throws ParameterError naming the setting (--origin when it is missing).
   io::MissionOptions options() const;
 };
 

@@ -86,7 +86,7 @@ struct PlanFlagOptions {
 // Registers the plan flags on `sub` (with the last-value-wins policy --config relies on).
 PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set = {});
 
-// Validated planner options; throws ParameterError naming the flag. For a floor plan
+// Validated planner options; throws ParameterError naming the setting. For a floor plan
 // (`planar`) the camera flags are left to CameraFlags::sector().
 PlanOptions to_plan_options(const PlanFlags& f, bool planar = false);
 

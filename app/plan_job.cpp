@@ -24,8 +24,9 @@ PlanJob make_plan_job(const PlanFlags& f, std::string input, io::InputKind kind)
   job.render = !f.no_render;
   job.exterior = f.exterior;
   if (f.exterior && !planar) {
-    throw ParameterError("--exterior", "applies to planar files (GeoJSON, WKT) only; a mesh "
-                                       "is always inspected from outside");
+    throw ParameterError("exterior",
+                         "applies to planar files (GeoJSON, WKT) only; a mesh "
+                         "is always inspected from outside");
   }
   job.pictures.views = render::parse_views(f.views);
   render::parse_size(f.size, job.pictures.width, job.pictures.height);

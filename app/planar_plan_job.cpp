@@ -38,14 +38,15 @@ std::vector<PlanarPolygon> load_polygons(const PlanJob& job) {
 PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   const PlanOptions& o = job.options;
   if (o.method == GuardMethod::Greedy) {
-    throw ParameterError("--guards", "planar files use the randomized method only");
+    throw ParameterError("guards", "planar files use the randomized method only");
   }
   if (o.guards.sampling == CandidateSampling::Rejection) {
-    throw ParameterError("--sampling", "planar files draw candidates by ray shooting only");
+    throw ParameterError("sampling", "planar files draw candidates by ray shooting only");
   }
   if (o.workspace) {
-    throw ParameterError("--workspace", "not used for planar files (the floor plan bounds the "
-                                        "free region; see --exterior and --margin)");
+    throw ParameterError("workspace",
+                         "not used for planar files (the floor plan bounds the "
+                         "free region; see {exterior} and {margin})");
   }
   PlanarPlanOptions p;
   p.sensor = o.sensor;
@@ -105,9 +106,9 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
 PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCallback& progress) {
   job.options.validate();
   if (job.load.up && !(*job.load.up == UpAxis{})) {
-    throw ParameterError("--up",
+    throw ParameterError("up",
                          "a floor plan (GeoJSON, WKT) lies in the xy-plane with z up; "
-                         "--up applies to meshes");
+                         "{up} applies to meshes");
   }
   PlanarJobResult r;
   r.options = planar_plan_options(job);

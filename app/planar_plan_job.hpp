@@ -8,11 +8,12 @@
 // reports link view_iso.png as the thumbnail), plan.json last. Pictures are skipped with
 // PlanJob::render = false, and with a warning when no OpenGL context can be had.
 //
-// 3D-only options are refused with a ParameterError naming the flag: --guards greedy,
+// 3D-only options are refused with a ParameterError naming the setting: --guards greedy,
 // --sampling rejection, --workspace, and the rectangular camera's --camera, --gsd and
 // --pitch-range (PlanJob::sector carries the floor plan's --fov H and --yaw). --two-sided is
-// ignored (a wall has one free side), --patch-size is the piece length, --margin sizes the exterior rectangle (ignored in interior
-// mode), --scale / --units scale the coordinates, and --start's z is ignored.
+// ignored (a wall has one free side), --patch-size is the piece length, --margin sizes the exterior
+// rectangle (ignored in interior mode), --scale / --units scale the coordinates, and --start's z is
+// ignored.
 #include <filesystem>
 #include <memory>
 #include <string>

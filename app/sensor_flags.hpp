@@ -20,7 +20,7 @@ struct SensorFlags {
   // max_range, min_range, max_incidence, two_sided, patch_size.
   static const std::vector<Setting<SensorFlags>>& settings();
   void add_to(CLI::App& sub) { add_settings(sub, settings(), *this); }
-  // Validated constraints; throws ParameterError naming the flag.
+  // Validated constraints; throws ParameterError naming the setting.
   SensorConstraints constraints() const;
 };
 

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -69,6 +70,27 @@ std::string flag_of(const std::string& key) {
   return flag;
 }
 
+std::function<std::string(const std::string&)> cli_spelling(const CLI::App& app) {
+  std::set<std::string> flags;
+  const auto collect = [&flags](const CLI::App& a, const auto& self) -> void {
+    for (const CLI::Option* o : a.get_options()) {
+      for (const auto& l : o->get_lnames()) flags.insert(l);
+    }
+    for (const CLI::App* sub : a.get_subcommands([](const CLI::App*) { return true; })) {
+      self(*sub, self);
+    }
+  };
+  collect(app, collect);
+  return [flags = std::move(flags)](const std::string& key) {
+    // "camera focal_length_mm": the setting is the first word.
+    const std::size_t space = key.find(' ');
+    const std::string head = key.substr(0, space);
+    const std::string flag = flag_of(head);
+    if (flags.count(flag.substr(2)) == 0) return key;
+    return space == std::string::npos ? flag : flag + key.substr(space);
+  };
+}
+
 bool is_count(const SettingSlot& slot) {
   return std::holds_alternative<std::size_t*>(slot) ||
          std::holds_alternative<std::optional<std::size_t>*>(slot);
@@ -84,7 +106,7 @@ void check_number(const std::string& key, std::string& text, bool count,
   const SettingRange r = range.value_or(count ? at_least(0) : SettingRange{});
   const std::string allowed = describe(r);
   const auto refuse = [&] {
-    throw ParameterError(flag_of(key),
+    throw ParameterError(key,
                          std::string("must be ") + (count ? "an integer" : "a number") +
                              (allowed == "finite" ? "" : " " + allowed) + " (got '" + text + "')");
   };

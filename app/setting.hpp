@@ -4,7 +4,7 @@
 // config.toml records it. Every front end derives from the rows: the CLI flag is `--` and the
 // key with dashes (`--patch-size`); the TOML key and the Python keyword are the key itself. A
 // number outside its range is refused while the arguments are parsed, before CLI11 converts
-// it, with a ParameterError naming the flag and the allowed range; counts take decimal digits
+// it, with a ParameterError naming the setting and the allowed range; counts take decimal digits
 // only (CLI11 alone reads "-1" as 2^64-1 and "010" as octal).
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -100,11 +100,16 @@ std::vector<Setting<Outer>> nested(const std::vector<Setting<Inner>>& rows, Inne
   return out;
 }
 
+// How the CLI spells a ParameterError's keys (ParameterError::message): a key that is a long
+// option of `app` or of one of its sub-commands as its flag (`patch_size` -> `--patch-size`),
+// any other key (a library argument) as it is.
+std::function<std::string(const std::string&)> cli_spelling(const CLI::App& app);
+
 // Whether a slot holds a count (an unsigned integer) or a number (a double).
 bool is_count(const SettingSlot& slot);
 bool is_number(const SettingSlot& slot);
 
-// Throws ParameterError(flag_of(key), ...) unless `text` is a number within `range` (`count`:
+// Throws ParameterError(key, ...) unless `text` is a number within `range` (`count`:
 // decimal digits, an optional '+', at most 2^64-1). A count's text is rewritten as its decimal
 // value (leading zeros dropped, so that it is not read as octal).
 void check_number(const std::string& key, std::string& text, bool count,

@@ -97,16 +97,16 @@ void SortieFlags::add_to(CLI::App& sub) {
 void SortieFlags::apply(io::MissionOptions& o) const {
   if (max_flight_time_min) {
     if (!(*max_flight_time_min > 0.0) || !std::isfinite(*max_flight_time_min)) {
-      throw ParameterError("--max-flight-time", "must be a positive number of minutes");
+      throw ParameterError("max_flight_time", "must be a positive number of minutes");
     }
     o.limits.max_flight_time_s = *max_flight_time_min * 60.0;
   }
   o.limits.reserve = reserve;
   if (max_waypoints) {
-    if (*max_waypoints < 1) throw ParameterError("--max-waypoints", "must be at least 1");
+    if (*max_waypoints < 1) throw ParameterError("max_waypoints", "must be at least 1");
     o.limits.max_waypoints = *max_waypoints;
   }
-  if (home) o.home_local = parse_vec3(*home, "--home");
+  if (home) o.home_local = parse_vec3(*home, "home");
   o.limits.validate();
 }
 

@@ -23,7 +23,7 @@ struct SortieFlags {
   std::optional<std::string> home;  // "X,Y,Z" in the plan frame
 
   void add_to(CLI::App& sub);
-  // Sets o.limits and o.home_local; throws ParameterError naming the flag.
+  // Sets o.limits and o.home_local; throws ParameterError naming the setting.
   void apply(io::MissionOptions& o) const;
 };
 

@@ -23,29 +23,29 @@ void VisibilityFlags::add_to(CLI::App& sub) {
 
 VisibilityRequest visibility_request(const VisibilityFlags& f) {
   VisibilityRequest r;
-  r.from = parse_vec3(f.from, "--from");
+  r.from = parse_vec3(f.from, "from");
   r.sensor = f.sensor.constraints();
   r.camera = f.camera.model(r.sensor);
   r.patch_size = f.sensor.patch_size;
   if (r.camera) {
     r.pose = Pose{r.from, {}};
     if (f.look_at) {
-      const Vec3 d = parse_vec3(*f.look_at, "--look-at") - r.from;
-      if (!(d.norm() > 0.0)) throw ParameterError("--look-at", "must differ from --from");
+      const Vec3 d = parse_vec3(*f.look_at, "look_at") - r.from;
+      if (!(d.norm() > 0.0)) throw ParameterError("look_at", "must differ from {from}");
       r.pose->view = orientation_towards(d);
     } else if (f.yaw && f.pitch) {
       if (!std::isfinite(*f.pitch) || std::abs(*f.pitch) > 90.0)
-        throw ParameterError("--pitch", "must be in [-90, 90] degrees");
-      if (!std::isfinite(*f.yaw)) throw ParameterError("--yaw", "must be finite");
+        throw ParameterError("pitch", "must be in [-90, 90] degrees");
+      if (!std::isfinite(*f.yaw)) throw ParameterError("yaw", "must be finite");
       r.pose->view = {*f.yaw, *f.pitch};
     } else {
-      throw ParameterError("--fov", "needs --look-at X,Y,Z or both --yaw and --pitch");
+      throw ParameterError("fov", "needs {look_at} X,Y,Z or both {yaw} and {pitch}");
     }
   } else if (f.look_at || f.yaw || f.pitch) {
-    throw ParameterError(f.look_at ? "--look-at"
-                         : f.yaw   ? "--yaw"
-                                   : "--pitch",
-                         "needs --fov or --camera");
+    throw ParameterError(f.look_at ? "look_at"
+                         : f.yaw   ? "yaw"
+                                   : "pitch",
+                         "needs {fov} or {camera}");
   }
   return r;
 }

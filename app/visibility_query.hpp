@@ -30,7 +30,7 @@ struct VisibilityFlags {
   void add_to(CLI::App& sub);
 };
 
-// The checked request: ParameterError naming the flag otherwise (before any mesh is loaded).
+// The checked request: ParameterError naming the setting otherwise (before any mesh is loaded).
 struct VisibilityRequest {
   Vec3 from = Vec3::Zero();
   SensorConstraints sensor;

@@ -2,6 +2,7 @@
 // Typed errors. Bad input is an exception that says what is wrong and where; expected outcomes
 // (partial coverage, unreachable surface, time limits) are statuses in results, never exceptions.
 #include <cstddef>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -40,15 +41,52 @@ class GeometryError : public Error {
   std::size_t triangle_;
 };
 
-// A parameter out of its valid range; carries the parameter's user-facing name.
+// A setting (or a library call's argument) out of its valid range. `key` is the setting's name
+// as core and the settings table write it (`patch_size`); the reason may name other settings
+// as `{key}` ("must be smaller than {max_range}"). Core never spells a front end's syntax:
+// what() writes the keys as they are ("invalid min_range: must be smaller than max_range"),
+// and message(spell) lets a front end spell them its way (the CLI: `--min-range`).
 class ParameterError : public Error {
  public:
-  ParameterError(std::string parameter, const std::string& reason)
-      : Error("invalid " + parameter + ": " + reason), parameter_(std::move(parameter)) {}
-  const std::string& parameter() const { return parameter_; }
+  ParameterError(std::string key, std::string reason)
+      : Error(compose(key, reason, [](const std::string& k) { return k; })),
+        key_(std::move(key)),
+        reason_(std::move(reason)) {}
+  const std::string& key() const { return key_; }
+  // The reason with its `{key}` references.
+  const std::string& reason() const { return reason_; }
+  // "invalid " + spell(key) + ": " + the reason with each {k} written as spell(k) (k in
+  // snake_case; other braces are kept as they are).
+  std::string message(const std::function<std::string(const std::string&)>& spell) const {
+    return compose(key_, reason_, spell);
+  }
 
  private:
-  std::string parameter_;
+  static std::string compose(const std::string& key, const std::string& reason,
+                             const std::function<std::string(const std::string&)>& spell) {
+    std::string out = "invalid " + spell(key) + ": ";
+    for (std::size_t i = 0; i < reason.size(); ++i) {
+      const std::size_t close = reason[i] == '{' ? reason.find('}', i) : std::string::npos;
+      if (close == std::string::npos || !is_key(reason.substr(i + 1, close - i - 1))) {
+        out += reason[i];
+        continue;
+      }
+      out += spell(reason.substr(i + 1, close - i - 1));
+      i = close;
+    }
+    return out;
+  }
+  // Only `{snake_case}` is a reference, so that a quoted value with braces stays as given.
+  static bool is_key(const std::string& s) {
+    if (s.empty()) return false;
+    for (const char c : s) {
+      if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == ' ')) return false;
+    }
+    return true;
+  }
+
+  std::string key_;
+  std::string reason_;
 };
 
 // The ray-casting backend reported a failure (Embree error callback, out of memory, ...).

@@ -103,7 +103,7 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
 // the workspace's floor to z = h keeps every one of them at z >= h.
 Aabb raise_floor(Aabb workspace, double h) {
   if (!(h < workspace.max.z())) {
-    throw ParameterError("--min-altitude", std::to_string(h) +
+    throw ParameterError("min_altitude", std::to_string(h) +
                                                " m is at or above the workspace's top (z = " +
                                                std::to_string(workspace.max.z()) + ")");
   }
@@ -142,45 +142,45 @@ void PlanOptions::validate() const {
   sensor.validate();
   guards.validate();
   if (std::isnan(patch_size) || patch_size < 0.0 || !std::isfinite(patch_size)) {
-    throw ParameterError("--patch-size", "must be a positive number of metres");
+    throw ParameterError("patch_size", "must be a positive number of metres");
   }
   if (std::isnan(margin) || !std::isfinite(margin)) {
-    throw ParameterError("--margin", "must be a finite number of metres");
+    throw ParameterError("margin", "must be a finite number of metres");
   }
-  if (!std::isfinite(clearance)) throw ParameterError("--clearance", "must be a finite number >= 0");
+  if (!std::isfinite(clearance)) throw ParameterError("clearance", "must be a finite number >= 0");
   if (!std::isfinite(voxel_size) || voxel_size < 0.0) {
-    throw ParameterError("--voxel-size", "must be a finite number of metres >= 0 (0 = automatic)");
+    throw ParameterError("voxel_size", "must be a finite number of metres >= 0 (0 = automatic)");
   }
-  if (free_space_memory < 1) throw ParameterError("--free-space-memory", "must be at least 1 MB");
+  if (free_space_memory < 1) throw ParameterError("free_space_memory", "must be at least 1 MB");
   if (workspace) {
     if (!workspace->min.allFinite() || !workspace->max.allFinite() || workspace->empty() ||
         !(workspace->extent().minCoeff() > 0.0)) {
-      throw ParameterError("--workspace", "needs xmin < xmax, ymin < ymax, zmin < zmax, finite");
+      throw ParameterError("workspace", "needs xmin < xmax, ymin < ymax, zmin < zmax, finite");
     }
   }
   if (guards.camera) guards.camera->validate();
   guards.views.validate();
   if (method == GuardMethod::Greedy && guards.views.multiview()) {
-    throw ParameterError("--views-per-point",
+    throw ParameterError("views_per_point",
                          "greedy selection covers each point once; use randomized");
   }
   if (method == GuardMethod::Greedy && guards.camera) {
-    throw ParameterError("--guards", "greedy selection has no camera orientation; use randomized");
+    throw ParameterError("guards", "greedy selection has no camera orientation; use randomized");
   }
-  if (greedy_pool == 0) throw ParameterError("--pool", "must be at least 1");
-  if (start && !start->allFinite()) throw ParameterError("--start", "must be finite");
+  if (greedy_pool == 0) throw ParameterError("pool", "must be at least 1");
+  if (start && !start->allFinite()) throw ParameterError("start", "must be finite");
   if (std::isnan(guard_bound_time_s) || std::isinf(guard_bound_time_s)) {
-    throw ParameterError("--guard-bound-time", "must be a finite number of seconds >= 0");
+    throw ParameterError("guard_bound_time", "must be a finite number of seconds >= 0");
   }
   if (min_altitude && !std::isfinite(*min_altitude)) {
-    throw ParameterError("--min-altitude", "must be a finite number of metres");
+    throw ParameterError("min_altitude", "must be a finite number of metres");
   }
   if (min_altitude && start && start->z() < *min_altitude) {
-    throw ParameterError("--start", "is below --min-altitude (z = " + std::to_string(start->z()) +
+    throw ParameterError("start", "is below {min_altitude} (z = " + std::to_string(start->z()) +
                                         " < " + std::to_string(*min_altitude) + ")");
   }
   if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
-    throw ParameterError("--tour-time-limit", "must be a positive number of seconds");
+    throw ParameterError("tour_time_limit", "must be a positive number of seconds");
   }
 }
 

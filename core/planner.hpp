@@ -2,7 +2,7 @@
 // The inspection planner: mesh in, plan out. Builds the ray caster, patches and free space,
 // selects guards (randomized loop or greedy set cover) and reports every stage's time.
 // Expected outcomes (partial coverage, unreachable surface, limits) are statuses in the plan;
-// only invalid parameters throw (ParameterError naming the flag).
+// only invalid parameters throw (ParameterError naming the setting).
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -76,7 +76,7 @@ struct PlanOptions {
   std::size_t audit_samples = 0;
   static constexpr std::size_t kDefaultAuditSamples = 20'000;
 
-  void validate() const;  // throws ParameterError naming the flag
+  void validate() const;  // throws ParameterError naming the setting
 };
 
 // Default workspace margin: 20% of the bounding-box diagonal, but no more than the sensor

@@ -33,7 +33,7 @@ double units_to_metres(std::string_view unit) {
   if (unit == "m") return 1.0;
   if (unit == "in") return 0.0254;
   if (unit == "ft") return 0.3048;
-  throw ParameterError("--units",
+  throw ParameterError("units",
                        "unknown unit '" + std::string(unit) + "' (expected mm, cm, m, in or ft)");
 }
 
@@ -226,7 +226,7 @@ std::mutex& import_mutex() {
 
 LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
   if (options.scale && (!std::isfinite(*options.scale) || !(*options.scale > 0.0))) {
-    throw ParameterError("--scale",
+    throw ParameterError("scale",
                          "must be a finite number > 0, got " + std::to_string(*options.scale));
   }
   const auto start = std::chrono::steady_clock::now();

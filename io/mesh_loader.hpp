@@ -38,7 +38,7 @@ struct LoadOptions {
 };
 
 // Metres per unit for "mm", "cm", "m", "in" or "ft" (exact, lower case).
-// Throws ParameterError("--units", ...) for anything else.
+// Throws ParameterError("units", ...) for anything else.
 double units_to_metres(std::string_view unit);
 
 struct LoadedMesh {
@@ -60,7 +60,7 @@ struct LoadedMesh {
 
 // Loads `path`, scales and turns it into the plan frame and validates the result with
 // build_mesh().
-// Throws ParameterError("--scale", ...) for a non-finite or non-positive scale, and
+// Throws ParameterError("scale", ...) for a non-finite or non-positive scale, and
 // InputError(file, reason) when the file is missing, a directory, unreadable, empty, in an
 // unrecognised or malformed format, has no triangles, NaN/Inf coordinates, only degenerate
 // triangles, or more than options.max_triangles triangles. PLY triangle strips, which assimp

@@ -70,16 +70,19 @@ MavItem item(std::uint16_t command, std::uint8_t frame, std::array<double, 7> pa
 }  // namespace
 
 void MissionOptions::validate() const {
-  validate_geo_point(origin, "--origin");
+  validate_geo_point(origin, "origin");
   if (!home_local.allFinite())
-    throw ParameterError("--home", "must be three finite numbers X,Y,Z (metres)");
+    throw ParameterError("home", "must be three finite numbers X,Y,Z (metres)");
   limits.validate();
-  if (!(speed > 0.0) || !std::isfinite(speed)) throw ParameterError("--speed", "must be a positive number of m/s");
-  if (!std::isfinite(takeoff_alt)) throw ParameterError("--takeoff-alt", "must be a finite number of metres");
-  if (!(hold_s >= 0.0) || !std::isfinite(hold_s)) throw ParameterError("--hold", "must be a number of seconds >= 0");
+  if (!(speed > 0.0) || !std::isfinite(speed))
+    throw ParameterError("speed", "must be a positive number of m/s");
+  if (!std::isfinite(takeoff_alt))
+    throw ParameterError("takeoff_alt", "must be a finite number of metres");
+  if (!(hold_s >= 0.0) || !std::isfinite(hold_s))
+    throw ParameterError("hold", "must be a number of seconds >= 0");
   if (!std::isfinite(pitch_min_deg) || !std::isfinite(pitch_max_deg) || pitch_min_deg > pitch_max_deg ||
       pitch_min_deg < -180.0 || pitch_max_deg > 180.0) {
-    throw ParameterError("--gimbal-pitch", "must be MIN,MAX degrees with MIN <= MAX");
+    throw ParameterError("gimbal_pitch", "must be MIN,MAX degrees with MIN <= MAX");
   }
 }
 

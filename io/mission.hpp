@@ -33,7 +33,7 @@ struct MissionOptions {
                                    // the origin. Relative altitudes are above home.
   SortieLimits limits;  // battery limits: a tour that does not fit is split (io/mission_sorties)
 
-  void validate() const;  // throws ParameterError naming the flag
+  void validate() const;  // throws ParameterError naming the setting
 };
 
 // Where a guard's view direction came from.

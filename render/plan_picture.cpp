@@ -35,7 +35,7 @@ std::vector<Vec3> guards_in_tour_order(const Plan& plan) {
 ColourBy parse_colour_by(std::string_view name) {
   if (name == "coverage") return ColourBy::Coverage;
   if (name == "count") return ColourBy::Count;
-  throw ParameterError("--colour-by", "'" + std::string(name) + "' is not one of coverage, count");
+  throw ParameterError("colour_by", "'" + std::string(name) + "' is not one of coverage, count");
 }
 
 std::vector<CoverageState> triangle_states(const Mesh& mesh, const Plan& plan) {

@@ -27,7 +27,7 @@ enum class ColourBy {
   Count,     // heat colour of how many guards see the triangle (0 stays "not seen" red)
 };
 
-// "coverage" or "count"; anything else is ParameterError("--colour-by").
+// "coverage" or "count"; anything else is ParameterError("colour_by").
 ColourBy parse_colour_by(std::string_view name);
 
 // Per mesh triangle: the state most of its area has, ties to the worse (the fallback above).

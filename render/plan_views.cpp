@@ -21,8 +21,8 @@ std::vector<View> parse_views(std::string_view list) {
     try {
       v = parse_view(name);
     } catch (const ParameterError&) {
-      throw ParameterError("--views", "'" + std::string(name) +
-                                          "' is not one of iso, top, front, side");
+      throw ParameterError("views",
+                           "'" + std::string(name) + "' is not one of iso, top, front, side");
     }
     if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
     pos = comma + 1;
@@ -32,8 +32,8 @@ std::vector<View> parse_views(std::string_view list) {
 
 void parse_size(std::string_view text, int& width, int& height) {
   const auto fail = [&] {
-    return ParameterError("--size", "'" + std::string(text) +
-                                        "' is not WxH with both sides 1..16384 pixels");
+    return ParameterError("size",
+                          "'" + std::string(text) + "' is not WxH with both sides 1..16384 pixels");
   };
   const std::size_t x = text.find('x');
   if (x == std::string_view::npos) throw fail();
@@ -52,7 +52,7 @@ void parse_size(std::string_view text, int& width, int& height) {
 bool parse_report_viewer(std::string_view value) {
   if (value == "on") return true;
   if (value == "off") return false;
-  throw ParameterError("--report-viewer", "'" + std::string(value) + "' is not one of on, off");
+  throw ParameterError("report_viewer", "'" + std::string(value) + "' is not one of on, off");
 }
 
 std::string view_file_name(View view) { return "view_" + view_name(view) + ".png"; }

@@ -24,14 +24,14 @@ struct PictureOptions {
   bool report_viewer = true;
 };
 
-// "on" or "off"; anything else is ParameterError("--report-viewer").
+// "on" or "off"; anything else is ParameterError("report_viewer").
 bool parse_report_viewer(std::string_view value);
 
-// "iso,top,..." (duplicates dropped, order kept). ParameterError("--views") when empty or a
+// "iso,top,..." (duplicates dropped, order kept). ParameterError("views") when empty or a
 // name is unknown.
 std::vector<View> parse_views(std::string_view list);
 
-// "WxH", both 1..16384. ParameterError("--size") otherwise. (The driver may allow less; the
+// "WxH", both 1..16384. ParameterError("size") otherwise. (The driver may allow less; the
 // renderer checks that when drawing.)
 void parse_size(std::string_view text, int& width, int& height);
 

@@ -149,10 +149,10 @@ Shard parse_shard(const std::string& text) {
     s.n = std::stoul(b, &used);
     if (used != b.size()) throw std::invalid_argument("n");
   } catch (const std::exception&) {
-    throw ParameterError("--shard", "expected K/N (e.g. 2/8), got '" + text + "'");
+    throw ParameterError("shard", "expected K/N (e.g. 2/8), got '" + text + "'");
   }
   if (s.n == 0 || s.k == 0 || s.k > s.n) {
-    throw ParameterError("--shard", "needs 1 <= K <= N, got '" + text + "'");
+    throw ParameterError("shard", "needs 1 <= K <= N, got '" + text + "'");
   }
   return s;
 }

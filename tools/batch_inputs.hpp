@@ -44,7 +44,7 @@ struct Shard {
   std::size_t n = 1;
   bool takes(std::size_t index) const { return index % n == k - 1; }
 };
-// Parses "K/N" with 1 <= K <= N; throws ParameterError("--shard", ...).
+// Parses "K/N" with 1 <= K <= N; throws ParameterError("shard", ...).
 Shard parse_shard(const std::string& text);
 
 }  // namespace sightline::cli

@@ -125,12 +125,12 @@ int run_audit(const AuditFlags& f) {
     title = f.input;
   }
   if (!f.fov.empty()) {
-    const auto v = parse_numbers(f.fov, 2, "--fov");
+    const auto v = parse_numbers(f.fov, 2, "fov");
     options.fov_h_deg = v[0], options.fov_v_deg = v[1];
   }
   if (f.views_per_point) options.views.views = *f.views_per_point;
   if (f.triangulation_angle) {
-    const auto a = parse_numbers(*f.triangulation_angle, 2, "--triangulation-angle");
+    const auto a = parse_numbers(*f.triangulation_angle, 2, "triangulation_angle");
     options.views.angle_lo_deg = a[0], options.views.angle_hi_deg = a[1];
   }
   options.validate();

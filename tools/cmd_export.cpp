@@ -16,7 +16,7 @@ struct ExportCommandFlags {
 };
 
 int run_export(const ExportCommandFlags& f) {
-  const auto formats = io::parse_mission_formats(f.formats, "--format");
+  const auto formats = io::parse_mission_formats(f.formats, "format");
   const io::MissionOptions options = f.mission.options();
   print_export_summary(export_mission(f.plan, f.outdir, formats, options, f.mission.footprint,
                                       f.mission.allow_below_origin));

@@ -31,10 +31,10 @@ int run_plan(const PlanCommandFlags& c) {
   std::vector<io::MissionFormat> formats;
   io::MissionOptions mission;
   if (c.export_formats) {
-    formats = io::parse_mission_formats(*c.export_formats, "--export");
+    formats = io::parse_mission_formats(*c.export_formats, "export");
     mission = c.mission.options();
   } else if (c.mission.origin) {
-    throw ParameterError("--origin", "applies with --export only");
+    throw ParameterError("origin", "applies with {export} only");
   }
   const PlanJobOutcome r = run_plan_job(job);
   if (job.options.guards.camera) {

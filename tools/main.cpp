@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "app/setting.hpp"
 #include "core/error.hpp"
 #include "io/config_file.hpp"
 #include "tools/commands.hpp"
@@ -79,13 +80,14 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitUsage;
   } catch (const sightline::ParameterError& e) {
     // A setting's range check (app/setting.hpp) refuses a value while parsing.
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << e.message(sightline::app::cli_spelling(app)) << "\n";
     return kExitUsage;
   }
   try {
     return runner ? runner() : kExitUsage;
   } catch (const sightline::ParameterError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    // Core names the setting (patch_size); the command line spells it (--patch-size).
+    std::cerr << "error: " << e.message(sightline::app::cli_spelling(app)) << "\n";
     return kExitUsage;
   } catch (const sightline::Error& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -99,9 +99,9 @@ std::vector<AuditGap> cluster_gaps(const AuditResult& r, std::span<const AuditVi
 
 void AuditOptions::validate() const {
   sensor.validate();
-  if (samples == 0) throw ParameterError("--points", "must be at least 1");
+  if (samples == 0) throw ParameterError("points", "must be at least 1");
   if (!(fov_h_deg > 0 && fov_h_deg < 180) || !(fov_v_deg > 0 && fov_v_deg < 180))
-    throw ParameterError("--fov", "full angles must be in (0, 180) degrees");
+    throw ParameterError("fov", "full angles must be in (0, 180) degrees");
   views.validate();
 }
 

@@ -44,7 +44,7 @@ struct AuditOptions {
   // a sample is counted (not just the first) and the samples meeting the rule are reported.
   MultiViewRule views;
 
-  void validate() const;  // ParameterError naming the flag (--points, --fov, ...)
+  void validate() const;  // ParameterError naming the setting (points, fov, ...)
 };
 
 enum class SampleState : std::uint8_t { Covered, Uncovered, NotCoverable };

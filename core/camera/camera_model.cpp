@@ -11,19 +11,19 @@ namespace sightline {
 void CameraModel::validate() const {
   for (double a : {fov_h_deg, fov_v_deg}) {
     if (!std::isfinite(a) || !(a > 0.0) || !(a < 180.0)) {
-      throw ParameterError("--fov", "each angle must be in (0, 180) degrees (got " +
-                                        std::to_string(a) + ")");
+      throw ParameterError(
+          "fov", "each angle must be in (0, 180) degrees (got " + std::to_string(a) + ")");
     }
   }
   if (!std::isfinite(pitch_min_deg) || !std::isfinite(pitch_max_deg) || pitch_min_deg < -90.0 ||
       pitch_max_deg > 90.0 || pitch_min_deg > pitch_max_deg) {
-    throw ParameterError("--pitch-range", "needs -90 <= MIN <= MAX <= 90 degrees");
+    throw ParameterError("pitch_range", "needs -90 <= MIN <= MAX <= 90 degrees");
   }
   if (fixed_yaw_deg && !std::isfinite(*fixed_yaw_deg)) {
-    throw ParameterError("--yaw", "fixed yaw must be a finite number of degrees");
+    throw ParameterError("yaw", "fixed yaw must be a finite number of degrees");
   }
   if (gsd_mm_per_px && (!std::isfinite(*gsd_mm_per_px) || !(*gsd_mm_per_px > 0.0))) {
-    throw ParameterError("--gsd", "must be a positive number of millimetres per pixel");
+    throw ParameterError("gsd", "must be a positive number of millimetres per pixel");
   }
 }
 

@@ -16,7 +16,7 @@ struct CameraModel {
   std::optional<double> gsd_mm_per_px;
   std::string name;  // e.g. the camera file's `name`; empty when given by --fov
 
-  // Throws ParameterError naming the flag (--fov, --pitch-range, --yaw).
+  // Throws ParameterError naming the setting (--fov, --pitch-range, --yaw).
   void validate() const;
   double tan_half_h() const;
   double tan_half_v() const;

@@ -24,8 +24,8 @@ void Optics::validate() const {
                                                  {"image_height_px", image_height_px}};
   for (const auto& [key, value] : keys) {
     if (!std::isfinite(value) || !(value > 0.0)) {
-      throw ParameterError(std::string("--camera ") + key, "must be a positive number (got " +
-                                                               std::to_string(value) + ")");
+      throw ParameterError(std::string("camera ") + key,
+                           "must be a positive number (got " + std::to_string(value) + ")");
     }
   }
 }

@@ -13,16 +13,17 @@ FreeSpace::FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& work
     closed_triangle_[t] = o < mesh.object_closed.size() && mesh.object_closed[o];
   }
   if (!std::isfinite(clearance) || clearance < 0.0) {
-    throw ParameterError("--clearance", "must be a finite number >= 0");
+    throw ParameterError("clearance", "must be a finite number >= 0");
   }
   if (workspace.empty() || !workspace.min.allFinite() || !workspace.max.allFinite()) {
-    throw ParameterError("--workspace", "the box is empty or not finite");
+    throw ParameterError("workspace", "the box is empty or not finite");
   }
   if (reachable && (reachable->clearance() != clearance ||
                     reachable->workspace().min != workspace.min ||
                     reachable->workspace().max != workspace.max)) {
-    throw ParameterError("--clearance", "the reachable space was built for another clearance "
-                                        "or workspace");
+    throw ParameterError("clearance",
+                         "the reachable space was built for another clearance "
+                         "or workspace");
   }
 }
 

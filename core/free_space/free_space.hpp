@@ -21,10 +21,10 @@ class FreeSpace {
  public:
   // Space inside a closed object of `mesh` is not free: it is detected by the first surface met
   // along a few rays being a closed object's triangle seen from behind. The caster (built on
-  // the same mesh) must outlive this object. Throws ParameterError("--clearance") for a
-  // negative or non-finite clearance and ParameterError("--workspace") for an empty box.
+  // the same mesh) must outlive this object. Throws ParameterError("clearance") for a
+  // negative or non-finite clearance and ParameterError("workspace") for an empty box.
   // `reachable`, when given, must outlive this object and be built with the same workspace
-  // and clearance (ParameterError("--clearance") otherwise).
+  // and clearance (ParameterError("clearance") otherwise).
   FreeSpace(const RayCaster& caster, const Mesh& mesh, const Aabb& workspace, double clearance,
             const ReachableSpace* reachable = nullptr);
 

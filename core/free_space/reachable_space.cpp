@@ -20,10 +20,10 @@ std::string metres(double v) {
 
 void ReachableOptions::validate() const {
   if (!std::isfinite(voxel_size) || voxel_size < 0.0) {
-    throw ParameterError("--voxel-size", "must be a finite number of metres >= 0 (0 = automatic)");
+    throw ParameterError("voxel_size", "must be a finite number of metres >= 0 (0 = automatic)");
   }
-  if (memory_budget < 1) throw ParameterError("--free-space-memory", "must be at least 1 byte");
-  if (start && !start->allFinite()) throw ParameterError("--start", "must be finite");
+  if (memory_budget < 1) throw ParameterError("free_space_memory", "must be at least 1 byte");
+  if (start && !start->allFinite()) throw ParameterError("start", "must be finite");
 }
 
 ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double clearance,
@@ -33,7 +33,7 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   const auto t0 = std::chrono::steady_clock::now();
   if (workspace.empty() || !workspace.min.allFinite() || !workspace.max.allFinite() ||
       !(workspace.extent().minCoeff() > 0.0)) {
-    throw ParameterError("--workspace", "the box is empty or not finite");
+    throw ParameterError("workspace", "the box is empty or not finite");
   }
   Aabb grid_box = workspace;
   if (options.region) {
@@ -60,22 +60,22 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   const double dip = std::sqrt(clearance * clearance + 0.25 * cell * cell) - clearance;
   const double free_distance = clearance + dip * (1.0 + 1e-9);
   if (options.start && !workspace.contains(*options.start)) {
-    throw ParameterError("--start", "the start lies outside the workspace");
+    throw ParameterError("start", "the start lies outside the workspace");
   }
   DeadlineLatch deadline(options.deadline);
   grid_ = SparseFreeGrid(mesh, grid_box, h, free_distance, options.memory_budget,
-                         "--free-space-memory", &deadline);
+                         "free_space_memory", &deadline);
   VoxelIndex s{0, 0, 0};
   if (options.start && !grid_.locate(*options.start, s)) {
-    throw ParameterError("--start", "the start lies outside the workspace");
+    throw ParameterError("start", "the start lies outside the workspace");
   }
   if (deadline.hit()) {
     // Nothing below runs: the grid is incomplete.
   } else if (options.start) {
     if (!grid_.voxel_free(s)) {
-      throw ParameterError("--start",
+      throw ParameterError("start",
                            "the start is in blocked space: its voxel centre is within "
-                           "--clearance (" +
+                           "{clearance} (" +
                                metres(clearance) + ") plus " + metres(dip) +
                                " of a surface at a voxel size of " +
                                metres(grid_.cell().maxCoeff()));

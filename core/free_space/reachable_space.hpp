@@ -19,7 +19,7 @@
 //
 // Resolution: `voxel_size` (0 = the clearance / kVoxelsPerClearance, or `fallback_voxel_size`
 // when the clearance is 0). Never coarsened: a grid that needs more than `memory_budget` bytes
-// is a ParameterError naming --free-space-memory.
+// is a ParameterError naming free_space_memory.
 //
 // Queries are const and lock-free: safe from any number of threads.
 #include <cstddef>
@@ -60,7 +60,7 @@ struct ReachableOptions {
   // empty (nothing reachable, no start) and stats().timed_out is set, so nothing is ever
   // placed in space that was not verified. Default: never.
   Deadline deadline;
-  // Throws ParameterError("--voxel-size" / "--free-space-memory") for a value out of range.
+  // Throws ParameterError("voxel_size" / "free_space_memory") for a value out of range.
   void validate() const;
 };
 
@@ -85,9 +85,9 @@ struct ReachableStats {
 
 class ReachableSpace {
  public:
-  // Throws ParameterError("--start") when the start is outside the workspace or in a blocked
-  // voxel (not checked once the deadline has passed), ParameterError("--free-space-memory")
-  // when the grid needs more than the memory budget, ParameterError("--workspace") for an
+  // Throws ParameterError("start") when the start is outside the workspace or in a blocked
+  // voxel (not checked once the deadline has passed), ParameterError("free_space_memory")
+  // when the grid needs more than the memory budget, ParameterError("workspace") for an
   // empty box.
   ReachableSpace(const Mesh& mesh, const Aabb& workspace, double clearance,
                  const ReachableOptions& options);

@@ -155,7 +155,7 @@ double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, con
 
 SparseFreeGrid::SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_size,
                                double free_distance, std::size_t memory_budget,
-                               const char* memory_flag, DeadlineLatch* deadline)
+                               const char* memory_key, DeadlineLatch* deadline)
     : box_(box), free_distance_(free_distance) {
   for (int i = 0; i < 3; ++i) {
     const double n = std::ceil(box.extent()[i] / voxel_size * (1.0 - 1e-12));
@@ -170,11 +170,11 @@ SparseFreeGrid::SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_s
   auto over = [&](double bytes, const std::string& what) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.4g m", cell_.maxCoeff());
-    throw ParameterError(memory_flag, "free space at voxels of " + std::string(buf) + " needs " +
+    throw ParameterError(memory_key, "free space at voxels of " + std::string(buf) + " needs " +
                                           megabytes(bytes) + " (" + what + "), more than " +
                                           megabytes(budget) +
-                                          "; raise it, or raise --voxel-size or shrink "
-                                          "--workspace");
+                                          "; raise it, or raise {voxel_size} or shrink "
+                                          "{workspace}");
   };
   if (blocks * 5.0 > budget) over(blocks * 5.0, "the block index over the grid");
   block_.assign(static_cast<std::size_t>(blocks), kFree);

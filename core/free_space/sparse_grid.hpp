@@ -73,12 +73,12 @@ class SparseFreeGrid {
 
   SparseFreeGrid() = default;
   // Classifies the voxels of `box`: dims = ceil(extent / voxel_size) per axis, cells
-  // extent / dims. Throws ParameterError(memory_flag) naming the bytes needed when the grid
+  // extent / dims. Throws ParameterError(memory_key) naming the bytes needed when the grid
   // would need more than `memory_budget` bytes (checked before each large allocation). With a
   // deadline, stops early once it has passed: then deadline->hit() and the grid is not to be
   // used.
   SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_size, double free_distance,
-                 std::size_t memory_budget, const char* memory_flag,
+                 std::size_t memory_budget, const char* memory_key,
                  DeadlineLatch* deadline = nullptr);
 
   const Aabb& box() const { return box_; }

@@ -74,7 +74,7 @@ bool count_patches(const Mesh& mesh, double size, std::size_t max_patches,
 
 void check_size(double patch_size) {
   if (!std::isfinite(patch_size) || !(patch_size > 0.0)) {
-    throw ParameterError("--patch-size", "must be a positive number of metres");
+    throw ParameterError("patch_size", "must be a positive number of metres");
   }
 }
 
@@ -95,9 +95,9 @@ PatchSet make_patches(const Mesh& mesh, double patch_size, std::size_t max_patch
   check_size(patch_size);
   std::vector<std::size_t> first;
   if (!count_patches(mesh, patch_size, max_patches, first)) {
-    throw ParameterError("--patch-size", "a patch size of " + metres(patch_size) +
-                                             " would create more than " +
-                                             std::to_string(max_patches) + " patches");
+    throw ParameterError("patch_size", "a patch size of " + metres(patch_size) +
+                                           " would create more than " +
+                                           std::to_string(max_patches) + " patches");
   }
   const std::size_t nt = mesh.triangle_count();
   // Triangles left whole may share a patch with small neighbours.

@@ -62,7 +62,7 @@ inline constexpr std::size_t kMaxPatches = 20'000'000;
 double default_patch_size(const Mesh& mesh, double max_range);
 
 // Splits every triangle, then lets small neighbours share patches. Throws
-// ParameterError("--patch-size") when patch_size is not a positive finite number or would create
+// ParameterError("patch_size") when patch_size is not a positive finite number or would create
 // more than max_patches pieces (the budget counts pieces before sharing: an upper bound of the
 // patches, and the memory patching needs).
 PatchSet make_patches(const Mesh& mesh, double patch_size, std::size_t max_patches = kMaxPatches);

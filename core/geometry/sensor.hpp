@@ -15,7 +15,7 @@ struct SensorConstraints {
   double max_incidence_deg = 60.0;  // (0, 90]; 90 = unconstrained
   bool two_sided = false;           // surfaces are seen from both sides
 
-  // Throws ParameterError naming the flag (--max-range, --min-range, --max-incidence).
+  // Throws ParameterError naming the setting (max_range, min_range, max_incidence).
   void validate() const;
 
   // Cosine of the incidence limit; a view direction w (unit) passes when n.w >= this and

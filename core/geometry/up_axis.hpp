@@ -17,8 +17,9 @@ struct UpAxis {
   bool operator==(const UpAxis&) const = default;
 };
 
-// "+x", "-x", "+y", "-y", "+z" or "-z" ("x" means "+x"). Throws ParameterError(flag) otherwise.
-UpAxis parse_up_axis(std::string_view text, const std::string& flag = "--up");
+// "+x", "-x", "+y", "-y", "+z" or "-z" ("x" means "+x"). Throws ParameterError(flag: the setting's
+// key) otherwise.
+UpAxis parse_up_axis(std::string_view text, const std::string& flag = "up");
 
 // "+x" .. "-z".
 std::string to_string(UpAxis up);

@@ -17,13 +17,13 @@ const char* to_string(CoverageStatus status) {
 
 void CoveringOptions::validate() const {
   if (!(coverage_target > 0.0) || coverage_target > 1.0) {
-    throw ParameterError("--coverage", "must be in (0, 1]");
+    throw ParameterError("coverage", "must be in (0, 1]");
   }
-  if (candidates == 0) throw ParameterError("--candidates", "must be at least 1");
+  if (candidates == 0) throw ParameterError("candidates", "must be at least 1");
   if (draws_per_candidate == 0) throw ParameterError("draws_per_candidate", "must be at least 1");
-  if (max_guards == 0) throw ParameterError("--max-guards", "must be at least 1");
+  if (max_guards == 0) throw ParameterError("max_guards", "must be at least 1");
   if (std::isnan(time_limit_s) || !(time_limit_s > 0.0)) {
-    throw ParameterError("--time-limit", "must be a positive number of seconds");
+    throw ParameterError("time_limit", "must be a positive number of seconds");
   }
 }
 

@@ -80,7 +80,7 @@ struct CoveringOptions {
   // the run with status Stopped and the guards chosen so far. Empty: never stops.
   std::function<bool()> should_stop;
 
-  // Throws ParameterError naming the flag (--coverage, --candidates, --max-guards, ...).
+  // Throws ParameterError naming the setting (--coverage, --candidates, --max-guards, ...).
   void validate() const;
 };
 

@@ -12,9 +12,9 @@ namespace sightline {
 GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace& space,
                                  const GreedyOptions& options) {
   if (!(options.coverage_target > 0.0) || options.coverage_target > 1.0) {
-    throw ParameterError("--coverage", "must be in (0, 1]");
+    throw ParameterError("coverage", "must be in (0, 1]");
   }
-  if (options.pool_size == 0) throw ParameterError("--pool", "must be at least 1");
+  if (options.pool_size == 0) throw ParameterError("pool", "must be at least 1");
   const auto start = std::chrono::steady_clock::now();
   const auto& patches = kernel.patches().patches;
   const std::size_t n = patches.size();

@@ -26,7 +26,7 @@ struct MultiViewRule {
   bool multiview() const { return views >= 2; }
   // Demand units of one patch: K views, plus a pair when K >= 2.
   std::size_t units() const { return multiview() ? views + 1 : 1; }
-  // Throws ParameterError naming --views-per-point or --triangulation-angle.
+  // Throws ParameterError naming views_per_point or triangulation_angle.
   void validate() const;
   // Do unit view directions a and b (patch to viewpoint) subtend an angle in [lo, hi]?
   // Precondition: prepare() since the angles were last set.

@@ -14,7 +14,7 @@ namespace sightline {
 void PlanarGuardOptions::validate() const {
   CoveringOptions::validate();
   if (!std::isfinite(clearance) || clearance < 0.0)
-    throw ParameterError("--clearance", "must be a finite number of metres >= 0");
+    throw ParameterError("clearance", "must be a finite number of metres >= 0");
   if (sector) sector->validate();
 }
 

@@ -27,7 +27,7 @@ struct PlanarGuardOptions : CoveringOptions {
   double clearance = 0.0;  // metres; guards keep at least this distance from every wall
   std::optional<PlanarSector> sector;  // nullopt: omnidirectional guards
 
-  // The loop's checks, --clearance and the sector's; throws ParameterError naming the flag.
+  // The loop's checks, clearance and the sector's; throws ParameterError naming the setting.
   void validate() const;
 };
 

@@ -13,15 +13,15 @@ double default_piece_length(const PlanarWorkspace& ws, double max_range) {
 
 PlanarPieceSet make_pieces(const PlanarWorkspace& ws, double piece_length, std::size_t max_pieces) {
   if (!std::isfinite(piece_length) || !(piece_length > 0.0))
-    throw ParameterError("--piece-length", "must be a positive number of metres");
+    throw ParameterError("piece_length", "must be a positive number of metres");
   const auto& V = ws.vertices();
   std::size_t total = 0;
   for (const auto& e : ws.edges()) {
     if (!e.inspect) continue;
     total += static_cast<std::size_t>(std::ceil(e.length / piece_length));
     if (total > max_pieces)
-      throw ParameterError("--piece-length", "too small: more than " + std::to_string(max_pieces) +
-                                                 " boundary pieces");
+      throw ParameterError("piece_length", "too small: more than " + std::to_string(max_pieces) +
+                                               " boundary pieces");
   }
   PlanarPieceSet set;
   set.piece_length = piece_length;

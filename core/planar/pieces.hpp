@@ -30,7 +30,7 @@ struct PlanarPieceSet {
 // (with no range limit, diagonal / 200).
 double default_piece_length(const PlanarWorkspace& ws, double max_range);
 
-// Throws ParameterError("--piece-length") when piece_length is not a positive finite number or
+// Throws ParameterError("piece_length") when piece_length is not a positive finite number or
 // would create more than max_pieces pieces.
 PlanarPieceSet make_pieces(const PlanarWorkspace& ws, double piece_length,
                            std::size_t max_pieces = 20'000'000);

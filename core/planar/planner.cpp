@@ -83,8 +83,9 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
     return;
   }
   if (options.start && !scene.is_free(*options.start, options.guards.clearance)) {
-    throw ParameterError("--start", "the start is not in the free region (outside the floor "
-                                    "plan, inside a wall or closer than --clearance to one)");
+    throw ParameterError("start",
+                         "the start is not in the free region (outside the floor "
+                         "plan, inside a wall or closer than {clearance} to one)");
   }
 
   auto t = std::chrono::steady_clock::now();
@@ -174,11 +175,11 @@ void PlanarPlanOptions::validate() const {
   sensor.validate();
   guards.validate();
   if (!std::isfinite(piece_length) || piece_length < 0.0) {
-    throw ParameterError("--patch-size", "must be a positive number of metres");
+    throw ParameterError("patch_size", "must be a positive number of metres");
   }
-  if (start && !start->allFinite()) throw ParameterError("--start", "must be finite");
+  if (start && !start->allFinite()) throw ParameterError("start", "must be finite");
   if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
-    throw ParameterError("--tour-time-limit", "must be a positive number of seconds");
+    throw ParameterError("tour_time_limit", "must be a positive number of seconds");
   }
 }
 

@@ -10,7 +10,7 @@
 //
 // Guards the start cannot reach (another component of the free region) leave the plan as
 // unreachable_guards; the boundary only they saw becomes unreachable length. Expected outcomes
-// are statuses; only bad parameters throw (ParameterError naming the flag).
+// are statuses; only bad parameters throw (ParameterError naming the setting).
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -34,7 +34,7 @@ struct PlanarPlanOptions {
   double tour_time_limit_s = 30.0;
   std::size_t threads = 0;       // 0 = all hardware threads
 
-  void validate() const;  // throws ParameterError naming the flag
+  void validate() const;  // throws ParameterError naming the setting
 };
 
 struct PlanarPlanTimings {

@@ -149,7 +149,7 @@ double PlanarWorkspace::default_margin(std::span<const PlanarPolygon> polygons) 
 PlanarWorkspace PlanarWorkspace::exterior(std::span<const PlanarPolygon> polygons, double margin) {
   if (polygons.empty()) throw GeometryError("no polygon given");
   if (!std::isfinite(margin) || !(margin > 0.0))
-    throw ParameterError("--margin", "must be a positive number of metres");
+    throw ParameterError("margin", "must be a positive number of metres");
   Box2 b;
   for (const auto& poly : polygons)
     for (const auto& p : poly.outer) b.add(p);

@@ -60,7 +60,7 @@ class PlanarWorkspace {
   // The interior of the polygons is free. Throws GeometryError on invalid rings.
   static PlanarWorkspace interior(std::span<const PlanarPolygon> polygons);
   // The outside of the polygons, inside an enclosing rectangle `margin` metres (> 0) beyond
-  // their bounding box, is free. Throws ParameterError("--margin") or GeometryError.
+  // their bounding box, is free. Throws ParameterError("margin") or GeometryError.
   static PlanarWorkspace exterior(std::span<const PlanarPolygon> polygons, double margin);
   // The default exterior margin: a fifth of the shapes' bounding-box diagonal (room to stand
   // back from every wall; with a range limit beyond it the rectangle still bounds the search).

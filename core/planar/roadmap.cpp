@@ -38,7 +38,7 @@ PlanarRoadmap build_planar_roadmap(const PlanarScene& scene, std::span<const Vec
                                    const PlanarRoadmapOptions& options) {
   const double c = options.clearance;
   if (!std::isfinite(c) || c < 0.0)
-    throw ParameterError("--clearance", "must be a finite number of metres >= 0");
+    throw ParameterError("clearance", "must be a finite number of metres >= 0");
   const PlanarWorkspace& ws = scene.workspace();
   PlanarRoadmap rm;
   rm.terminal_count = terminals.size();

@@ -29,7 +29,7 @@
 namespace sightline {
 
 struct PlanarRoadmapOptions {
-  double clearance = 0.0;  // metres, >= 0; ParameterError("--clearance") otherwise
+  double clearance = 0.0;  // metres, >= 0; ParameterError("clearance") otherwise
 };
 
 struct PlanarRoadmap {

@@ -9,11 +9,11 @@ namespace sightline {
 
 void PlanarSector::validate() const {
   if (!std::isfinite(fov_deg) || !(fov_deg > 0.0) || !(fov_deg <= 360.0)) {
-    throw ParameterError("--fov", "floor plans take one angle in (0, 360] degrees (got " +
-                                      std::to_string(fov_deg) + ")");
+    throw ParameterError("fov", "floor plans take one angle in (0, 360] degrees (got " +
+                                    std::to_string(fov_deg) + ")");
   }
   if (fixed_heading_deg && !std::isfinite(*fixed_heading_deg)) {
-    throw ParameterError("--yaw", "fixed heading must be a finite number of degrees");
+    throw ParameterError("yaw", "fixed heading must be a finite number of degrees");
   }
 }
 

@@ -15,7 +15,7 @@ struct PlanarSector {
   double fov_deg = 90.0;                    // full angle, (0, 360]
   std::optional<double> fixed_heading_deg;  // nullopt: the heading is chosen per guard
 
-  // Throws ParameterError naming the flag (--fov, --yaw).
+  // Throws ParameterError naming the setting (fov, yaw).
   void validate() const;
   double half_rad() const { return 0.5 * deg_to_rad(fov_deg); }
 };

@@ -9,11 +9,11 @@ namespace sightline {
 
 void FlightModel::validate() const {
   if (!(speed > 0.0) || !std::isfinite(speed))
-    throw ParameterError("--speed", "must be a positive number of m/s");
+    throw ParameterError("speed", "must be a positive number of m/s");
   if (!(hold_s >= 0.0) || !std::isfinite(hold_s))
-    throw ParameterError("--hold", "must be a number of seconds >= 0");
+    throw ParameterError("hold", "must be a number of seconds >= 0");
   if (!std::isfinite(takeoff_alt))
-    throw ParameterError("--takeoff-alt", "must be a finite number of metres");
+    throw ParameterError("takeoff_alt", "must be a finite number of metres");
 }
 
 double takeoff_height(const Vec3& home, const Vec3& first, const FlightModel& m) {

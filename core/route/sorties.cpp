@@ -57,10 +57,10 @@ double SortieLimits::budget_s() const {
 
 void SortieLimits::validate() const {
   if (!(max_flight_time_s >= 0.0) || !std::isfinite(max_flight_time_s)) {
-    throw ParameterError("--max-flight-time", "must be a positive number of minutes");
+    throw ParameterError("max_flight_time", "must be a positive number of minutes");
   }
   if (!(reserve >= 0.0 && reserve < 1.0))
-    throw ParameterError("--reserve", "must be a fraction in [0, 1)");
+    throw ParameterError("reserve", "must be a fraction in [0, 1)");
 }
 
 double SortieCosts::sortie_time_s(const std::vector<std::size_t>& stops) const {

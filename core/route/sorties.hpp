@@ -21,7 +21,7 @@ struct SortieLimits {
   // max_flight_time_s * (1 - reserve), or +inf without a limit.
   double budget_s() const;
   bool limited() const { return max_flight_time_s > 0.0 || max_waypoints > 0; }
-  void validate() const;  // throws ParameterError naming the flag
+  void validate() const;  // throws ParameterError naming the setting
 };
 
 // n stops; node n is home. leg(a, b): seconds flown from a to b (from home: the climb and the

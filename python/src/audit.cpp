@@ -106,13 +106,13 @@ AuditRun run_audit(const py::object& target, const py::object& viewpoints,
     mesh = mesh_argument(target, kwargs);
     views = viewpoints_of(viewpoints);
     if (!fov.empty()) {
-      const auto v = app::parse_numbers(fov, 2, "--fov");
+      const auto v = app::parse_numbers(fov, 2, "fov");
       options.fov_h_deg = v[0], options.fov_v_deg = v[1];
     }
   }
   if (views_per_point) options.views.views = *views_per_point;
   if (triangulation_angle) {
-    const auto a = app::parse_numbers(*triangulation_angle, 2, "--triangulation-angle");
+    const auto a = app::parse_numbers(*triangulation_angle, 2, "triangulation_angle");
     options.views.angle_lo_deg = a[0], options.views.angle_hi_deg = a[1];
   }
   options.validate();

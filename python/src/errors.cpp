@@ -58,8 +58,8 @@ void register_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const ParameterError& e) {
-      set_error(parameter_error, with_keywords(e.what()), "keyword",
-                py::str(keyword_of(e.parameter())));
+      // Core names the setting by its key, which is also the keyword.
+      set_error(parameter_error, e.what(), "keyword", py::str(e.key()));
     } catch (const InputError& e) {
       set_error(mesh_error, with_keywords(e.what()), "filename", py::str(e.file()));
     } catch (const GeometryError& e) {

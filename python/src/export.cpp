@@ -21,7 +21,7 @@ py::dict run_export(const py::object& plan, const std::filesystem::path& outdir,
   app.add_option("--format", formats, "Comma-separated: qgc, wpl, kml, csv (default all)");
   flags.add_to(app);
   parse_arguments(app, to_arguments(app, kwargs, "export"));
-  const auto fmt = io::parse_mission_formats(formats, "--format");
+  const auto fmt = io::parse_mission_formats(formats, "format");
   const io::MissionOptions options = flags.options();
   std::filesystem::path plan_file;
   if (py::isinstance<PlanHandle>(plan)) {

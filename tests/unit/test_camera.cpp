@@ -222,25 +222,25 @@ TEST_CASE("optics give the FOV and the GSD range, the shipped camera files load"
   CHECK_THROWS_AS(io::read_camera_file(dir.path() / "missing.toml"), InputError);
 }
 
-TEST_CASE("bad camera parameters are rejected with the flag's name", "[camera]") {
-  auto flag_of = [](const CameraModel& c) {
+TEST_CASE("bad camera parameters are rejected with the setting's key", "[camera]") {
+  auto key_of = [](const CameraModel& c) {
     try {
       c.validate();
     } catch (const ParameterError& e) {
-      return e.parameter();
+      return e.key();
     }
     return std::string();
   };
-  CHECK(flag_of(camera(0, 40)) == "--fov");
-  CHECK(flag_of(camera(60, 180)) == "--fov");
+  CHECK(key_of(camera(0, 40)) == "fov");
+  CHECK(key_of(camera(60, 180)) == "fov");
   CameraModel c = camera(60, 40);
   c.pitch_min_deg = 10;
   c.pitch_max_deg = -10;
-  CHECK(flag_of(c) == "--pitch-range");
+  CHECK(key_of(c) == "pitch_range");
   c = camera(60, 40);
   c.pitch_min_deg = -100;
-  CHECK(flag_of(c) == "--pitch-range");
-  CHECK(flag_of(camera(60, 40)).empty());
+  CHECK(key_of(c) == "pitch_range");
+  CHECK(key_of(camera(60, 40)).empty());
 }
 
 TEST_CASE("a narrow camera on a cube reaches the target, each guard sees its round's patch",

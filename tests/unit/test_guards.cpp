@@ -206,18 +206,18 @@ TEST_CASE("pruning drops guards whose patches others see", "[guards]") {
 TEST_CASE("bad guard parameters are rejected with the flag's name", "[guards]") {
   GuardOptions o;
   o.coverage_target = 1.5;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("--coverage"));
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("invalid coverage:"));
   o.coverage_target = 0.0;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("--coverage"));
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("invalid coverage:"));
   o = {};
   o.candidates = 0;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("--candidates"));
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("invalid candidates:"));
   SensorConstraints s;
   s.max_range = -1;
-  CHECK_THROWS_WITH(s.validate(), Catch::Contains("--max-range"));
+  CHECK_THROWS_WITH(s.validate(), Catch::Contains("invalid max_range:"));
   s = {};
   s.max_incidence_deg = 0;
-  CHECK_THROWS_WITH(s.validate(), Catch::Contains("--max-incidence"));
+  CHECK_THROWS_WITH(s.validate(), Catch::Contains("invalid max_incidence:"));
   s.max_incidence_deg = std::nan("");
-  CHECK_THROWS_WITH(s.validate(), Catch::Contains("--max-incidence"));
+  CHECK_THROWS_WITH(s.validate(), Catch::Contains("invalid max_incidence:"));
 }

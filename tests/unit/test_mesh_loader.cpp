@@ -98,7 +98,7 @@ TEST_CASE("units convert to metres", "[io]") {
   try {
     io::units_to_metres("furlong");
   } catch (const ParameterError& e) {
-    CHECK(e.parameter() == "--units");
+    CHECK(e.key() == "units");
   }
 }
 

@@ -236,7 +236,7 @@ TEST_CASE("sector angles outside 0 < H <= 360 degrees name --fov", "[planar][sec
       opt.validate();
       FAIL("accepted " << bad);
     } catch (const ParameterError& e) {
-      CHECK(std::string(e.what()).find("--fov") != std::string::npos);
+      CHECK(e.key() == "fov");
     }
   }
   PlanarGuardOptions opt;

@@ -140,9 +140,9 @@ TEST_CASE("a start in blocked space is rejected with the flag's name", "[planner
   const Mesh mesh = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
   PlanOptions o;
   o.start = Vec3(0.5, 0.5, 1.0 + 1e-4);  // closer to the top face than the clearance
-  CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("--start"));
+  CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("invalid start:"));
   o.start = Vec3(0.5, 0.5, 50.0);  // outside the workspace
-  CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("--start"));
+  CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("invalid start:"));
 }
 
 TEST_CASE("should_stop ends guard selection with status stopped: guards so far, no path or bound",

@@ -90,7 +90,7 @@ TEST_CASE(
     const Mesh mesh = build_mesh(raw);
     const Aabb box{Vec3::Zero(), Vec3(1.3, 1.01, 0.61)};
     const double h = 0.01, r = 0.03 + 0.01 * static_cast<double>(trial);
-    const SparseFreeGrid grid(mesh, box, h, r, std::size_t{1} << 30, "--free-space-memory");
+    const SparseFreeGrid grid(mesh, box, h, r, std::size_t{1} << 30, "free_space_memory");
     const VoxelIndex n = grid.dims();
     REQUIRE(n == VoxelIndex{130, 101, 61});
     CHECK(grid.active_voxels() > 0);
@@ -212,7 +212,7 @@ TEST_CASE("a box with a hole smaller than the clearance is sealed, a doorway let
     try {
       ReachableSpace(mesh, ws, 0.05, o);
     } catch (const ParameterError& e) {
-      CHECK(std::string(e.what()).find("--start") != std::string::npos);
+      CHECK(e.key() == "start");
     }
     o.start = Vec3(9, 9, 9);
     CHECK_THROWS_AS(ReachableSpace(mesh, ws, 0.05, o), ParameterError);
@@ -243,7 +243,7 @@ TEST_CASE("over the memory budget the grid is an error naming the flag, never co
   try {
     ReachableSpace(mesh, ws, 0.01, o);
   } catch (const ParameterError& e) {
-    CHECK(std::string(e.what()).find("--free-space-memory") != std::string::npos);
+    CHECK(e.key() == "free_space_memory");
   }
   o.memory_budget = ReachableOptions::kDefaultMemoryBudget;
   const ReachableSpace space(mesh, ws, 0.01, o);
@@ -385,10 +385,10 @@ TEST_CASE("a deadline that has passed stops every step of the free-space build, 
   const Vec3 outside(1.2, 0.5, 0.5), near(1.09, 0.5, 0.5);
   SECTION("each step stops at its first check") {
     DeadlineLatch build(Deadline::passed());
-    const SparseFreeGrid cut(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "--free-space-memory",
+    const SparseFreeGrid cut(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "free_space_memory",
                              &build);
     CHECK(build.hit());
-    SparseFreeGrid grid(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "--free-space-memory");
+    SparseFreeGrid grid(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "free_space_memory");
     std::optional<Vec3> start;
     DeadlineLatch flood(Deadline::passed());
     grid.flood_from_boundary(mesh.bbox.min, start, &flood);

@@ -26,12 +26,16 @@ PlanFlags parse_plan(std::vector<std::string> args) {
   return f;
 }
 
-// The message of the ParameterError parsing `args` throws ("" when none).
-std::string refusal(const std::vector<std::string>& args) {
+// The message of the ParameterError parsing `args` throws ("" when none), as the CLI spells it.
+std::string refusal(std::vector<std::string> args) {
+  CLI::App cli;
+  PlanFlags f;
+  add_plan_flags(cli, f);
+  std::reverse(args.begin(), args.end());
   try {
-    parse_plan(args);
+    cli.parse(args);
   } catch (const ParameterError& e) {
-    return e.what();
+    return e.message(cli_spelling(cli));
   }
   return "";
 }
@@ -68,6 +72,45 @@ TEST_CASE("settings: a count out of its range is refused by name, not wrapped ro
   CHECK(parse_plan({"--seed", "18446744073709551615"}).seed == 18446744073709551615ull);
   CHECK(refusal({"--seed", "18446744073709551616"}) ==
         "invalid --seed: must be an integer >= 0 (got '18446744073709551616')");
+}
+
+TEST_CASE("settings: ParameterError carries the key, and each front end spells it", "[settings]") {
+  CLI::App cli;
+  PlanFlags f;
+  add_plan_flags(cli, f);
+  std::vector<std::string> args = {"--candidates", "-1"};
+  try {
+    cli.parse(args);
+    FAIL("accepted");
+  } catch (const ParameterError& e) {
+    CHECK(e.key() == "candidates");
+    // Core's own text names the key (what Python shows); the CLI writes the flag.
+    CHECK(std::string(e.what()) ==
+          "invalid candidates: must be an integer in [1, 1000000] (got '-1')");
+    CHECK(e.message(cli_spelling(cli)) ==
+          "invalid --candidates: must be an integer in [1, 1000000] (got '-1')");
+  }
+  // References to other settings in the reason are spelled too; a key that is no option of the
+  // command (a library argument) stays as it is.
+  const ParameterError e("min_range", "must be smaller than {max_range} (see {piece_length})");
+  CHECK(std::string(e.what()) ==
+        "invalid min_range: must be smaller than max_range (see piece_length)");
+  CHECK(e.message(cli_spelling(cli)) ==
+        "invalid --min-range: must be smaller than --max-range (see piece_length)");
+  CHECK(ParameterError("camera focal_length_mm", "must be positive").message(cli_spelling(cli)) ==
+        "invalid --camera focal_length_mm: must be positive");
+  // A real check in core: SensorConstraints names both settings by key.
+  SensorConstraints s;
+  s.max_range = 1.0;
+  s.min_range = 2.0;
+  try {
+    s.validate();
+    FAIL("accepted");
+  } catch (const ParameterError& err) {
+    CHECK(err.key() == "min_range");
+    CHECK(err.message(cli_spelling(cli)) ==
+          "invalid --min-range: must be smaller than --max-range");
+  }
 }
 
 TEST_CASE("settings: numbers are checked against open and closed bounds", "[settings]") {
@@ -215,8 +258,8 @@ TEST_CASE("settings: the free-space memory budget is MB, --max-voxels an error n
     to_plan_options(parse_plan({"--max-voxels", "50000000"}), false);
     FAIL("no error");
   } catch (const ParameterError& e) {
-    CHECK(std::string(e.what()).find("--max-voxels") != std::string::npos);
-    CHECK(std::string(e.what()).find("--free-space-memory") != std::string::npos);
+    CHECK(e.key() == "max_voxels");
+    CHECK(std::string(e.what()).find("free_space_memory") != std::string::npos);
   }
   // config.toml records the budget only when it is not the default.
   PlanFlags used;

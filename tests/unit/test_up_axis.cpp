@@ -64,7 +64,7 @@ TEST_CASE("to_plan_frame: a proper rotation taking each axis to +z, exact", "[up
       parse_up_axis(bad);
       FAIL("accepted");
     } catch (const ParameterError& e) {
-      CHECK(e.parameter() == "--up");
+      CHECK(e.key() == "up");
     }
   }
 }
@@ -313,12 +313,11 @@ TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[
   // Bad floors name the flag.
   o.min_altitude = 100.0;
   CHECK_THROWS_MATCHES(plan_inspection(mesh, o), ParameterError,
-                       Catch::Matchers::Predicate<ParameterError>([](const ParameterError& e) {
-                         return e.parameter() == "--min-altitude";
-                       }));
+                       Catch::Matchers::Predicate<ParameterError>(
+                           [](const ParameterError& e) { return e.key() == "min_altitude"; }));
   o.min_altitude = 1.0;
   o.start = Vec3(-1, -1, 0.5);
   CHECK_THROWS_MATCHES(plan_inspection(mesh, o), ParameterError,
                        Catch::Matchers::Predicate<ParameterError>(
-                           [](const ParameterError& e) { return e.parameter() == "--start"; }));
+                           [](const ParameterError& e) { return e.key() == "start"; }));
 }
