@@ -8,6 +8,7 @@
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/camera/frame.hpp"
+#include "core/error.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/guards/view_demand.hpp"
 #include "core/guards/view_prune.hpp"
@@ -266,8 +267,13 @@ TEST_CASE("K = 1 is the single-view loop, K >= 2 plans are deterministic across 
 TEST_CASE("the rule's parameters are checked by name", "[multiview]") {
   MultiViewRule r;
   r.views = 0;
-  CHECK_THROWS_WITH(r.validate(), Catch::Contains("--views-per-point"));
+  CHECK_THROWS_WITH(r.validate(), "invalid views_per_point: must be at least 1");
   r.views = 2;
   r.angle_lo_deg = 50, r.angle_hi_deg = 40;
-  CHECK_THROWS_WITH(r.validate(), Catch::Contains("--triangulation-angle"));
+  try {
+    r.validate();
+    FAIL("accepted");
+  } catch (const ParameterError& e) {
+    CHECK(e.key() == "triangulation_angle");
+  }
 }

@@ -78,7 +78,7 @@ TEST_CASE("settings: ParameterError carries the key, and each front end spells i
   CLI::App cli;
   PlanFlags f;
   add_plan_flags(cli, f);
-  std::vector<std::string> args = {"--candidates", "-1"};
+  std::vector<std::string> args = {"-1", "--candidates"};  // CLI11's vector form: last first
   try {
     cli.parse(args);
     FAIL("accepted");
