@@ -106,9 +106,9 @@ void check_number(const std::string& key, std::string& text, bool count,
   const SettingRange r = range.value_or(count ? at_least(0) : SettingRange{});
   const std::string allowed = describe(r);
   const auto refuse = [&] {
-    throw ParameterError(key,
-                         std::string("must be ") + (count ? "an integer" : "a number") +
-                             (allowed == "finite" ? "" : " " + allowed) + " (got '" + text + "')");
+    throw ParameterError(key, std::string("must be ") + (count ? "an integer" : "a number") +
+                                  (allowed == "finite" ? "" : " " + allowed) + " (got '" + text +
+                                  "')");
   };
   if (count) {
     const auto v = read_count(text);

@@ -12,8 +12,8 @@ void MultiViewRule::validate() const {
   if (views < 1) throw ParameterError("views_per_point", "must be at least 1");
   if (!(angle_lo_deg >= 0.0) || !(angle_hi_deg <= 180.0) || !(angle_lo_deg <= angle_hi_deg)) {
     throw ParameterError("triangulation_angle", "needs 0 <= LO <= HI <= 180 degrees (got " +
-                                                      std::to_string(angle_lo_deg) + "," +
-                                                      std::to_string(angle_hi_deg) + ")");
+                                                    std::to_string(angle_lo_deg) + "," +
+                                                    std::to_string(angle_hi_deg) + ")");
   }
 }
 
