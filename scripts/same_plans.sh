@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Plans the scenes of scenes/ and three assimp-testmodels files with two builds of `sightline`
+# (single view, and K = 3 views per point on both paper scenes and the Spider scan)
 # and compares what they wrote: plan.json without its timing keys (timings_ms, *_ms, "ms",
 # elapsed_s, version) and without guard_bound (its fractional bound runs against the wall clock,
 # so it differs from run to run of one build), config.toml as a set of lines (TOML is
@@ -35,6 +36,11 @@ runs=(
   "cube_ply $models/PLY/cube.ply"
   "spider_obj $models/OBJ/spider.obj --max-range 50"
   "box_gltf $models/glTF2/BoxTextured-glTF/BoxTextured.gltf"
+  "two_cubes_k3 $scenes/two_cubes.obj --config $scenes/two_cubes.toml --views-per-point 3"
+  "cubes_tet_k3 $scenes/cubes_and_tetrahedra.obj --config $scenes/cubes_and_tetrahedra.toml --views-per-point 3 --triangulation-angle 15,40"
+  "two_cubes_k3_fov $scenes/two_cubes.obj --config $scenes/two_cubes.toml --views-per-point 3 --fov 84,62"
+  "spider_k3 $models/STL/Spider_binary.stl --views-per-point 3 --fov 84,62"
+  "spider_k3_omni $models/STL/Spider_binary.stl --views-per-point 3 --max-range 50"
 )
 plan_all() {  # BIN SIDE [replan]
   local bin=$1 side=$2 replan=${3:-}

@@ -1,14 +1,17 @@
 #pragma once
 // The paper's randomized incremental art-gallery loop (Danner & Kavraki, after González-Baños &
-// Latombe), written once for every kind of workspace: 3D surface patches and planar wall pieces.
+// Latombe), written once for every kind of workspace (3D surface patches, planar wall pieces)
+// and every demand (one view per element, or K views and a pair, core/guards/multiview_demand.hpp).
 //
-//   while covered < target * reachable:
-//     p = a random element (patch, wall piece) not yet guarded and not given up on
+//   while met measure < target * (reachable measure - measure given up):
+//     p = a random element (patch, wall piece) whose demand is not met and not given up on
 //     draw candidates from the region that sees p, until k are valid
-//     keep the candidate that sees p and the most unguarded measure (area, length)
-// p is seen by the winner, so every round guards p and the loop terminates. An element with no
-// valid candidate after k * draws_per_candidate draws is marked unreachable and not retried; a
-// later guard that sees it after all clears the mark.
+//     keep the candidate that adds to p's demand and meets the most demand (measure-weighted)
+//     record its view on every element it sees whose demand is not met
+// Every round adds to p's demand, so the loop terminates. An element with no valid candidate
+// after k * draws_per_candidate draws is marked unreachable and not retried. With demand 1 a
+// later guard that sees it after all meets its demand and clears the mark; with more, it leaves
+// the scores, and so does an element whose candidates all fail to add to it (given up).
 //
 // A workspace W provides:
 //   using Candidate = ...;                           // a viewpoint (Vec3, Vec2, a pose, ...)
@@ -26,6 +29,17 @@
 //       // score; cands.size() when none sees target. May run in parallel inside. It may
 //       // settle what a draw leaves open in the candidates (a camera's orientation): the
 //       // winner is taken from cands after the call.
+//
+// A demand D (SingleView below: demand 1, the paper's loop) provides:
+//   std::size_t units() const;                       // demand of one element
+//   std::size_t choose(const W&, std::span<Candidate>, std::uint32_t target,
+//                      const PatchMask& settled, std::vector<std::uint32_t>& seen,
+//                      double& score, LoopCounters&) const;
+//       // as W::choose, scoring the demand a candidate meets over the unsettled elements;
+//       // seen: the winner's visible set among them
+//   bool add(std::uint32_t id, const Candidate& winner);   // records a view; true when met
+//   template <class F> void for_each_prior(F f) const;
+//       // f(position, seen ids) for every view taken before the loop (counted as add() does)
 //
 // Deterministic for a seed whatever the thread count: draws come from Rng::for_item streams
 // keyed by (seed, round, draw index), the accepted candidates are the first k valid draws by
@@ -102,18 +116,39 @@ struct LoopCounters {
 template <class Candidate>
 struct CoveringOutcome {
   std::vector<Candidate> guards;        // in the order they were chosen
-  std::vector<double> new_measure;      // per guard: measure it guarded first
+  std::vector<double> new_measure;      // per guard: measure it guarded first (with demand > 1:
+                                        // the demand it met, sum of measure x units / units)
   std::vector<std::uint8_t> unreachable;  // per element: no viewpoint found (and never seen)
-  CoverageStatus status = CoverageStatus::Complete;  // Complete, TimeLimit or MaxGuards
+  std::vector<std::uint8_t> given_up;     // per element, demand > 1: candidates, none added
+  CoverageStatus status = CoverageStatus::Complete;  // Complete, TimeLimit, MaxGuards, Stopped
   std::size_t rounds = 0;
   std::size_t draws = 0;
   LoopCounters counters;
 };
 
-template <class Workspace>
+// Single coverage (the paper's loop): an element is met by the first guard that sees it, and a
+// candidate's gain is the unguarded measure it sees (the workspace's own choose()).
+struct SingleView {
+  std::size_t units() const { return 1; }
+  template <class Workspace>
+  std::size_t choose(const Workspace& ws, std::span<typename Workspace::Candidate> cands,
+                     std::uint32_t target, const PatchMask& guarded,
+                     std::vector<std::uint32_t>& seen, double& score,
+                     LoopCounters& counters) const {
+    return ws.choose(cands, target, guarded, seen, score, counters);
+  }
+  template <class Candidate>
+  bool add(std::uint32_t, const Candidate&) const {
+    return true;
+  }
+  template <class F>
+  void for_each_prior(F) const {}
+};
+
+template <class Workspace, class Demand = SingleView>
 CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
     const Workspace& ws, const CoveringOptions& options,
-    const CoverProgressCallback& progress = {}) {
+    const CoverProgressCallback& progress = {}, Demand demand = {}) {
   using Candidate = typename Workspace::Candidate;
   enum : std::uint64_t { kPick = 1, kDraw = 2 };  // offsets from the workspace's stream
   options.validate();
@@ -123,12 +158,15 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
   };
   const std::size_t n = ws.element_count();
   const double total = ws.total_measure();
+  // With demand 1 an element given up stays scored: the first guard that sees it meets it.
+  const bool one_unit = demand.units() == 1;
 
   CoveringOutcome<Candidate> out;
   out.unreachable.assign(n, 0);
-  PatchMask guarded(n);
-  OpenIdSet open(n);
-  double covered = 0.0, unreachable = 0.0;
+  out.given_up.assign(n, 0);
+  PatchMask settled(n);  // met, or left out of the scores (known unreachable; given up)
+  OpenIdSet open(n);     // still to be picked as a round's target
+  double covered = 0.0, excluded = 0.0;  // measure met; measure unreachable or given up
   const std::size_t k = options.candidates;
   const std::size_t max_draws = k * options.draws_per_candidate;
   std::vector<Candidate> draws(max_draws);
@@ -138,15 +176,28 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
   for (std::size_t i = 0; i < std::min(n, options.known_unreachable.size()); ++i) {
     if (!options.known_unreachable[i]) continue;
     out.unreachable[i] = 1;
-    unreachable += ws.measure(static_cast<std::uint32_t>(i));
+    excluded += ws.measure(static_cast<std::uint32_t>(i));
     open.remove(static_cast<std::uint32_t>(i));
     // Out of choose() too: no rays or score for them (most are hidden inside the model). One a
     // guard sees after all is found by the caller's final tally, not here.
-    guarded.set(static_cast<std::uint32_t>(i));
+    settled.set(static_cast<std::uint32_t>(i));
   }
+  auto add_view = [&](const auto& where, std::span<const std::uint32_t> ids) {
+    for (auto id : ids) {
+      if (settled.test(id) || !demand.add(id, where)) continue;
+      settled.set(id);
+      open.remove(id);
+      covered += ws.measure(id);
+      if (out.unreachable[id]) {  // seen after all: it was reachable
+        out.unreachable[id] = 0;
+        excluded -= ws.measure(id);
+      }
+    }
+  };
+  demand.for_each_prior(add_view);
 
   for (std::uint64_t round = 0;; ++round) {
-    if (covered >= options.coverage_target * (total - unreachable) * (1.0 - 1e-12) || open.empty())
+    if (covered >= options.coverage_target * (total - excluded) * (1.0 - 1e-12) || open.empty())
       break;
     if (out.guards.size() >= options.max_guards) {
       out.status = CoverageStatus::MaxGuards;
@@ -180,26 +231,22 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
 
     double score = 0.0;
     const std::size_t best =
-        chosen.empty() ? 0 : ws.choose(std::span<Candidate>(chosen), p, guarded, seen, score,
+        chosen.empty() ? 0
+                       : demand.choose(ws, std::span<Candidate>(chosen), p, settled, seen, score,
                                        out.counters);
     if (chosen.empty() || best >= chosen.size()) {
-      out.unreachable[p] = 1;
-      unreachable += ws.measure(p);
+      // No viewpoint at all: unreachable. Viewpoints that add nothing to p: with demand 1 only
+      // round-off (none sees p), also unreachable; with more, p is given up for the demand.
+      (chosen.empty() || one_unit ? out.unreachable : out.given_up)[p] = 1;
+      excluded += ws.measure(p);
       open.remove(p);
+      if (!one_unit) settled.set(p);
       continue;
     }
-    for (auto id : seen) {
-      guarded.set(id);
-      covered += ws.measure(id);
-      if (out.unreachable[id]) {  // seen after all: it was reachable
-        out.unreachable[id] = 0;
-        unreachable -= ws.measure(id);
-      }
-      open.remove(id);
-    }
+    add_view(chosen[best], seen);
     out.guards.push_back(chosen[best]);
     out.new_measure.push_back(score);
-    if (progress) progress({out.guards.size(), covered, total - unreachable, elapsed()});
+    if (progress) progress({out.guards.size(), covered, total - excluded, elapsed()});
   }
   return out;
 }

@@ -83,15 +83,10 @@ void tally_guard_views(const PatchSet& set, const MultiViewRule& rule, GuardResu
 
 namespace {
 
-// K >= 2 views per point: the multi-view loop, full visible sets, the multi-view pruning and
-// drop into the slack, and the tally. `o` carries the classified unreachable patches and the
-// loop's share of the time limit.
-GuardResult select_multiview_guards(const VisibilityKernel& kernel, const SurfaceWorkspace& ws,
-                                    const GuardOptions& options, const GuardOptions& o,
-                                    const std::vector<Pose>& pool,
-                                    const GuardProgressCallback& progress) {
-  const CameraModel* camera = options.camera ? &*options.camera : nullptr;
-  auto loop = run_multiview_loop(ws, options.views, o, o.prior_views, progress);
+// The loop's guards (poses with a camera) and counters as a result, before finish_guards. Moves
+// the unreachable marks out of `loop`.
+GuardResult result_of(const VisibilityKernel& kernel, CoveringOutcome<Pose>& loop,
+                      const CameraModel* camera) {
   GuardResult result;
   result.total_area = kernel.patches().total_area;
   result.unreachable = std::move(loop.unreachable);
@@ -100,21 +95,36 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
   result.draws = loop.draws;
   result.candidates_scored = loop.counters.candidates_scored;
   result.rays = loop.counters.tests;
-  const auto& patches = kernel.patches().patches;
-  for (std::size_t i = 0; i < loop.given_up.size(); ++i)
-    if (loop.given_up[i]) result.given_up_area += patches[i].area;
   for (std::size_t g = 0; g < loop.guards.size(); ++g) {
     Guard guard;
     guard.position = loop.guards[g].position;
     if (camera) guard.view = loop.guards[g].view;
-    guard.new_area = loop.new_demand[g];
+    guard.new_area = loop.new_measure[g];
     result.guards.push_back(std::move(guard));
   }
+  return result;
+}
+
+// K >= 2 views per point: the multi-view loop, full visible sets, the multi-view pruning and
+// drop into the slack, and the tally. `o` carries the classified unreachable patches and the
+// loop's share of the time limit.
+GuardResult select_multiview_guards(const VisibilityKernel& kernel, const SurfaceWorkspace& ws,
+                                    const GuardOptions& options, const GuardOptions& o,
+                                    const std::vector<Pose>& pool,
+                                    const GuardProgressCallback& progress) {
+  const CameraModel* camera = options.camera ? &*options.camera : nullptr;
+  const auto& patches = kernel.patches().patches;
+  std::vector<Vec3> centres;
+  for (const auto& p : patches) centres.push_back(p.centre);
+  auto loop = run_covering_loop(ws, o, progress, MultiViewDemand(options.views, centres, o.prior_views));
+  GuardResult result = result_of(kernel, loop, camera);
+  for (std::size_t i = 0; i < loop.given_up.size(); ++i)
+    if (loop.given_up[i]) result.given_up_area += patches[i].area;
   const CoverageStatus stop = result.status;
   finish_guards(kernel, false, result, camera);
   // Pruning tries the guards that met least demand first (finish_guards counted single views).
   for (std::size_t g = 0; g < result.guards.size(); ++g)
-    result.guards[g].new_area = loop.new_demand[g];
+    result.guards[g].new_area = loop.new_measure[g];
   // The new guards' tally: the slack drop keeps at least the target's share of it.
   tally_guard_views(kernel.patches(), options.views, result);
   double excluded = result.given_up_area;
@@ -199,21 +209,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   if (resolve) ws.record_scores(&scored);
   if (options.accept) ws.accept_only(options.accept);
   auto loop = run_covering_loop(ws, o, progress);
-  GuardResult result;
-  result.total_area = kernel.patches().total_area;
-  result.unreachable = std::move(loop.unreachable);
-  result.status = loop.status;
-  result.rounds = loop.rounds;
-  result.draws = loop.draws;
-  result.candidates_scored = loop.counters.candidates_scored;
-  result.rays = loop.counters.tests;
-  for (std::size_t g = 0; g < loop.guards.size(); ++g) {
-    Guard guard;
-    guard.position = loop.guards[g].position;
-    if (camera) guard.view = loop.guards[g].view;
-    guard.new_area = loop.new_measure[g];
-    result.guards.push_back(std::move(guard));
-  }
+  GuardResult result = result_of(kernel, loop, camera);
   const CoverageStatus stop = result.status;
   finish_guards(kernel, options.prune, result, camera);
   if (resolve && stop != CoverageStatus::Stopped) {

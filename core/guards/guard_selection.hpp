@@ -18,7 +18,7 @@
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/greedy_multicover.hpp"
 #include "core/guards/guard_merge.hpp"
-#include "core/guards/multiview_loop.hpp"
+#include "core/guards/multiview_demand.hpp"
 #include "core/guards/surface_workspace.hpp"
 #include "core/guards/view_demand.hpp"
 #include "core/guards/view_prune.hpp"
@@ -52,7 +52,7 @@ struct GuardOptions : CoveringOptions {
   bool merge = true;
   // Photogrammetry coverage (core/guards/view_demand.hpp): K views per point and, K >= 2, a
   // pair within the triangulation angles. K = 1 is the single-view loop, unchanged; K >= 2
-  // runs core/guards/multiview_loop.hpp (no re-solve, no pair merge).
+  // runs the covering loop with core/guards/multiview_demand.hpp (no re-solve, no pair merge).
   MultiViewRule views;
   // K >= 2: views already taken (e.g. the guards kept when surface is handed back), counted
   // towards every patch's demand before the loop; they must outlive the call.

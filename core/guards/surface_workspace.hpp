@@ -113,22 +113,47 @@ class SurfaceWorkspace {
                      std::vector<std::uint32_t>& seen, double& score,
                      LoopCounters& counters) const;
 
-  // The multi-view round (core/guards/multiview_loop.hpp): as choose(), but over the patches
-  // not in `met`, a candidate scores the demand it would meet (sum of area x units added /
-  // units, core/guards/view_demand.hpp; the units need no rays) and must add to the target's.
-  // Estimated or exact as choose() (exact with a camera, whose orientation then maximises the
-  // demand met). `seen` is the winner's whole visible set among the patches not in `met`
-  // (a view that meets nothing now may pair with a later one); counters as choose().
+  // The multi-view round (core/guards/multiview_demand.hpp): choose() with another weight. Over
+  // the patches not in `met`, a candidate scores the demand it would meet (sum of area x units
+  // added / units, core/guards/view_demand.hpp; the units need no rays) and must add to the
+  // target's. The same code as choose() ranks, bounds, estimates, verifies and breaks ties; with
+  // a camera the orientation maximises the demand met. `seen` is the winner's whole visible set
+  // among the patches not in `met` (a view that meets nothing now may pair with a later one);
+  // counters as choose().
   std::size_t choose_for_demand(std::span<Pose> cands, std::uint32_t target, const PatchMask& met,
                                 const ViewDemand& demand, std::vector<std::uint32_t>& seen,
                                 double& score, LoopCounters& counters) const;
 
  private:
-  std::size_t choose_exact(std::span<Pose> cands, std::uint32_t target,
-                           const std::vector<std::vector<std::uint32_t>>& culled,
-                           const std::vector<double>& bound, std::vector<std::uint32_t>& seen,
-                           double& score, LoopCounters& counters,
-                           std::vector<double>& scores) const;
+  // A round's candidates and what each could add: the unsettled patches it culls (range,
+  // incidence; with a camera, within the view spread of the target), ascending, and their
+  // weights: areas for one view (`weight` empty), the demand a view would meet otherwise (a
+  // patch it would add nothing to is left out). bound: the sum of a candidate's weights, which
+  // no exact score exceeds.
+  struct Reach {
+    std::vector<std::vector<std::uint32_t>> ids;
+    std::vector<std::vector<double>> weight;
+    std::vector<double> bound;
+    // The weights of `sub`, an ascending subset of ids[c].
+    void weights(std::size_t c, std::span<const std::uint32_t> sub,
+                 const std::vector<double>& area, std::vector<double>& out) const;
+  };
+  // demand: nullptr for one view.
+  Reach reach(std::span<const Pose> cands, std::uint32_t target, const PatchMask& settled,
+              const ViewDemand* demand) const;
+  // The round's choice over `r`, one code for both kinds (see choose()); records the scores or
+  // the pool when asked. `salt` keys the estimates' streams.
+  std::size_t choose_from(std::span<Pose> cands, std::uint32_t target, Reach& r,
+                          std::uint64_t salt, std::vector<std::uint32_t>& seen, double& score,
+                          LoopCounters& counters) const;
+  std::size_t choose_estimated(std::span<Pose> cands, std::uint32_t target, Reach& r,
+                               std::uint64_t salt, std::vector<std::uint32_t>& seen,
+                               double& score, LoopCounters& counters,
+                               std::vector<double>& scores) const;
+  std::size_t choose_exact(std::span<Pose> cands, std::uint32_t target, Reach& r,
+                           std::vector<std::uint32_t>& seen, double& score,
+                           LoopCounters& counters, std::vector<double>& scores,
+                           std::vector<std::uint8_t>& posed) const;
 
   const VisibilityKernel& kernel_;
   const FreeSpace& space_;

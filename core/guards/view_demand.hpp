@@ -7,7 +7,7 @@
 // A patch's demand is K views plus, for K >= 2, one good pair: K + 1 units. Its progress is
 // min(views, K) + (a good pair exists), so a view that only pairs well with one already taken
 // still meets demand on a patch seen K times from one side. The loop scores a candidate by the
-// area-weighted progress it adds (core/guards/multiview_loop.hpp).
+// area-weighted progress it adds (core/guards/multiview_demand.hpp).
 #include <array>
 #include <cstddef>
 #include <cstdint>
