@@ -13,39 +13,15 @@
 // later guard that sees it after all meets its demand and clears the mark; with more, it leaves
 // the scores, and so does an element whose candidates all fail to add to it (given up).
 //
-// A workspace W provides:
-//   using Candidate = ...;                           // a viewpoint (Vec3, Vec2, a pose, ...)
-//   std::size_t element_count() const;
-//   double measure(std::uint32_t id) const;          // area or length of element id
-//   double total_measure() const;                    // of all elements
-//   std::uint64_t stream() const;                    // distinguishes its random streams
-//   bool draw(std::uint32_t target, Rng& rng, Candidate& out) const;
-//       // one draw from the region that sees target; false when it fails. Thread-safe.
-//   std::size_t choose(std::span<Candidate> cands, std::uint32_t target,
-//                      const PatchMask& guarded, std::vector<std::uint32_t>& seen,
-//                      double& score, LoopCounters& counters) const;
-//       // the index of the candidate that sees target and the most unguarded measure (ties to
-//       // the lowest index), its unguarded visible set (ascending) in seen and its measure in
-//       // score; cands.size() when none sees target. May run in parallel inside. It may
-//       // settle what a draw leaves open in the candidates (a camera's orientation): the
-//       // winner is taken from cands after the call.
-//
-// A demand D (SingleView below: demand 1, the paper's loop) provides:
-//   std::size_t units() const;                       // demand of one element
-//   std::size_t choose(const W&, std::span<Candidate>, std::uint32_t target,
-//                      const PatchMask& settled, std::vector<std::uint32_t>& seen,
-//                      double& score, LoopCounters&) const;
-//       // as W::choose, scoring the demand a candidate meets over the unsettled elements;
-//       // seen: the winner's visible set among them
-//   bool add(std::uint32_t id, const Candidate& winner);   // records a view; true when met
-//   template <class F> void for_each_prior(F f) const;
-//       // f(position, seen ids) for every view taken before the loop (counted as add() does)
+// What a workspace and a demand provide is written as the concepts CoveringWorkspace,
+// SingleViewWorkspace and CoveringDemand below.
 //
 // Deterministic for a seed whatever the thread count: draws come from Rng::for_item streams
 // keyed by (seed, round, draw index), the accepted candidates are the first k valid draws by
 // index, and choose() must be deterministic too.
 #include <algorithm>
 #include <chrono>
+#include <concepts>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -126,11 +102,60 @@ struct CoveringOutcome {
   LoopCounters counters;
 };
 
+// What the loop needs of a workspace (3D surface patches, planar wall pieces): elements with a
+// measure, and draws of candidates around one of them.
+template <class W>
+concept CoveringWorkspace = requires(const W& ws, std::uint32_t target, Rng& rng,
+                                     typename W::Candidate& out) {
+  typename W::Candidate;  // a viewpoint (Vec3, Vec2, a pose, ...)
+  { ws.element_count() } -> std::convertible_to<std::size_t>;
+  { ws.measure(target) } -> std::convertible_to<double>;  // area or length of one element
+  { ws.total_measure() } -> std::convertible_to<double>;  // of all elements
+  { ws.stream() } -> std::convertible_to<std::uint64_t>;  // distinguishes its random streams
+  // One draw from the region that sees target; false when it fails. Thread-safe.
+  { ws.draw(target, rng, out) } -> std::convertible_to<bool>;
+};
+
+// A workspace that scores single coverage:
+//   choose(cands, target, guarded, seen, score, counters)
+// returns the index of the candidate that sees target and the most unguarded measure (ties to
+// the lowest index), its unguarded visible set (ascending) in seen and its measure in score;
+// cands.size() when none sees target. It may run in parallel inside, and it may settle what a
+// draw leaves open in the candidates (a camera's orientation): the winner is taken from cands
+// after the call. Deterministic.
+template <class W>
+concept SingleViewWorkspace =
+    CoveringWorkspace<W> &&
+    requires(const W& ws, std::span<typename W::Candidate> cands, std::uint32_t target,
+             const PatchMask& guarded, std::vector<std::uint32_t>& seen, double& score,
+             LoopCounters& counters) {
+      { ws.choose(cands, target, guarded, seen, score, counters) } -> std::convertible_to<std::size_t>;
+    };
+
+// How much an element needs and how a candidate's gain is counted:
+//   units(): the demand of one element (1: single coverage);
+//   choose(ws, cands, target, settled, seen, score, counters): as SingleViewWorkspace's
+//     choose(), scoring the demand a candidate meets over the elements not in `settled` and
+//     requiring that it add to target's; seen: the winner's visible set among them;
+//   add(id, winner): records the winner's view of element id; true when id's demand is met;
+//   for_each_prior(f): f(position, ids seen) for every view taken before the loop, which the
+//     loop records as it records a winner's.
+template <class D, class W>
+concept CoveringDemand =
+    CoveringWorkspace<W> &&
+    requires(D& demand, const D& cdemand, const W& ws, std::span<typename W::Candidate> cands,
+             std::uint32_t id, const PatchMask& settled, std::vector<std::uint32_t>& seen,
+             double& score, LoopCounters& counters, const typename W::Candidate& winner) {
+      { cdemand.units() } -> std::convertible_to<std::size_t>;
+      { cdemand.choose(ws, cands, id, settled, seen, score, counters) } -> std::convertible_to<std::size_t>;
+      { demand.add(id, winner) } -> std::convertible_to<bool>;
+    };
+
 // Single coverage (the paper's loop): an element is met by the first guard that sees it, and a
 // candidate's gain is the unguarded measure it sees (the workspace's own choose()).
 struct SingleView {
   std::size_t units() const { return 1; }
-  template <class Workspace>
+  template <SingleViewWorkspace Workspace>
   std::size_t choose(const Workspace& ws, std::span<typename Workspace::Candidate> cands,
                      std::uint32_t target, const PatchMask& guarded,
                      std::vector<std::uint32_t>& seen, double& score,
@@ -145,7 +170,8 @@ struct SingleView {
   void for_each_prior(F) const {}
 };
 
-template <class Workspace, class Demand = SingleView>
+template <CoveringWorkspace Workspace, class Demand = SingleView>
+  requires CoveringDemand<Demand, Workspace>
 CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
     const Workspace& ws, const CoveringOptions& options,
     const CoverProgressCallback& progress = {}, Demand demand = {}) {
