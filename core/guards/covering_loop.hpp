@@ -21,8 +21,8 @@
 // index, and choose() must be deterministic too.
 #include <algorithm>
 #include <chrono>
-#include <concepts>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -124,13 +124,12 @@ concept CoveringWorkspace = requires(const W& ws, std::uint32_t target, Rng& rng
 // draw leaves open in the candidates (a camera's orientation): the winner is taken from cands
 // after the call. Deterministic.
 template <class W>
-concept SingleViewWorkspace =
-    CoveringWorkspace<W> &&
+concept SingleViewWorkspace = CoveringWorkspace<W> &&
     requires(const W& ws, std::span<typename W::Candidate> cands, std::uint32_t target,
              const PatchMask& guarded, std::vector<std::uint32_t>& seen, double& score,
              LoopCounters& counters) {
-      { ws.choose(cands, target, guarded, seen, score, counters) } -> std::convertible_to<std::size_t>;
-    };
+  { ws.choose(cands, target, guarded, seen, score, counters) } -> std::convertible_to<std::size_t>;
+};
 
 // How much an element needs and how a candidate's gain is counted:
 //   units(): the demand of one element (1: single coverage);
@@ -141,15 +140,16 @@ concept SingleViewWorkspace =
 //   for_each_prior(f): f(position, ids seen) for every view taken before the loop, which the
 //     loop records as it records a winner's.
 template <class D, class W>
-concept CoveringDemand =
-    CoveringWorkspace<W> &&
+concept CoveringDemand = CoveringWorkspace<W> &&
     requires(D& demand, const D& cdemand, const W& ws, std::span<typename W::Candidate> cands,
              std::uint32_t id, const PatchMask& settled, std::vector<std::uint32_t>& seen,
              double& score, LoopCounters& counters, const typename W::Candidate& winner) {
-      { cdemand.units() } -> std::convertible_to<std::size_t>;
-      { cdemand.choose(ws, cands, id, settled, seen, score, counters) } -> std::convertible_to<std::size_t>;
-      { demand.add(id, winner) } -> std::convertible_to<bool>;
-    };
+  { cdemand.units() } -> std::convertible_to<std::size_t>;
+  {
+    cdemand.choose(ws, cands, id, settled, seen, score, counters)
+    } -> std::convertible_to<std::size_t>;
+  { demand.add(id, winner) } -> std::convertible_to<bool>;
+};
 
 // Single coverage (the paper's loop): an element is met by the first guard that sees it, and a
 // candidate's gain is the unguarded measure it sees (the workspace's own choose()).
@@ -171,10 +171,9 @@ struct SingleView {
 };
 
 template <CoveringWorkspace Workspace, class Demand = SingleView>
-  requires CoveringDemand<Demand, Workspace>
-CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
-    const Workspace& ws, const CoveringOptions& options,
-    const CoverProgressCallback& progress = {}, Demand demand = {}) {
+requires CoveringDemand<Demand, Workspace> CoveringOutcome<typename Workspace::Candidate>
+run_covering_loop(const Workspace& ws, const CoveringOptions& options,
+                  const CoverProgressCallback& progress = {}, Demand demand = {}) {
   using Candidate = typename Workspace::Candidate;
   enum : std::uint64_t { kPick = 1, kDraw = 2 };  // offsets from the workspace's stream
   options.validate();
@@ -256,10 +255,9 @@ CoveringOutcome<typename Workspace::Candidate> run_covering_loop(
     }
 
     double score = 0.0;
-    const std::size_t best =
-        chosen.empty() ? 0
-                       : demand.choose(ws, std::span<Candidate>(chosen), p, settled, seen, score,
-                                       out.counters);
+    const std::size_t best = chosen.empty() ? 0
+                                            : demand.choose(ws, std::span<Candidate>(chosen), p,
+                                                            settled, seen, score, out.counters);
     if (chosen.empty() || best >= chosen.size()) {
       // No viewpoint at all: unreachable. Viewpoints that add nothing to p: with demand 1 only
       // round-off (none sees p), also unreachable; with more, p is given up for the demand.

@@ -119,8 +119,8 @@ class GuardMerge {
   // shoots a free viewpoint at[i] that sees it (found[i]; cast[i] = 1, the draw's ray), then
   // `judge(i)` scores it.
   template <class Judge>
-  void draw_around(std::span<const std::uint32_t> around, std::uint64_t purpose,
-                   std::size_t count, std::vector<Vec3>& at, std::vector<std::uint8_t>& found,
+  void draw_around(std::span<const std::uint32_t> around, std::uint64_t purpose, std::size_t count,
+                   std::vector<Vec3>& at, std::vector<std::uint8_t>& found,
                    std::vector<std::size_t>& cast, const Judge& judge);
   // The best of draws_per_pair viewpoints drawn around `lost` (a patch chosen by area, seen by
   // construction) that sees all of it but `allowed` area: the fewest missed, ties to the first.
@@ -460,8 +460,7 @@ bool GuardMerge::sweep_moves() {
     std::size_t best = move_draws;
     for (std::size_t i = 0; i < move_draws; ++i) {
       st_.rays += move_rays_[i];
-      if (move_ok_[i] && gain_[i] > 0.0 && (best == move_draws || gain_[i] > gain_[best]))
-        best = i;
+      if (move_ok_[i] && gain_[i] > 0.0 && (best == move_draws || gain_[i] > gain_[best])) best = i;
     }
     if (best == move_draws) continue;
     if (!replace({g}, std::span<const Vec3>(&move_to_[best], 1))) continue;
@@ -516,8 +515,8 @@ void GuardMerge::write_back() {
       [&](std::size_t g) { return seen_area[g]; });
   result_.pruned += keep_flagged(guards_, keep);
   result_.unreachable_area = tally_coverage(
-      guards_, n_, [&](std::uint32_t id) { return area_[id]; }, &Guard::new_area,
-      &Guard::seen_area, result_.covered, result_.covered_area, result_.unreachable);
+      guards_, n_, [&](std::uint32_t id) { return area_[id]; }, &Guard::new_area, &Guard::seen_area,
+      result_.covered, result_.covered_area, result_.unreachable);
 }
 
 MergeStats GuardMerge::run() {

@@ -116,7 +116,8 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
   const auto& patches = kernel.patches().patches;
   std::vector<Vec3> centres;
   for (const auto& p : patches) centres.push_back(p.centre);
-  auto loop = run_covering_loop(ws, o, progress, MultiViewDemand(options.views, centres, o.prior_views));
+  auto loop =
+      run_covering_loop(ws, o, progress, MultiViewDemand(options.views, centres, o.prior_views));
   GuardResult result = result_of(kernel, loop, camera);
   for (std::size_t i = 0; i < loop.given_up.size(); ++i)
     if (loop.given_up[i]) result.given_up_area += patches[i].area;

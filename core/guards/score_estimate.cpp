@@ -58,8 +58,7 @@ AreaEstimate estimate_seen_area(const VisibilityKernel& kernel, const Vec3& v,
                                 double total, std::size_t samples, Rng& rng,
                                 std::vector<std::uint32_t>* exact_seen) {
   return estimate_seen(
-      kernel, v, ids, [&](std::size_t i) { return area[ids[i]]; }, total, samples, rng,
-      exact_seen);
+      kernel, v, ids, [&](std::size_t i) { return area[ids[i]]; }, total, samples, rng, exact_seen);
 }
 
 AreaEstimate estimate_seen_weight(const VisibilityKernel& kernel, const Vec3& v,

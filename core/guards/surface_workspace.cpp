@@ -197,10 +197,9 @@ std::size_t SurfaceWorkspace::choose_for_demand(std::span<Pose> poses, std::uint
   return best;
 }
 
-std::size_t SurfaceWorkspace::choose_from(std::span<Pose> poses, std::uint32_t target,
-                                          Reach& r, std::uint64_t salt,
-                                          std::vector<std::uint32_t>& seen, double& score,
-                                          LoopCounters& counters) const {
+std::size_t SurfaceWorkspace::choose_from(std::span<Pose> poses, std::uint32_t target, Reach& r,
+                                          std::uint64_t salt, std::vector<std::uint32_t>& seen,
+                                          double& score, LoopCounters& counters) const {
   const std::size_t nc = poses.size();
   std::vector<double> scores(record_ ? nc : 0, 0.0);
   std::vector<std::uint8_t> posed(nc, 0);  // a camera orientation was chosen for it
@@ -279,8 +278,8 @@ std::size_t SurfaceWorkspace::choose_estimated(std::span<Pose> poses, std::uint3
     // Past the first verified, c is cast only if one standard error above its estimate beats
     // the best exact score (a close call), at most three in all: a full exact set costs as
     // much as tens of estimates at full range.
-    if (best < nc && (verified >= 3 || est[c].value + est[c].sigma <= best_score ||
-                      r.bound[c] < best_score))
+    if (best < nc &&
+        (verified >= 3 || est[c].value + est[c].sigma <= best_score || r.bound[c] < best_score))
       break;
     if (est[c].exact) {
       visible = std::move(exact[c]);
@@ -315,10 +314,9 @@ void SurfaceWorkspace::record(std::span<const Pose> cands, std::span<const doubl
     record_->push_back({cands[c].position, round, scores[c]});
 }
 
-std::size_t SurfaceWorkspace::choose_exact(std::span<Pose> cands, std::uint32_t target,
-                                           Reach& r, std::vector<std::uint32_t>& seen,
-                                           double& score, LoopCounters& counters,
-                                           std::vector<double>& scores,
+std::size_t SurfaceWorkspace::choose_exact(std::span<Pose> cands, std::uint32_t target, Reach& r,
+                                           std::vector<std::uint32_t>& seen, double& score,
+                                           LoopCounters& counters, std::vector<double>& scores,
                                            std::vector<std::uint8_t>& posed) const {
   const std::size_t nc = cands.size();
   const auto& patches = kernel_.patches().patches;

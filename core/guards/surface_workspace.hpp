@@ -135,25 +135,23 @@ class SurfaceWorkspace {
     std::vector<std::vector<double>> weight;
     std::vector<double> bound;
     // The weights of `sub`, an ascending subset of ids[c].
-    void weights(std::size_t c, std::span<const std::uint32_t> sub,
-                 const std::vector<double>& area, std::vector<double>& out) const;
+    void weights(std::size_t c, std::span<const std::uint32_t> sub, const std::vector<double>& area,
+                 std::vector<double>& out) const;
   };
   // demand: nullptr for one view.
   Reach reach(std::span<const Pose> cands, std::uint32_t target, const PatchMask& settled,
               const ViewDemand* demand) const;
   // The round's choice over `r`, one code for both kinds (see choose()); records the scores or
   // the pool when asked. `salt` keys the estimates' streams.
-  std::size_t choose_from(std::span<Pose> cands, std::uint32_t target, Reach& r,
-                          std::uint64_t salt, std::vector<std::uint32_t>& seen, double& score,
+  std::size_t choose_from(std::span<Pose> cands, std::uint32_t target, Reach& r, std::uint64_t salt,
+                          std::vector<std::uint32_t>& seen, double& score,
                           LoopCounters& counters) const;
   std::size_t choose_estimated(std::span<Pose> cands, std::uint32_t target, Reach& r,
-                               std::uint64_t salt, std::vector<std::uint32_t>& seen,
-                               double& score, LoopCounters& counters,
-                               std::vector<double>& scores) const;
+                               std::uint64_t salt, std::vector<std::uint32_t>& seen, double& score,
+                               LoopCounters& counters, std::vector<double>& scores) const;
   std::size_t choose_exact(std::span<Pose> cands, std::uint32_t target, Reach& r,
-                           std::vector<std::uint32_t>& seen, double& score,
-                           LoopCounters& counters, std::vector<double>& scores,
-                           std::vector<std::uint8_t>& posed) const;
+                           std::vector<std::uint32_t>& seen, double& score, LoopCounters& counters,
+                           std::vector<double>& scores, std::vector<std::uint8_t>& posed) const;
 
   const VisibilityKernel& kernel_;
   const FreeSpace& space_;
