@@ -104,8 +104,8 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
 Aabb raise_floor(Aabb workspace, double h) {
   if (!(h < workspace.max.z())) {
     throw ParameterError("min_altitude", std::to_string(h) +
-                                               " m is at or above the workspace's top (z = " +
-                                               std::to_string(workspace.max.z()) + ")");
+                                             " m is at or above the workspace's top (z = " +
+                                             std::to_string(workspace.max.z()) + ")");
   }
   workspace.min.z() = std::max(workspace.min.z(), h);
   return workspace;
@@ -177,7 +177,7 @@ void PlanOptions::validate() const {
   }
   if (min_altitude && start && start->z() < *min_altitude) {
     throw ParameterError("start", "is below {min_altitude} (z = " + std::to_string(start->z()) +
-                                        " < " + std::to_string(*min_altitude) + ")");
+                                      " < " + std::to_string(*min_altitude) + ")");
   }
   if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
     throw ParameterError("tour_time_limit", "must be a positive number of seconds");

@@ -24,7 +24,7 @@ runs=(
   "two_cubes_cam $scenes/two_cubes.obj --config $scenes/two_cubes.toml --camera $scenes/camera_phantom4pro.toml --gsd 2 --pitch-range=-90,0"
   "two_cubes_fov $scenes/two_cubes.obj --config $scenes/two_cubes.toml --fov 60,45 --yaw fixed:30 --max-guards 30"
   "two_cubes_flags $scenes/two_cubes.obj --config $scenes/two_cubes.toml --scoring exact --no-prune --resolve --resolve-per-round 5 --resolve-pool 50 --max-guards 40 --audit-points 500 --views iso,top --size 800x600 --colour-by count --seed 7 --clearance 0.1 --closed --no-guard-bound"
-  "two_cubes_greedy $scenes/two_cubes.obj --config $scenes/two_cubes.toml --guards greedy --pool 2000 --no-merge --sampling rejection --voxel-size 0.2 --max-voxels 2000000 --two-sided"
+  "two_cubes_greedy $scenes/two_cubes.obj --config $scenes/two_cubes.toml --guards greedy --pool 2000 --no-merge --sampling rejection --voxel-size 0.2 --free-space-memory 2000 --two-sided"
   "two_cubes_alt $scenes/two_cubes.obj --max-range 3 --min-altitude 0.2 --guard-bound-time 0.5 --patch-size 0.2 --min-range 0.1 --time-limit 60"
   "two_cubes_ws $scenes/two_cubes.obj --max-range 3 --workspace=-2,-2,-1,5,3,3 --start=-1,-1,0.5 --up +y --scale 1.5"
   "corridors $scenes/corridors.geojson"

@@ -171,10 +171,10 @@ SparseFreeGrid::SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_s
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.4g m", cell_.maxCoeff());
     throw ParameterError(memory_key, "free space at voxels of " + std::string(buf) + " needs " +
-                                          megabytes(bytes) + " (" + what + "), more than " +
-                                          megabytes(budget) +
-                                          "; raise it, or raise {voxel_size} or shrink "
-                                          "{workspace}");
+                                         megabytes(bytes) + " (" + what + "), more than " +
+                                         megabytes(budget) +
+                                         "; raise it, or raise {voxel_size} or shrink "
+                                         "{workspace}");
   };
   if (blocks * 5.0 > budget) over(blocks * 5.0, "the block index over the grid");
   block_.assign(static_cast<std::size_t>(blocks), kFree);

@@ -4,12 +4,15 @@
 // planner's claim); K = 1 is the single-view loop; determinism.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/camera/frame.hpp"
 #include "core/error.hpp"
 #include "core/guards/guard_selection.hpp"
+#include "core/guards/multiview_demand.hpp"
+#include "core/guards/surface_workspace.hpp"
 #include "core/guards/view_demand.hpp"
 #include "core/guards/view_prune.hpp"
 #include "core/parallel.hpp"
@@ -262,6 +265,41 @@ TEST_CASE("K = 1 is the single-view loop, K >= 2 plans are deterministic across 
   CHECK(t1.views.met_area == t2.views.met_area);
   // More views per point need more guards than one.
   CHECK(t1.guards.size() > a.guards.size());
+}
+
+// The loop's interface, checked where it is used: the 3D workspace scores one view, and both
+// demands fit it; a type without draws is no workspace.
+static_assert(SingleViewWorkspace<SurfaceWorkspace>);
+static_assert(CoveringDemand<SingleView, SurfaceWorkspace>);
+static_assert(CoveringDemand<MultiViewDemand, SurfaceWorkspace>);
+static_assert(!CoveringWorkspace<int>);
+
+TEST_CASE("one covering loop: a demand of one view is the single-view loop", "[multiview]") {
+  // With exact scoring (no estimate streams) the multi-view demand at K = 1 weighs every patch
+  // by its area, as the single view does, so the one loop must pick the same guards in the
+  // same order with the same new areas.
+  SensorConstraints s;
+  s.max_incidence_deg = 60;
+  s.max_range = 4.0;
+  Setup st(small_scene(), s, 0.1, 3.0);
+  const SurfaceWorkspace ws(st.kernel, st.space, CandidateSampling::RayShooting,
+                            CandidateScoring::Exact, 5);
+  CoveringOptions o;
+  o.seed = 5;
+  const auto single = run_covering_loop(ws, o);
+  std::vector<Vec3> centres;
+  for (const auto& p : st.patches.patches) centres.push_back(p.centre);
+  MultiViewRule one;
+  one.views = 1;
+  const auto demand = run_covering_loop(ws, o, {}, MultiViewDemand(one, centres));
+  REQUIRE(single.guards.size() > 3);
+  REQUIRE(demand.guards.size() == single.guards.size());
+  for (std::size_t g = 0; g < single.guards.size(); ++g) {
+    CHECK(demand.guards[g].position == single.guards[g].position);
+    CHECK(demand.new_measure[g] == single.new_measure[g]);
+  }
+  CHECK(demand.unreachable == single.unreachable);
+  CHECK(std::count(demand.given_up.begin(), demand.given_up.end(), 1) == 0);
 }
 
 TEST_CASE("the rule's parameters are checked by name", "[multiview]") {
