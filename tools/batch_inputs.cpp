@@ -61,6 +61,8 @@ void add_manifest(const fs::path& file, std::vector<BatchInput>& out) {
     in.path = row.path;
     in.relative = fs::path(row.path_text).generic_string();
     in.overrides = row.values;
+    in.manifest = file;
+    in.line = row.line;
     out.push_back(std::move(in));
   }
 }

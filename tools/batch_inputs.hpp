@@ -16,6 +16,9 @@ struct BatchInput {
   std::string relative;
   // Per-file plan flag values from a manifest: (column, cell), e.g. ("max_range", "5").
   std::vector<std::pair<std::string, std::string>> overrides;
+  // The manifest and its 1-based line the row came from (empty, 0: not from a manifest).
+  std::filesystem::path manifest;
+  std::size_t line = 0;
   std::size_t index = 0;  // position after sorting, over all shards
   std::string name;       // unique folder inside OUTDIR
 };

@@ -1,6 +1,8 @@
 #include "tools/batch_job.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -81,6 +83,53 @@ void fill_from_plan(io::BatchRow& row, const nlohmann::json& plan) {
   }
 }
 
+// A number as one text whatever its spelling ("3", "3.0", "+3", "3e0" -> "3"); other text as is.
+std::string canonical_value(const std::string& text) {
+  std::string out;
+  std::size_t begin = 0;
+  // Lists of numbers ("0,0,0,1,1,1") element by element.
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    char* stop = nullptr;
+    const double v = item.empty() ? 0.0 : std::strtod(item.c_str(), &stop);
+    if (item.empty() || stop != item.c_str() + item.size() ||
+        item.find_first_of("xX") != std::string::npos) {
+      return text;  // not all numbers: compared as written
+    }
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    out += (out.empty() ? "" : ",") + s.str();
+    begin = end + 1;
+  }
+  return out;
+}
+
+// The plan flags as values, for resume: "--max-range=3.0" and "--max-range=3" are one setting,
+// and the order flags were given in does not matter (the list already holds the last value of
+// each).
+std::vector<std::string> canonical_parameters(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const auto& a : args) {
+    const auto eq = a.find('=');
+    out.push_back(
+        eq == std::string::npos ? a : a.substr(0, eq + 1) + canonical_value(a.substr(eq + 1)));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool same_parameters(const nlohmann::json& recorded, const std::vector<std::string>& now) {
+  if (!recorded.is_array()) return false;
+  std::vector<std::string> old;
+  for (const auto& a : recorded) {
+    if (!a.is_string()) return false;
+    old.push_back(a.get<std::string>());
+  }
+  return canonical_parameters(old) == canonical_parameters(now);
+}
+
 }  // namespace
 
 io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s, BatchJobCost* cost) {
@@ -97,13 +146,13 @@ io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s, B
   } catch (const Error&) {
     // Unreadable: the child reports why, in the same words as `sightline plan` would.
   }
-  const nlohmann::json parameters = s.parameters;
 
   if (!s.force && !hash.empty() && fs::exists(plan_file)) {
     const auto old = read_json(job_file);
     if (old && old->value("schema", "") == kJobSchema && old->value("hash", "") == hash &&
         old->value("version", "") == SIGHTLINE_VERSION_STRING &&
-        old->value("parameters", nlohmann::json()) == parameters && old->contains("row")) {
+        same_parameters(old->value("parameters", nlohmann::json()), s.parameters) &&
+        old->contains("row")) {
       try {
         io::BatchRow reused = io::row_from_json(old->at("row"), job_file.string());
         reused.index = row.index;

@@ -8,7 +8,9 @@
 #include "app/cli_util.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "io/did_you_mean.hpp"
 #include "io/planar_file.hpp"
+#include "tools/folder_lock.hpp"
 
 namespace sightline::cli {
 namespace fs = std::filesystem;
@@ -33,16 +35,54 @@ bool is_false(const std::string& v) {
   return v == "0" || v == "false" || v == "no" || v == "FALSE" || v == "False" || v == "NO";
 }
 
-// The option a manifest column sets: "max_range" -> --max-range. Throws ParameterError.
-CLI::Option* column_option(const PlanFlagOptions& plan, const std::string& column) {
+// Where a manifest cell is, for messages: "manifest m.csv: line 3, column 'max_range'".
+std::string cell_place(const BatchInput& in, const std::string& column) {
+  return "manifest " + in.manifest.string() + ": line " + std::to_string(in.line) + ", column '" +
+         column + "'";
+}
+
+// The option a manifest column sets: "max_range" -> --max-range. Throws ParameterError naming
+// the manifest, the line and the nearest plan option.
+CLI::Option* column_option(const PlanFlagOptions& plan, const BatchInput& in,
+                           const std::string& column) {
   std::string name = column;
   std::replace(name.begin(), name.end(), '_', '-');
   CLI::Option* o = plan.find(name);
   if (o == nullptr || name == "config" || name == "threads") {
-    throw ParameterError("manifest column '" + column + "'",
-                         "is not a per-file plan option (use plan flag names, e.g. max_range)");
+    std::vector<std::string> known;
+    for (const CLI::Option* x : plan.options) {
+      std::string k = x->get_lnames().empty() ? std::string() : x->get_lnames().front();
+      std::replace(k.begin(), k.end(), '-', '_');
+      if (!k.empty() && k != "config" && k != "threads") known.push_back(k);
+    }
+    throw ParameterError("manifest " + in.manifest.string(),
+                         "line " + std::to_string(in.line) + ": " +
+                             io::unknown_name_reason("column", column, known) +
+                             ": not a per-file plan option (use plan flag names, e.g. max_range)");
   }
   return o;
+}
+
+// Refuses a manifest cell the plan would refuse, before any job starts: the value is parsed by
+// a scratch copy of the plan flags, with their range checks and choices.
+void check_cell(const BatchInput& in, const std::string& column, const std::string& flag,
+                const std::string& value) {
+  CLI::App scratch;
+  PlanFlags values;
+  (void)add_plan_flags(scratch, values, PlanFlagSet{.time_limit = false});
+  std::string reason;
+  try {
+    std::vector<std::string> args = {flag + "=" + value};
+    scratch.parse(args);
+    return;
+  } catch (const ParameterError& e) {
+    reason = e.what();
+    if (reason.rfind("invalid ", 0) == 0) reason.erase(0, 8);
+  } catch (const CLI::ParseError& e) {
+    reason = e.what();
+    if (reason.find(flag) == std::string::npos) reason = flag + ": " + reason;
+  }
+  throw ParameterError(cell_place(in, column), reason);
 }
 
 bool names_option(const std::string& arg, const CLI::Option* o) {
@@ -64,7 +104,7 @@ std::vector<std::string> plan_parameters(const BatchFlags& f, const BatchInput& 
     args.push_back("--time-limit=" + number_text(kGuardShareOfTimeLimit * *f.time_limit));
   }
   for (const auto& [column, value] : in.overrides) {
-    CLI::Option* o = column_option(f.plan_options, column);
+    CLI::Option* o = column_option(f.plan_options, in, column);
     std::erase_if(args, [&](const std::string& a) {
       if (names_option(a, o)) return true;
       for (const CLI::Option* x : o->get_excludes()) {
@@ -77,10 +117,10 @@ std::vector<std::string> plan_parameters(const BatchFlags& f, const BatchInput& 
       if (is_true(value))
         args.push_back(flag);
       else if (!is_false(value)) {
-        throw ParameterError("manifest column '" + column + "'",
-                             "expects true or false, got '" + value + "'");
+        throw ParameterError(cell_place(in, column), "expects true or false, got '" + value + "'");
       }
     } else {
+      check_cell(in, column, flag, value);
       args.push_back(flag + "=" + value);
     }
   }
@@ -115,6 +155,8 @@ BatchRun run_batch_plans(BatchFlags& f, const BatchPlanSettings& settings,
   std::error_code ec;
   fs::create_directories(outdir, ec);
   if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
+  // Two batches in one folder would both plan everything and overwrite each other's rows.
+  const FolderLock folder_lock(outdir);
 
   const std::vector<BatchInput> all = collect_batch_inputs(f.inputs, outdir);
   if (all.empty()) throw ParameterError("INPUT", "no mesh files found");

@@ -1,8 +1,13 @@
 // Hardening II (issue 30) through the CLI: coordinates beyond the limit refused by file and row
 // before they reach Embree (the 2e18 viewpoint used to abort with exit 134), viewpoint files
 // without viewpoints, export limits, an OBJ vertex named by the file's own numbering.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "tests/cli_run.hpp"
@@ -149,4 +154,69 @@ TEST_CASE("a camera file's unknown key and a fractional pixel count are refused 
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.output, Catch::Contains(c.message));
   }
+}
+
+namespace {
+
+test::CliResult batch(const test::TempDir& dir, const std::string& inputs,
+                      const std::string& flags) {
+  return test::run_cli("batch " + inputs + " -o " + q(dir.path() / "out") +
+                           " --no-render --quiet --jobs 1 --patch-size 0.5 --max-voxels 20000 " +
+                           flags,
+                       true, 120);
+}
+
+}  // namespace
+
+TEST_CASE("a manifest's unknown column and bad cell are refused by file, line and column",
+          "[cli][hardening][batch]") {
+  test::TempDir dir;
+  dir.write("cube.obj", kCube);
+  const struct {
+    const char* csv;
+    const char* message;
+  } cases[] = {{"path,max_rnage\ncube.obj,3\n",
+                "m.csv: line 2: unknown column 'max_rnage' (did you mean 'max_range'?)"},
+               {"path,max_range\ncube.obj,abc\n",
+                "m.csv: line 2, column 'max_range': --max-range: must be a number in (0, inf] (got "
+                "'abc')"},
+               {"path,guards\ncube.obj,greedyy\n", "m.csv: line 2, column 'guards': --guards"}};
+  for (const auto& c : cases) {
+    const auto m = dir.write("m.csv", c.csv);
+    const auto r = batch(dir, q(m), "");
+    CAPTURE(c.csv, r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Catch::Contains(c.message));
+    CHECK_FALSE(std::filesystem::exists(dir.path() / "out" / "cube.obj" / "plan.json"));
+  }
+}
+
+TEST_CASE("a second batch on a locked output folder refuses; resume compares values",
+          "[cli][hardening][batch]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  std::filesystem::create_directories(dir.path() / "out");
+  {
+    // Another batch holds the folder: the lock is taken here, as a running batch takes it.
+    const auto lock_file = dir.path() / "out" / ".sightline-batch.lock";
+    const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    REQUIRE(fd >= 0);
+    REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
+    const auto r = batch(dir, q(mesh), "--max-range 3");
+    ::close(fd);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Contains("the folder is in use by another `sightline batch`"));
+    CHECK_FALSE(std::filesystem::exists(dir.path() / "out" / "summary.csv"));
+  }
+  REQUIRE(batch(dir, q(mesh), "--max-range 3").exit_code == 0);
+  const auto skipped = [&] {
+    std::ifstream in(dir.path() / "out" / "summary.json");
+    return nlohmann::json::parse(in)["rows"][0]["skipped"].get<bool>();
+  };
+  CHECK_FALSE(skipped());
+  // The lock of the finished run is gone with its process; 3.0 is the same value as 3.
+  REQUIRE(batch(dir, q(mesh), "--max-range 3.0").exit_code == 0);
+  CHECK(skipped());
+  REQUIRE(batch(dir, q(mesh), "--max-range 3.5").exit_code == 0);
+  CHECK_FALSE(skipped());
 }
