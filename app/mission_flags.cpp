@@ -6,11 +6,13 @@
 
 #include "app/cli_util.hpp"
 #include "app/locate_mesh.hpp"
+#include "app/plan_folder.hpp"
 #include "app/setting.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/plan_reader.hpp"
+#include "io/staged_folder.hpp"
 
 namespace sightline::app {
 
@@ -116,15 +118,14 @@ ExportOutcome export_mission(const std::filesystem::path& plan_file,
   }
   if (options.limits.limited())
     return export_sorties(plan, plan_file, outdir, formats, options, m.footprint);
-  std::error_code ec;
-  std::filesystem::create_directories(outdir, ec);
-  if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
+  // Every format or none: written beside the folder, moved in when all are (io/staged_folder).
+  io::StagedFolder stage(outdir);
   ExportOutcome r;
   for (const auto f : formats) {
-    const auto file = outdir / io::mission_file_name(f);
-    io::write_file_atomically(file, io::mission_text(m, f));
-    r.files.push_back(file);
+    io::write_file_atomically(stage.dir() / io::mission_file_name(f), io::mission_text(m, f));
+    r.files.push_back(stage.target() / io::mission_file_name(f));
   }
+  report_removed(stage.commit(io::is_mission_file));
   r.waypoints = m.waypoints.size();
   for (const auto& w : m.waypoints) {
     r.guards += w.guard >= 0;

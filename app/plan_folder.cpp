@@ -1,11 +1,13 @@
 #include "app/plan_folder.hpp"
 
 #include <cmath>
+#include <iostream>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/path_export.hpp"
 #include "io/plan_json.hpp"
+#include "io/staged_folder.hpp"
 #include "render/run_pictures.hpp"
 
 namespace sightline::app {
@@ -58,21 +60,27 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
 std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
                                         const PlanOptions& options, const PlanFolderOptions& folder,
                                         const std::filesystem::path& outdir) {
-  std::error_code ec;
-  std::filesystem::create_directories(outdir, ec);
-  if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
+  // Written beside the folder and moved in when complete: a failure leaves it as it was, and
+  // an earlier run's files the new one does not write (pictures, missions) are removed.
+  io::StagedFolder stage(outdir);
+  const std::filesystem::path& d = stage.dir();
   auto json = io::plan_to_json(mesh, plan, options, plan_source(folder));
-  io::write_file_atomically(outdir / "guards.csv", io::guards_to_csv(plan));
-  io::write_file_atomically(outdir / "path.csv", io::path_to_csv(plan));
-  io::write_file_atomically(outdir / "path.ply", io::path_to_ply(plan));
-  io::write_file_atomically(outdir / "path.gltf", io::path_to_gltf(plan));
-  io::write_file_atomically(outdir / "config.toml", effective_config(options, plan, folder));
+  io::write_file_atomically(d / "guards.csv", io::guards_to_csv(plan));
+  io::write_file_atomically(d / "path.csv", io::path_to_csv(plan));
+  io::write_file_atomically(d / "path.ply", io::path_to_ply(plan));
+  io::write_file_atomically(d / "path.gltf", io::path_to_gltf(plan));
+  io::write_file_atomically(d / "config.toml", effective_config(options, plan, folder));
   // Pictures before plan.json, so plan.json still marks a finished folder and records their time.
   const auto render_ms =
-      folder.render ? render::write_run_pictures(mesh, plan, json, {folder.pictures, "", true}, outdir)
+      folder.render ? render::write_run_pictures(mesh, plan, json, {folder.pictures, "", true}, d)
                     : std::nullopt;
-  io::write_file_atomically(outdir / "plan.json", io::json_text(json));
+  io::write_file_atomically(d / "plan.json", io::json_text(json));
+  report_removed(stage.commit(io::is_plan_folder_file, "plan.json"));
   return render_ms;
+}
+
+void report_removed(const std::vector<std::filesystem::path>& removed) {
+  for (const auto& p : removed) std::cerr << "removed stale: " << p.string() << "\n";
 }
 
 }  // namespace sightline::app

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/plan_flags.hpp"
 #include "core/geometry/mesh.hpp"
@@ -38,11 +39,16 @@ io::PlanSource plan_source(const PlanFolderOptions& folder);
 std::string effective_config(const PlanOptions& options, const Plan& plan,
                              const PlanFolderOptions& folder);
 
-// Creates `outdir` and writes every file above into it. A missing OpenGL driver is a warning on
-// stderr (no pictures, the report still written). Returns the pictures' time in ms, nullopt when
-// none were drawn. Throws InputError when the folder or a file cannot be written.
+// Writes every file above into a staging folder beside `outdir`, then moves them in
+// (io/staged_folder.hpp): a failure leaves `outdir` as it was; files of an earlier plan that
+// this one did not write are removed ("removed stale: FILE" on stderr). A missing OpenGL driver is
+// a warning on stderr (no pictures, the report still written). Returns the pictures' time in ms,
+// nullopt when none were drawn. Throws InputError when the folder or a file cannot be written.
 std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
                                         const PlanOptions& options, const PlanFolderOptions& folder,
                                         const std::filesystem::path& outdir);
+
+// "removed stale: FILE" on stderr for each file a commit removed.
+void report_removed(const std::vector<std::filesystem::path>& removed);
 
 }  // namespace sightline::app

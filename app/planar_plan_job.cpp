@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/plan_folder.hpp"
 #include "app/planar_views.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/path_export.hpp"
 #include "io/plan_json.hpp"
 #include "io/planar_file.hpp"
+#include "io/staged_folder.hpp"
 #include "render/render_error.hpp"
 
 namespace sightline::app {
@@ -139,28 +141,28 @@ PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCal
 
 void write_planar_folder(const PlanJob& job, const PlanarJobResult& r,
                          const std::filesystem::path& outdir, bool render) {
-  std::error_code ec;
-  std::filesystem::create_directories(outdir, ec);
-  if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
-  io::write_file_atomically(outdir / "guards.csv", io::planar_guards_csv(r.plan, r.lifted));
-  io::write_file_atomically(outdir / "path.csv", io::planar_path_csv(r.plan, r.lifted));
-  io::write_file_atomically(outdir / "path.ply", io::path_to_ply(r.lifted));
-  io::write_file_atomically(outdir / "path.gltf", io::path_to_gltf(r.lifted));
+  // All or nothing, as a mesh plan's folder (app/plan_folder.hpp).
+  io::StagedFolder stage(outdir);
+  const std::filesystem::path& d = stage.dir();
+  io::write_file_atomically(d / "guards.csv", io::planar_guards_csv(r.plan, r.lifted));
+  io::write_file_atomically(d / "path.csv", io::planar_path_csv(r.plan, r.lifted));
+  io::write_file_atomically(d / "path.ply", io::path_to_ply(r.lifted));
+  io::write_file_atomically(d / "path.gltf", io::path_to_gltf(r.lifted));
   PlanJob recorded = job;
   recorded.render = render;  // config.toml's no_render
-  io::write_file_atomically(outdir / "config.toml",
-                            planar_effective_config(recorded, r.plan, r.source));
+  io::write_file_atomically(d / "config.toml", planar_effective_config(recorded, r.plan, r.source));
   if (render) {
     try {
       write_planar_views(
-          outdir, *r.scene, r.plan, r.lifted,
+          d, *r.scene, r.plan, r.lifted,
           {job.mesh, job.exterior, r.options.sensor.max_incidence_deg, r.options.sensor.max_range});
     } catch (const render::RenderError& e) {
       // The plan stands without its pictures (e.g. no OpenGL on this machine).
       std::fprintf(stderr, "warning: %s: no pictures: %s\n", outdir.string().c_str(), e.what());
     }
   }
-  io::write_file_atomically(outdir / "plan.json", io::json_text(r.json));
+  io::write_file_atomically(d / "plan.json", io::json_text(r.json));
+  report_removed(stage.commit(io::is_plan_folder_file, "plan.json"));
 }
 
 PlanJobOutcome run_planar_plan_job(const PlanJob& job) {

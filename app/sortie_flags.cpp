@@ -7,13 +7,15 @@
 #include <memory>
 #include <regex>
 
+#include "app/cli_util.hpp"
+#include "app/locate_mesh.hpp"
+#include "app/mission_flags.hpp"
+#include "app/plan_folder.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/mission_sorties.hpp"
-#include "app/cli_util.hpp"
-#include "app/locate_mesh.hpp"
-#include "app/mission_flags.hpp"
+#include "io/staged_folder.hpp"
 
 namespace sightline::app {
 namespace {
@@ -22,21 +24,6 @@ std::string fixed1(double v) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.1f", v);
   return buf;
-}
-
-// Mission files of the other layout (or of a split into more sorties) left by an earlier export
-// into the same folder would be flown by mistake: remove them.
-void remove_stale(const std::filesystem::path& outdir,
-                  const std::vector<std::filesystem::path>& written) {
-  static const std::regex ours(R"(mission(_[0-9]+)?\.(plan|waypoints|kml|csv))");
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(outdir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (!std::regex_match(name, ours)) continue;
-    if (std::find(written.begin(), written.end(), e.path()) != written.end()) continue;
-    std::filesystem::remove(e.path(), ec);
-    if (!ec) std::cerr << "removed stale: " << e.path().string() << "\n";
-  }
 }
 
 // The plan's mesh, workspace and clearance as a free space for straight transit legs
@@ -123,13 +110,12 @@ ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::
         return ps ? ps->space.get() : nullptr;
       });
   for (auto& r : s.sorties) r.mission.footprint = footprint;
-  std::error_code ec;
-  std::filesystem::create_directories(outdir, ec);
-  if (ec) throw InputError(outdir.string(), "cannot create the output folder: " + ec.message());
+  // Every file or none (io/staged_folder.hpp); the other layout's files are removed.
+  io::StagedFolder stage(outdir);
   ExportOutcome out;
   auto write = [&](const std::filesystem::path& file, const std::string& text) {
-    io::write_file_atomically(file, text);
-    out.files.push_back(file);
+    io::write_file_atomically(stage.dir() / file.filename(), text);
+    out.files.push_back(stage.target() / file.filename());
   };
   for (std::size_t k = 0; k < s.sorties.size(); ++k) {
     for (const auto f : formats) {
@@ -145,7 +131,7 @@ ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::
   }
   write(outdir / "sorties.json", io::sorties_to_json(s));
   write(outdir / "sorties.html", io::sorties_to_html(s));
-  remove_stale(outdir, out.files);
+  report_removed(stage.commit(io::is_mission_file));
 
   out.split = s.split;
   out.total_s = s.total_s;

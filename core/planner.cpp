@@ -9,6 +9,7 @@
 #include "core/free_space/free_space.hpp"
 #include "core/free_space/prepare.hpp"
 #include "core/geometry/ray_caster.hpp"
+#include "core/geometry/start_in_material.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/hand_back.hpp"
 #include "core/parallel.hpp"
@@ -184,6 +185,23 @@ void PlanOptions::validate() const {
   }
 }
 
+namespace {
+
+// Why no guard could see anything, by the likeliest cause first.
+std::string nothing_reachable_warning(const Plan& plan) {
+  const ReachableStats& fs = plan.free_space;
+  std::string why =
+      fs.reachable_voxels == 0
+          ? "no free space: the robot can reach no position in the workspace (it lies inside "
+            "the model or within --clearance of it, or the openings to it are narrower than the "
+            "free space resolves; check --workspace, --start, --clearance and --voxel-size)"
+          : "no free space sees the surface: every reachable position is out of --max-range of "
+            "it or outside its view (check --workspace and --max-range)";
+  return why + "; status no_free_space";
+}
+
+}  // namespace
+
 double default_margin(const Mesh& mesh, const SensorConstraints& sensor) {
   return std::min(0.2 * mesh.bbox.diagonal(), sensor.max_range);
 }
@@ -217,6 +235,9 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   plan.workspace = options.workspace ? *options.workspace : mesh.bbox.grown(plan.margin);
   if (options.min_altitude) plan.workspace = raise_floor(plan.workspace, *options.min_altitude);
   plan.clearance = options.clearance >= 0 ? options.clearance : default_clearance(plan.patches.patch_size);
+  // A start inside material (as the file winds it) would see only what facing turned inside
+  // out; refused before the free space (two-sided inspection has no facing).
+  if (options.start && !options.sensor.two_sided) refuse_start_in_material(mesh, *options.start);
   t = std::chrono::steady_clock::now();
   // A start in blocked space is the user's mistake: ReachableSpace says so (naming --start)
   // before the long guard stage.
@@ -277,6 +298,11 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     plan.guards = select_guards(kernel, space, guard_options, progress);
   }
   plan.timings.guards_ms = ms_since(t);
+  if (plan.guards.guards.empty() && plan.guards.status == CoverageStatus::Partial &&
+      plan.guards.unreachable_area >= plan.guards.total_area) {
+    plan.guards.status = CoverageStatus::NoFreeSpace;
+    plan.warnings.push_back(nothing_reachable_warning(plan));
+  }
   // A stopped run ends here: the caller asked to be done, not for the path, bound or audit.
   const bool stopped = plan.guards.status == CoverageStatus::Stopped;
   if (options.connect && !stopped) connect_guards(space, kernel, options, remaining_s, plan);

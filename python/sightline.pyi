@@ -69,7 +69,7 @@ class Progress:
     @property
     def coverage(self) -> float: ...
 
-Status = Literal["complete", "partial", "time_limit", "max_guards", "stopped"]
+Status = Literal["complete", "partial", "time_limit", "max_guards", "stopped", "no_free_space"]
 
 class Plan:
     @property

@@ -79,7 +79,10 @@ void fill_from_plan(io::BatchRow& row, const nlohmann::json& plan) {
     row.error = "time limit reached before the first guard was placed";
   } else if (row.guards == 0) {
     row.status = "failed";
-    row.error = "no reachable surface: no guard position sees any of it";
+    row.error = row.plan_status == "no_free_space"
+                    ? "no free space: no reachable position sees the surface (see the plan's "
+                      "warnings: workspace, range or voxel budget)"
+                    : "no reachable surface: no guard position sees any of it";
   }
 }
 

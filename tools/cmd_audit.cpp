@@ -1,11 +1,13 @@
 // `sightline audit MESH --viewpoints FILE` and `sightline audit PLAN.json`: coverage measured
 // independently of the planner (core/audit/coverage_audit.hpp), for any set of viewpoints.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "app/audit_query.hpp"
 #include "app/cli_util.hpp"
@@ -123,6 +125,23 @@ int run_audit(const AuditFlags& f) {
     options.sensor = f.sensor.constraints();
     views = io::read_viewpoints(f.viewpoints);
     title = f.input;
+  }
+  // A viewpoint listed twice sees nothing more the second time: audited once.
+  {
+    std::set<std::array<double, 6>> seen;
+    std::vector<AuditViewpoint> unique;
+    for (const auto& v : views) {
+      if (!seen.insert({v.position.x(), v.position.y(), v.position.z(), v.oriented ? 1.0 : 0.0,
+                        v.oriented ? v.yaw_deg : 0.0, v.oriented ? v.pitch_deg : 0.0})
+               .second)
+        continue;
+      unique.push_back(v);
+    }
+    if (unique.size() < views.size()) {
+      std::cerr << "warning: " << views.size() - unique.size()
+                << " duplicate viewpoints (same position and view) audited once\n";
+      views = std::move(unique);
+    }
   }
   if (!f.fov.empty()) {
     const auto v = parse_numbers(f.fov, 2, "fov");

@@ -15,6 +15,11 @@ namespace sightline {
 
 inline constexpr double kMaxCoordinate = 1e15;
 
+// The smallest model (bounding-box diagonal, metres) the mesh builder accepts. Below it the ray
+// caster's float products (squared lengths, triple products) fall under float's smallest
+// normal number and flush to zero: a 1e-30 m cube was then "flipped" by the facing step.
+inline constexpr double kMinModelSize = 1e-10;
+
 // True when every coordinate is finite and within +-kMaxCoordinate (false for NaN).
 inline bool within_coordinate_limit(const Vec3& p) {
   return std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate &&

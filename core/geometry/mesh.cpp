@@ -1,6 +1,7 @@
 #include "core/geometry/mesh.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 
 #include "core/error.hpp"
@@ -162,6 +163,14 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
   for (const auto& v : mesh.vertices) raw_box.add(v);
   // Zero-area threshold relative to the model's size, so it works at any scale.
   const double diag = raw_box.diagonal();
+  if (diag > 0.0 && diag < kMinModelSize) {  // 0: all degenerate, refused below
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the model is %g m across, below the smallest size Sightline can plan on (%g m: "
+                  "the ray caster's single precision); check --scale or --units",
+                  diag, kMinModelSize);
+    throw GeometryError(text);
+  }
   const double min_double_area = diag * diag * 1e-24;
 
   mesh.triangles.reserve(raw.triangles.size());

@@ -11,6 +11,8 @@ const char* to_string(CoverageStatus status) {
     case CoverageStatus::TimeLimit: return "time_limit";
     case CoverageStatus::MaxGuards: return "max_guards";
     case CoverageStatus::Stopped: return "stopped";
+    case CoverageStatus::NoFreeSpace:
+      return "no_free_space";
   }
   return "unknown";
 }

@@ -42,6 +42,9 @@ enum class CoverageStatus {
   TimeLimit,  // stopped by the time limit
   MaxGuards,  // stopped by the guard limit
   Stopped,    // stopped by the caller (CoveringOptions::should_stop: Ctrl-C, a GUI's cancel)
+  // No guard at all: no reachable free-space position sees any of the surface (the workspace
+  // is inside or beside the model, the range too short, the voxel grid too coarse).
+  NoFreeSpace,
 };
 const char* to_string(CoverageStatus status);
 

@@ -97,7 +97,7 @@ TEST_CASE("edge values with a meaning are answered", "[cli][bad-numbers]") {
   }
 }
 
-TEST_CASE("a workspace with no free space is answered: partial, all unreachable",
+TEST_CASE("a workspace with no free space is answered: no_free_space, all unreachable",
           "[cli][bad-numbers]") {
   // Entirely inside cube_a: every candidate viewpoint is in the solid.
   test::TempDir dir;
@@ -105,7 +105,8 @@ TEST_CASE("a workspace with no free space is answered: partial, all unreachable"
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto j = plan_json(dir);
-  CHECK(j["status"] == "partial");
+  CHECK(j["status"] == "no_free_space");
+  CHECK_THAT(r.output, Catch::Contains("no free space: the robot can reach no position"));
   CHECK(j["guards"].empty());
   CHECK(j["coverage"]["covered_area"].get<double>() == 0.0);
   CHECK(j["coverage"]["unreachable_area"].get<double>() ==

@@ -5,10 +5,12 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "tests/cli_run.hpp"
 #include "tests/temp_dir.hpp"
@@ -161,8 +163,7 @@ namespace {
 test::CliResult batch(const test::TempDir& dir, const std::string& inputs,
                       const std::string& flags) {
   return test::run_cli("batch " + inputs + " -o " + q(dir.path() / "out") +
-                           " --no-render --quiet --jobs 1 --patch-size 0.5 --max-voxels 20000 " +
-                           flags,
+                           " --no-render --quiet --jobs 1 --patch-size 0.5 " + flags,
                        true, 120);
 }
 
@@ -191,7 +192,7 @@ TEST_CASE("a manifest's unknown column and bad cell are refused by file, line an
   }
 }
 
-TEST_CASE("a second batch on a locked output folder refuses; resume compares values",
+TEST_CASE("a second batch on a locked output folder refuses, and resume compares values",
           "[cli][hardening][batch]") {
   test::TempDir dir;
   const auto mesh = dir.write("cube.obj", kCube);
@@ -219,4 +220,126 @@ TEST_CASE("a second batch on a locked output folder refuses; resume compares val
   CHECK(skipped());
   REQUIRE(batch(dir, q(mesh), "--max-range 3.5").exit_code == 0);
   CHECK_FALSE(skipped());
+}
+
+namespace {
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> names_in(const std::filesystem::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a reused plan folder holds only the new run's files", "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  const auto out = dir.path() / "p";
+  std::filesystem::create_directories(out);
+  // An earlier run's pictures and missions, and a file that is not Sightline's.
+  for (const char* n : {"report.html", "view_iso.png", "mission.plan", "mission.kml",
+                        "mission_02.csv", "sorties.json", "notes.txt"}) {
+    std::ofstream(out / n) << "old\n";
+  }
+  const auto r = test::run_cli(
+      "plan " + q(mesh) + " -o " + q(out) + " --no-render --max-range 3 --patch-size 0.5", true,
+      120);
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Catch::Contains("removed stale: ") && Catch::Contains("mission.kml"));
+  CHECK(names_in(out) == std::vector<std::string>{"config.toml", "guards.csv", "notes.txt",
+                                                  "path.csv", "path.gltf", "path.ply",
+                                                  "plan.json"});
+  // Nothing of the staging is left beside the folder.
+  CHECK(names_in(dir.path()) == std::vector<std::string>{"cube.obj", "p"});
+}
+
+TEST_CASE("export with a format that cannot be written leaves the folder as it was",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  const auto plan = dir.path() / "p";
+  REQUIRE(test::run_cli("plan " + q(mesh) + " -o " + q(plan) +
+                            " --no-render --quiet --max-range 3 --patch-size 0.5 "
+                            "--min-altitude 0.1",
+                        true, 120)
+              .exit_code == 0);
+  const auto out = dir.path() / "m";
+  const std::string cmd = "export " + q(plan / "plan.json") + " -o " + q(out);
+  REQUIRE(test::run_cli(cmd + " --origin 47,8,400", true).exit_code == 0);
+  const std::string before = read_text(out / "mission.plan");
+  REQUIRE(!before.empty());
+  // mission.kml becomes a folder: the second export (another origin) fails on it.
+  std::filesystem::remove(out / "mission.kml");
+  std::filesystem::create_directories(out / "mission.kml");
+  const auto r = test::run_cli(cmd + " --origin 46,7,500", true);
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("mission.kml: is a folder"));
+  CHECK(read_text(out / "mission.plan") == before);  // the earlier mission stands, unchanged
+  CHECK(names_in(out) == std::vector<std::string>{"mission.csv", "mission.kml", "mission.plan",
+                                                  "mission.waypoints"});
+  CHECK(names_in(dir.path()) == std::vector<std::string>{"cube.obj", "m", "p"});
+}
+
+TEST_CASE("a start inside material names --start, and a 1e-30 scale names --scale",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  const std::string plan = "plan " + q(mesh) + " -o " + q(dir.path() / "p") +
+                           " --no-render --max-range 3 --patch-size 0.5 ";
+  const auto inside = test::run_cli(plan + "--start 0.5,0.5,0.5", true);
+  CHECK(inside.exit_code == 2);
+  CHECK_THAT(inside.output, Catch::Contains("invalid --start: the start (0.5, 0.5, 0.5) is "
+                                            "inside material"));
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "p" / "plan.json"));
+  const auto tiny = test::run_cli(plan + "--scale 1e-30", true);
+  CHECK(tiny.exit_code == 1);
+  CHECK_THAT(tiny.output,
+             Catch::Contains("below the smallest size") && Catch::Contains("check --scale"));
+}
+
+TEST_CASE("a workspace out of range of the model ends no_free_space with the cause",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  const auto r = test::run_cli("plan " + q(mesh) + " -o " + q(dir.path() / "p") +
+                                   " --no-render --max-range 2 --patch-size 0.5 "
+                                   "--workspace 10,10,10,11,11,11",
+                               true);
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.output,
+             Catch::Contains("no free space sees the surface") && Catch::Contains("--max-range"));
+  std::ifstream in(dir.path() / "p" / "plan.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["status"] == "no_free_space");
+  CHECK(j["guards"].empty());
+}
+
+TEST_CASE("audit counts identical viewpoints once", "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  const auto once = dir.write("once.csv", "2,0.5,0.5\n0.5,0.5,2\n");
+  const auto twice = dir.write("twice.csv", "2,0.5,0.5\n0.5,0.5,2\n2,0.5,0.5\n2.0,0.50,0.5\n");
+  const auto json_of = [&](const std::filesystem::path& v) {
+    return nlohmann::json::parse(
+        test::run_cli("audit " + q(mesh) + " --viewpoints " + q(v) + " --points 2000 --json", false)
+            .output);
+  };
+  const auto a = json_of(once), b = json_of(twice);
+  CHECK(b["viewpoints"] == 2);
+  CHECK(a["coverage"] == b["coverage"]);  // the same samples and viewpoints: the same answer
+  const auto r =
+      test::run_cli("audit " + q(mesh) + " --viewpoints " + q(twice) + " --points 200", true);
+  CHECK_THAT(r.output,
+             Catch::Contains("2 duplicate viewpoints (same position and view) audited once"));
 }
