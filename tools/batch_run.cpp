@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/cli_util.hpp"
+#include "app/setting.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "io/did_you_mean.hpp"
@@ -76,7 +77,7 @@ void check_cell(const BatchInput& in, const std::string& column, const std::stri
     scratch.parse(args);
     return;
   } catch (const ParameterError& e) {
-    reason = e.what();
+    reason = e.message(cli_spelling(scratch));
     if (reason.rfind("invalid ", 0) == 0) reason.erase(0, 8);
   } catch (const CLI::ParseError& e) {
     reason = e.what();

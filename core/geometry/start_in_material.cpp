@@ -20,9 +20,9 @@ void refuse_start_in_material(const Mesh& mesh, const Vec3& start) {
                 "the start (%g, %g, %g) is inside material: the surface encloses it (winding "
                 "number %.2f as the file winds it, normals pointing out of the solid). For the "
                 "inside of a room or tank, wind its surface inwards (normals into the room) or "
-                "use --two-sided",
+                "use {two_sided}",
                 start.x(), start.y(), start.z(), w);
-  throw ParameterError("--start", text);
+  throw ParameterError("start", text);
 }
 
 }  // namespace sightline

@@ -16,7 +16,7 @@ namespace sightline {
 // The winding number at `p` as the file winds the surface (negated when build_mesh flipped it).
 double file_winding_number(const Mesh& mesh, const Vec3& p);
 
-// Throws ParameterError("--start", ...) when the start is inside material as above.
+// Throws ParameterError("start", ...) when the start is inside material as above.
 void refuse_start_in_material(const Mesh& mesh, const Vec3& start);
 
 }  // namespace sightline

@@ -22,7 +22,7 @@ bool refused(const Mesh& mesh, const Vec3& start) {
     refuse_start_in_material(mesh, start);
     return false;
   } catch (const ParameterError& e) {
-    CHECK(e.parameter() == "--start");
+    CHECK(e.key() == "start");
     CHECK_THAT(e.what(), Catch::Contains("inside material"));
     return true;
   }
