@@ -30,6 +30,8 @@ SIGHTLINE_SKIP_APT=1 SIGHTLINE_TARGETS=all BUILD_DIR="$ASAN_BUILD_DIR" scripts/s
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan.supp"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
-# -LE recipe: the Slurm / GNU parallel recipe tests (tests/recipes/) run once, in the Release
-# pass; they only drive the CLI, whose batch code test_batch.cpp already runs under ASan here.
-ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -LE recipe
+# -LE recipe|browser: run once, in the Release pass. The Slurm / GNU parallel recipe tests
+# (tests/recipes/) only drive the CLI, whose batch code test_batch.cpp already runs under ASan
+# here; the browser tests drive headless Chromium over report.html, whose writer the report
+# tests run under ASan here.
+ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -LE "recipe|browser"
