@@ -19,6 +19,12 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
+// Whether the whole (trimmed) field reads as a number, into v.
+bool read_number(const std::string& f, double& v) {
+  const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
+  return !f.empty() && r.ec == std::errc() && r.ptr == f.data() + f.size();
+}
+
 // Comma-separated finite numbers, or false (with the reason) when a field is not one.
 bool parse_row(const std::string& line, std::vector<double>& out, std::string& why) {
   out.clear();
@@ -27,8 +33,7 @@ bool parse_row(const std::string& line, std::vector<double>& out, std::string& w
   while (std::getline(ss, field, ',')) {
     const std::string f = trim(field);
     double v = 0;
-    const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
-    if (f.empty() || r.ec != std::errc() || r.ptr != f.data() + f.size()) {
+    if (!read_number(f, v)) {
       why = "field " + std::to_string(out.size() + 1) + " ('" + f + "') is not a number";
       return false;
     }
@@ -48,8 +53,7 @@ bool is_header(const std::string& line) {
   while (std::getline(ss, field, ',')) {
     const std::string f = trim(field);
     double v = 0;
-    const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
-    if (!f.empty() && r.ec == std::errc() && r.ptr == f.data() + f.size()) return false;
+    if (read_number(f, v)) return false;
   }
   return true;
 }

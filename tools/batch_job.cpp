@@ -16,11 +16,7 @@
 
 namespace sightline::cli {
 namespace fs = std::filesystem;
-namespace {
-
-constexpr const char* kJobSchema = "sightline.batch-job/1";
-
-std::optional<nlohmann::json> read_json(const fs::path& file) {
+std::optional<nlohmann::json> read_json_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return std::nullopt;
   try {
@@ -29,6 +25,10 @@ std::optional<nlohmann::json> read_json(const fs::path& file) {
     return std::nullopt;
   }
 }
+
+namespace {
+
+constexpr const char* kJobSchema = "sightline.batch-job/1";
 
 // The child's own explanation: its last "error: " line, else its last line.
 std::string last_error(const fs::path& log) {
@@ -151,7 +151,7 @@ io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s, B
   }
 
   if (!s.force && !hash.empty() && fs::exists(plan_file)) {
-    const auto old = read_json(job_file);
+    const auto old = read_json_file(job_file);
     if (old && old->value("schema", "") == kJobSchema && old->value("hash", "") == hash &&
         old->value("version", "") == SIGHTLINE_VERSION_STRING &&
         same_parameters(old->value("parameters", nlohmann::json()), s.parameters) &&
@@ -209,7 +209,7 @@ io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s, B
     row.error = child.code == 127 ? "could not run `sightline plan`" : last_error(log);
     if (row.error.empty()) row.error = "plan failed (exit " + std::to_string(child.code) + ")";
   } else {
-    const auto plan = read_json(plan_file);
+    const auto plan = read_json_file(plan_file);
     try {
       if (!plan) throw std::runtime_error("plan.json is missing or unreadable");
       fill_from_plan(row, *plan);

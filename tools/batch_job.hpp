@@ -2,8 +2,11 @@
 // One input of `sightline batch`: reuse its earlier outputs when nothing changed, otherwise run
 // `sightline plan` on it in a child process and turn the outcome into a summary row.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "io/batch_summary.hpp"
 #include "tools/batch_inputs.hpp"
@@ -31,5 +34,9 @@ struct BatchJobCost {
 // Writes OUTDIR/<name>/batch.json (hash, parameters, row) after the child finished.
 io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& settings,
                            BatchJobCost* cost = nullptr);
+
+// A child's JSON output (plan.json, batch.json), or nothing when it is missing or not JSON: a
+// job that died mid-write is a failed row, not an error of the batch.
+std::optional<nlohmann::json> read_json_file(const std::filesystem::path& file);
 
 }  // namespace sightline::cli

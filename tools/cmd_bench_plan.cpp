@@ -21,6 +21,7 @@
 #include "core/cpu_time.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "tools/batch_job.hpp"
 #include "tools/batch_run.hpp"
 #include "tools/child_process.hpp"
 #include "tools/commands.hpp"
@@ -53,16 +54,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::optional<nlohmann::json> read_json(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
 }
 
 // Occlusion rays a plan counted: guard selection (its merge and multicover included), the pool
@@ -160,7 +151,7 @@ int run_bench_plan(BenchPlanFlags& f) {
     if (row.status == "ok" || row.status == "partial") {
       ++planned;
       planned_cpu_s += cost.cpu_seconds;
-      if (const auto plan = read_json(settings.outdir / row.name / "plan.json")) {
+      if (const auto plan = read_json_file(settings.outdir / row.name / "plan.json")) {
         rays += plan_rays(*plan);
         const nlohmann::json t = plan->value("timings_ms", nlohmann::json::object());
         for (const char* s : kStages) stage_ms[s] += t.value(s, 0.0);
