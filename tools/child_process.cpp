@@ -11,9 +11,43 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <string>
+#include <string_view>
 #include <thread>
 
+extern char** environ;
+
 namespace sightline::cli {
+
+namespace {
+
+// The child's environment: this process's, with glibc's malloc asked to back its large blocks
+// with transparent huge pages (GLIBC_TUNABLES glibc.malloc.hugetlb=1) unless the caller already
+// chose a hugetlb setting. Small inputs pay mostly for zero-filling fixed buffers of the
+// importers (assimp's OBJ reader clears two 16 MiB buffers per file), and one 2 MiB page fault
+// instead of 512 small ones makes that several times cheaper (benchmarks/RESULTS.md,
+// "Throughput"). A tunable is read only at process start, so it can only be given to children.
+std::vector<std::string> child_environment() {
+  static constexpr std::string_view kName = "GLIBC_TUNABLES=";
+  static constexpr std::string_view kHugePages = "glibc.malloc.hugetlb=1";
+  std::vector<std::string> env;
+  bool tunables = false;
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+    std::string entry(*e);
+    if (entry.starts_with(kName)) {
+      tunables = true;
+      if (entry.find("glibc.malloc.hugetlb") == std::string::npos) {
+        if (entry.size() > kName.size()) entry += ':';
+        entry += kHugePages;
+      }
+    }
+    env.push_back(std::move(entry));
+  }
+  if (!tunables) env.push_back(std::string(kName) + std::string(kHugePages));
+  return env;
+}
+
+}  // namespace
 
 std::string signal_name(int sig) {
   switch (sig) {
@@ -41,6 +75,10 @@ ChildOutcome run_self(const std::vector<std::string>& args, const std::filesyste
   std::vector<char*> argv;
   for (auto& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env_text = child_environment();
+  std::vector<char*> envp;
+  for (auto& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const std::string log_path = log.string();
   const pid_t parent = ::getpid();
 
@@ -58,7 +96,7 @@ ChildOutcome run_self(const std::vector<std::string>& args, const std::filesyste
     if (in < 0 || fd < 0 || ::dup2(in, 0) < 0 || ::dup2(fd, 1) < 0 || ::dup2(fd, 2) < 0) {
       ::_exit(127);
     }
-    ::execv(kSelf, argv.data());
+    ::execve(kSelf, argv.data(), envp.data());
     ::_exit(127);
   }
 

@@ -21,6 +21,8 @@ struct ChildOutcome {
 // Runs this executable (/proc/self/exe) with `args` (without argv[0]); stdin is /dev/null,
 // stdout and stderr go to `log` (truncated). After `time_limit_s` (<= 0: none) the child gets
 // SIGTERM and, `grace_s` later, SIGKILL. It also dies with SIGKILL if this process dies first.
+// Its environment is this process's, plus GLIBC_TUNABLES glibc.malloc.hugetlb=1 (huge pages for
+// malloc's large blocks) unless GLIBC_TUNABLES already sets glibc.malloc.hugetlb.
 // Thread-safe; blocks until the child has been reaped.
 ChildOutcome run_self(const std::vector<std::string>& args, const std::filesystem::path& log,
                       double time_limit_s, double grace_s);
