@@ -288,9 +288,9 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   if (!planar) o.guards.camera = f.camera.model(o.sensor);
   o.guards.coverage_target = f.coverage;
   o.guards.candidates = f.candidates;
-  o.guards.seed = f.seed;
+  o.seed = f.seed;
   if (f.max_guards) o.guards.max_guards = *f.max_guards;
-  if (f.time_limit) o.guards.time_limit_s = *f.time_limit;
+  if (f.time_limit) o.stop.time_limit_s = *f.time_limit;
   o.guards.sampling =
       f.sampling == "rejection" ? CandidateSampling::Rejection : CandidateSampling::RayShooting;
   o.guards.scoring = f.scoring == "exact" ? CandidateScoring::Exact : CandidateScoring::Estimate;

@@ -43,7 +43,7 @@ std::string effective_config(const PlanOptions& o, const Plan& plan,
                         ? std::optional(o.guards.max_guards)
                         : std::nullopt;
   used.time_limit =
-      std::isfinite(o.guards.time_limit_s) ? std::optional(o.guards.time_limit_s) : std::nullopt;
+      std::isfinite(o.stop.time_limit_s) ? std::optional(o.stop.time_limit_s) : std::nullopt;
   used.no_render = !folder.render;
   used.views.clear();
   for (std::size_t i = 0; i < folder.pictures.views.size(); ++i) {

@@ -56,10 +56,9 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   p.guards.candidates = o.guards.candidates;
   p.guards.draws_per_candidate = o.guards.draws_per_candidate;
   p.guards.max_guards = o.guards.max_guards;
-  p.guards.time_limit_s = o.guards.time_limit_s;
-  p.guards.seed = o.guards.seed;
   p.guards.prune = o.guards.prune;
-  p.guards.should_stop = o.guards.should_stop;
+  p.seed = o.seed;
+  p.stop = o.stop;
   p.guards.clearance = std::max(0.0, o.clearance);  // < 0 (automatic) is 0 in 2D
   p.guards.sector = job.sector;
   p.piece_length = o.patch_size;
@@ -89,7 +88,7 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
                         ? std::optional(o.guards.max_guards)
                         : std::nullopt;
   used.time_limit =
-      std::isfinite(o.guards.time_limit_s) ? std::optional(o.guards.time_limit_s) : std::nullopt;
+      std::isfinite(o.stop.time_limit_s) ? std::optional(o.stop.time_limit_s) : std::nullopt;
   used.camera.fov.reset();
   used.camera.yaw = "free";
   if (job.sector) {

@@ -38,7 +38,7 @@ struct PlanarJobResult {
 };
 
 // The two halves of run_planar_plan_job (the Python module calls them apart): loading and
-// planning (job.outdir and job.render unused; job.options.guards.should_stop is passed on),
+// planning (job.outdir and job.render unused; job.options.stop is passed on),
 // then writing the folder into `outdir` (pictures when `render`).
 PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCallback& progress);
 void write_planar_folder(const PlanJob& job, const PlanarJobResult& r,

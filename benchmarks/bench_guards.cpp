@@ -31,13 +31,14 @@ int main(int argc, char** argv) {
     GuardOptions o;
     SensorConstraints sensor;
     std::size_t threads = 0;
+    double time_limit_s = std::numeric_limits<double>::infinity();
     for (int i = 2; i < argc; ++i) {
       const std::string a = argv[i];
       const bool more = i + 1 < argc;
       if (a == "--exact") o.scoring = CandidateScoring::Exact;
       else if (a == "--max-range" && more) sensor.max_range = std::atof(argv[++i]);
       else if (a == "--threads" && more) threads = static_cast<std::size_t>(std::atol(argv[++i]));
-      else if (a == "--time-limit" && more) o.time_limit_s = std::atof(argv[++i]);
+      else if (a == "--time-limit" && more) time_limit_s = std::atof(argv[++i]);
       else if (a == "--seed" && more) o.seed = static_cast<std::uint64_t>(std::atoll(argv[++i]));
       else {
         std::fprintf(stderr, "bench_guards: unknown argument %s\n", a.c_str());
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
     const FreeSpace space(caster, mesh, mesh.bbox.grown(default_margin(mesh, sensor)), 0.0);
     const VisibilityKernel kernel(caster, patches, sensor);
     const auto t = std::chrono::steady_clock::now();
+    o.stop = StopCondition::after(t, time_limit_s);
     const GuardResult r = select_guards(kernel, space, o);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     std::printf("%s scoring=%s triangles=%zu patches=%zu guards=%zu coverage_of_reachable=%.4f "

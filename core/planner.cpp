@@ -29,8 +29,7 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 // and becomes unreachable only when no reachable candidate sees it.
 constexpr int kHandBackRounds = 2;
 void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
-                    const PlanOptions& options, const std::function<double()>& remaining_s,
-                    Plan& plan) {
+                    const PlanOptions& options, const StopCondition& run, Plan& plan) {
   plan.closed = options.closed;
   // No reachable start (the whole workspace boundary is blocked) or no guard: no path.
   if (!space.reachable()->start() || (plan.guards.guards.empty() && !options.start)) return;
@@ -38,9 +37,9 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   std::vector<Vec3> positions;
   for (const auto& g : plan.guards.guards) positions.push_back(g.position);
   RoadmapOptions ro;
-  ro.seed = options.guards.seed;
+  ro.seed = options.seed;
   // Half of what the time limit leaves; the voxel links after sampling are quick.
-  ro.time_limit_s = std::max(0.0, 0.5 * remaining_s());
+  ro.stop = run.deadline_only().share(0.5);
   if (options.on_stage) options.on_stage("roadmap");
   Roadmap roadmap = build_roadmap(space, positions, plan.start, ro);
   // Guards no path reaches give their surface back to the loop, whose candidates must then join
@@ -48,7 +47,8 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   std::vector<Guard> dropped;
   for (int retry = 0; retry < kHandBackRounds && !roadmap.unreachable_guards.empty(); ++retry) {
     GuardOptions go = options.guards;
-    go.time_limit_s = std::max(1e-3, 0.5 * remaining_s());
+    go.seed = options.seed;
+    go.stop = run.share(0.5, 1e-3);
     const auto joins = [&](const Vec3& p) { return joins_start(space, roadmap, p); };
     hand_back_surface(kernel, space, go, roadmap.unreachable_guards, joins, plan.guards, dropped);
     positions.clear();
@@ -67,8 +67,9 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
     TourOptions to;
     to.closed = options.closed;
     to.start = 0;
-    to.seed = options.guards.seed;
-    to.time_limit_s = std::min(options.tour_time_limit_s, std::max(0.05, remaining_s()));
+    to.seed = options.seed;
+    // What is left (at least 50 ms), at most the tour's own limit.
+    to.stop = run.deadline_only().at_least(0.05).at_most(options.tour_time_limit_s);
     if (options.on_stage) options.on_stage("tour");
     const TourResult tour = solve_tour(d, to);
     plan.tour_stats = {tour.mst_preorder_length, tour.improved_length, tour.lower_bound};
@@ -125,7 +126,7 @@ PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace&
   AuditOptions ao;
   ao.sensor = options.sensor;
   ao.samples = options.audit_samples;
-  ao.seed = options.guards.seed;
+  ao.seed = options.seed;
   ao.coverability_draws = 0;
   ao.views = options.guards.views;
   if (plan.camera) ao.fov_h_deg = plan.camera->fov_h_deg, ao.fov_v_deg = plan.camera->fov_v_deg;
@@ -142,6 +143,7 @@ PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace&
 void PlanOptions::validate() const {
   sensor.validate();
   guards.validate();
+  stop.validate();
   if (std::isnan(patch_size) || patch_size < 0.0 || !std::isfinite(patch_size)) {
     throw ParameterError("patch_size", "must be a positive number of metres");
   }
@@ -210,11 +212,8 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
                      const GuardProgressCallback& progress) {
   options.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  // --time-limit bounds the whole run: each stage gets a share of what is left.
-  const double limit_s = options.guards.time_limit_s;
-  const std::function<double()> remaining_s = [&] {
-    return limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+  // The time limit bounds the whole run: each stage gets a share of what is left.
+  const StopCondition run = options.stop.start(t0);
   ThreadLimit limit(options.threads);
   Plan plan;
   plan.sensor = options.sensor;
@@ -248,7 +247,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   ro.start = options.start;
   ro.block_enclosed = !options.enter_enclosed;
   // The stage stops at the run's deadline: a plan cannot place a guard before it is done.
-  ro.deadline = Deadline::after(t0, limit_s);
+  ro.stop = run.deadline_only();
   if (options.on_stage) options.on_stage("free space");
   const ReachableSpace reachable(mesh, plan.workspace, plan.clearance, ro);
   plan.free_space = reachable.stats();
@@ -282,16 +281,16 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   if (options.on_stage) options.on_stage("guards");
   // The loop checks its limit between rounds and the final pass, roadmap and tour follow:
   // leave them a fifth of what is left.
-  const double guard_limit_s = std::isfinite(limit_s) ? std::max(1e-3, 0.8 * remaining_s()) : limit_s;
+  const StopCondition guard_stop = run.share(0.8, 1e-3);
   GuardOptions guard_options = options.guards;
-  guard_options.time_limit_s = guard_limit_s;
+  guard_options.seed = options.seed;
+  guard_options.stop = guard_stop;
   if (options.method == GuardMethod::Greedy) {
     GreedyOptions g;
     g.coverage_target = options.guards.coverage_target;
     g.pool_size = options.greedy_pool;
     g.max_guards = options.guards.max_guards;
-    g.time_limit_s = guard_limit_s;
-    g.should_stop = options.guards.should_stop;
+    g.stop = guard_stop;
     g.prune = options.guards.prune;
     plan.guards = select_guards_greedy(kernel, space, g);
   } else {
@@ -305,7 +304,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   }
   // A stopped run ends here: the caller asked to be done, not for the path, bound or audit.
   const bool stopped = plan.guards.status == CoverageStatus::Stopped;
-  if (options.connect && !stopped) connect_guards(space, kernel, options, remaining_s, plan);
+  if (options.connect && !stopped) connect_guards(space, kernel, options, run, plan);
   if (options.guards.views.multiview()) {
     // Guards the path does not reach left the plan: the rule's coverage is counted again.
     tally_guard_views(plan.patches, options.guards.views, plan.guards);
@@ -316,7 +315,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   }
   if (options.guard_bound && !stopped) {
     GuardBoundOptions bo;
-    bo.seed = options.guards.seed;
+    bo.seed = options.seed;
     // The bound's extra candidates cast at most a tenth of the guard loop's rays (and a floor
     // for tiny scenes), so it stays a small part of the plan's time; deterministic, unlike a
     // time budget.
@@ -327,7 +326,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
                                                              static_cast<double>(plan.guards.rays)),
                                   PlanOptions::kMinBoundWork, PlanOptions::kMaxBoundWork);
     double bound_s = options.guard_bound_time_s >= 0.0 ? options.guard_bound_time_s : kInf;
-    if (std::isfinite(limit_s)) bound_s = std::min(bound_s, std::max(0.0, remaining_s()));
+    if (!run.never()) bound_s = std::min(bound_s, std::max(0.0, run.remaining_s()));
     bo.time_s = bound_s;
     plan.guard_bound = compute_guard_bound(surface, kernel, space, plan.guards, bo);
   }

@@ -18,6 +18,7 @@
 #include "core/guards/guard_bound.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/route/roadmap.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -25,8 +26,8 @@ enum class GuardMethod { Randomized, Greedy };
 
 struct PlanOptions {
   SensorConstraints sensor;
-  GuardOptions guards;          // coverage target, k, seed, limits, sampling, pruning;
-                                // guards.time_limit_s bounds the whole run (every stage)
+  GuardOptions guards;          // coverage target, k, limits, sampling, pruning (its seed
+                                // and stop are the run's, set by the planner)
   GuardMethod method = GuardMethod::Randomized;
   std::size_t greedy_pool = 20'000;
   double patch_size = 0.0;      // metres; 0 = default_patch_size(), grown to fit the budget
@@ -57,6 +58,12 @@ struct PlanOptions {
   bool closed = false;
   bool connect = true;          // false: guards only, no roadmap or tour
   double tour_time_limit_s = 30.0;
+  // The run's seed: every stage's randomness derives from it (guards, roadmap, tour, bound,
+  // audit), so a plan is the same for a seed whatever the thread count.
+  std::uint64_t seed = 1;
+  // The run's stop: stop.time_limit_s bounds the whole run (every stage takes a share of what
+  // is left); stop.cancel ends guard selection with status stopped.
+  StopOptions stop;
   // Called as each stage starts ("free space", "guards", "roadmap", "tour"), for progress
   // reports; may be empty.
   std::function<void(const char* stage)> on_stage;

@@ -12,7 +12,7 @@ inline PlanOptions tiny_plan_options(const Mesh& mesh) {
   o.patch_size = mesh.bbox.diagonal() / 4.0;
   o.guards.candidates = 4;
   o.guards.max_guards = 4;
-  o.guards.time_limit_s = 0.05;
+  o.stop.time_limit_s = 0.05;
   o.tour_time_limit_s = 0.05;
   o.threads = 1;
   return o;

@@ -207,7 +207,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
       j["audit"]["views_standard_error"] = plan.audit.views_standard_error;
     }
   }
-  j["seed"] = options.guards.seed;
+  j["seed"] = options.seed;
   j["guard_stats"] = {{"rounds", g.rounds},
                       {"candidates_scored", g.candidates_scored},
                       {"draws", g.draws},

@@ -11,7 +11,7 @@
 namespace sightline {
 
 std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, SparseFreeGrid& grid,
-                           DeadlineLatch* deadline) {
+                           StopLatch* deadline) {
   std::vector<std::uint8_t> open(mesh.triangle_count(), 0);
   bool any_open = false;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {

@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <optional>
 
-#include "core/deadline.hpp"
+#include "core/stop_condition.hpp"
 #include "core/free_space/sparse_grid.hpp"
 #include "core/geometry/mesh.hpp"
 
@@ -29,6 +29,6 @@ namespace sightline {
 // is open. Parallel over points. With a deadline, stops early once it has passed: then
 // deadline->hit() and the grid is not to be used.
 std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, SparseFreeGrid& grid,
-                           DeadlineLatch* deadline = nullptr);
+                           StopLatch* deadline = nullptr);
 
 }  // namespace sightline

@@ -62,7 +62,7 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
   if (options.start && !workspace.contains(*options.start)) {
     throw ParameterError("start", "the start lies outside the workspace");
   }
-  DeadlineLatch deadline(options.deadline);
+  StopLatch deadline(options.stop);
   grid_ = SparseFreeGrid(mesh, grid_box, h, free_distance, options.memory_budget,
                          "free_space_memory", &deadline);
   VoxelIndex s{0, 0, 0};

@@ -155,7 +155,7 @@ double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, con
 
 SparseFreeGrid::SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_size,
                                double free_distance, std::size_t memory_budget,
-                               const char* memory_key, DeadlineLatch* deadline)
+                               const char* memory_key, StopLatch* deadline)
     : box_(box), free_distance_(free_distance) {
   for (int i = 0; i < 3; ++i) {
     const double n = std::ceil(box.extent()[i] / voxel_size * (1.0 - 1e-12));
@@ -183,7 +183,7 @@ SparseFreeGrid::SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_s
   if (need > budget) over(need, "its leaves near the surface");
 }
 
-double SparseFreeGrid::classify(const Mesh& mesh, double budget, DeadlineLatch* deadline) {
+double SparseFreeGrid::classify(const Mesh& mesh, double budget, StopLatch* deadline) {
   const double r = free_distance_;
   const std::size_t nt = mesh.triangle_count();
   const std::size_t chunks = (nt + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
@@ -611,7 +611,7 @@ void SparseFreeGrid::process(std::uint64_t it, std::vector<std::uint64_t>& stack
   }
 }
 
-void SparseFreeGrid::run_stack(std::vector<std::uint64_t>& stack, DeadlineLatch* deadline) {
+void SparseFreeGrid::run_stack(std::vector<std::uint64_t>& stack, StopLatch* deadline) {
   for (std::size_t pops = 0; !stack.empty(); ++pops) {
     if (deadline && pops % 4096 == 0 && deadline->expired()) return;
     const std::uint64_t it = stack.back();
@@ -644,14 +644,14 @@ void SparseFreeGrid::seed_voxel(const VoxelIndex& v, std::vector<std::uint64_t>&
   stack.push_back(item(u.kind, u.index));
 }
 
-void SparseFreeGrid::flood(const std::vector<VoxelIndex>& seeds, DeadlineLatch* deadline) {
+void SparseFreeGrid::flood(const std::vector<VoxelIndex>& seeds, StopLatch* deadline) {
   std::vector<std::uint64_t> stack;
   for (const auto& s : seeds) seed_voxel(s, stack);
   run_stack(stack, deadline);
 }
 
 void SparseFreeGrid::flood_from_boundary(const Vec3& anchor, std::optional<Vec3>& nearest,
-                                         DeadlineLatch* deadline) {
+                                         StopLatch* deadline) {
   std::vector<std::uint64_t> stack;
   double best = kInf;
   VoxelIndex av;

@@ -35,7 +35,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/deadline.hpp"
+#include "core/stop_condition.hpp"
 #include "core/geometry/mesh.hpp"
 #include "core/math.hpp"
 
@@ -79,7 +79,7 @@ class SparseFreeGrid {
   // used.
   SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_size, double free_distance,
                  std::size_t memory_budget, const char* memory_key,
-                 DeadlineLatch* deadline = nullptr);
+                 StopLatch* deadline = nullptr);
 
   const Aabb& box() const { return box_; }
   const VoxelIndex& dims() const { return dims_; }
@@ -116,11 +116,11 @@ class SparseFreeGrid {
   // Flood fill (6-connected over the unit graph) from the given voxels (blocked ones are
   // ignored), adding to what is already reached. With a deadline, stops early once it has
   // passed (then deadline->hit() and the reach is incomplete).
-  void flood(const std::vector<VoxelIndex>& seeds, DeadlineLatch* deadline = nullptr);
+  void flood(const std::vector<VoxelIndex>& seeds, StopLatch* deadline = nullptr);
   // Flood from every free voxel on the grid's six faces. `nearest` gets the centre of the free
   // face voxel nearest `anchor` (unchanged when there is none).
   void flood_from_boundary(const Vec3& anchor, std::optional<Vec3>& nearest,
-                           DeadlineLatch* deadline = nullptr);
+                           StopLatch* deadline = nullptr);
   void clear_reach();
 
   // Counts (voxels): free in total, reached.
@@ -170,13 +170,13 @@ class SparseFreeGrid {
   }
   // Allocates and classifies the leaves; returns the bytes the grid needs (it stops, leaving
   // the grid unusable, once that exceeds the budget).
-  double classify(const Mesh& mesh, double budget, DeadlineLatch* deadline);
+  double classify(const Mesh& mesh, double budget, StopLatch* deadline);
   // unit_at for walk(): a leaf with no reached voxel comes as its whole tile (not reached).
   GridUnit walk_unit_at(const VoxelIndex& v) const;
   void enter_tile(const VoxelIndex& t, int axis, int side, std::uint64_t face,
                   std::vector<std::uint64_t>& stack);
   void process(std::uint64_t item, std::vector<std::uint64_t>& stack);
-  void run_stack(std::vector<std::uint64_t>& stack, DeadlineLatch* deadline);
+  void run_stack(std::vector<std::uint64_t>& stack, StopLatch* deadline);
   void seed_voxel(const VoxelIndex& v, std::vector<std::uint64_t>& stack);
 
   Aabb box_;

@@ -24,9 +24,6 @@ void CoveringOptions::validate() const {
   if (candidates == 0) throw ParameterError("candidates", "must be at least 1");
   if (draws_per_candidate == 0) throw ParameterError("draws_per_candidate", "must be at least 1");
   if (max_guards == 0) throw ParameterError("max_guards", "must be at least 1");
-  if (std::isnan(time_limit_s) || !(time_limit_s > 0.0)) {
-    throw ParameterError("time_limit", "must be a positive number of seconds");
-  }
 }
 
 }  // namespace sightline

@@ -33,6 +33,7 @@
 #include "core/parallel.hpp"
 #include "core/patch_mask.hpp"
 #include "core/random.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -41,7 +42,7 @@ enum class CoverageStatus {
   Partial,    // met on the reachable surface, but unreachable surface keeps the total below it
   TimeLimit,  // stopped by the time limit
   MaxGuards,  // stopped by the guard limit
-  Stopped,    // stopped by the caller (CoveringOptions::should_stop: Ctrl-C, a GUI's cancel)
+  Stopped,    // stopped by the caller (StopCondition::cancelled: Ctrl-C, a GUI's cancel)
   // No guard at all: no reachable free-space position sees any of the surface (the workspace
   // is inside or beside the model, the range too short, the voxel grid too coarse).
   NoFreeSpace,
@@ -61,17 +62,16 @@ struct CoveringOptions {
   std::size_t candidates = 30;          // k, candidates scored per round
   std::size_t draws_per_candidate = 8;  // bound on draws: k * this before p is unreachable
   std::size_t max_guards = std::numeric_limits<std::size_t>::max();
-  double time_limit_s = std::numeric_limits<double>::infinity();
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;  // the stage's seed (the planner passes the run's, PlanOptions::seed)
   bool prune = true;  // drop guards whose elements are all seen by other guards
   // Elements known to be unreachable before the loop starts (empty = none; e.g. no reachable
   // viewpoint in their sensor cone): never picked as round targets and left out of choose()'s
   // scores and visible sets (as if guarded), so they stay unreachable in the outcome; a final
   // tally over full visible sets (tally_coverage) clears those some guard sees.
   std::vector<std::uint8_t> known_unreachable;
-  // Asked once per round, where the time limit is checked, on the calling thread: true ends
-  // the run with status Stopped and the guards chosen so far. Empty: never stops.
-  std::function<bool()> should_stop;
+  // Checked once per round on the calling thread: expired ends the loop with status TimeLimit,
+  // cancelled with Stopped, each with the guards chosen so far. Default: never.
+  StopCondition stop;
 
   // Throws ParameterError naming the setting (--coverage, --candidates, --max-guards, ...).
   void validate() const;
@@ -231,11 +231,11 @@ run_covering_loop(const Workspace& ws, const CoveringOptions& options,
       out.status = CoverageStatus::MaxGuards;
       break;
     }
-    if (elapsed() > options.time_limit_s) {
+    if (options.stop.expired()) {
       out.status = CoverageStatus::TimeLimit;
       break;
     }
-    if (options.should_stop && options.should_stop()) {
+    if (options.stop.cancelled()) {
       out.status = CoverageStatus::Stopped;
       break;
     }

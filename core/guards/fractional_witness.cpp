@@ -49,7 +49,7 @@ struct RootResult {
 RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const double> w,
                        const Aabb& root, std::span<const Index> all, double min_box,
                        std::size_t budget, std::size_t heavy, std::size_t stop_after,
-                       const Deadline& deadline, std::uint64_t work) {
+                       const StopCondition& deadline, std::uint64_t work) {
   RootResult out;
   std::priority_queue<OpenBox> open;
   std::size_t stored = 0;
@@ -209,7 +209,7 @@ class PackingLp {
 WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
                                   std::span<const double> weights, const Aabb& workspace,
                                   double min_box, std::size_t max_boxes, std::size_t heavy,
-                                  const Deadline& deadline, std::size_t stop_after,
+                                  const StopCondition& deadline, std::size_t stop_after,
                                   std::uint64_t work) {
   WeightCertificate cert;
   // Fixed root boxes: the workspace halved along its longest side three times.
@@ -332,13 +332,13 @@ FractionalWitness fractional_witness_bound(const PatchSet& patches,
   // Exploring rounds (in the first 60% of the work and time) stop each search once enough
   // heavy boxes are found, to add them as rows; the last LP's weights are then certified in
   // full with what is left.
-  const auto t0 = Deadline::Clock::now();
-  const Deadline explore_end = Deadline::after(t0, 0.6 * options.time_s);
-  const Deadline end = Deadline::after(t0, options.time_s);
+  const auto t0 = StopCondition::Clock::now();
+  const StopCondition explore_end = StopCondition::after(t0, 0.6 * options.time_s);
+  const StopCondition end = StopCondition::after(t0, options.time_s);
   auto seconds_to = [&](double share) {
     if (!std::isfinite(options.time_s)) return kInf;
     return share * options.time_s -
-           std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
+           std::chrono::duration<double>(StopCondition::Clock::now() - t0).count();
   };
   const bool capped = options.work != UINT64_MAX;
   const std::uint64_t explore_work =

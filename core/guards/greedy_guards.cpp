@@ -15,7 +15,6 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
     throw ParameterError("coverage", "must be in (0, 1]");
   }
   if (options.pool_size == 0) throw ParameterError("pool", "must be at least 1");
-  const auto start = std::chrono::steady_clock::now();
   const auto& patches = kernel.patches().patches;
   const std::size_t n = patches.size();
 
@@ -67,12 +66,11 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
           result.status = CoverageStatus::MaxGuards;
           return false;
         }
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
-            options.time_limit_s) {
+        if (options.stop.expired()) {
           result.status = CoverageStatus::TimeLimit;
           return false;
         }
-        if (options.should_stop && options.should_stop()) {
+        if (options.stop.cancelled()) {
           result.status = CoverageStatus::Stopped;
           return false;
         }

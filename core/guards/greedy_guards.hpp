@@ -9,8 +9,7 @@ struct GreedyOptions {
   double coverage_target = 0.99;   // of the area the pool can see, in (0, 1]
   std::size_t pool_size = 20'000;  // approximate number of grid points
   std::size_t max_guards = std::numeric_limits<std::size_t>::max();
-  double time_limit_s = std::numeric_limits<double>::infinity();
-  std::function<bool()> should_stop;  // as CoveringOptions::should_stop
+  StopCondition stop;  // as CoveringOptions::stop (checked before each guard is taken)
   bool prune = true;
 };
 

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <string>
 
-#include "core/deadline.hpp"
+#include "core/stop_condition.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/fractional_witness.hpp"

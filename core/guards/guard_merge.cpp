@@ -112,7 +112,7 @@ class GuardMerge {
   bool replace(std::initializer_list<std::size_t> out, std::span<const Vec3> in);
   bool rays_spent() const { return options_.ray_budget > 0 && st_.rays >= options_.ray_budget; }
   // Every change keeps the floor, so the step may stop between any two of them.
-  bool over_budget() const { return rays_spent() || options_.deadline.expired(); }
+  bool over_budget() const { return rays_spent() || options_.stop.expired(); }
 
   // One batch of `count` draws in parallel, each from its own stream (purpose, batch, draw), so
   // the batch is the same on any thread count: draw i picks a patch of `around` by area and

@@ -17,7 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/deadline.hpp"
+#include "core/stop_condition.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 
@@ -34,7 +34,7 @@ struct MergeOptions {
   std::size_t draws_per_move = 64;  // new viewpoints tried for one guard's relocation
   bool resolve = true;              // greedy re-solve over every visible set held, at the end
   std::size_t ray_budget = 0;       // occlusion rays and draws; 0 = unlimited
-  Deadline deadline;                // the plan's time limit: the step stops improving then
+  StopCondition stop;               // the plan's time limit: the step stops improving then
   std::uint64_t seed = 1;
 };
 

@@ -188,17 +188,15 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
 
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                           const GuardOptions& options, const GuardProgressCallback& progress) {
-  const auto started = std::chrono::steady_clock::now();  // the time limit counts from here
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
   GuardOptions o = options;
   if (o.classify_unreachable && space.reachable() && o.known_unreachable.empty()) {
-    // The pass counts against the time limit: at most half of it, the loop gets the rest.
-    const auto t0 = std::chrono::steady_clock::now();
+    // The pass counts against the time limit: at most half of it, the loop gets the rest (at
+    // least a millisecond, so it still runs a round).
     o.known_unreachable =
-        classify_unreachable_patches(kernel, space, o.seed, 64, 0.5 * o.time_limit_s);
-    o.time_limit_s -= std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    o.time_limit_s = std::max(o.time_limit_s, 1e-3);
+        classify_unreachable_patches(kernel, space, o.seed, 64, o.stop.share(0.5));
+    o.stop = o.stop.at_least(1e-3);
   }
   if (options.views.multiview()) {
     std::vector<Pose> pool;
@@ -240,7 +238,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     // scenes finish below it.
     mo.ray_budget = std::max<std::size_t>(3 * result.rays / 2, 250'000);
     // The loop met the target within the time limit; what is left of it bounds the step too.
-    mo.deadline = Deadline::after(started, options.time_limit_s);
+    mo.stop = options.stop.deadline_only();
     result.merge = merge_guards(kernel, space, mo, result);
     result.rays += result.merge.rays;
   }

@@ -1,7 +1,5 @@
 #include "core/guards/unreachable_patches.hpp"
 
-#include <chrono>
-#include <cmath>
 
 #include "core/guards/surface_workspace.hpp"
 #include "core/guards/view_ray_steps.hpp"
@@ -13,7 +11,7 @@ namespace sightline {
 std::vector<std::uint8_t> classify_unreachable_patches(const VisibilityKernel& kernel,
                                                        const FreeSpace& space,
                                                        std::uint64_t seed, std::size_t rays,
-                                                       double time_limit_s) {
+                                                       const StopCondition& stop) {
   constexpr std::uint64_t kPurpose = 0x554e524541434855ull;  // "UNREACHU"
   const std::size_t n = kernel.patches().count();
   // Nothing to find when every free voxel is reachable and every patch lies in the workspace:
@@ -26,11 +24,8 @@ std::vector<std::uint8_t> classify_unreachable_patches(const VisibilityKernel& k
     if (inside) return {};
   }
   std::vector<std::uint8_t> out(n, 0);
-  const auto t0 = std::chrono::steady_clock::now();
   parallel_for(n, [&](std::size_t i) {
-    if (std::isfinite(time_limit_s) &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > time_limit_s)
-      return;
+    if (stop.expired()) return;
     const auto id = static_cast<std::uint32_t>(i);
     const ViewRegion region = candidate_view_region(kernel, space, id);
     Rng rng = Rng::for_item(seed, kPurpose, i);

@@ -14,16 +14,17 @@
 
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
 // Per patch: 1 when no ray finds usable space; empty (none known) when every free voxel is
 // reachable and every patch lies in the workspace. Parallel; deterministic for a seed (ray j of
 // patch i comes from Rng::for_item(seed, purpose, i)). Without a ReachableSpace every patch
-// with any usable ray counts as reachable. Patches not reached within `time_limit_s` seconds
-// stay 0 (the loop handles them as before), so the pass cannot eat a run's time limit.
+// with any usable ray counts as reachable. Patches not reached before `stop` expires stay 0 (the
+// loop handles them as before), so the pass cannot eat a run's time limit.
 std::vector<std::uint8_t> classify_unreachable_patches(
     const VisibilityKernel& kernel, const FreeSpace& space, std::uint64_t seed,
-    std::size_t rays = 64, double time_limit_s = std::numeric_limits<double>::infinity());
+    std::size_t rays = 64, const StopCondition& stop = {});
 
 }  // namespace sightline

@@ -128,8 +128,8 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
     TourOptions to;
     to.closed = options.closed;
     to.start = 0;
-    to.seed = options.guards.seed;
-    to.time_limit_s = options.tour_time_limit_s;
+    to.seed = options.seed;
+    to.stop = StopCondition::within(options.tour_time_limit_s);
     const TourResult tour = solve_tour(DistanceMatrix(n, std::move(m)), to);
     plan.mst_preorder_length = tour.mst_preorder_length;
     plan.improved_length = tour.improved_length;
@@ -174,6 +174,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
 void PlanarPlanOptions::validate() const {
   sensor.validate();
   guards.validate();
+  stop.validate();
   if (!std::isfinite(piece_length) || piece_length < 0.0) {
     throw ParameterError("patch_size", "must be a positive number of metres");
   }
@@ -210,9 +211,12 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
 
   const PlanarVisibility kernel(scene, plan.pieces, options.sensor);
   t = std::chrono::steady_clock::now();
-  plan.guards = select_planar_guards(kernel, options.guards, progress);
+  PlanarGuardOptions guards = options.guards;
+  guards.seed = options.seed;
+  guards.stop = options.stop.start(t);  // counted from here: pieces are quick, the tour has its own
+  plan.guards = select_planar_guards(kernel, guards, progress);
   plan.timings.guards_ms = ms_since(t);
-  // A stopped run (CoveringOptions::should_stop) ends here, as in 3D.
+  // A stopped run (StopOptions::cancel) ends here, as in 3D.
   if (options.connect && plan.guards.status != CoverageStatus::Stopped)
     connect_planar_guards(scene, kernel, options, plan);
   plan.timings.total_ms = ms_since(t0);

@@ -19,12 +19,14 @@
 #include "core/planar/pieces.hpp"
 #include "core/planar/scene.hpp"
 #include "core/geometry/sensor.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
 struct PlanarPlanOptions {
   SensorConstraints sensor;
-  PlanarGuardOptions guards;     // coverage target, k, seed, limits, clearance, pruning
+  PlanarGuardOptions guards;     // coverage target, k, limits, clearance, pruning (its seed
+                                 // and stop are the run's, set by the planner)
   double piece_length = 0.0;     // metres; 0 = default_piece_length()
   // Path: an open path from `start` (default: the guard nearest the minimum corner of the
   // inspected walls' bounding box) or a closed tour back to it.
@@ -33,6 +35,11 @@ struct PlanarPlanOptions {
   bool connect = true;           // false: guards only, no roadmap or tour
   double tour_time_limit_s = 30.0;
   std::size_t threads = 0;       // 0 = all hardware threads
+  std::uint64_t seed = 1;        // the run's seed (guards and tour)
+  // The run's stop: stop.time_limit_s bounds guard selection, counted from its start (pieces
+  // and roadmap are quick in 2D; the tour has tour_time_limit_s); stop.cancel ends it with
+  // status stopped.
+  StopOptions stop;
 
   void validate() const;  // throws ParameterError naming the setting
 };

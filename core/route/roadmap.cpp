@@ -395,10 +395,7 @@ Roadmap build_roadmap(const FreeSpace& space, std::span<const Vec3> guards, cons
       const std::size_t now = b.unconnected_guards().size();
       stalled = now < left ? 0 : stalled + 1;
       left = now;
-      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
-          options.time_limit_s) {
-        break;
-      }
+      if (options.stop.expired()) break;
     }
     map.stats.rounds = round - 1;
     if (options.voxel_links) b.connect_through_voxels();

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/free_space/free_space.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -53,7 +54,7 @@ struct RoadmapOptions {
   // a guard in a pocket with no way out (or only a passage below the sampling resolution)
   // would otherwise spend the whole node budget, and every extra node slows the shortest paths.
   std::size_t max_stalled_rounds = 12;
-  double time_limit_s = kInf;  // no further growth round starts after this (seconds)
+  StopCondition stop;          // no further growth round starts once it expires (deadline only)
   bool voxel_links = true;     // join leftover guards through reachable voxels (see above)
 
   // Throws ParameterError("roadmap.<field>") for a value out of range.

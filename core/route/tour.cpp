@@ -15,19 +15,12 @@ namespace sightline {
 
 TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
   const std::size_t n = d.size();
-  if (!(options.time_limit_s >= 0.0)) {
-    throw ParameterError("time limit", "must be a non-negative number of seconds");
-  }
   if (n > 0 && options.start >= n) {
     throw ParameterError("start", "node " + std::to_string(options.start) + " out of range for " +
                                       std::to_string(n) + " nodes");
   }
   TourResult result;
   if (n == 0) return result;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
 
   result.order = mst_preorder(d, options.start);
   result.mst_preorder_length = tour_length(d, result.order, options.closed);
@@ -51,21 +44,20 @@ TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
   const std::vector<std::size_t> local = improve_tour(d, result.order, options.closed, descent);
   const double local_length = tour_length(d, local, options.closed);
 
-  const double remaining = std::max(0.0, options.time_limit_s - elapsed());
   std::vector<std::size_t> improved;
   double bound = 0.0;
   parallel_for(2, [&](std::size_t task) {
     if (task == 0) {
       ImprovementOptions improve;
       improve.seed = options.seed;
-      improve.time_limit_s = remaining;
+      improve.stop = options.stop;
       improved = improve_tour(d, local, options.closed, improve);
     } else {
       BoundOptions b;
       b.closed = options.closed;
       b.start = options.start;
       b.upper_bound = std::min(local_length, result.mst_preorder_length);
-      b.time_limit_s = remaining;
+      b.stop = options.stop;
       bound = held_karp_bound(d, b);
     }
   });

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/route/distance_matrix.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -19,9 +20,10 @@ struct TourOptions {
   bool closed = false;     // closed tour (return to the first node) or open path
   std::size_t start = 0;   // first node of the result in both modes (fixed for the open path)
   std::uint64_t seed = 0;  // perturbation randomness; same seed => same order
-  // Wall-clock budget for the improvement and the bound (the MST walk and the first local
-  // descent always complete). Results are deterministic unless this limit cuts a phase short.
-  double time_limit_s = std::numeric_limits<double>::infinity();
+  // Ends the improvement and the bound when it expires (the MST walk and the first local
+  // descent always complete; deadline only). Results are deterministic unless it cuts a phase
+  // short.
+  StopCondition stop;
 };
 
 struct TourResult {
@@ -31,7 +33,7 @@ struct TourResult {
   double lower_bound = 0.0;      // <= the optimal length; <= improved_length
 };
 
-// ParameterError if start is out of range (n > 0) or time_limit_s is negative or NaN. Invalid
+// ParameterError if start is out of range (n > 0). Invalid
 // distances cannot reach here: DistanceMatrix rejects NaN/negative/infinite entries on entry.
 // n = 0 gives an empty order; n <= 3 is solved exactly.
 TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options = {});

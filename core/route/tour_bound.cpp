@@ -121,7 +121,6 @@ double held_karp_bound(const DistanceMatrix& d, const BoundOptions& options) {
   if (options.closed && n == 3) return d.d(0, 1) + d.d(1, 2) + d.d(2, 0);
   if (!options.closed && n == 2) return d.d(0, 1);
 
-  const auto t0 = std::chrono::steady_clock::now();
   OneTree one_tree(d, options.closed, options.start);
   std::vector<double> pi(n, 0.0);
   std::vector<int> degree(n, 0);
@@ -158,10 +157,7 @@ double held_karp_bound(const DistanceMatrix& d, const BoundOptions& options) {
     if (gap <= 0.0 || lambda < 1e-3) break;
     const double t = lambda * gap / norm;
     for (std::size_t v = 0; v < n; ++v) pi[v] += t * direction[v];
-    if (std::isfinite(options.time_limit_s)) {
-      const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
-      if (dt.count() > options.time_limit_s) break;
-    }
+    if (options.stop.expired()) break;
   }
   return best;
 }

@@ -21,6 +21,7 @@
 #include <limits>
 
 #include "core/route/distance_matrix.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -31,7 +32,7 @@ struct BoundOptions {
   // optimum for the usual step rule; a poor value only slows convergence, never breaks validity).
   double upper_bound = std::numeric_limits<double>::infinity();
   std::size_t max_iterations = 1000;
-  double time_limit_s = std::numeric_limits<double>::infinity();
+  StopCondition stop;  // the subgradient steps end when it expires (deadline only)
 };
 
 // Lower bound on the shortest closed tour or open path from options.start visiting every node.

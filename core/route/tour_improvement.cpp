@@ -44,17 +44,13 @@ class LocalSearch {
   }
 
   // Iterated local search; keeps the shortest tour seen.
-  void perturb(std::size_t rounds, std::uint64_t seed, double time_limit_s) {
+  void perturb(std::size_t rounds, std::uint64_t seed, const StopCondition& stop) {
     if (m_ < 5) return;
-    const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::size_t> best_tour = tour_;
     std::vector<std::size_t> best_pos = pos_;
     double best_length = length_;
     for (std::size_t round = 0; round < rounds; ++round) {
-      if (std::isfinite(time_limit_s)) {
-        const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
-        if (dt.count() > time_limit_s) break;
-      }
+      if (stop.expired()) break;
       Rng rng = Rng::for_item(seed, kKickPurpose, round);
       if (!double_bridge(rng)) continue;
       descend();
@@ -338,9 +334,6 @@ std::vector<std::size_t> improve_tour(const DistanceMatrix& d, std::vector<std::
                                       bool closed, const ImprovementOptions& options) {
   const std::size_t n = d.size();
   check_permutation(n, order);
-  if (!(options.time_limit_s >= 0.0)) {
-    throw ParameterError("time limit", "must be non-negative");
-  }
   // Below 4 nodes every closed tour has the same length; open paths of 3 nodes have two
   // candidates, which local search on the 4-node augmented cycle handles.
   if (n < 3 || (closed && n < 4)) return order;
@@ -350,7 +343,7 @@ std::vector<std::size_t> improve_tour(const DistanceMatrix& d, std::vector<std::
   const std::size_t rounds = options.kicks == ImprovementOptions::kAuto
                                  ? std::max<std::size_t>(200, 20 * n)
                                  : options.kicks;
-  search.perturb(rounds, options.seed, options.time_limit_s);
+  search.perturb(rounds, options.seed, options.stop);
   return search.result();
 }
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/route/distance_matrix.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -29,9 +30,9 @@ struct ImprovementOptions {
   // Perturbation rounds after the first local optimum; kAuto picks a count that grows with n.
   std::size_t kicks = kAuto;
   std::uint64_t seed = 0;
-  // Wall-clock cutoff for the perturbation rounds (the first descent always completes). Results
-  // are deterministic for a seed unless this limit is what stops the rounds.
-  double time_limit_s = std::numeric_limits<double>::infinity();
+  // Ends the perturbation rounds when it expires (the first descent always completes; deadline
+  // only). Results are deterministic for a seed unless this is what stops the rounds.
+  StopCondition stop;
 };
 
 // Returns a tour no longer than `order` (ParameterError unless `order` lists every node of `d`

@@ -34,7 +34,7 @@ py::object plan_floor(app::PlanJob job, const py::object& progress) {
   FloorPlanHandle h;
   h.job = std::move(job);
   PlanRun run(progress);
-  h.job.options.guards.should_stop = [&run] { return run.should_stop(); };
+  h.job.options.stop.cancel = [&run] { return run.should_stop(); };
   const PlanarGuardProgressCallback on_progress = [&run](const CoverProgress& p) {
     run.progress(p);
   };
@@ -43,7 +43,7 @@ py::object plan_floor(app::PlanJob job, const py::object& progress) {
     h.result =
         std::make_shared<const app::PlanarJobResult>(app::plan_planar_job(h.job, on_progress));
   }
-  h.job.options.guards.should_stop = nullptr;  // `run` ends here
+  h.job.options.stop.cancel = nullptr;  // `run` ends here
   run.raise_pending();
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C after the guards
   return py::cast(std::move(h));

@@ -1,7 +1,7 @@
 // sightline.plan(): the `sightline plan` command as a function. Keywords are the command's
 // flags (keywords.hpp); planning runs without the GIL; a progress callable is called with it,
 // at most four times a second; Ctrl-C (or the callable returning False) stops guard selection
-// through PlanOptions' should_stop hook.
+// through PlanOptions' stop.cancel hook.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -66,13 +66,13 @@ py::object run_plan(const py::object& mesh_or_path, const py::object& progress,
   h.folder.load_ms = h.mesh.load_ms;
 
   PlanRun run(progress);
-  h.options.guards.should_stop = [&run] { return run.should_stop(); };
+  h.options.stop.cancel = [&run] { return run.should_stop(); };
   const GuardProgressCallback on_progress = [&run](const GuardProgress& p) { run.progress(p); };
   {
     py::gil_scoped_release release;
     h.plan = plan_inspection(*h.mesh.mesh, h.options, on_progress);
   }
-  h.options.guards.should_stop = nullptr;  // `run` ends here
+  h.options.stop.cancel = nullptr;  // `run` ends here
   run.raise_pending();
   // A Ctrl-C during the stages after guard selection (roadmap, tour) is raised now.
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();

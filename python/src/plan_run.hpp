@@ -1,6 +1,6 @@
 #pragma once
 // One plan() call's Python side (3D plans and floor plans): the progress callable, rate-limited
-// and called with the GIL, and the should_stop hook that sees Ctrl-C and the callable's stop.
+// and called with the GIL, and the stop.cancel hook that sees Ctrl-C and the callable's stop.
 #include <pybind11/pybind11.h>
 
 #include <chrono>

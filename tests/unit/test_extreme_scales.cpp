@@ -18,7 +18,7 @@ void check_plan(RawMesh raw) {
   PlanOptions o;
   o.sensor.max_incidence_deg = 70;
   o.guards.coverage_target = 0.95;
-  o.guards.time_limit_s = 60;
+  o.stop.time_limit_s = 60;
   const Plan plan = plan_inspection(mesh, o);
   INFO("status " << to_string(plan.guards.status) << ", guards " << plan.guards.guards.size());
   // Nothing is hidden in these scenes: all of the surface is reachable.

@@ -145,7 +145,7 @@ TEST_CASE("a start in blocked space is rejected with the flag's name", "[planner
   CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("invalid start:"));
 }
 
-TEST_CASE("should_stop ends guard selection with status stopped: guards so far, no path or bound",
+TEST_CASE("stop.cancel ends guard selection with status stopped: guards so far, no path or bound",
           "[planner]") {
   const Mesh mesh = build_mesh(cluttered());
   PlanOptions o;
@@ -160,7 +160,7 @@ TEST_CASE("should_stop ends guard selection with status stopped: guards so far, 
     o.method = method;
     o.greedy_pool = 500;
     int asked = 0;
-    o.guards.should_stop = [&asked] { return ++asked == 3; };  // two rounds, then stop
+    o.stop.cancel = [&asked] { return ++asked == 3; };  // two rounds, then stop
     const Plan plan = plan_inspection(mesh, o);
     CHECK(asked == 3);
     CHECK(plan.guards.status == CoverageStatus::Stopped);

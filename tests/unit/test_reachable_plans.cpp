@@ -307,7 +307,7 @@ TEST_CASE("a time limit that has run out before the free space is built: status 
   o.patch_size = 0.25;
   // Below a clock tick: the deadline is the run's start, so the free-space stage stops at its
   // first check on any machine.
-  o.guards.time_limit_s = 1e-12;
+  o.stop.time_limit_s = 1e-12;
   const Plan plan = plan_inspection(mesh, o);
   CHECK(plan.free_space.timed_out);
   CHECK(plan.guards.status == CoverageStatus::TimeLimit);
@@ -322,7 +322,7 @@ TEST_CASE("a time limit that has run out before the free space is built: status 
   REQUIRE_FALSE(plan.warnings.empty());
   CHECK(plan.warnings.back().find("--time-limit") != std::string::npos);
   // The same plan without the limit covers the cube.
-  o.guards.time_limit_s = std::numeric_limits<double>::infinity();
+  o.stop.time_limit_s = std::numeric_limits<double>::infinity();
   const Plan full = plan_inspection(mesh, o);
   CHECK_FALSE(full.free_space.timed_out);
   CHECK(full.guards.status == CoverageStatus::Complete);

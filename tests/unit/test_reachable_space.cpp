@@ -375,29 +375,29 @@ TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the windi
 TEST_CASE("a deadline that has passed stops every step of the free-space build, leaving nothing "
           "reachable",
           "[free_space]") {
-  CHECK(Deadline{}.never());
-  CHECK_FALSE(Deadline::in(std::numeric_limits<double>::infinity()).expired());
-  CHECK(Deadline::in(1e-12).expired());  // below a clock tick: already passed
-  CHECK(Deadline::passed().expired());
+  CHECK(StopCondition{}.never());
+  CHECK_FALSE(StopCondition::within(std::numeric_limits<double>::infinity()).expired());
+  CHECK(StopCondition::within(1e-12).expired());  // below a clock tick: already passed
+  CHECK(StopCondition::passed().expired());
   // The slit box (one open object), so that the winding rule has work to do.
   const Mesh mesh = build_mesh(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.1));
   const Aabb ws{Vec3::Constant(-0.3), Vec3::Constant(1.3)};
   const Vec3 outside(1.2, 0.5, 0.5), near(1.09, 0.5, 0.5);
   SECTION("each step stops at its first check") {
-    DeadlineLatch build(Deadline::passed());
+    StopLatch build(StopCondition::passed());
     const SparseFreeGrid cut(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "free_space_memory",
                              &build);
     CHECK(build.hit());
     SparseFreeGrid grid(mesh, ws, 0.02, 0.01, std::size_t{1} << 30, "free_space_memory");
     std::optional<Vec3> start;
-    DeadlineLatch flood(Deadline::passed());
+    StopLatch flood(StopCondition::passed());
     grid.flood_from_boundary(mesh.bbox.min, start, &flood);
     CHECK(flood.hit());
     grid.clear_reach();
     grid.flood_from_boundary(mesh.bbox.min, start);
     const std::size_t reached = grid.reached_voxels();
     REQUIRE(reached > 0);
-    DeadlineLatch enclosed(Deadline::passed());
+    StopLatch enclosed(StopCondition::passed());
     CHECK(block_enclosed(mesh, std::nullopt, grid, &enclosed) == 0);
     CHECK(enclosed.hit());
     CHECK(grid.reached_voxels() == reached);
@@ -412,7 +412,7 @@ TEST_CASE("a deadline that has passed stops every step of the free-space build, 
     REQUIRE(full.contains(outside));
     REQUIRE(full.contains(near));
     REQUIRE_FALSE(full.stats().timed_out);
-    o.deadline = Deadline::passed();
+    o.stop = StopCondition::passed();
     for (const std::optional<Vec3>& start : {std::optional<Vec3>{}, std::optional<Vec3>(outside)}) {
       o.start = start;
       const ReachableSpace space(mesh, ws, 0.03, o);

@@ -110,11 +110,28 @@ TEST_CASE("solve_tour rejects bad options", "[tour]") {
   TourOptions o;
   o.start = 4;
   CHECK_THROWS_AS(solve_tour(d, o), ParameterError);
-  o.start = 0;
-  o.time_limit_s = -1.0;
-  CHECK_THROWS_AS(solve_tour(d, o), ParameterError);
-  o.time_limit_s = std::nan("");
-  CHECK_THROWS_AS(solve_tour(d, o), ParameterError);
+}
+
+TEST_CASE("a stop that has already passed still gives a valid tour: the MST walk and the first "
+          "descent complete, the bound stays a bound",
+          "[tour]") {
+  Rng rng(5);
+  const DistanceMatrix d = euclidean(40, 2, rng);
+  for (const bool closed : {false, true}) {
+    TourOptions o;
+    o.closed = closed;
+    o.start = 3;
+    o.stop = StopCondition::passed();
+    const TourResult r = solve_tour(d, o);
+    REQUIRE(r.order.size() == 40);
+    CHECK(r.order[0] == 3);
+    std::vector<std::size_t> sorted = r.order;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < sorted.size(); ++i) CHECK(sorted[i] == i);
+    CHECK(r.improved_length <= r.mst_preorder_length + 1e-9);
+    CHECK(r.lower_bound <= r.improved_length + 1e-9);
+    CHECK(r.lower_bound > 0.0);
+  }
 }
 
 TEST_CASE("tiny instances are handled exactly", "[tour]") {

@@ -264,7 +264,7 @@ TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[
   o.sensor.max_range = 4.0;
   o.patch_size = 0.5;
   o.margin = 1.5;
-  o.guards.seed = 3;
+  o.seed = 3;
   o.threads = 1;
   const Plan free_plan = plan_inspection(mesh, o);
   // Without the floor some of the flight is below z = 0.4 (the boxes' undersides are seen
@@ -294,7 +294,7 @@ TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[
   std::vector<Vec3> guards;
   for (const auto& g : plan.guards.guards) guards.push_back(g.position);
   RoadmapOptions rmo;
-  rmo.seed = o.guards.seed;
+  rmo.seed = o.seed;
   const Roadmap map = build_roadmap(space, guards, plan.start, rmo);
   REQUIRE(map.node_count() > guards.size());
   for (const auto& n : map.nodes) CHECK(n.z() >= h);
