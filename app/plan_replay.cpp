@@ -22,7 +22,6 @@ Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::stri
   const VisibilityKernel kernel(caster, plan.patches, stored.sensor);
   const auto& patches = plan.patches.patches;
   GuardResult& g = plan.guards;
-  g.total_area = plan.patches.total_area;
   plan.sensor = stored.sensor;
   plan.camera = stored.camera;
   std::vector<Frustum> views;
@@ -32,29 +31,20 @@ Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::stri
   }
   const auto seen = kernel.visible_from_each(stored.guards, nullptr, nullptr, views);
   g.guards.resize(stored.guards.size());
-  g.covered.assign(patches.size(), 0);
-  // Areas summed in guard order then patch order, as the planner's own bookkeeping does.
   for (std::size_t i = 0; i < g.guards.size(); ++i) {
     Guard& guard = g.guards[i];
     guard.position = stored.guards[i];
     if (stored.camera) guard.view = stored.views[i];
     guard.seen = seen[i];
-    for (auto id : guard.seen) {
-      guard.seen_area += patches[id].area;
-      if (!g.covered[id]) {
-        g.covered[id] = 1;
-        guard.new_area += patches[id].area;
-      }
-    }
-    g.covered_area += guard.new_area;
   }
   g.unreachable.assign(patches.size(), 0);
   for (const auto& [first, count] : stored.unreachable_patch_runs) {
-    for (std::size_t id = first; id < first + count; ++id) g.unreachable[id] = g.covered[id] ? 0 : 1;
+    for (std::size_t id = first; id < first + count; ++id) g.unreachable[id] = 1;
   }
-  for (std::size_t id = 0; id < patches.size(); ++id) {
-    if (g.unreachable[id]) g.unreachable_area += patches[id].area;
-  }
+  // The planner's own tally (guard order, then patch order): the same sums to the last bit; a
+  // stored unreachable mark that some guard sees is cleared.
+  g.tally(patches.size(), [&](std::uint32_t id) { return patches[id].area; },
+          plan.patches.total_area);
   for (std::size_t i = 0; i < stored.unreachable_guards.size(); ++i) {
     Guard u;
     u.position = stored.unreachable_guards[i];

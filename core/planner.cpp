@@ -94,10 +94,7 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   plan.path_length = path.path_length;
   plan.unreachable_guards = drop_guards(kernel.patches(), roadmap.unreachable_guards, plan.guards);
   plan.unreachable_guards.insert(plan.unreachable_guards.begin(), dropped.begin(), dropped.end());
-  if (plan.guards.status == CoverageStatus::Complete &&
-      !meets_target(plan.guards.fraction(), options.guards.coverage_target)) {
-    plan.guards.status = CoverageStatus::Partial;
-  }
+  plan.guards.finish(options.guards.coverage_target);
 }
 
 // --min-altitude: guards, roadmap samples, voxel links and the path's start all live in the
@@ -298,7 +295,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   }
   plan.timings.guards_ms = ms_since(t);
   if (plan.guards.guards.empty() && plan.guards.status == CoverageStatus::Partial &&
-      plan.guards.unreachable_area >= plan.guards.total_area) {
+      plan.guards.unreachable_measure >= plan.guards.total_measure) {
     plan.guards.status = CoverageStatus::NoFreeSpace;
     plan.warnings.push_back(nothing_reachable_warning(plan));
   }
@@ -308,10 +305,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   if (options.guards.views.multiview()) {
     // Guards the path does not reach left the plan: the rule's coverage is counted again.
     tally_guard_views(plan.patches, options.guards.views, plan.guards);
-    if (plan.guards.status == CoverageStatus::Complete &&
-        !meets_target(plan.guards.rule_fraction(), options.guards.coverage_target)) {
-      plan.guards.status = CoverageStatus::Partial;
-    }
+    plan.guards.finish(options.guards.coverage_target, plan.guards.rule_fraction());
   }
   if (options.guard_bound && !stopped) {
     GuardBoundOptions bo;

@@ -134,9 +134,9 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   }
   j["coverage"] = {{"target", options.guards.coverage_target},
                    {"fraction", g.fraction()},
-                   {"covered_area", g.covered_area},
-                   {"total_area", g.total_area},
-                   {"unreachable_area", g.unreachable_area},
+                   {"covered_area", g.covered_measure},
+                   {"total_area", g.total_measure},
+                   {"unreachable_area", g.unreachable_measure},
                    {"fraction_of_reachable", g.fraction_of_reachable()},
                    {"unreachable_patches", unreachable_patches},
                    {"unreachable_patch_runs", std::move(unreachable_runs)}};
@@ -149,7 +149,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
     c["single_view_fraction"] = g.fraction();
     c["given_up_area"] = g.given_up_area;
     json hist = json::array();
-    for (double a : g.views.histogram) hist.push_back(g.total_area > 0 ? a / g.total_area : 0.0);
+    for (double a : g.views.histogram) hist.push_back(g.total_measure > 0 ? a / g.total_measure : 0.0);
     c["views_histogram"] = std::move(hist);  // area fractions seen by 0, 1, ..., 9, >= 10 guards
   }
   j["status"] = to_string(g.status);

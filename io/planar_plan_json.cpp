@@ -73,9 +73,9 @@ Plan lift_planar_plan(const PlanarWorkspace& ws, const PlanarPlan& plan,
   for (const auto& x : g.guards) p.guards.guards.push_back(lift(x));
   p.guards.covered = g.covered;
   p.guards.unreachable = g.unreachable;
-  p.guards.total_area = g.total_length;
-  p.guards.covered_area = g.covered_length;
-  p.guards.unreachable_area = g.unreachable_length;
+  p.guards.total_measure = g.total_measure;
+  p.guards.covered_measure = g.covered_measure;
+  p.guards.unreachable_measure = g.unreachable_measure;
   p.guards.status = g.status;
   p.guards.rounds = g.rounds;
   p.guards.candidates_scored = g.candidates_scored;

@@ -77,9 +77,9 @@ ResolveStats resolve_cover(const VisibilityKernel& kernel, std::span<const Score
   for (std::size_t i = 0; i < n; ++i) area[i] = patches[i].area;
   // The loop's own stopping rule: the target share of the area not given up as unreachable
   // (and no less than one patch of it, so a target of 1 is met exactly).
-  const double reachable = result.total_area - result.unreachable_area;
+  const double reachable = result.total_measure - result.unreachable_measure;
   const double stop =
-      std::min(options.coverage_target * reachable * (1 - 1e-12), result.covered_area);
+      std::min(target_measure(options.coverage_target, reachable), result.covered_measure);
   const SetCoverResult cover = greedy_irredundant_cover(sets, area, stop);
   const std::vector<std::size_t>& final_sets = cover.chosen;
   st.after = final_sets.size();
@@ -98,9 +98,9 @@ ResolveStats resolve_cover(const VisibilityKernel& kernel, std::span<const Score
       guards.push_back(std::move(g));
     }
     result.guards = std::move(guards);
-    result.unreachable_area = tally_coverage(
+    result.unreachable_measure = tally_coverage(
         result.guards, n, [&](std::uint32_t id) { return area[id]; }, &Guard::new_area,
-        &Guard::seen_area, result.covered, result.covered_area, result.unreachable);
+        &Guard::seen_area, result.covered, result.covered_measure, result.unreachable);
   }
   st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return st;

@@ -49,11 +49,16 @@ enum class CoverageStatus {
 };
 const char* to_string(CoverageStatus status);
 
-// Whether a final coverage fraction meets the target, within the loop's relative tolerance
-// (1e-12). Every stage that re-tallies coverage after the loop (pruning, the merge step, guards
-// dropped as unreachable) turns a Complete result into Partial when this fails.
+// The measure a run must cover: `target` of the `reachable` measure, less the loop's relative
+// tolerance (1e-12, so round-off in the sums never asks for one more guard).
+inline double target_measure(double target, double reachable) {
+  return target * reachable * (1 - 1e-12);
+}
+// Whether a final coverage fraction meets the target, within the same tolerance. Every stage
+// that re-tallies coverage after the loop (pruning, the merge step, guards dropped as
+// unreachable) turns a Complete result into Partial when this fails (CoverageResult::finish).
 inline bool meets_target(double fraction, double target) {
-  return fraction >= target * (1 - 1e-12);
+  return fraction >= target_measure(target, 1.0);
 }
 
 // The loop's parameters, shared by every workspace.
@@ -225,7 +230,7 @@ run_covering_loop(const Workspace& ws, const CoveringOptions& options,
   demand.for_each_prior(add_view);
 
   for (std::uint64_t round = 0;; ++round) {
-    if (covered >= options.coverage_target * (total - excluded) * (1.0 - 1e-12) || open.empty())
+    if (covered >= target_measure(options.coverage_target, total - excluded) || open.empty())
       break;
     if (out.guards.size() >= options.max_guards) {
       out.status = CoverageStatus::MaxGuards;

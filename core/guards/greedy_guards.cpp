@@ -45,7 +45,7 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
   const auto sets = kernel.visible_from_each(pool);
 
   GuardResult result;
-  result.total_area = kernel.patches().total_area;
+  result.total_measure = kernel.patches().total_area;
   result.candidates_scored = pool.size();
   std::vector<std::uint8_t> coverable(n, 0);
   for (const auto& s : sets)
@@ -61,7 +61,7 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
   for (std::size_t i = 0; i < n; ++i) area[i] = patches[i].area;
   result.status = CoverageStatus::Complete;
   const SetCoverResult cover = greedy_set_cover(
-      sets, area, options.coverage_target * coverable_area * (1 - 1e-12), [&](std::size_t taken) {
+      sets, area, target_measure(options.coverage_target, coverable_area), [&](std::size_t taken) {
         if (taken >= options.max_guards) {
           result.status = CoverageStatus::MaxGuards;
           return false;
@@ -83,12 +83,8 @@ GuardResult select_guards_greedy(const VisibilityKernel& kernel, const FreeSpace
     result.guards.push_back(std::move(guard));
   }
   result.rounds = cover.chosen.size();
-  const CoverageStatus stop = result.status;
   finish_guards(kernel, options.prune, result);
-  if (stop == CoverageStatus::Complete &&
-      !meets_target(result.fraction(), options.coverage_target)) {
-    result.status = CoverageStatus::Partial;
-  }
+  result.finish(options.coverage_target);
   return result;
 }
 

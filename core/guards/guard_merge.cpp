@@ -245,9 +245,9 @@ GuardMerge::GuardMerge(const VisibilityKernel& kernel, const FreeSpace& space,
   }
   sole_by_x_.resize(n_);
   for (std::uint32_t id = 0; id < n_; ++id) note_sole(id);
-  cover_.covered = result.covered_area;
-  const double reachable = result.total_area - result.unreachable_area;
-  cover_.stop = std::min(options.coverage_target * reachable * (1 + 1e-12), result.covered_area);
+  cover_.covered = result.covered_measure;
+  const double reachable = result.total_measure - result.unreachable_measure;
+  cover_.stop = std::min(options.coverage_target * reachable * (1 + 1e-12), result.covered_measure);
   floor0_ = cover_.stop;
   for (std::size_t g = 0; g < guards_.size(); ++g) cover_.own_area.push_back(unique_area(g));
   target_share_ = options.coverage_target * (1 + 1e-12);
@@ -514,9 +514,9 @@ void GuardMerge::write_back() {
       guards_.size(), n_, [&](std::size_t g) -> const auto& { return guards_[g].seen; },
       [&](std::size_t g) { return seen_area[g]; });
   result_.pruned += keep_flagged(guards_, keep);
-  result_.unreachable_area = tally_coverage(
+  result_.unreachable_measure = tally_coverage(
       guards_, n_, [&](std::uint32_t id) { return area_[id]; }, &Guard::new_area, &Guard::seen_area,
-      result_.covered, result_.covered_area, result_.unreachable);
+      result_.covered, result_.covered_measure, result_.unreachable);
 }
 
 MergeStats GuardMerge::run() {

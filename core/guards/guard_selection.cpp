@@ -11,10 +11,7 @@ namespace sightline {
 // guard sees are cleared.
 static void recompute_coverage(const PatchSet& set, GuardResult& result) {
   const auto& patches = set.patches;
-  result.unreachable_area = tally_coverage(
-      result.guards, patches.size(), [&](std::uint32_t id) { return patches[id].area; },
-      &Guard::new_area, &Guard::seen_area, result.covered, result.covered_area, result.unreachable);
-  result.total_area = set.total_area;
+  result.tally(patches.size(), [&](std::uint32_t id) { return patches[id].area; }, set.total_area);
 }
 
 void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result,
@@ -44,26 +41,18 @@ void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& resu
 
 std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uint32_t> indices,
                                GuardResult& result) {
-  std::vector<Guard> removed, kept;
-  std::size_t next = 0;
-  for (std::size_t g = 0; g < result.guards.size(); ++g) {
-    if (next < indices.size() && indices[next] == g) {
-      removed.push_back(std::move(result.guards[g]));
-      ++next;
-    } else {
-      kept.push_back(std::move(result.guards[g]));
+  // The kept guards' visible sets are still known: re-tally them, then what was covered and is
+  // no longer is what only the removed guards saw.
+  return result.drop(indices, [&](const std::vector<Guard>&) {
+    const std::vector<std::uint8_t> was_covered = result.covered;
+    recompute_coverage(patches, result);
+    for (std::size_t i = 0; i < was_covered.size(); ++i) {
+      if (was_covered[i] && !result.covered[i]) {
+        result.unreachable[i] = 1;
+        result.unreachable_measure += patches.patches[i].area;
+      }
     }
-  }
-  result.guards = std::move(kept);
-  const std::vector<std::uint8_t> was_covered = result.covered;
-  recompute_coverage(patches, result);
-  for (std::size_t i = 0; i < was_covered.size(); ++i) {
-    if (was_covered[i] && !result.covered[i]) {
-      result.unreachable[i] = 1;
-      result.unreachable_area += patches.patches[i].area;
-    }
-  }
-  return removed;
+  });
 }
 
 void tally_guard_views(const PatchSet& set, const MultiViewRule& rule, GuardResult& result) {
@@ -88,7 +77,7 @@ namespace {
 GuardResult result_of(const VisibilityKernel& kernel, CoveringOutcome<Pose>& loop,
                       const CameraModel* camera) {
   GuardResult result;
-  result.total_area = kernel.patches().total_area;
+  result.total_measure = kernel.patches().total_area;
   result.unreachable = std::move(loop.unreachable);
   result.status = loop.status;
   result.rounds = loop.rounds;
@@ -133,7 +122,7 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
     if (result.unreachable[i]) excluded += patches[i].area;
   const double keep =
       std::min(result.views.met_area,
-               options.coverage_target * (result.total_area - excluded) * (1.0 - 1e-12));
+               target_measure(options.coverage_target, result.total_measure - excluded));
   const bool slack = options.merge && stop == CoverageStatus::Complete && o.prior_views.empty();
   result.view_prune = prune_view_guards(kernel.patches(), options.views, result.guards, keep,
                                         options.prune && o.prior_views.empty(), slack);
@@ -177,10 +166,7 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
   }
   recompute_coverage(kernel.patches(), result);
   tally_guard_views(kernel.patches(), options.views, result);
-  if (stop == CoverageStatus::Complete &&
-      !meets_target(result.rule_fraction(), options.coverage_target)) {
-    result.status = CoverageStatus::Partial;
-  }
+  result.finish(options.coverage_target, result.rule_fraction());
   return result;
 }
 
@@ -242,10 +228,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
     result.merge = merge_guards(kernel, space, mo, result);
     result.rays += result.merge.rays;
   }
-  if (stop == CoverageStatus::Complete &&
-      !meets_target(result.fraction(), options.coverage_target)) {
-    result.status = CoverageStatus::Partial;
-  }
+  result.finish(options.coverage_target);
   return result;
 }
 

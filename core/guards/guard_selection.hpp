@@ -15,6 +15,7 @@
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/cover_resolve.hpp"
+#include "core/guards/coverage_result.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/greedy_multicover.hpp"
 #include "core/guards/guard_merge.hpp"
@@ -69,19 +70,15 @@ struct Guard {
 
 using GuardProgress = CoverProgress;  // covered and reachable are areas, m^2
 
-struct GuardResult {
-  std::vector<Guard> guards;
-  std::vector<std::uint8_t> covered;      // per patch: seen by some guard
-  std::vector<std::uint8_t> unreachable;  // per patch: no viewpoint found (and never seen)
-  double total_area = 0.0;
-  double covered_area = 0.0;
-  double unreachable_area = 0.0;
-  CoverageStatus status = CoverageStatus::Complete;
-  std::size_t rounds = 0;
-  std::size_t candidates_scored = 0;
-  std::size_t draws = 0;
+template <>
+struct CoverageElement<Guard> {
+  static constexpr double Guard::*new_measure = &Guard::new_area;
+  static constexpr double Guard::*seen_measure = &Guard::seen_area;
+};
+
+// Measures are areas (m^2); elements are the plan's patches.
+struct GuardResult : CoverageResult<Guard> {
   std::size_t rays = 0;
-  std::size_t pruned = 0;
   ResolveStats resolve;  // the cover re-solve (pool 0: not run)
   MergeStats merge;      // the pair merge (before 0: not run)
   // Views per point (tally_guard_views); with K >= 2 the coverage that counts.
@@ -89,18 +86,12 @@ struct GuardResult {
   ViewPruneStats view_prune;   // K >= 2: guards pruned and dropped into the slack
   MulticoverStats multicover;  // K >= 2: greedy multicover over the loop's candidates
   double given_up_area = 0.0;  // K >= 2: surface the loop gave up on (seen, never paired)
-  // Single-view coverage (seen by some guard).
-  double fraction() const { return total_area > 0 ? covered_area / total_area : 0.0; }
   // The fraction meeting the plan's rule: K >= 2 views and a pair, else fraction().
   double rule_fraction() const { return views.rule.multiview() ? views.fraction() : fraction(); }
   double rule_fraction_of_reachable() const {
     if (!views.rule.multiview()) return fraction_of_reachable();
-    const double r = total_area - unreachable_area;
+    const double r = total_measure - unreachable_measure;
     return r > 0 ? views.met_area / r : 0.0;
-  }
-  double fraction_of_reachable() const {
-    const double r = total_area - unreachable_area;
-    return r > 0 ? covered_area / r : 0.0;
   }
 };
 
@@ -119,9 +110,9 @@ void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& resu
 // Views per point of the result's guards (full visible sets) under `rule`, into result.views.
 void tally_guard_views(const PatchSet& patches, const MultiViewRule& rule, GuardResult& result);
 
-// Removes the guards with the given indices (ascending; e.g. guards no path can reach). The
-// surface only they saw becomes unreachable, and coverage and new areas are recomputed.
-// Returns the removed guards.
+// Removes the guards with the given indices (ascending; e.g. guards no path can reach) by
+// CoverageResult::drop: the surface only they saw becomes unreachable, and coverage and new
+// areas are re-tallied from the kept guards' visible sets. Returns the removed guards.
 std::vector<Guard> drop_guards(const PatchSet& patches, std::span<const std::uint32_t> indices,
                                GuardResult& result);
 

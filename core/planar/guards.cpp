@@ -63,11 +63,8 @@ void finish_planar_guards(const PlanarVisibility& kernel, bool prune, PlanarGuar
         [&](std::size_t g) { return result.guards[g].new_length; });
     result.pruned += keep_flagged(result.guards, keep);
   }
-  result.unreachable_length = tally_coverage(
-      result.guards, n, [&](std::uint32_t id) { return pieces[id].length; },
-      &PlanarGuard::new_length, &PlanarGuard::seen_length, result.covered, result.covered_length,
-      result.unreachable);
-  result.total_length = kernel.pieces().total_length;
+  result.tally(n, [&](std::uint32_t id) { return pieces[id].length; },
+               kernel.pieces().total_length);
 }
 
 namespace {
@@ -184,7 +181,7 @@ PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
   const WallWorkspace ws(kernel, options.clearance, sector);
   auto loop = run_covering_loop(ws, options, progress);
   PlanarGuardResult result;
-  result.total_length = kernel.pieces().total_length;
+  result.total_measure = kernel.pieces().total_length;
   result.unreachable = std::move(loop.unreachable);
   result.status = loop.status;
   result.rounds = loop.rounds;
@@ -198,10 +195,8 @@ PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
     guard.new_length = loop.new_measure[g];
     result.guards.push_back(std::move(guard));
   }
-  const CoverageStatus stop = result.status;
   finish_planar_guards(kernel, options.prune, result, sector);
-  if (stop == CoverageStatus::Complete && !meets_target(result.fraction(), options.coverage_target))
-    result.status = CoverageStatus::Partial;
+  result.finish(options.coverage_target);
   return result;
 }
 

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/guards/coverage_result.hpp"
 #include "core/guards/covering_loop.hpp"
 #include "core/planar/sector.hpp"
 #include "core/planar/visibility.hpp"
@@ -39,24 +40,15 @@ struct PlanarGuard {
   std::vector<std::uint32_t> seen;  // ids of every piece it sees (ascending)
 };
 
-struct PlanarGuardResult {
-  std::vector<PlanarGuard> guards;
-  std::vector<std::uint8_t> covered;      // per piece: seen by some guard
-  std::vector<std::uint8_t> unreachable;  // per piece: no viewpoint found (and never seen)
-  double total_length = 0.0;
-  double covered_length = 0.0;
-  double unreachable_length = 0.0;
-  CoverageStatus status = CoverageStatus::Complete;
-  std::size_t rounds = 0;
-  std::size_t candidates_scored = 0;
-  std::size_t draws = 0;
+template <>
+struct CoverageElement<PlanarGuard> {
+  static constexpr double PlanarGuard::*new_measure = &PlanarGuard::new_length;
+  static constexpr double PlanarGuard::*seen_measure = &PlanarGuard::seen_length;
+};
+
+// Measures are lengths (m); elements are the plan's wall pieces.
+struct PlanarGuardResult : CoverageResult<PlanarGuard> {
   std::size_t sight_tests = 0;
-  std::size_t pruned = 0;
-  double fraction() const { return total_length > 0 ? covered_length / total_length : 0.0; }
-  double fraction_of_reachable() const {
-    const double r = total_length - unreachable_length;
-    return r > 0 ? covered_length / r : 0.0;
-  }
 };
 
 using PlanarGuardProgress = CoverProgress;  // covered and reachable are lengths, m

@@ -49,25 +49,21 @@ std::vector<PlanarGuard> drop_planar_guards(const PlanarVisibility& kernel,
                                             const std::vector<std::uint8_t>& keep,
                                             const PlanarGuardOptions& options,
                                             PlanarGuardResult& result) {
-  std::vector<PlanarGuard> kept, dropped;
-  std::vector<std::uint8_t> seen_by_kept(kernel.pieces().count(), 0);
-  for (std::size_t g = 0; g < result.guards.size(); ++g) {
-    if (!keep[g]) continue;
-    for (auto id : result.guards[g].seen) seen_by_kept[id] = 1;
-  }
-  for (std::size_t g = 0; g < result.guards.size(); ++g) {
-    if (keep[g]) {
-      kept.push_back(std::move(result.guards[g]));
-      continue;
-    }
-    for (auto id : result.guards[g].seen)
-      if (!seen_by_kept[id]) result.unreachable[id] = 1;
-    dropped.push_back(std::move(result.guards[g]));
-  }
-  result.guards = std::move(kept);
-  finish_planar_guards(kernel, /*prune=*/false, result,
-                       options.sector ? &*options.sector : nullptr);
-  return dropped;
+  std::vector<std::uint32_t> indices;
+  for (std::size_t g = 0; g < result.guards.size(); ++g)
+    if (!keep[g]) indices.push_back(static_cast<std::uint32_t>(g));
+  // What only the dropped guards saw is marked first; casting the kept guards' sets again then
+  // tallies coverage and clears every mark a kept guard sees.
+  return result.drop(indices, [&](const std::vector<PlanarGuard>& dropped) {
+    std::vector<std::uint8_t> seen_by_kept(kernel.pieces().count(), 0);
+    for (const PlanarGuard& g : result.guards)
+      for (auto id : g.seen) seen_by_kept[id] = 1;
+    for (const PlanarGuard& g : dropped)
+      for (auto id : g.seen)
+        if (!seen_by_kept[id]) result.unreachable[id] = 1;
+    finish_planar_guards(kernel, /*prune=*/false, result,
+                         options.sector ? &*options.sector : nullptr);
+  });
 }
 
 // Roadmap, shortest paths, tour and polyline. With a given start the roadmap's terminals are
@@ -163,10 +159,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
   plan.timings.tour_ms = ms_since(t);
 
   plan.unreachable_guards = drop_planar_guards(kernel, keep, options.guards, plan.guards);
-  if (plan.guards.status == CoverageStatus::Complete &&
-      !meets_target(plan.guards.fraction(), options.guards.coverage_target)) {
-    plan.guards.status = CoverageStatus::Partial;
-  }
+  plan.guards.finish(options.guards.coverage_target);
 }
 
 }  // namespace

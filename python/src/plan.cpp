@@ -144,7 +144,7 @@ void register_plan(py::module_& m) {
             if (!g.views.rule.multiview()) return py::none();
             std::vector<double> out;
             for (double a : g.views.histogram)
-              out.push_back(g.total_area > 0 ? a / g.total_area : 0);
+              out.push_back(g.total_measure > 0 ? a / g.total_measure : 0);
             return py::cast(out);
           },
           "views_per_point >= 2: area fractions seen by 0, 1, ..., 9, >= 10 guards (plan.json's "

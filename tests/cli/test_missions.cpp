@@ -339,7 +339,7 @@ TEST_CASE("plan.json: each guard's first-covered centroid partitions the covered
     CHECK(((v - mesh.bbox.min).minCoeff() >= -1e-9 && (mesh.bbox.max - v).minCoeff() >= -1e-9));
     sum += a * v;
   }
-  CHECK(area == Approx(plan.guards.covered_area));
+  CHECK(area == Approx(plan.guards.covered_measure));
   CHECK((sum - moment).norm() < 1e-6 * moment.norm());
 }
 

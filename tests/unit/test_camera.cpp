@@ -275,7 +275,7 @@ TEST_CASE("a narrow camera on a cube reaches the target, each guard sees its rou
   o.camera->pitch_max_deg = 0;
   const GuardResult limited = select_guards(kernel, space, o);
   CHECK(limited.status == CoverageStatus::Partial);
-  CHECK(limited.unreachable_area > 0.0);
+  CHECK(limited.unreachable_measure > 0.0);
   for (std::size_t i = 0; i < patches.count(); ++i) {
     if (patches.patches[i].normal.z() < -0.5) CHECK_FALSE(limited.covered[i]);
   }

@@ -23,7 +23,7 @@ void check_plan(RawMesh raw) {
   INFO("status " << to_string(plan.guards.status) << ", guards " << plan.guards.guards.size());
   // Nothing is hidden in these scenes: all of the surface is reachable.
   CHECK(plan.guards.status == CoverageStatus::Complete);
-  CHECK(plan.guards.unreachable_area == 0.0);
+  CHECK(plan.guards.unreachable_measure == 0.0);
   CHECK(plan.guards.fraction_of_reachable() >= o.guards.coverage_target);
   CHECK(plan.unreachable_guards.empty());
   CHECK(plan.path.size() >= plan.guards.guards.size());

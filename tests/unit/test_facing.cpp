@@ -103,7 +103,7 @@ TEST_CASE("a cube wound inwards plans like the cube wound outwards, with a warni
     const Plan in = plan_inspection(mesh, o);
     CHECK(in.guards.status == CoverageStatus::Complete);
     CHECK(in.guards.fraction() >= 0.99);
-    CHECK(in.guards.unreachable_area == 0.0);
+    CHECK(in.guards.unreachable_measure == 0.0);
     CHECK(in.guards.guards.size() <= out.guards.guards.size() + 1);
     REQUIRE(in.warnings.size() == 1);
     CHECK(in.warnings[0].find("flipped") != std::string::npos);

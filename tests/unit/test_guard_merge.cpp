@@ -42,7 +42,7 @@ TEST_CASE("merge: two range-limited guards that one viewpoint can replace become
   s.max_incidence_deg = 90;
   test::Setup st(test::plane_raw(1.0), s, 0.1, 1.0);
   GuardResult r = placed(st, {{-1, 0, 0.1}, {1, 0, 0.1}});
-  REQUIRE(r.covered_area == Approx(4.0));
+  REQUIRE(r.covered_measure == Approx(4.0));
   REQUIRE(r.guards[0].seen.size() < st.patches.count());
   MergeOptions o;
   o.coverage_target = 1.0;
@@ -51,7 +51,7 @@ TEST_CASE("merge: two range-limited guards that one viewpoint can replace become
   CHECK(m.before == 2);
   CHECK(m.merges == 1);
   REQUIRE(r.guards.size() == 1);
-  CHECK(r.covered_area == Approx(4.0));
+  CHECK(r.covered_measure == Approx(4.0));
   const Vec3 v = r.guards[0].position;
   for (const Vec3& corner : {Vec3(1, 1, 0), Vec3(1, -1, 0), Vec3(-1, 1, 0), Vec3(-1, -1, 0)})
     CHECK((corner - v).norm() < 2.0 + 0.1);  // within range of every patch near a corner
@@ -70,7 +70,7 @@ TEST_CASE("merge: guards too far apart stay, and a guard fitting the slack is dr
   const GuardResult before = placed(st, {{-0.5, 0, 0.1}, {0.5, 0, 0.1}});
   const double disc = before.guards[0].seen_area;
   REQUIRE(disc > 0.5);
-  REQUIRE(before.covered_area == Approx(2 * disc).epsilon(0.02));
+  REQUIRE(before.covered_measure == Approx(2 * disc).epsilon(0.02));
   MergeOptions o;
   o.draws_per_pair = 256;
   // Target 1: no slack, and no viewpoint is within 0.45 of both discs' patches.
@@ -80,15 +80,15 @@ TEST_CASE("merge: guards too far apart stay, and a guard fitting the slack is dr
   CHECK(k.merges == 0);
   CHECK(k.dropped == 0);
   CHECK(keep.guards.size() == 2);
-  CHECK(keep.covered_area == before.covered_area);
+  CHECK(keep.covered_measure == before.covered_measure);
   // Target 0.1 of 4 m^2: one disc is slack above it, so one guard goes, and only one.
   o.coverage_target = 0.1;
   GuardResult drop = before;
   const MergeStats d = merge_guards(st.kernel, st.space, o, drop);
   CHECK(d.dropped == 1);
   REQUIRE(drop.guards.size() == 1);
-  CHECK(drop.covered_area >= 0.1 * 4.0);
-  CHECK(drop.covered_area == Approx(drop.guards[0].seen_area));
+  CHECK(drop.covered_measure >= 0.1 * 4.0);
+  CHECK(drop.covered_measure == Approx(drop.guards[0].seen_area));
 }
 
 TEST_CASE("relocation: three guards along a strip that two viewpoints can replace become two",
@@ -109,7 +109,7 @@ TEST_CASE("relocation: three guards along a strip that two viewpoints can replac
   s.max_incidence_deg = 90;
   test::Setup st(strip, s, 0.1, 1.0);
   const GuardResult before = placed(st, {{-2.2, 0, 0.1}, {0, 0, 0.1}, {2.2, 0, 0.1}});
-  REQUIRE(before.covered_area == Approx(6.0));
+  REQUIRE(before.covered_measure == Approx(6.0));
   MergeOptions o;
   o.coverage_target = 1.0;
   o.draws_per_pair = 512;
@@ -131,7 +131,7 @@ TEST_CASE("relocation: three guards along a strip that two viewpoints can replac
   };
   const GuardResult a = run(1), b = run(2);
   REQUIRE(a.guards.size() == 2);
-  CHECK(a.covered_area == Approx(6.0));
+  CHECK(a.covered_measure == Approx(6.0));
   CHECK(a.guards[0].position.x() * a.guards[1].position.x() < 0);  // one on each half
   for (const auto& g : a.guards) {
     std::vector<std::uint32_t> seen;

@@ -39,7 +39,7 @@ TEST_CASE("one cube with no constraints reaches 100% with few guards", "[guards]
   CHECK(r.status == CoverageStatus::Complete);
   CHECK(r.guards.size() >= 2);  // one viewpoint sees at most three faces of a cube
   CHECK(r.guards.size() <= 4);
-  CHECK(r.unreachable_area == 0.0);
+  CHECK(r.unreachable_measure == 0.0);
   for (const auto& g : r.guards) CHECK(st.space.is_free(g.position));
 }
 
@@ -95,7 +95,7 @@ TEST_CASE("a face pressed flat against another is reported unreachable, not loop
   o.coverage_target = 1.0;
   const GuardResult r = select_guards(st.kernel, st.space, o);
   // The two touching unit faces (area 2 of 12) can be seen from nowhere.
-  CHECK(r.unreachable_area == Approx(2.0).epsilon(0.01));
+  CHECK(r.unreachable_measure == Approx(2.0).epsilon(0.01));
   CHECK(r.fraction_of_reachable() == Approx(1.0));
   CHECK(r.status == CoverageStatus::Partial);
 }
@@ -200,7 +200,7 @@ TEST_CASE("pruning drops guards whose patches others see", "[guards]") {
   CHECK(r.fraction() == Approx(1.0));
   double sum_new = 0;
   for (const auto& g : r.guards) sum_new += g.new_area;
-  CHECK(sum_new == Approx(r.covered_area));
+  CHECK(sum_new == Approx(r.covered_measure));
 }
 
 TEST_CASE("bad guard parameters are rejected with the flag's name", "[guards]") {

@@ -171,7 +171,7 @@ TEST_CASE("multi-view plans: the claim agrees with a brute-force count within 1%
       const GuardResult r = select_guards(st.kernel, st.space, o);
       REQUIRE(r.views.rule.views == k);
       // The loop meets its target on what it did not give up on.
-      const double base = r.total_area - r.unreachable_area - r.given_up_area;
+      const double base = r.total_measure - r.unreachable_measure - r.given_up_area;
       CHECK(r.views.met_area >= 0.95 * base * (1 - 1e-9));
       const CameraModel* cam = with_camera ? &camera : nullptr;
       // Per patch centre: the guards seeing it, counted by hand, against the planner's count.

@@ -105,7 +105,7 @@ TEST_CASE("a sealed cavity gets no guard and its surface is unreachable, classif
   for (const auto& g : plan.guards.guards) {
     CHECK_FALSE((g.position.minCoeff() > 0.5 && g.position.maxCoeff() < 2.5));
   }
-  CHECK(plan.guards.unreachable_area == Approx(24.0).epsilon(0.02));
+  CHECK(plan.guards.unreachable_measure == Approx(24.0).epsilon(0.02));
   // Classified before the loop: no round is spent on a cavity patch.
   // Every round placed one guard: kept, pruned as redundant, merged away (two became one) or
   // dropped into the slack above the target.

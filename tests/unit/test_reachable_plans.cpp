@@ -108,7 +108,7 @@ TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its insi
   // robot cannot; each patch is at most 0.1 x 0.1); the outside cube is seen.
   REQUIRE(plan.warnings.size() == 1);
   CHECK(plan.warnings[0].find("1 object") != std::string::npos);
-  CHECK(plan.guards.unreachable_area >= area_of(mesh, 1) - 0.05);
+  CHECK(plan.guards.unreachable_measure >= area_of(mesh, 1) - 0.05);
   CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * area_of(mesh, 0));
   CHECK(covered_area_of(mesh, plan, 2) >= 0.95 * area_of(mesh, 2));
   check_plan(mesh, plan);
@@ -164,7 +164,7 @@ TEST_CASE("interpenetrating closed shells and an open box: no guard inside a sol
     const Plan plan = plan_inspection(mesh, o);
     REQUIRE(plan.guards.guards.size() > 3);
     // Inside faces: box 2's faces at x in (0.5, 1) and box 1's +x face inside box 2.
-    CHECK(plan.guards.unreachable_area > 0.4 * 0.4 * 2 + 4 * 0.5 * 0.4 - 0.05);
+    CHECK(plan.guards.unreachable_measure > 0.4 * 0.4 * 2 + 4 * 0.5 * 0.4 - 0.05);
     CHECK(plan.guards.fraction_of_reachable() >= 0.99);
     check_plan(mesh, plan);
   }
@@ -254,7 +254,7 @@ TEST_CASE("a dropped guard gives its surface back: other candidates cover it whe
   GuardOptions go;
   go.seed = 3;
   GuardResult r = select_guards(t.kernel, t.space, go);
-  const double full = r.covered_area;
+  const double full = r.covered_measure;
   std::vector<std::uint32_t> dropped;
   for (std::uint32_t g = 0; g < r.guards.size(); ++g)
     if (r.guards[g].position.x() < 0.0) dropped.push_back(g);
@@ -271,7 +271,7 @@ TEST_CASE("a dropped guard gives its surface back: other candidates cover it whe
     const std::size_t added = hand_back_surface(t.kernel, t.space, go, dropped, accept, r, removed);
     CHECK(added > 0);
     CHECK(removed.size() == dropped.size());
-    CHECK(r.covered_area >= 0.98 * full);
+    CHECK(r.covered_measure >= 0.98 * full);
     CHECK(x_face_covered(r) >= 0.95);
     for (const auto& g : r.guards) CHECK(g.position.x() > -0.5);
   }
@@ -280,8 +280,8 @@ TEST_CASE("a dropped guard gives its surface back: other candidates cover it whe
     const auto accept = [](const Vec3& p) { return p.x() >= 0.01; };
     hand_back_surface(t.kernel, t.space, go, dropped, accept, r, removed);
     CHECK(x_face_covered(r) == 0.0);
-    CHECK(r.unreachable_area == Approx(1.0).margin(1e-9));
-    CHECK(r.covered_area >= 0.98 * (full - 1.0));
+    CHECK(r.unreachable_measure == Approx(1.0).margin(1e-9));
+    CHECK(r.covered_measure >= 0.98 * (full - 1.0));
   }
 }
 
@@ -314,9 +314,9 @@ TEST_CASE("a time limit that has run out before the free space is built: status 
   CHECK(plan.guards.guards.empty());
   CHECK(plan.unreachable_guards.empty());
   CHECK(plan.path.empty());
-  CHECK(plan.guards.covered_area == 0.0);
-  CHECK(plan.guards.unreachable_area == 0.0);  // not known to be unreachable either
-  CHECK(plan.guards.total_area == Approx(6.0));
+  CHECK(plan.guards.covered_measure == 0.0);
+  CHECK(plan.guards.unreachable_measure == 0.0);  // not known to be unreachable either
+  CHECK(plan.guards.total_measure == Approx(6.0));
   CHECK(plan.guards.covered.size() == plan.patches.count());
   CHECK(plan.free_space.reachable_voxels == 0);
   REQUIRE_FALSE(plan.warnings.empty());
@@ -353,7 +353,7 @@ TEST_CASE("a wall across the workspace: guards behind it are dropped, handed bac
   // The +x cube was handed back, found no candidate a path reaches, and is unreachable: none
   // of it covered, all of it in the unreachable area. The -x cube is inspected.
   CHECK(covered_area_of(mesh, plan, 2) == 0.0);
-  CHECK(plan.guards.unreachable_area >= area_of(mesh, 2) * (1 - 1e-9));
+  CHECK(plan.guards.unreachable_measure >= area_of(mesh, 2) * (1 - 1e-9));
   CHECK(covered_area_of(mesh, plan, 1) >= 0.95 * area_of(mesh, 1));
   CHECK(plan.guards.status == CoverageStatus::Partial);
   CHECK(plan.guards.guards.size() + plan.unreachable_guards.size() >= 2);
