@@ -43,8 +43,8 @@ Plan replay_plan(const Mesh& mesh, const io::StoredPlan& stored, const std::stri
   }
   // The planner's own tally (guard order, then patch order): the same sums to the last bit; a
   // stored unreachable mark that some guard sees is cleared.
-  g.tally(patches.size(), [&](std::uint32_t id) { return patches[id].area; },
-          plan.patches.total_area);
+  g.tally(
+      patches.size(), [&](std::uint32_t id) { return patches[id].area; }, plan.patches.total_area);
   for (std::size_t i = 0; i < stored.unreachable_guards.size(); ++i) {
     Guard u;
     u.position = stored.unreachable_guards[i];

@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
       if (a == "--exact") o.scoring = CandidateScoring::Exact;
       else if (a == "--max-range" && more) sensor.max_range = std::atof(argv[++i]);
       else if (a == "--threads" && more) threads = static_cast<std::size_t>(std::atol(argv[++i]));
-      else if (a == "--time-limit" && more) time_limit_s = std::atof(argv[++i]);
+      else if (a == "--time-limit" && more)
+        time_limit_s = std::atof(argv[++i]);
       else if (a == "--seed" && more) o.seed = static_cast<std::uint64_t>(std::atoll(argv[++i]));
       else {
         std::fprintf(stderr, "bench_guards: unknown argument %s\n", a.c_str());

@@ -26,8 +26,8 @@ enum class GuardMethod { Randomized, Greedy };
 
 struct PlanOptions {
   SensorConstraints sensor;
-  GuardOptions guards;          // coverage target, k, limits, sampling, pruning (its seed
-                                // and stop are the run's, set by the planner)
+  GuardOptions guards;  // coverage target, k, limits, sampling, pruning (its seed
+                        // and stop are the run's, set by the planner)
   GuardMethod method = GuardMethod::Randomized;
   std::size_t greedy_pool = 20'000;
   double patch_size = 0.0;      // metres; 0 = default_patch_size(), grown to fit the budget

@@ -149,7 +149,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
     c["single_view_fraction"] = g.fraction();
     c["given_up_area"] = g.given_up_area;
     json hist = json::array();
-    for (double a : g.views.histogram) hist.push_back(g.total_measure > 0 ? a / g.total_measure : 0.0);
+    for (double a : g.views.histogram)
+      hist.push_back(g.total_measure > 0 ? a / g.total_measure : 0.0);
     c["views_histogram"] = std::move(hist);  // area fractions seen by 0, 1, ..., 9, >= 10 guards
   }
   j["status"] = to_string(g.status);

@@ -10,9 +10,9 @@
 #include <cstddef>
 #include <optional>
 
-#include "core/stop_condition.hpp"
 #include "core/free_space/sparse_grid.hpp"
 #include "core/geometry/mesh.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 

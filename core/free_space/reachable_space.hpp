@@ -28,9 +28,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/stop_condition.hpp"
 #include "core/free_space/sparse_grid.hpp"
 #include "core/geometry/mesh.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -56,8 +56,8 @@ struct ReachableOptions {
   // A robot that starts outside does not enter space the surface encloses (|generalized
   // winding number| > 0.5), even through gaps wider than it; see enclosed_space.hpp.
   bool block_enclosed = true;
-  // The build stops when the deadline passes (checked between chunks of every step): the space is then
-  // empty (nothing reachable, no start) and stats().timed_out is set, so nothing is ever
+  // The build stops when the deadline passes (checked between chunks of every step): the space is
+  // then empty (nothing reachable, no start) and stats().timed_out is set, so nothing is ever
   // placed in space that was not verified. Default: never.
   StopCondition stop;  // its deadline only (the cancel request is not asked)
   // Throws ParameterError("voxel_size" / "free_space_memory") for a value out of range.

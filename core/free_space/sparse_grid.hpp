@@ -35,9 +35,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/stop_condition.hpp"
 #include "core/geometry/mesh.hpp"
 #include "core/math.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -78,8 +78,7 @@ class SparseFreeGrid {
   // deadline, stops early once it has passed: then deadline->hit() and the grid is not to be
   // used.
   SparseFreeGrid(const Mesh& mesh, const Aabb& box, double voxel_size, double free_distance,
-                 std::size_t memory_budget, const char* memory_key,
-                 StopLatch* deadline = nullptr);
+                 std::size_t memory_budget, const char* memory_key, StopLatch* deadline = nullptr);
 
   const Aabb& box() const { return box_; }
   const VoxelIndex& dims() const { return dims_; }

@@ -58,8 +58,8 @@ struct CoverageResult {
   template <class Measure>
   void tally(std::size_t elements, Measure measure, double total) {
     using E = CoverageElement<Element>;
-    unreachable_measure = tally_coverage(guards, elements, measure, E::new_measure,
-                                         E::seen_measure, covered, covered_measure, unreachable);
+    unreachable_measure = tally_coverage(guards, elements, measure, E::new_measure, E::seen_measure,
+                                         covered, covered_measure, unreachable);
     total_measure = total;
   }
 

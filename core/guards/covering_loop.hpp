@@ -230,8 +230,7 @@ run_covering_loop(const Workspace& ws, const CoveringOptions& options,
   demand.for_each_prior(add_view);
 
   for (std::uint64_t round = 0;; ++round) {
-    if (covered >= target_measure(options.coverage_target, total - excluded) || open.empty())
-      break;
+    if (covered >= target_measure(options.coverage_target, total - excluded) || open.empty()) break;
     if (out.guards.size() >= options.max_guards) {
       out.status = CoverageStatus::MaxGuards;
       break;

@@ -22,8 +22,8 @@
 #include <span>
 #include <vector>
 
-#include "core/stop_condition.hpp"
 #include "core/guards/view_enclosure.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -90,7 +90,8 @@ struct WeightCertificate {
 WeightCertificate certify_weights(std::span<const ViewEnclosure> enclosures,
                                   std::span<const double> weights, const Aabb& workspace,
                                   double min_box, std::size_t max_boxes, std::size_t heavy,
-                                  const StopCondition& deadline = {}, std::size_t stop_after = SIZE_MAX,
+                                  const StopCondition& deadline = {},
+                                  std::size_t stop_after = SIZE_MAX,
                                   std::uint64_t work = UINT64_MAX);
 
 // The bound for covering patches `order` (the witness candidates, tried first to last; e.g.

@@ -13,11 +13,11 @@
 #include <cstdint>
 #include <string>
 
-#include "core/stop_condition.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/fractional_witness.hpp"
 #include "core/guards/guard_selection.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 

@@ -17,9 +17,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/stop_condition.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 

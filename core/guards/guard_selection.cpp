@@ -11,7 +11,8 @@ namespace sightline {
 // guard sees are cleared.
 static void recompute_coverage(const PatchSet& set, GuardResult& result) {
   const auto& patches = set.patches;
-  result.tally(patches.size(), [&](std::uint32_t id) { return patches[id].area; }, set.total_area);
+  result.tally(
+      patches.size(), [&](std::uint32_t id) { return patches[id].area; }, set.total_area);
 }
 
 void finish_guards(const VisibilityKernel& kernel, bool prune, GuardResult& result,

@@ -23,8 +23,9 @@ namespace sightline {
 // patch i comes from Rng::for_item(seed, purpose, i)). Without a ReachableSpace every patch
 // with any usable ray counts as reachable. Patches not reached before `stop` expires stay 0 (the
 // loop handles them as before), so the pass cannot eat a run's time limit.
-std::vector<std::uint8_t> classify_unreachable_patches(
-    const VisibilityKernel& kernel, const FreeSpace& space, std::uint64_t seed,
-    std::size_t rays = 64, const StopCondition& stop = {});
+std::vector<std::uint8_t> classify_unreachable_patches(const VisibilityKernel& kernel,
+                                                       const FreeSpace& space, std::uint64_t seed,
+                                                       std::size_t rays = 64,
+                                                       const StopCondition& stop = {});
 
 }  // namespace sightline

@@ -63,8 +63,8 @@ void finish_planar_guards(const PlanarVisibility& kernel, bool prune, PlanarGuar
         [&](std::size_t g) { return result.guards[g].new_length; });
     result.pruned += keep_flagged(result.guards, keep);
   }
-  result.tally(n, [&](std::uint32_t id) { return pieces[id].length; },
-               kernel.pieces().total_length);
+  result.tally(
+      n, [&](std::uint32_t id) { return pieces[id].length; }, kernel.pieces().total_length);
 }
 
 namespace {

@@ -15,10 +15,10 @@
 #include <optional>
 #include <vector>
 
+#include "core/geometry/sensor.hpp"
 #include "core/planar/guards.hpp"
 #include "core/planar/pieces.hpp"
 #include "core/planar/scene.hpp"
-#include "core/geometry/sensor.hpp"
 #include "core/stop_condition.hpp"
 
 namespace sightline {

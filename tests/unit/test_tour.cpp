@@ -112,9 +112,10 @@ TEST_CASE("solve_tour rejects bad options", "[tour]") {
   CHECK_THROWS_AS(solve_tour(d, o), ParameterError);
 }
 
-TEST_CASE("a stop that has already passed still gives a valid tour: the MST walk and the first "
-          "descent complete, the bound stays a bound",
-          "[tour]") {
+TEST_CASE(
+    "a stop that has already passed still gives a valid tour: the MST walk and the first "
+    "descent complete, the bound stays a bound",
+    "[tour]") {
   Rng rng(5);
   const DistanceMatrix d = euclidean(40, 2, rng);
   for (const bool closed : {false, true}) {
