@@ -118,17 +118,13 @@ TEST_CASE(
     "[tour]") {
   Rng rng(5);
   const DistanceMatrix d = euclidean(40, 2, rng);
+  std::vector<std::size_t> every(40);
+  std::iota(every.begin(), every.end(), std::size_t{0});
   for (const bool closed : {false, true}) {
-    TourOptions o;
-    o.closed = closed;
-    o.start = 3;
-    o.stop = StopCondition::passed();
-    const TourResult r = solve_tour(d, o);
-    REQUIRE(r.order.size() == 40);
-    CHECK(r.order[0] == 3);
-    std::vector<std::size_t> sorted = r.order;
-    std::sort(sorted.begin(), sorted.end());
-    for (std::size_t i = 0; i < sorted.size(); ++i) CHECK(sorted[i] == i);
+    const TourResult r =
+        solve_tour(d, TourOptions{.closed = closed, .start = 3, .stop = StopCondition::passed()});
+    CHECK(std::is_permutation(r.order.begin(), r.order.end(), every.begin(), every.end()));
+    CHECK(r.order.front() == 3);
     CHECK(r.improved_length <= r.mst_preorder_length + 1e-9);
     CHECK(r.lower_bound <= r.improved_length + 1e-9);
     CHECK(r.lower_bound > 0.0);
