@@ -28,6 +28,8 @@ int grow_expansion(double* e, int m, double b) {
   return m + 1;
 }
 
+}  // namespace
+
 int exact_cross_sign(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   // (b - a) x (d - c) expanded into eight products of input coordinates, each split exactly
   // into value + fma error, summed exactly; the largest component carries the sign.
@@ -46,21 +48,6 @@ int exact_cross_sign(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d)
     if (e[i] < 0) return -1;
   }
   return 0;
-}
-
-}  // namespace
-
-int cross_sign(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double ux = b.x() - a.x(), uy = b.y() - a.y();
-  const double vx = d.x() - c.x(), vy = d.y() - c.y();
-  const double l = ux * vy, r = uy * vx;
-  const double det = l - r;
-  // Differences and products each carry relative error <= 2^-53; 8 ulps of the magnitude
-  // bounds the total error, so a larger determinant has the right sign.
-  const double bound = 8.9e-16 * (std::abs(l) + std::abs(r));
-  if (det > bound) return 1;
-  if (det < -bound) return -1;
-  return exact_cross_sign(a, b, c, d);
 }
 
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
