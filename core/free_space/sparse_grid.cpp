@@ -17,7 +17,8 @@ namespace {
 constexpr std::uint64_t kAll = ~std::uint64_t{0};
 constexpr std::uint64_t kColumnX0 = 0x0101010101010101ull;  // bits with x = 0 in a z-slab
 constexpr std::uint64_t kColumnX7 = 0x8080808080808080ull;
-// Triangles per work item of the classification (and per deadline check).
+// Triangles per work item of the classification. The deadline is checked per triangle and per
+// row of tiles within one, so a few huge triangles cannot carry a run past its time limit.
 constexpr std::size_t kTrianglesPerChunk = 256;
 
 std::string megabytes(double bytes) {
@@ -225,7 +226,8 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, StopLatch* dead
     reach = reach * (1.0 + 1e-9) + 1e-9 * (std::abs(offset) + box_.extent().maxCoeff());
     const double tile_k = static_cast<double>(kTile) * cell_[k];
     VoxelIndex tile;
-    for (tile[q] = lo[q] / kTile; tile[q] <= hi[q] / kTile; ++tile[q])
+    for (tile[q] = lo[q] / kTile; tile[q] <= hi[q] / kTile; ++tile[q]) {
+      if (deadline && deadline->expired()) return;
       for (tile[p] = lo[p] / kTile; tile[p] <= hi[p] / kTile; ++tile[p]) {
         double k0 = static_cast<double>(lo[k] / kTile), k1 = static_cast<double>(hi[k] / kTile);
         if (len > 0.0 && std::abs(unit[k]) > 0.0) {
@@ -253,6 +255,7 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, StopLatch* dead
             f(tile);
         }
       }
+    }
   };
   auto tile_key = [&](const VoxelIndex& t) {
     return static_cast<std::uint64_t>((t[2] * tdims_[1] + t[1]) * tdims_[0] + t[0]);
@@ -270,8 +273,10 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, StopLatch* dead
     if (emitted.load(std::memory_order_relaxed) > max_keys) return;
     const std::size_t end = std::min(nt, (k + 1) * kTrianglesPerChunk);
     std::vector<std::uint64_t>& out = found[k];
-    for (std::size_t t = k * kTrianglesPerChunk; t < end; ++t)
+    for (std::size_t t = k * kTrianglesPerChunk; t < end; ++t) {
+      if (deadline && deadline->expired()) return;
       for_each_tile(t, [&](const VoxelIndex& tile) { out.push_back(tile_key(tile)); });
+    }
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     emitted += out.size();
@@ -344,6 +349,7 @@ double SparseFreeGrid::classify(const Mesh& mesh, double budget, StopLatch* dead
     if (deadline && deadline->expired()) return;
     const std::size_t end = std::min(nt, (k + 1) * kTrianglesPerChunk);
     for (std::size_t t = k * kTrianglesPerChunk; t < end; ++t) {
+      if (deadline && deadline->expired()) return;
       const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
       const Vec3 nrm = (b - a).cross(c - a);
       const double len = nrm.norm();
