@@ -11,7 +11,8 @@
 namespace sightline::app {
 
 AuditResult audit_viewpoints(const Mesh& mesh, std::span<const AuditViewpoint> views,
-                             const AuditOptions& options, double clearance, std::string& warning) {
+                             const AuditOptions& options, double clearance, std::string& warning,
+                             const AuditProgressCallback& progress) {
   const RayCaster caster(mesh);
   const Aabb box = mesh.bbox.grown(default_margin(mesh, options.sensor));
   const ReachableSpace reachable(
@@ -27,10 +28,10 @@ AuditResult audit_viewpoints(const Mesh& mesh, std::span<const AuditViewpoint> v
     std::string flipped;
     if (const auto turned = face_reachable_space(mesh, caster, probes, reachable, flipped)) {
       warning += (warning.empty() ? "" : "; ") + flipped;
-      return audit_coverage(*turned, caster, space, views, options);
+      return audit_coverage(*turned, caster, space, views, options, progress);
     }
   }
-  return audit_coverage(mesh, caster, space, views, options);
+  return audit_coverage(mesh, caster, space, views, options, progress);
 }
 
 }  // namespace sightline::app

@@ -14,7 +14,9 @@ namespace sightline::app {
 // planner's voxels: connected to the outside, `clearance` metres from the surface) in the
 // bounding box grown by the default margin. Free-space notes (none today) go to `warning`
 // (empty when none). `options` must be validated.
+// `progress` (optional) as core's audit_coverage reports it.
 AuditResult audit_viewpoints(const Mesh& mesh, std::span<const AuditViewpoint> views,
-                             const AuditOptions& options, double clearance, std::string& warning);
+                             const AuditOptions& options, double clearance, std::string& warning,
+                             const AuditProgressCallback& progress = {});
 
 }  // namespace sightline::app

@@ -120,6 +120,7 @@ ExportOutcome export_mission(const std::filesystem::path& plan_file,
     return export_sorties(plan, plan_file, outdir, formats, options, m.footprint);
   // Every format or none: written beside the folder, moved in when all are (io/staged_folder).
   io::StagedFolder stage(outdir);
+  report_removed_staging(stage);
   ExportOutcome r;
   for (const auto f : formats) {
     io::write_file_atomically(stage.dir() / io::mission_file_name(f), io::mission_text(m, f));

@@ -63,6 +63,7 @@ std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
   // Written beside the folder and moved in when complete: a failure leaves it as it was, and
   // an earlier run's files the new one does not write (pictures, missions) are removed.
   io::StagedFolder stage(outdir);
+  report_removed_staging(stage);
   const std::filesystem::path& d = stage.dir();
   auto json = io::plan_to_json(mesh, plan, options, plan_source(folder));
   io::write_file_atomically(d / "guards.csv", io::guards_to_csv(plan));
@@ -81,6 +82,12 @@ std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
 
 void report_removed(const std::vector<std::filesystem::path>& removed) {
   for (const auto& p : removed) std::cerr << "removed stale: " << p.string() << "\n";
+}
+
+void report_removed_staging(const io::StagedFolder& stage) {
+  for (const auto& p : stage.removed_stale_staging())
+    std::cerr << "removed stale: " << p.string()
+              << " (the staging folder of a run that ended before finishing)\n";
 }
 
 }  // namespace sightline::app

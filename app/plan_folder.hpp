@@ -13,6 +13,7 @@
 #include "core/geometry/up_axis.hpp"
 #include "core/planner.hpp"
 #include "io/plan_json.hpp"
+#include "io/staged_folder.hpp"
 #include "render/plan_views.hpp"
 
 namespace sightline::app {
@@ -50,5 +51,8 @@ std::optional<double> write_plan_folder(const Mesh& mesh, const Plan& plan,
 
 // "removed stale: FILE" on stderr for each file a commit removed.
 void report_removed(const std::vector<std::filesystem::path>& removed);
+// "removed stale: DIR (the staging folder of a run that ended before finishing)" on stderr, for
+// each staging folder of a killed run that `stage` removed when it was made.
+void report_removed_staging(const io::StagedFolder& stage);
 
 }  // namespace sightline::app

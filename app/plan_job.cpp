@@ -8,6 +8,7 @@
 #include "app/cli_util.hpp"
 #include "app/plan_folder.hpp"
 #include "app/planar_plan_job.hpp"
+#include "app/progress_printer.hpp"
 #include "core/error.hpp"
 
 namespace sightline::app {
@@ -44,44 +45,25 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   const io::LoadedMesh loaded = io::load_mesh(job.mesh, job.load);
   for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
 
-  GuardProgressCallback progress;
   PlanOptions options = job.options;
-  // Plain lines for logs: at most one per kLinePeriod seconds, so short runs print none.
-  constexpr double kLinePeriod = 5.0;
-  struct LineState {
-    std::string stage = "load";
-    GuardProgress last{0, 0.0, 0.0, 0.0};
-    double printed = 0.0;
-  };
-  auto lines = std::make_shared<LineState>();
-  auto print_line = [lines, t0] {
-    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (now - lines->printed < kLinePeriod) return;
-    lines->printed = now;
-    const GuardProgress& p = lines->last;
-    std::fprintf(stderr, "progress: %s, %zu guards, coverage %.1f%% of reachable, %.1f s\n",
-                 lines->stage.c_str(), p.guards,
-                 p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0, now);
-    std::fflush(stderr);
-  };
-  if (job.show_progress) {
-    progress = [](const GuardProgress& p) {
-      std::fprintf(stderr, "\rguards %zu  coverage %.1f%% of reachable  %.2f s   ", p.guards,
-                   p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0,
-                   p.elapsed_s);
-    };
-  } else if (job.progress_lines) {
-    progress = [lines, print_line](const GuardProgress& p) {
-      lines->last = p;
-      print_line();
-    };
-    options.on_stage = [lines, print_line](const char* stage) {
-      lines->stage = stage;
-      print_line();
+  using Mode = ProgressPrinter::Mode;
+  const Mode mode = job.show_progress    ? Mode::Terminal
+                    : job.progress_lines ? Mode::Lines
+                                         : Mode::Off;
+  auto printer = std::make_shared<ProgressPrinter>(mode);
+  GuardProgressCallback progress;
+  if (mode != Mode::Off) {
+    progress = [printer](const GuardProgress& p) {
+      char what[96];
+      std::snprintf(what, sizeof what, "%zu guards, coverage %.1f%% of reachable", p.guards,
+                    p.reachable > 0 ? 100.0 * p.covered / p.reachable : 0.0);
+      printer->update(what);
     };
   }
+  if (mode == Mode::Lines)
+    options.on_stage = [printer](const char* stage) { printer->stage(stage); };
   Plan plan = plan_inspection(loaded.mesh, options, progress);
-  if (job.show_progress) std::fprintf(stderr, "\n");
+  printer->finish();
   for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
   // A file that lost faces in reading says so in plan.json too, not only on stderr (above).
   const auto loss = io::face_loss_warnings(loaded.faces);

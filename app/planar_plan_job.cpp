@@ -142,6 +142,7 @@ void write_planar_folder(const PlanJob& job, const PlanarJobResult& r,
                          const std::filesystem::path& outdir, bool render) {
   // All or nothing, as a mesh plan's folder (app/plan_folder.hpp).
   io::StagedFolder stage(outdir);
+  report_removed_staging(stage);
   const std::filesystem::path& d = stage.dir();
   io::write_file_atomically(d / "guards.csv", io::planar_guards_csv(r.plan, r.lifted));
   io::write_file_atomically(d / "path.csv", io::planar_path_csv(r.plan, r.lifted));

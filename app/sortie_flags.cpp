@@ -112,6 +112,7 @@ ExportOutcome export_sorties(const io::StoredPlan& plan, const std::filesystem::
   for (auto& r : s.sorties) r.mission.footprint = footprint;
   // Every file or none (io/staged_folder.hpp); the other layout's files are removed.
   io::StagedFolder stage(outdir);
+  report_removed_staging(stage);
   ExportOutcome out;
   auto write = [&](const std::filesystem::path& file, const std::string& text) {
     io::write_file_atomically(stage.dir() / file.filename(), text);

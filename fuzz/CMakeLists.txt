@@ -18,6 +18,16 @@ foreach(fmt stl obj ply off gltf glb fbx 3mf dae 3mfmodel)
   sightline_target_warnings(fuzz_mesh_${fmt})
 endforeach()
 
+# Sightline's own input files (fuzz/input_readers.hpp): plan.json as export, audit and render
+# read it, viewpoint CSVs, camera TOML, batch manifests; seeds in tests/fuzz_corpus/KIND.
+foreach(kind plan_json viewpoints camera manifest)
+  add_executable(fuzz_${kind} fuzz_input.cpp)
+  target_compile_definitions(fuzz_${kind} PRIVATE SIGHTLINE_FUZZ_KIND="${kind}")
+  target_link_libraries(fuzz_${kind} PRIVATE sightline_core sightline_io)
+  target_link_options(fuzz_${kind} PRIVATE -fsanitize=fuzzer)
+  sightline_target_warnings(fuzz_${kind})
+endforeach()
+
 # Seeds for the 3MF targets (scripts/fuzz.sh): assimp-testmodels has a single .3mf file, so
 # small models of other formats are exported to 3MF with assimp's exporter.
 add_executable(fuzz_seeds_3mf seeds_3mf.cpp)

@@ -17,6 +17,15 @@ Vec3 vec(const json& j) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
+// A member that must be an array: an object there would be iterated by value, and its
+// members then indexed by number by the readers of the guards (plan_viewpoints).
+const json& array_at(const json& j, const char* key) {
+  const json& a = j.at(key);
+  if (!a.is_array())
+    throw std::invalid_argument(std::string("expected an array, got ") + a.type_name());
+  return a;
+}
+
 Orientation view_of(const json& g) {
   return {g.at("yaw_deg").get<double>(), g.at("pitch_deg").get<double>()};
 }
@@ -35,7 +44,8 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     throw InputError(path.string(), std::string("not valid JSON: ") + e.what());
   }
   const json& j = p.json;
-  if (!j.is_object() || j.value("schema", "") != "sightline.plan/1") {
+  // Not value("schema", ""): it throws a JSON type error when the schema is not a string.
+  if (!j.is_object() || !j.contains("schema") || j["schema"] != "sightline.plan/1") {
     throw InputError(path.string(), "not a sightline plan (schema sightline.plan/1)");
   }
   // Field by field, so a damaged plan names what is wrong.
@@ -56,6 +66,17 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     p.sensor.min_range = c.at("min_range").get<double>();
     p.sensor.max_incidence_deg = c.at("max_incidence_deg").get<double>();
     p.sensor.two_sided = c.at("two_sided").get<bool>();
+    field = "constraints.clearance";
+    if (c.contains("clearance")) p.clearance = c.at("clearance").get<double>();
+    field = "constraints.views_per_point";
+    if (c.contains("views_per_point")) {
+      p.views_per_point = c.at("views_per_point").get<std::size_t>();
+      field = "constraints.triangulation_angle_deg";
+      const json& a = c.at("triangulation_angle_deg");
+      if (!a.is_array() || a.size() != 2) throw std::invalid_argument("expected [lo, hi]");
+      p.triangulation_angle_deg = {a[0].get<double>(), a[1].get<double>()};
+    }
+    field = "constraints";
     // A floor plan's `fov_h_deg` is a sector (its guards carry `heading_deg`), not a camera.
     const bool planar = j.contains("planar") && j.at("planar").is_boolean() && j.at("planar").get<bool>();
     if (c.contains("fov_h_deg") && !planar) {
@@ -74,26 +95,26 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     p.patch_size = j.at("patches").at("size").get<double>();
     p.patch_count = j.at("patches").at("count").get<std::size_t>();
     field = "guards";
-    for (const auto& g : j.at("guards")) {
+    for (const auto& g : array_at(j, "guards")) {
       p.guards.push_back(vec(g.at("position")));
       if (p.camera) p.views.push_back(view_of(g));
     }
     field = "unreachable_guards";
-    for (const auto& g : j.at("unreachable_guards")) {
+    for (const auto& g : array_at(j, "unreachable_guards")) {
       p.unreachable_guards.push_back(vec(g.at("position")));
       if (p.camera) p.unreachable_views.push_back(view_of(g));
     }
     field = "coverage.unreachable_patch_runs";
     // Absent in plans written before it was added: then no surface is drawn as unreachable.
     if (const auto& cov = j.at("coverage"); cov.contains("unreachable_patch_runs")) {
-      for (const auto& r : cov.at("unreachable_patch_runs")) {
+      for (const auto& r : array_at(cov, "unreachable_patch_runs")) {
         p.unreachable_patch_runs.emplace_back(r.at(0).get<std::size_t>(), r.at(1).get<std::size_t>());
       }
     }
     field = "tour";
     p.tour = j.at("tour").get<std::vector<std::size_t>>();
     field = "path";
-    for (const auto& q : j.at("path")) p.path.push_back(vec(q));
+    for (const auto& q : array_at(j, "path")) p.path.push_back(vec(q));
     field = "path_length";
     p.path_length = j.at("path_length").get<double>();
     field = "start";

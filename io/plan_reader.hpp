@@ -26,6 +26,10 @@ struct StoredPlan {
   UpAxis up;                    // input.up (+z for plans written before it was recorded)
   std::size_t triangles = 0;    // input.triangles (to check the reloaded mesh)
   SensorConstraints sensor;     // constraints (max_range null = unlimited)
+  std::optional<double> clearance;  // constraints.clearance (absent in older plans)
+  // constraints.views_per_point and triangulation_angle_deg [lo, hi]: multi-view plans only.
+  std::optional<std::size_t> views_per_point;
+  std::pair<double, double> triangulation_angle_deg{0.0, 0.0};
   double patch_size = 0.0;      // patches.size
   std::size_t patch_count = 0;  // patches.count (to check the rebuilt patches)
   std::vector<Vec3> guards;     // reachable guards, in guard id order

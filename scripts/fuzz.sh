@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan+UBSan) into ./build-fuzz and runs each mesh format's
-# fuzzer for SECONDS (default 60) from the seed corpus in tests/fuzz_corpus/FORMAT.
+# or input file kind's fuzzer for SECONDS (default 60) from the seed corpus in
+# tests/fuzz_corpus/FORMAT.
 # Usage: scripts/fuzz.sh [SECONDS] [FORMAT...]
 #   formats: stl obj ply off (text; seeds in tests/fuzz_corpus/FORMAT) and gltf glb fbx 3mf dae
 #   (binary / container formats; seeded from the assimp-testmodels files with that extension,
 #   up to 64 KiB, copied to build-fuzz/seeds/FORMAT), and 3mfmodel (the 3MF model part's XML,
-#   wrapped in an intact package by the target). The 3MF formats are seeded with the .3mf test
+#   wrapped in an intact package by the target); and Sightline's own input files (plan_json,
+#   viewpoints, camera, manifest: fuzz/input_readers.hpp, seeds in tests/fuzz_corpus/KIND).
+#   The 3MF formats are seeded with the .3mf test
 #   models plus the small (<= 16 KiB) OBJ, PLY, STL, OFF, 3DS, X and COLLADA test models
 #   exported to 3MF by assimp (fuzz/seeds_3mf.cpp). Default: all.
+# Run inside build-fuzz/corpus/KIND with `-runs=0` to replay a corpus without fuzzing.
 # New corpus entries go to build-fuzz/corpus/FORMAT (not committed); crashes to
 # build-fuzz/crashes/FORMAT. Copy a fixed crasher to tests/data/crashers/ so the regular suite
 # (test_crashers.cpp) keeps loading it. Environment: FUZZ_ARGS, extra libFuzzer flags (e.g.
@@ -18,7 +22,11 @@ cd "$(dirname "$0")/.."
 SECONDS_PER_FORMAT=${1:-60}
 shift || true
 FORMATS=("$@")
-((${#FORMATS[@]})) || FORMATS=(stl obj ply off gltf glb fbx 3mf 3mfmodel dae)
+((${#FORMATS[@]})) || FORMATS=(stl obj ply off gltf glb fbx 3mf 3mfmodel dae plan_json viewpoints camera manifest)
+# The mesh formats' binaries are fuzz_mesh_FORMAT, the input kinds' fuzz_KIND.
+target_of() {
+  case $1 in plan_json | viewpoints | camera | manifest) echo "fuzz_$1" ;; *) echo "fuzz_mesh_$1" ;; esac
+}
 MODELS=${ASSIMP_MODELS:-/usr/share/assimp/models}  # Debian assimp-testmodels
 
 BUILD=build-fuzz
@@ -27,7 +35,7 @@ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DSIGHTLINE_FUZZ=ON -DSIGHTLINE_BUILD_TESTS=OFF >/dev/null
 targets=()
-for f in "${FORMATS[@]}"; do targets+=("fuzz_mesh_$f"); done
+for f in "${FORMATS[@]}"; do targets+=("$(target_of "$f")"); done
 [[ " ${FORMATS[*]} " == *" 3mf"* ]] && targets+=(fuzz_seeds_3mf)
 cmake --build "$BUILD" --target "${targets[@]}"
 
@@ -72,7 +80,7 @@ for f in "${FORMATS[@]}"; do
   scratch="$BUILD/tmp/$f"
   rm -rf "$scratch" && mkdir -p "$scratch"
   # -rss_limit_mb: an input that needs more than this is a finding (allocation from a header).
-  TMPDIR="$PWD/$scratch" "$BUILD/fuzz/fuzz_mesh_$f" -max_total_time="$SECONDS_PER_FORMAT" -rss_limit_mb=2048 \
+  TMPDIR="$PWD/$scratch" "$BUILD/fuzz/$(target_of "$f")" -max_total_time="$SECONDS_PER_FORMAT" -rss_limit_mb=2048 \
     -timeout=20 -max_len=65536 -print_final_stats=1 ${FUZZ_ARGS:-} \
     -artifact_prefix="$BUILD/crashes/$f/" "$BUILD/corpus/$f" "${seeds[@]}" || status=1
   rm -rf "$scratch"

@@ -12,6 +12,7 @@
 #include "app/audit_query.hpp"
 #include "app/cli_util.hpp"
 #include "app/locate_mesh.hpp"
+#include "app/progress_printer.hpp"
 #include "app/sensor_flags.hpp"
 #include "app/setting.hpp"
 #include "core/audit/coverage_audit.hpp"
@@ -43,6 +44,7 @@ struct AuditFlags {
   SensorFlags sensor;
   std::optional<std::size_t> views_per_point;  // default: the plan's, else 1
   std::optional<std::string> triangulation_angle;
+  bool quiet = false;
 };
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -108,15 +110,15 @@ int run_audit(const AuditFlags& f) {
     mesh = std::move(loaded.mesh);
     options.sensor = stored.sensor;
     const json& c = stored.json.at("constraints");
-    if (c.contains("clearance") && c["clearance"].is_number()) clearance = c["clearance"].get<double>();
+    if (stored.clearance) clearance = *stored.clearance;
     if (c.contains("fov_h_deg") && c["fov_h_deg"].is_number()) options.fov_h_deg = c["fov_h_deg"].get<double>();
     if (c.contains("fov_v_deg") && c["fov_v_deg"].is_number()) options.fov_v_deg = c["fov_v_deg"].get<double>();
     views = io::plan_viewpoints(stored);
     title = stored.mesh;
-    if (c.contains("views_per_point")) {
-      options.views.views = c["views_per_point"].get<std::size_t>();
-      options.views.angle_lo_deg = c.at("triangulation_angle_deg").at(0).get<double>();
-      options.views.angle_hi_deg = c.at("triangulation_angle_deg").at(1).get<double>();
+    if (stored.views_per_point) {
+      options.views.views = *stored.views_per_point;
+      options.views.angle_lo_deg = stored.triangulation_angle_deg.first;
+      options.views.angle_hi_deg = stored.triangulation_angle_deg.second;
     }
   } else {
     const io::LoadedMesh loaded = io::load_mesh(f.input, f.mesh_flags.load_options());
@@ -154,7 +156,21 @@ int run_audit(const AuditFlags& f) {
   }
   options.validate();
   std::string warning;
-  const AuditResult r = audit_viewpoints(mesh, views, options, clearance, warning);
+  // Minutes for large viewpoint sets: how many samples each stage has tested so far.
+  ProgressPrinter printer(ProgressPrinter::mode_for(f.quiet));
+  AuditProgressCallback progress;
+  if (printer.mode() != ProgressPrinter::Mode::Off) {
+    const std::size_t count = views.size();
+    progress = [&printer, count, stage = std::string()](const AuditProgress& p) mutable {
+      if (p.stage != stage) printer.stage(stage = p.stage);
+      char what[128];
+      std::snprintf(what, sizeof what, "%s: %zu of %zu samples (%zu viewpoints)", p.stage, p.done,
+                    p.total, count);
+      printer.update(what);
+    };
+  }
+  const AuditResult r = audit_viewpoints(mesh, views, options, clearance, warning, progress);
+  printer.finish();
   if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
 
   if (f.json_out) {
@@ -257,6 +273,7 @@ void register_audit(CLI::App& app, CommandRunner& runner) {
                   "LO,HI degrees of the pair's angle at the point (default: the plan's, else "
                   "10,45)");
   sub->add_flag("--json", f->json_out, "Print JSON");
+  sub->add_flag("--quiet", f->quiet, "No progress lines on stderr");
   sub->add_option("-o,--output", f->outdir, "Write audit_<view>.png pictures into this folder");
   f->sensor.add_to(*sub);
   f->mesh_flags.add_to(*sub);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <unordered_map>
 
@@ -16,6 +17,52 @@ namespace sightline {
 namespace {
 
 constexpr std::uint64_t kCoverabilityPurpose = 0xc0ab1e;
+
+// One stage's progress from parallel workers: each finished range adds its items; a call is
+// made when the count passes the next 1% step, under a lock so calls never overlap and `done`
+// only grows.
+class StageProgress {
+ public:
+  StageProgress(const AuditProgressCallback& callback, const char* stage, std::size_t total)
+      : callback_(callback),
+        stage_(stage),
+        total_(total),
+        step_(std::max<std::size_t>(1, total / 100)) {
+    report(0);
+  }
+  void add(std::size_t items) {
+    if (!callback_) return;
+    const std::size_t before = done_.fetch_add(items);
+    if ((before + items) / step_ != before / step_) report(before + items);
+  }
+  void finish() { report(total_); }
+
+ private:
+  void report(std::size_t done) {
+    if (!callback_) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (done < reported_ || (done == reported_ && reported_any_)) return;
+    reported_ = done, reported_any_ = true;
+    callback_({stage_, done, total_});
+  }
+  const AuditProgressCallback& callback_;
+  const char* stage_;
+  std::size_t total_, step_;
+  std::atomic<std::size_t> done_{0};
+  std::mutex mutex_;
+  std::size_t reported_ = 0;
+  bool reported_any_ = false;
+};
+
+// Calls body(i) for every i in [0, n) in parallel, counting finished items in `progress`.
+template <class Body>
+void parallel_for_counted(std::size_t n, std::size_t grain, StageProgress& progress, Body&& body) {
+  parallel_for_ranges(n, grain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) body(i);
+    progress.add(e - b);
+  });
+  progress.finish();
+}
 
 // An oriented viewpoint's camera frustum (core/camera), from the audit's full FOV angles.
 Frustum frustum_of(const AuditViewpoint& v, const AuditOptions& o) {
@@ -110,7 +157,8 @@ double binomial_standard_error(double p, std::size_t n) {
 }
 
 AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const FreeSpace& space,
-                           std::span<const AuditViewpoint> viewpoints, const AuditOptions& options) {
+                           std::span<const AuditViewpoint> viewpoints, const AuditOptions& options,
+                           const AuditProgressCallback& progress) {
   options.validate();
   AuditResult r;
   r.points = sample_surface(mesh, options.samples, options.seed);
@@ -144,7 +192,8 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
     r.view_count.assign(n, 0);
     r.meets_views.assign(n, 0);
   }
-  parallel_for(n, [&](std::size_t i) {
+  StageProgress tested(progress, "visibility", n);
+  parallel_for_counted(n, 256, tested, [&](std::size_t i) {
     const SurfaceSample& q = r.points[i];
     std::size_t cast = 0;
     thread_local std::vector<Vec3> dirs;
@@ -170,14 +219,15 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
       r.meets_views[i] = meets_rule(rule, dirs);
     }
     rays += cast;
-  }, 256);
+  });
   r.rays = rays;
 
   // Coverability of the uncovered samples: a free point within range and cone with a clear line.
   if (options.coverability_draws > 0) {
     r.coverable_estimated = true;
     const Aabb& box = space.workspace();
-    parallel_for(n, [&](std::size_t i) {
+    StageProgress searched(progress, "coverability", n);
+    parallel_for_counted(n, 64, searched, [&](std::size_t i) {
       if (r.state[i] == SampleState::Covered) return;
       const SurfaceSample& q = r.points[i];
       const Patch at{q.position, q.normal, 0.0, q.triangle, 0};
@@ -196,7 +246,7 @@ AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const Free
         if (space.is_free(c)) return;  // coverable (uncovered)
       }
       r.state[i] = SampleState::NotCoverable;
-    }, 64);
+    });
   }
 
   std::size_t covered = 0, coverable = 0;

@@ -6,6 +6,7 @@
 // the surface area with their binomial standard errors, a per-object table and the uncovered
 // surface as clusters.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -92,13 +93,26 @@ struct AuditResult {
   std::array<double, ViewCoverage::kBins> views_histogram{};
 };
 
+// How far an audit is: `done` of `total` samples tested in `stage` ("visibility": each sample
+// against the viewpoints; "coverability": the uncovered samples' searches for a free viewpoint).
+struct AuditProgress {
+  const char* stage = "";
+  std::size_t done = 0;
+  std::size_t total = 0;
+};
+// Called from the audit's worker threads, one call at a time, with `done` increasing within a
+// stage: at its start (0), about every 1% and at its end (total). Must not throw.
+using AuditProgressCallback = std::function<void(const AuditProgress&)>;
+
 // Binomial standard error of a fraction p estimated from n samples.
 double binomial_standard_error(double p, std::size_t n);
 
 // `space` (built on the same caster) tells which viewpoints are inside solids and where
 // viewpoints may be for coverability (with a ReachableSpace, as `sightline audit` builds it,
 // only where the robot can get to). Deterministic for a seed whatever the thread count.
+// `progress` (optional) reports how far the two sample loops are.
 AuditResult audit_coverage(const Mesh& mesh, const RayCaster& caster, const FreeSpace& space,
-                           std::span<const AuditViewpoint> viewpoints, const AuditOptions& options);
+                           std::span<const AuditViewpoint> viewpoints, const AuditOptions& options,
+                           const AuditProgressCallback& progress = {});
 
 }  // namespace sightline

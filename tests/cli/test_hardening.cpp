@@ -3,10 +3,15 @@
 // without viewpoints, export limits, an OBJ vertex named by the file's own numbering.
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -342,4 +347,96 @@ TEST_CASE("audit counts identical viewpoints once", "[cli][hardening]") {
       test::run_cli("audit " + q(mesh) + " --viewpoints " + q(twice) + " --points 200", true);
   CHECK_THAT(r.output,
              Catch::Contains("2 duplicate viewpoints (same position and view) audited once"));
+}
+
+TEST_CASE("a killed run's staging folder is removed by the next plan, a live run's is left",
+          "[cli][hardening]") {
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  // A run killed by SIGKILL while writing: it held the lock on its staging folder, as every
+  // writer does (io/staged_folder.hpp), and could not remove the folder.
+  const auto dead = dir.path() / ".p.staging-dead01";
+  std::filesystem::create_directories(dead);
+  std::ofstream(dead / "guards.csv") << "half written\n";
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const int fd = ::open(dead.c_str(), O_RDONLY | O_DIRECTORY);
+    if (fd >= 0 && ::flock(fd, LOCK_EX) == 0) ::raise(SIGKILL);
+    ::_exit(1);
+  }
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  REQUIRE(WIFSIGNALED(status));
+  // A run still writing: this test process holds its lock.
+  const auto live = dir.path() / ".p.staging-live01";
+  std::filesystem::create_directories(live);
+  std::ofstream(live / "guards.csv") << "being written\n";
+  const int fd = ::open(live.c_str(), O_RDONLY | O_DIRECTORY);
+  REQUIRE(fd >= 0);
+  REQUIRE(::flock(fd, LOCK_EX) == 0);
+
+  const auto r = test::run_cli("plan " + q(mesh) + " -o " + q(dir.path() / "p") +
+                                   " --no-render --max-range 3 --patch-size 0.5 --quiet",
+                               true, 120);
+  ::close(fd);
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Catch::Contains("removed stale: ") && Catch::Contains(".p.staging-dead01"));
+  CHECK_FALSE(std::filesystem::exists(dead));
+  CHECK(std::filesystem::exists(live / "guards.csv"));
+  CHECK(names_in(dir.path()) == std::vector<std::string>{".p.staging-live01", "cube.obj", "p"});
+}
+
+namespace {
+
+// Runs `sightline ARGS` with a terminal as its stdout and stderr (util-linux `script`), as a
+// user at a shell sees it; returns what the terminal showed.
+std::string run_on_terminal(const std::string& args) {
+  const std::string inner = test::shell_quote(SIGHTLINE_CLI) + " " + args;
+  const std::string cmd = "timeout 60 script -qec " + test::shell_quote(inner) + " /dev/null";
+  std::string out;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  ::pclose(pipe);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("audit shows its progress on a terminal, and --quiet none", "[cli][hardening]") {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) {
+    WARN("util-linux script not found: no terminal to test the progress line on");
+    return;
+  }
+  test::TempDir dir;
+  const auto mesh = dir.write("cube.obj", kCube);
+  // 1,600 distinct viewpoints on a shell around the cube.
+  std::string csv = "x,y,z\n";
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) {
+      const double a = 6.283185307 * i / 40, b = 3.14159265 * (j + 0.5) / 40;
+      csv += std::to_string(0.5 + 3 * std::cos(a) * std::sin(b)) + "," +
+             std::to_string(0.5 + 3 * std::sin(a) * std::sin(b)) + "," +
+             std::to_string(0.5 + 3 * std::cos(b)) + "\n";
+    }
+  const auto views = dir.write("views.csv", csv);
+  const std::string audit = "audit " + q(mesh) + " --viewpoints " + q(views) + " --points 2000";
+  const std::string shown = run_on_terminal(audit);
+  CAPTURE(shown);
+  CHECK_THAT(shown, Catch::Contains("visibility: 0 of 2000 samples (1600 viewpoints)") &&
+                        Catch::Contains("visibility: 2000 of 2000 samples (1600 viewpoints)") &&
+                        Catch::Contains("coverability: 2000 of 2000 samples"));
+  CHECK_THAT(shown, Catch::Contains("coverage:"));
+  const std::string quiet = run_on_terminal(audit + " --quiet");
+  CAPTURE(quiet);
+  CHECK_THAT(quiet, Catch::Contains("coverage:"));
+  CHECK_THAT(quiet, !Catch::Contains("samples ("));
+  // Not a terminal (a log, a pipe): a short audit prints no progress line.
+  const auto piped = test::run_cli(audit, true);
+  CHECK(piped.exit_code == 0);
+  CHECK_THAT(piped.output, !Catch::Contains("progress:"));
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/error.hpp"
@@ -57,6 +59,42 @@ TEST_CASE("audit: a cube seen from above at 60 degrees shows exactly its top, 1/
   REQUIRE(r.objects.size() == 1);
   CHECK(r.objects[0].name == "box");
   CHECK(r.objects[0].coverage == r.coverage);
+}
+
+TEST_CASE("audit: progress counts each stage's samples from 0 to all, and changes nothing",
+          "[audit]") {
+  const Mesh cube = build_mesh(test::box_raw(Vec3(-1, -1, -1), Vec3(1, 1, 1)));
+  AuditOptions o;
+  o.samples = 5'000;
+  o.sensor.max_incidence_deg = 60.0;
+  const std::vector<AuditViewpoint> views = {at(0.2, -0.1, 10.0), at(10.0, 0.1, 0.3)};
+  const RayCaster caster(cube);
+  const FreeSpace space(caster, cube, cube.bbox.grown(cube.bbox.diagonal()), 0.0);
+  std::vector<AuditProgress> calls;  // the calls are serialised: no lock needed
+  const AuditResult r = audit_coverage(cube, caster, space, views, o,
+                                       [&](const AuditProgress& p) { calls.push_back(p); });
+  std::vector<std::string> stages;
+  for (const auto& c : calls) {
+    if (stages.empty() || stages.back() != c.stage) {
+      stages.push_back(c.stage);
+      CHECK(c.done == 0);  // each stage starts at 0
+    }
+    CHECK(c.total == 5'000);
+  }
+  CHECK(stages == std::vector<std::string>{"visibility", "coverability"});
+  for (std::size_t i = 1; i < calls.size(); ++i) {
+    const bool same_stage = std::string(calls[i].stage) == calls[i - 1].stage;
+    // Within a stage `done` grows; a stage ends at all its samples.
+    CHECK(
+        (same_stage ? calls[i].done > calls[i - 1].done : calls[i - 1].done == calls[i - 1].total));
+  }
+  CHECK(calls.back().done == 5'000);
+  CHECK(calls.size() <= 2 * 102);  // about every 1%, not every sample
+  // The callback only watches: the same result without it.
+  const AuditResult plain = audit_coverage(cube, caster, space, views, o);
+  CHECK(plain.coverage == r.coverage);
+  CHECK(plain.coverable == r.coverable);
+  CHECK(plain.state == r.state);
 }
 
 TEST_CASE("audit: yaw/pitch viewpoints see only inside their frustum", "[audit]") {
