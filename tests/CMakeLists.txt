@@ -49,16 +49,16 @@ function(sightline_test_layer layer)
     catch_discover_tests(${target} PROPERTIES TIMEOUT 300 LABELS ${layer} TEST_LIST ${target}_all)
     set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${target}_quick_label.cmake)
     # Cases named "browser: ..." drive headless Chromium: label `browser` instead of `quick`
-    # (`ctest -L browser` runs them alone, `-LE browser` leaves them out).
+    # (`ctest -L browser` runs them alone, `-LE browser` leaves them out). Each case is labelled
+    # once: ctest adds a second LABELS setting to the first rather than replacing it.
     file(WRITE ${label_script}
-         "if(NOT \"\${${target}_all}\" STREQUAL \"\")\n"
-         "  set_tests_properties(\${${target}_all} PROPERTIES LABELS \"${layer};quick\")\n"
-         "  foreach(name IN LISTS ${target}_all)\n"
-         "    if(name MATCHES \"^browser: \")\n"
-         "      set_tests_properties(\"\${name}\" PROPERTIES LABELS \"${layer};browser\")\n"
-         "    endif()\n"
-         "  endforeach()\n"
-         "endif()\n")
+         "foreach(name IN LISTS ${target}_all)\n"
+         "  if(name MATCHES \"^browser: \")\n"
+         "    set_tests_properties(\"\${name}\" PROPERTIES LABELS \"${layer};browser\")\n"
+         "  else()\n"
+         "    set_tests_properties(\"\${name}\" PROPERTIES LABELS \"${layer};quick\")\n"
+         "  endif()\n"
+         "endforeach()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
   endif()
 
