@@ -4,8 +4,10 @@
     benchmarks/views_compare.py BUILD_DIR MESH K[,K...] [PLAN FLAGS...]
 
 1. the multi-view plan (--views-per-point K): guards, the loop's guards before the greedy
-   re-solve, greedy multicover over the same candidates (guard_stats.multicover), the claimed
-   coverage of the rule and an independent `sightline audit` count of it (100k samples);
+   re-solve, greedy multicover over the same candidates (guard_stats.multicover), the local
+   search after it (guard_stats.view_merge: guards in and out, merges, of them by fresh draws,
+   relocations, drops, its wall ms and rays), the claimed coverage of the rule and an
+   independent `sightline audit` count of it (100k samples);
 2. the union of m independent single-view plans (seeds 1..m) for m = K, K+1, ... until the
    union's audited rule coverage reaches the multi-view plan's (at most 3K plans).
 Prints one line of figures per K; CPU seconds are user + sys of each child. The single-view
@@ -58,6 +60,7 @@ def compare(k):
     ma = audit([os.path.join(tmp, f"multi{k}", "plan.json")], k)
     c = multi["constraints"]
     stats = multi["guard_stats"].get("multicover", {})
+    vm = multi["guard_stats"].get("view_merge", {})
     sensor = ["--max-range", str(c["max_range"] if c["max_range"] is not None else 1e300),
               "--min-range", str(c["min_range"]), "--max-incidence", str(c["max_incidence_deg"]),
               "--clearance", str(c["clearance"])]
@@ -92,7 +95,10 @@ def compare(k):
     reached = um_cov >= ma["views_coverage"]
     print(f"{os.path.basename(mesh)} K={k}: guards {len(multi['guards'])} "
           f"(loop {stats.get('loop_guards', '-')}, greedy multicover {stats.get('greedy_guards', '-')}, "
-          f"pool {stats.get('pool', '-')}), plan CPU {multi_cpu:.2f} s, guards stage "
+          f"pool {stats.get('pool', '-')}; search {vm.get('before', '-')} -> {vm.get('after', '-')}: "
+          f"merges {vm.get('merges', '-')} (drawn {vm.get('from_draws', '-')}), moves "
+          f"{vm.get('moves', '-')}, dropped {vm.get('dropped', '-')}, {vm.get('ms', 0):.0f} ms, "
+          f"{vm.get('rays', 0)} rays), plan CPU {multi_cpu:.2f} s, guards stage "
           f"{multi['timings_ms']['guards']:.0f} ms wall; rule {cov['fraction']:.4f} "
           f"({cov['covered_area'] / reach:.4f} of reachable), single view {cov['single_view_fraction']:.4f}; "
           f"audit rule {ma['views_coverage']:.4f} +- {ma['views_standard_error']:.4f}, coverable "

@@ -223,6 +223,14 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                                         {"used", g.multicover.used},
                                         {"rays", g.multicover.rays}};
     }
+    if (g.view_merge.before > 0) {
+      const auto& v = g.view_merge;
+      j["guard_stats"]["view_merge"] = {
+          {"before", v.before}, {"after", v.after},     {"merges", v.merges},
+          {"from_draws", v.from_draws}, {"moves", v.moves}, {"dropped", v.dropped},
+          {"pairs", v.pairs},   {"draws", v.draws},     {"rays", v.rays},
+          {"budget_hit", v.budget_hit}, {"ms", v.ms}};
+    }
   }
   if (g.resolve.pool > 0) {
     j["guard_stats"]["resolve"] = {{"pool", g.resolve.pool},

@@ -98,7 +98,8 @@ GuardResult result_of(const VisibilityKernel& kernel, CoveringOutcome<Pose>& loo
 // K >= 2 views per point: the multi-view loop, full visible sets, the multi-view pruning and
 // drop into the slack, and the tally. `o` carries the classified unreachable patches and the
 // loop's share of the time limit.
-GuardResult select_multiview_guards(const VisibilityKernel& kernel, const SurfaceWorkspace& ws,
+GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSpace& space,
+                                    const SurfaceWorkspace& ws, const Deadline& deadline,
                                     const GuardOptions& options, const GuardOptions& o,
                                     const std::vector<Pose>& pool,
                                     const GuardProgressCallback& progress) {
@@ -149,7 +150,7 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
       g.position = pool[choice.chosen[i]].position;
       if (camera) g.view = pool[choice.chosen[i]].view;
       g.new_area = choice.gain[i];
-      g.seen = std::move(sets[choice.chosen[i]]);
+      g.seen = sets[choice.chosen[i]];
       alt.push_back(std::move(g));
     }
     const ViewPruneStats alt_prune =
@@ -164,6 +165,19 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const Surfac
     result.rays += ms.rays;
     ms.ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // Local search over the same pool and fresh draws; its last drops are the pruning again.
+    std::vector<PoolView> searched;
+    for (std::size_t i = 0; i < pool.size(); ++i) searched.push_back({pool[i], std::move(sets[i])});
+    ViewMergeOptions vo;
+    vo.seed = options.seed;
+    vo.deadline = deadline;
+    // Fresh draws get half the rays of the loop and the pool's visible sets (at least 250k);
+    // the pool's viewpoints cost none (benchmarks/RESULTS.md, "Photogrammetry coverage").
+    vo.ray_budget = std::max<std::size_t>(result.rays / 2, 250'000);
+    result.view_merge = merge_view_guards(kernel, space, camera, options.views, keep,
+                                          result.unreachable, options.coverage_target * (1 - 1e-12),
+                                          std::move(searched), vo, result.guards);
+    result.rays += result.view_merge.rays;
   }
   recompute_coverage(kernel.patches(), result);
   tally_guard_views(kernel.patches(), options.views, result);
@@ -188,7 +202,8 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   if (options.views.multiview()) {
     std::vector<Pose> pool;
     if (options.merge && o.prior_views.empty()) ws.record_pool(&pool);
-    return select_multiview_guards(kernel, ws, options, o, pool, progress);
+    return select_multiview_guards(kernel, space, ws, Deadline::after(started, options.time_limit_s),
+                                   options, o, pool, progress);
   }
   std::vector<ScoredCandidate> scored;
   const bool resolve = (options.resolve || options.resolve_pool > 0) && !camera;

@@ -22,6 +22,7 @@
 #include "core/guards/multiview_demand.hpp"
 #include "core/guards/surface_workspace.hpp"
 #include "core/guards/view_demand.hpp"
+#include "core/guards/view_merge.hpp"
 #include "core/guards/view_prune.hpp"
 #include "core/random.hpp"
 
@@ -49,7 +50,8 @@ struct GuardOptions : CoveringOptions {
   // Replace pairs of guards by one viewpoint and drop guards into the slack above the target
   // (core/guards/guard_merge.hpp); omnidirectional only, not with `accept`. With K >= 2 views
   // per point: drop guards into the slack above the target (core/guards/view_prune.hpp) and
-  // re-solve by greedy multicover over the loop's candidates (core/guards/greedy_multicover.hpp).
+  // re-solve by greedy multicover over the loop's candidates (core/guards/greedy_multicover.hpp),
+  // then the multi-view pair merge and relocation (core/guards/view_merge.hpp).
   bool merge = true;
   // Photogrammetry coverage (core/guards/view_demand.hpp): K views per point and, K >= 2, a
   // pair within the triangulation angles. K = 1 is the single-view loop, unchanged; K >= 2
@@ -85,6 +87,7 @@ struct GuardResult : CoverageResult<Guard> {
   ViewCoverage views;
   ViewPruneStats view_prune;   // K >= 2: guards pruned and dropped into the slack
   MulticoverStats multicover;  // K >= 2: greedy multicover over the loop's candidates
+  ViewMergeStats view_merge;   // K >= 2: pair merges and relocations after it
   double given_up_area = 0.0;  // K >= 2: surface the loop gave up on (seen, never paired)
   // The fraction meeting the plan's rule: K >= 2 views and a pair, else fraction().
   double rule_fraction() const { return views.rule.multiview() ? views.fraction() : fraction(); }
