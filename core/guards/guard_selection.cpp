@@ -99,7 +99,7 @@ GuardResult result_of(const VisibilityKernel& kernel, CoveringOutcome<Pose>& loo
 // drop into the slack, and the tally. `o` carries the classified unreachable patches and the
 // loop's share of the time limit.
 GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSpace& space,
-                                    const SurfaceWorkspace& ws, const Deadline& deadline,
+                                    const SurfaceWorkspace& ws,
                                     const GuardOptions& options, const GuardOptions& o,
                                     const std::vector<Pose>& pool,
                                     const GuardProgressCallback& progress) {
@@ -170,7 +170,7 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSp
     for (std::size_t i = 0; i < pool.size(); ++i) searched.push_back({pool[i], std::move(sets[i])});
     ViewMergeOptions vo;
     vo.seed = options.seed;
-    vo.deadline = deadline;
+    vo.stop = options.stop.deadline_only();  // as the single-view merge's
     // Fresh draws get half the rays of the loop and the pool's visible sets (at least 250k);
     // the pool's viewpoints cost none (benchmarks/RESULTS.md, "Photogrammetry coverage").
     vo.ray_budget = std::max<std::size_t>(result.rays / 2, 250'000);
@@ -202,8 +202,7 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   if (options.views.multiview()) {
     std::vector<Pose> pool;
     if (options.merge && o.prior_views.empty()) ws.record_pool(&pool);
-    return select_multiview_guards(kernel, space, ws, Deadline::after(started, options.time_limit_s),
-                                   options, o, pool, progress);
+    return select_multiview_guards(kernel, space, ws, options, o, pool, progress);
   }
   std::vector<ScoredCandidate> scored;
   const bool resolve = (options.resolve || options.resolve_pool > 0) && !camera;

@@ -76,8 +76,7 @@ class ViewMerge {
   // of a and b; its full visible set is computed and it becomes an item.
   Change best_drawn(std::uint32_t a, std::uint32_t b);
   bool over_budget() const {
-    return (options_.ray_budget > 0 && st_.rays >= options_.ray_budget) ||
-           options_.deadline.expired();
+    return (options_.ray_budget > 0 && st_.rays >= options_.ray_budget) || options_.stop.expired();
   }
   // Live items, those whose removal loses least first (the likeliest to go).
   std::vector<std::uint32_t> by_loss();
@@ -165,7 +164,17 @@ ViewMerge::ViewMerge(const VisibilityKernel& kernel, const FreeSpace& space,
   met_.assign(n_, 0);
   lost_mark_.assign(n_, 0);
   items_.reserve(pool.size() + guards.size());
-  for (auto& p : pool) add_item(p.pose, std::move(p.seen));
+  // A pool viewpoint at a guard's pose is that guard: as a second item it could become a second
+  // guard there, two views of one photo (the audit counts identical viewpoints once).
+  auto same = [&](const Pose& a, const Pose& b) {
+    return a.position == b.position &&
+           (!camera || (a.view.yaw_deg == b.view.yaw_deg && a.view.pitch_deg == b.view.pitch_deg));
+  };
+  for (auto& p : pool)
+    if (std::none_of(guards.begin(), guards.end(), [&](const Guard& g) {
+          return same(p.pose, Pose{g.position, g.view});
+        }))
+      add_item(p.pose, std::move(p.seen));
   for (auto& g : guards) {
     const std::uint32_t id = add_item(Pose{g.position, g.view}, g.seen);
     live_[id] = 1;

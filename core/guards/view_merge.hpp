@@ -27,10 +27,10 @@
 
 #include "core/camera/camera_model.hpp"
 #include "core/camera/frame.hpp"
-#include "core/deadline.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/geometry/visibility.hpp"
 #include "core/guards/view_demand.hpp"
+#include "core/stop_condition.hpp"
 
 namespace sightline {
 
@@ -43,7 +43,7 @@ struct ViewMergeOptions {
   std::size_t max_passes = 4;       // rounds of drops, merges and relocations while one changes
   bool moves = true;                // relocations
   std::size_t ray_budget = 0;       // occlusion rays of the fresh draws; 0 = unlimited
-  Deadline deadline;                // the plan's time limit: the step stops improving then
+  StopCondition stop;               // the plan's time limit: the step stops improving then
   std::uint64_t seed = 1;
 };
 

@@ -205,6 +205,6 @@ TEST_CASE("multi-view plans: the search after greedy multicover keeps the target
         (r.multicover.used ? r.multicover.greedy_guards : r.multicover.loop_guards));
   CHECK(r.guards.size() == r.view_merge.after);
   CHECK(r.view_merge.after <= r.view_merge.before);
-  const double base = r.total_area - r.unreachable_area - r.given_up_area;
+  const double base = r.total_measure - r.unreachable_measure - r.given_up_area;
   CHECK(r.views.met_area >= 0.95 * base * (1 - 1e-9));
 }
