@@ -226,9 +226,9 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
     if (g.view_merge.before > 0) {
       const auto& v = g.view_merge;
       j["guard_stats"]["view_merge"] = {
-          {"before", v.before}, {"after", v.after},     {"merges", v.merges},
+          {"before", v.before},         {"after", v.after}, {"merges", v.merges},
           {"from_draws", v.from_draws}, {"moves", v.moves}, {"dropped", v.dropped},
-          {"pairs", v.pairs},   {"draws", v.draws},     {"rays", v.rays},
+          {"pairs", v.pairs},           {"draws", v.draws}, {"rays", v.rays},
           {"budget_hit", v.budget_hit}, {"ms", v.ms}};
     }
   }

@@ -99,9 +99,8 @@ GuardResult result_of(const VisibilityKernel& kernel, CoveringOutcome<Pose>& loo
 // drop into the slack, and the tally. `o` carries the classified unreachable patches and the
 // loop's share of the time limit.
 GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSpace& space,
-                                    const SurfaceWorkspace& ws,
-                                    const GuardOptions& options, const GuardOptions& o,
-                                    const std::vector<Pose>& pool,
+                                    const SurfaceWorkspace& ws, const GuardOptions& options,
+                                    const GuardOptions& o, const std::vector<Pose>& pool,
                                     const GuardProgressCallback& progress) {
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   const auto& patches = kernel.patches().patches;
