@@ -282,7 +282,15 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   GuardOptions guard_options = options.guards;
   guard_options.seed = options.seed;
   guard_options.stop = guard_stop;
-  if (options.method == GuardMethod::Greedy) {
+  if (plan.free_space.reachable_voxels == 0) {
+    // The robot reaches no position, so no candidate can be valid: every patch is unreachable,
+    // which is what either selector would find after testing each one (minutes on a large
+    // model). Below, the result becomes no_free_space with its warning.
+    plan.guards.covered.assign(plan.patches.count(), 0);
+    plan.guards.unreachable.assign(plan.patches.count(), 1);
+    finish_guards(kernel, false, plan.guards);
+    plan.guards.status = CoverageStatus::Partial;
+  } else if (options.method == GuardMethod::Greedy) {
     GreedyOptions g;
     g.coverage_target = options.guards.coverage_target;
     g.pool_size = options.greedy_pool;
