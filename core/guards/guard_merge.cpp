@@ -4,10 +4,10 @@
 #include <chrono>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "core/guards/area_pick.hpp"
 #include "core/guards/covering_loop.hpp"
+#include "core/guards/failed_pairs.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/guards/set_cover.hpp"
 #include "core/guards/surface_workspace.hpp"
@@ -187,22 +187,9 @@ class GuardMerge {
   std::vector<std::uint8_t> move_ok_;
   std::vector<std::size_t> move_rays_;
 
-  // Pairs that found no merge, with what they would have lost and the slack then: tried
-  // again only once either changed (the same draw test on the same patches rarely turns out
-  // otherwise; the rays go to pairs and moves with new chances instead).
-  struct Failed {
-    std::uint64_t lost = 0;
-    double slack = 0.0;
-  };
-  std::unordered_map<std::uint64_t, Failed> failed_;
-  static std::uint64_t pair_id(std::size_t g, std::size_t h) {
-    return static_cast<std::uint64_t>(std::min(g, h)) << 32 | std::max(g, h);
-  }
-  static std::uint64_t digest(const std::vector<std::uint32_t>& ids) {
-    std::uint64_t d = ids.size();
-    for (auto id : ids) d = hash_combine(d, id);
-    return d;
-  }
+  // Pairs that found no merge (core/guards/failed_pairs.hpp); the rays go to pairs and moves
+  // with new chances instead.
+  FailedPairs failed_;
 };
 
 GuardMerge::GuardMerge(const VisibilityKernel& kernel, const FreeSpace& space,
@@ -391,15 +378,13 @@ bool GuardMerge::sweep_pairs() {
       if (over_budget()) break;
       const auto lost = lost_without(cover_, guards_[g].seen, guards_[h].seen, true);
       if (lost.empty()) continue;  // both redundant together: pruning's job
-      const std::uint64_t d = digest(lost);
+      const std::uint64_t d = FailedPairs::digest(lost);
       const double slack = cover_.slack();
-      if (const auto it = failed_.find(pair_id(g, h));
-          it != failed_.end() && it->second.lost == d && it->second.slack >= slack)
-        continue;
+      if (failed_.known(FailedPairs::key(g, h), d, slack)) continue;
       ++st_.pairs;
       Vec3 v;
       if (!cover_by_one(lost, slack, v) || !replace({g, h}, std::span<const Vec3>(&v, 1))) {
-        failed_[pair_id(g, h)] = {d, slack};
+        failed_.record(FailedPairs::key(g, h), d, slack);
         continue;
       }
       ++st_.merges;

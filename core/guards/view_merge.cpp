@@ -4,11 +4,11 @@
 #include <chrono>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "core/camera/frustum.hpp"
 #include "core/camera/orientation_choice.hpp"
 #include "core/guards/area_pick.hpp"
+#include "core/guards/failed_pairs.hpp"
 #include "core/guards/guard_selection.hpp"
 #include "core/guards/surface_workspace.hpp"
 #include "core/parallel.hpp"
@@ -118,24 +118,14 @@ class ViewMerge {
   std::uint32_t stamp_ = 0;
   double loss_ = 0.0, fall_ = 0.0;
 
-  // Pairs (and single guards, b = a) that found no change, with what they would lose and the
-  // slack then: tried again only once either changed.
-  struct Failed {
-    std::uint64_t lost = 0;
-    double slack = 0.0;
-  };
-  std::unordered_map<std::uint64_t, Failed> failed_;
-  static std::uint64_t key_of(std::uint32_t a, std::uint32_t b) {
-    return static_cast<std::uint64_t>(std::min(a, b)) << 32 | std::max(a, b);
-  }
-  std::uint64_t digest() const {
-    std::uint64_t d = lost_.size();
-    for (auto id : lost_) d = hash_combine(d, id);
-    return d;
-  }
+  // Pairs (and single guards, b = a) that found no change (core/guards/failed_pairs.hpp),
+  // keyed on what they lose and the slack then.
+  FailedPairs failed_;
   bool known_failure(std::uint64_t key) const {
-    const auto it = failed_.find(key);
-    return it != failed_.end() && it->second.lost == digest() && it->second.slack >= slack();
+    return failed_.known(key, FailedPairs::digest(lost_), slack());
+  }
+  void record_failure(std::uint64_t key) {
+    failed_.record(key, FailedPairs::digest(lost_), slack());
   }
 };
 
@@ -435,7 +425,7 @@ bool ViewMerge::sweep_pairs(bool draw) {
       if (over_budget()) return changed;
       lose(g, h);
       if (lost_.empty()) continue;  // both redundant together: the drops' job
-      const std::uint64_t key = key_of(g, h);
+      const std::uint64_t key = FailedPairs::key(g, h);
       if (known_failure(key)) continue;
       ++st_.pairs;
       const std::uint32_t out[] = {g, h};
@@ -444,7 +434,7 @@ bool ViewMerge::sweep_pairs(bool draw) {
       const std::uint32_t in[] = {c.item};
       if (c.item == kNone || c.slack < -tolerance() || !replace(out, in)) {
         lose(g, h);  // the memo keys on what the pair loses now
-        failed_[key] = {digest(), slack()};
+        record_failure(key);
         continue;
       }
       ++st_.merges;
@@ -463,7 +453,7 @@ bool ViewMerge::sweep_moves() {
     if (!live_[g] || over_budget()) continue;
     lose(g, kNone);
     if (lost_.empty()) continue;
-    const std::uint64_t key = key_of(g, g);
+    const std::uint64_t key = FailedPairs::key(g, g);
     if (known_failure(key)) continue;
     const double before = slack();
     const Change c = best_from_pool(narrowest_lost(), g, kNone);
@@ -471,7 +461,7 @@ bool ViewMerge::sweep_moves() {
     const std::uint32_t in[] = {c.item};
     // Only a real gain: moves then never cycle (the slack rises with each).
     if (c.item == kNone || c.slack <= before + 1e-9 * total || !replace(out, in)) {
-      failed_[key] = {digest(), slack()};
+      record_failure(key);
       continue;
     }
     ++st_.moves;
