@@ -299,38 +299,38 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.guards.resolve_per_round = f.resolve_per_round;
   o.guards.resolve_pool = f.resolve_pool;
   o.guards.merge = !f.no_merge;
-  o.guard_bound = !f.no_guard_bound;
-  if (f.guard_bound_time) o.guard_bound_time_s = *f.guard_bound_time;
-  o.audit_samples = f.audit_points;
+  o.report.guard_bound = !f.no_guard_bound;
+  if (f.guard_bound_time) o.report.guard_bound_time_s = *f.guard_bound_time;
+  o.report.audit_samples = f.audit_points;
   o.guards.views.views = f.views_per_point;
   const auto angles = parse_numbers(f.triangulation_angle, 2, "triangulation_angle");
   o.guards.views.angle_lo_deg = angles[0];
   o.guards.views.angle_hi_deg = angles[1];
-  o.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
-  o.greedy_pool = f.pool;
+  o.selector.method = f.guards == "greedy" ? GuardMethod::Greedy : GuardMethod::Randomized;
+  o.selector.greedy_pool = f.pool;
   // PlanOptions reads 0 as "default"; a 0 the user typed is a mistake, not a request for it.
   if (f.sensor.patch_size && !(*f.sensor.patch_size > 0.0)) {
     throw ParameterError("patch_size", "must be a positive number of metres");
   }
-  o.patch_size = f.sensor.patch_size.value_or(0.0);
-  if (f.workspace) o.workspace = parse_box(*f.workspace, "workspace");
-  o.margin = f.margin.value_or(-1.0);
-  o.clearance = f.clearance.value_or(-1.0);
+  o.patches.patch_size = f.sensor.patch_size.value_or(0.0);
+  if (f.workspace) o.free_space.workspace = parse_box(*f.workspace, "workspace");
+  o.free_space.margin = f.margin.value_or(-1.0);
+  o.free_space.clearance = f.clearance.value_or(-1.0);
   if (f.clearance && !(*f.clearance >= 0.0)) {
     throw ParameterError("clearance", "must be a finite number >= 0");
   }
-  o.min_altitude = f.min_altitude;
-  o.voxel_size = f.voxel_size;
+  o.free_space.min_altitude = f.min_altitude;
+  o.free_space.voxel_size = f.voxel_size;
   if (f.max_voxels) {
     throw ParameterError("max_voxels",
                          "is gone: free space is sparse and never coarsened; "
                          "its budget is {free_space_memory} (MB)");
   }
-  o.free_space_memory = static_cast<std::size_t>(f.free_space_memory_mb * 1e6);
-  o.enter_enclosed = f.enter_enclosed;
+  o.free_space.memory_budget = static_cast<std::size_t>(f.free_space_memory_mb * 1e6);
+  o.free_space.enter_enclosed = f.enter_enclosed;
   o.threads = f.threads;
-  if (f.start) o.start = parse_vec3(*f.start, "start");
-  o.closed = f.closed;
+  if (f.start) o.route.start = parse_vec3(*f.start, "start");
+  o.route.closed = f.closed;
   o.validate();
   return o;
 }

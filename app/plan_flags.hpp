@@ -50,7 +50,7 @@ struct PlanFlags {
   bool no_merge = false;
   bool no_guard_bound = false;
   std::optional<double> guard_bound_time;
-  std::size_t audit_points = PlanOptions::kDefaultAuditSamples;
+  std::size_t audit_points = ReportOptions::kDefaultAuditSamples;
   std::size_t views_per_point = 1;
   std::string triangulation_angle = "10,45";
   bool no_render = false;

@@ -39,13 +39,13 @@ std::vector<PlanarPolygon> load_polygons(const PlanJob& job) {
 
 PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   const PlanOptions& o = job.options;
-  if (o.method == GuardMethod::Greedy) {
+  if (o.selector.method == GuardMethod::Greedy) {
     throw ParameterError("guards", "planar files use the randomized method only");
   }
   if (o.guards.sampling == CandidateSampling::Rejection) {
     throw ParameterError("sampling", "planar files draw candidates by ray shooting only");
   }
-  if (o.workspace) {
+  if (o.free_space.workspace) {
     throw ParameterError("workspace",
                          "not used for planar files (the floor plan bounds the "
                          "free region; see {exterior} and {margin})");
@@ -59,13 +59,13 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   p.guards.prune = o.guards.prune;
   p.seed = o.seed;
   p.stop = o.stop;
-  p.guards.clearance = std::max(0.0, o.clearance);  // < 0 (automatic) is 0 in 2D
+  p.guards.clearance = std::max(0.0, o.free_space.clearance);  // < 0 (automatic) is 0 in 2D
   p.guards.sector = job.sector;
-  p.piece_length = o.patch_size;
-  if (o.start) p.start = Vec2(o.start->x(), o.start->y());
-  p.closed = o.closed;
-  p.connect = o.connect;
-  p.tour_time_limit_s = o.tour_time_limit_s;
+  p.pieces.piece_length = o.patches.patch_size;
+  if (o.route.start) p.route.start = Vec2(o.route.start->x(), o.route.start->y());
+  p.route.closed = o.route.closed;
+  p.route.connect = o.route.connect;
+  p.route.tour_time_limit_s = o.route.tour_time_limit_s;
   p.threads = o.threads;
   p.validate();
   return p;
@@ -79,7 +79,7 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
   used.sensor.max_range =
       std::isfinite(o.sensor.max_range) ? std::optional(o.sensor.max_range) : std::nullopt;
   used.sensor.patch_size = plan.pieces.piece_length;
-  used.clearance = std::max(0.0, o.clearance);
+  used.clearance = std::max(0.0, o.free_space.clearance);
   used.mesh_flags.scale = job.load.scale.value_or(1.0);
   used.start = numbers_text({plan.start.x(), plan.start.y(), 0.0});
   used.exterior = source.exterior;
@@ -121,8 +121,8 @@ PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCal
   PlanarWorkspace ws = [&] {
     try {
       if (!job.exterior) return PlanarWorkspace::interior(polys);
-      r.source.margin =
-          job.options.margin >= 0 ? job.options.margin : PlanarWorkspace::default_margin(polys);
+      const double margin = job.options.free_space.margin;
+      r.source.margin = margin >= 0 ? margin : PlanarWorkspace::default_margin(polys);
       return PlanarWorkspace::exterior(polys, r.source.margin);
     } catch (const GeometryError& e) {
       throw InputError(job.mesh, e.what());

@@ -30,9 +30,9 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 constexpr int kHandBackRounds = 2;
 void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
                     const PlanOptions& options, const StopCondition& run, Plan& plan) {
-  plan.closed = options.closed;
+  plan.closed = options.route.closed;
   // No reachable start (the whole workspace boundary is blocked) or no guard: no path.
-  if (!space.reachable()->start() || (plan.guards.guards.empty() && !options.start)) return;
+  if (!space.reachable()->start() || (plan.guards.guards.empty() && !options.route.start)) return;
   auto t = std::chrono::steady_clock::now();
   std::vector<Vec3> positions;
   for (const auto& g : plan.guards.guards) positions.push_back(g.position);
@@ -65,11 +65,11 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   if (paths.n > 1) {
     const DistanceMatrix d(paths.n, paths.distance);
     TourOptions to;
-    to.closed = options.closed;
+    to.closed = options.route.closed;
     to.start = 0;
     to.seed = options.seed;
     // What is left (at least 50 ms), at most the tour's own limit.
-    to.stop = run.deadline_only().at_least(0.05).at_most(options.tour_time_limit_s);
+    to.stop = run.deadline_only().at_least(0.05).at_most(options.route.tour_time_limit_s);
     if (options.on_stage) options.on_stage("tour");
     const TourResult tour = solve_tour(d, to);
     plan.tour_stats = {tour.mst_preorder_length, tour.improved_length, tour.lower_bound};
@@ -77,7 +77,8 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   } else {
     order = {0};
   }
-  const InspectionPath path = build_inspection_path(space, roadmap, paths, order, options.closed);
+  const InspectionPath path =
+      build_inspection_path(space, roadmap, paths, order, options.route.closed);
   plan.timings.tour_ms = ms_since(t);
 
   // Renumber: guard ids in the plan are positions in the reachable list.
@@ -122,7 +123,7 @@ PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace&
   const auto t = std::chrono::steady_clock::now();
   AuditOptions ao;
   ao.sensor = options.sensor;
-  ao.samples = options.audit_samples;
+  ao.samples = options.report.audit_samples;
   ao.seed = options.seed;
   ao.coverability_draws = 0;
   ao.views = options.guards.views;
@@ -136,53 +137,6 @@ PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace&
 }
 
 }  // namespace
-
-void PlanOptions::validate() const {
-  sensor.validate();
-  guards.validate();
-  stop.validate();
-  if (std::isnan(patch_size) || patch_size < 0.0 || !std::isfinite(patch_size)) {
-    throw ParameterError("patch_size", "must be a positive number of metres");
-  }
-  if (std::isnan(margin) || !std::isfinite(margin)) {
-    throw ParameterError("margin", "must be a finite number of metres");
-  }
-  if (!std::isfinite(clearance)) throw ParameterError("clearance", "must be a finite number >= 0");
-  if (!std::isfinite(voxel_size) || voxel_size < 0.0) {
-    throw ParameterError("voxel_size", "must be a finite number of metres >= 0 (0 = automatic)");
-  }
-  if (free_space_memory < 1) throw ParameterError("free_space_memory", "must be at least 1 MB");
-  if (workspace) {
-    if (!workspace->min.allFinite() || !workspace->max.allFinite() || workspace->empty() ||
-        !(workspace->extent().minCoeff() > 0.0)) {
-      throw ParameterError("workspace", "needs xmin < xmax, ymin < ymax, zmin < zmax, finite");
-    }
-  }
-  if (guards.camera) guards.camera->validate();
-  guards.views.validate();
-  if (method == GuardMethod::Greedy && guards.views.multiview()) {
-    throw ParameterError("views_per_point",
-                         "greedy selection covers each point once; use randomized");
-  }
-  if (method == GuardMethod::Greedy && guards.camera) {
-    throw ParameterError("guards", "greedy selection has no camera orientation; use randomized");
-  }
-  if (greedy_pool == 0) throw ParameterError("pool", "must be at least 1");
-  if (start && !start->allFinite()) throw ParameterError("start", "must be finite");
-  if (std::isnan(guard_bound_time_s) || std::isinf(guard_bound_time_s)) {
-    throw ParameterError("guard_bound_time", "must be a finite number of seconds >= 0");
-  }
-  if (min_altitude && !std::isfinite(*min_altitude)) {
-    throw ParameterError("min_altitude", "must be a finite number of metres");
-  }
-  if (min_altitude && start && start->z() < *min_altitude) {
-    throw ParameterError("start", "is below {min_altitude} (z = " + std::to_string(start->z()) +
-                                      " < " + std::to_string(*min_altitude) + ")");
-  }
-  if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
-    throw ParameterError("tour_time_limit", "must be a positive number of seconds");
-  }
-}
 
 namespace {
 
@@ -222,34 +176,36 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
 
   t = std::chrono::steady_clock::now();
   std::string patch_warning;
-  plan.patches =
-      make_patches_within_budget(mesh, options.patch_size, options.sensor.max_range, patch_warning);
+  plan.patches = make_patches_within_budget(mesh, options.patches.patch_size,
+                                            options.sensor.max_range, patch_warning);
   if (!patch_warning.empty()) plan.warnings.push_back(patch_warning);
   plan.timings.patches_ms = ms_since(t);
 
-  plan.margin = options.margin >= 0 ? options.margin : default_margin(mesh, options.sensor);
-  plan.workspace = options.workspace ? *options.workspace : mesh.bbox.grown(plan.margin);
-  if (options.min_altitude) plan.workspace = raise_floor(plan.workspace, *options.min_altitude);
-  plan.clearance = options.clearance >= 0 ? options.clearance : default_clearance(plan.patches.patch_size);
+  const FreeSpaceOptions& fs = options.free_space;
+  const std::optional<Vec3>& start = options.route.start;
+  plan.margin = fs.margin >= 0 ? fs.margin : default_margin(mesh, options.sensor);
+  plan.workspace = fs.workspace ? *fs.workspace : mesh.bbox.grown(plan.margin);
+  if (fs.min_altitude) plan.workspace = raise_floor(plan.workspace, *fs.min_altitude);
+  plan.clearance = fs.clearance >= 0 ? fs.clearance : default_clearance(plan.patches.patch_size);
   // A start inside material (as the file winds it) would see only what facing turned inside
   // out; refused before the free space (two-sided inspection has no facing).
-  if (options.start && !options.sensor.two_sided) refuse_start_in_material(mesh, *options.start);
+  if (start && !options.sensor.two_sided) refuse_start_in_material(mesh, *start);
   t = std::chrono::steady_clock::now();
   // A start in blocked space is the user's mistake: ReachableSpace says so (naming --start)
   // before the long guard stage.
   ReachableOptions ro =
       reachable_options(mesh, options.sensor, plan.clearance, plan.patches.patch_size);
-  ro.voxel_size = options.voxel_size;
-  ro.memory_budget = options.free_space_memory;
-  ro.start = options.start;
-  ro.block_enclosed = !options.enter_enclosed;
+  ro.voxel_size = fs.voxel_size;
+  ro.memory_budget = fs.memory_budget;
+  ro.start = start;
+  ro.block_enclosed = !fs.enter_enclosed;
   // The stage stops at the run's deadline: a plan cannot place a guard before it is done.
   ro.stop = run.deadline_only();
   if (options.on_stage) options.on_stage("free space");
   const ReachableSpace reachable(mesh, plan.workspace, plan.clearance, ro);
   plan.free_space = reachable.stats();
   if (!reachable.warning().empty()) plan.warnings.push_back(reachable.warning());
-  plan.start = reachable.start().value_or(options.start.value_or(mesh.bbox.min));
+  plan.start = reachable.start().value_or(start.value_or(mesh.bbox.min));
   std::optional<Mesh> turned;
   if (!plan.free_space.timed_out && !options.sensor.two_sided) {
     std::string flipped;
@@ -290,10 +246,10 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     plan.guards.unreachable.assign(plan.patches.count(), 1);
     finish_guards(kernel, false, plan.guards);
     plan.guards.status = CoverageStatus::Partial;
-  } else if (options.method == GuardMethod::Greedy) {
+  } else if (options.selector.method == GuardMethod::Greedy) {
     GreedyOptions g;
     g.coverage_target = options.guards.coverage_target;
-    g.pool_size = options.greedy_pool;
+    g.pool_size = options.selector.greedy_pool;
     g.max_guards = options.guards.max_guards;
     g.stop = guard_stop;
     g.prune = options.guards.prune;
@@ -309,13 +265,13 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   }
   // A stopped run ends here: the caller asked to be done, not for the path, bound or audit.
   const bool stopped = plan.guards.status == CoverageStatus::Stopped;
-  if (options.connect && !stopped) connect_guards(space, kernel, options, run, plan);
+  if (options.route.connect && !stopped) connect_guards(space, kernel, options, run, plan);
   if (options.guards.views.multiview()) {
     // Guards the path does not reach left the plan: the rule's coverage is counted again.
     tally_guard_views(plan.patches, options.guards.views, plan.guards);
     plan.guards.finish(options.guards.coverage_target, plan.guards.rule_fraction());
   }
-  if (options.guard_bound && !stopped) {
+  if (options.report.guard_bound && !stopped) {
     GuardBoundOptions bo;
     bo.seed = options.seed;
     // The bound's extra candidates cast at most a tenth of the guard loop's rays (and a floor
@@ -324,15 +280,16 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     bo.ray_budget = std::max<std::size_t>(kMinBoundRays, plan.guards.rays / 10);
     bo.max_lp_rows = kBoundLpRows;
     bo.fractional.work =
-        std::clamp<std::uint64_t>(static_cast<std::uint64_t>(PlanOptions::kBoundWorkPerRay *
+        std::clamp<std::uint64_t>(static_cast<std::uint64_t>(ReportOptions::kBoundWorkPerRay *
                                                              static_cast<double>(plan.guards.rays)),
-                                  PlanOptions::kMinBoundWork, PlanOptions::kMaxBoundWork);
-    double bound_s = options.guard_bound_time_s >= 0.0 ? options.guard_bound_time_s : kInf;
+                                  ReportOptions::kMinBoundWork, ReportOptions::kMaxBoundWork);
+    double bound_s =
+        options.report.guard_bound_time_s >= 0.0 ? options.report.guard_bound_time_s : kInf;
     if (!run.never()) bound_s = std::min(bound_s, std::max(0.0, run.remaining_s()));
     bo.time_s = bound_s;
     plan.guard_bound = compute_guard_bound(surface, kernel, space, plan.guards, bo);
   }
-  if (options.audit_samples > 0 && !stopped)
+  if (options.report.audit_samples > 0 && !stopped)
     plan.audit = audit_plan(surface, caster, space, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;

@@ -17,74 +17,11 @@
 #include "core/guards/greedy_guards.hpp"
 #include "core/guards/guard_bound.hpp"
 #include "core/guards/guard_selection.hpp"
+#include "core/plan_options.hpp"
 #include "core/route/roadmap.hpp"
 #include "core/stop_condition.hpp"
 
 namespace sightline {
-
-enum class GuardMethod { Randomized, Greedy };
-
-struct PlanOptions {
-  SensorConstraints sensor;
-  GuardOptions guards;  // coverage target, k, limits, sampling, pruning (its seed
-                        // and stop are the run's, set by the planner)
-  GuardMethod method = GuardMethod::Randomized;
-  std::size_t greedy_pool = 20'000;
-  double patch_size = 0.0;      // metres; 0 = default_patch_size(), grown to fit the budget
-  std::optional<Aabb> workspace;  // default: the bounding box grown by `margin`
-  // No guard, roadmap node or path point below z = min_altitude (metres, plan frame; with a
-  // mission origin z = 0 is its altitude): the workspace's floor is raised to it. The start
-  // must be above it. nullopt: no floor beyond the workspace's.
-  std::optional<double> min_altitude;
-  double margin = -1.0;         // metres; < 0 = default_margin()
-  // Metres kept from every surface by guards, roadmap and path; < 0 = default_clearance()
-  // (a quarter of the patch size); 0 is allowed (paths may then graze surfaces).
-  double clearance = -1.0;
-  // Reachable free space (see core/free_space/reachable_space.hpp): voxel side near surfaces in
-  // metres (0 = half the clearance, or a quarter of the patch size when the
-  // clearance is 0) and its memory budget in bytes (over it: ParameterError naming
-  // --free-space-memory; the grid is never coarsened).
-  double voxel_size = 0.0;
-  std::size_t free_space_memory = ReachableOptions::kDefaultMemoryBudget;
-  // A robot from outside may enter space the surface encloses through gaps wider than it
-  // (off by default: see core/free_space/enclosed_space.hpp; --enter-enclosed).
-  bool enter_enclosed = false;
-  std::size_t threads = 0;      // 0 = all hardware threads
-  // Path: an open path from `start` or a closed tour back to it. The start defines the inside:
-  // the reachable space is what can be reached from it (a room, a tank, a duct). Default: the
-  // robot comes from outside; reachable space is flooded from the whole workspace boundary
-  // and the path starts at the free boundary point nearest the bounding box's minimum corner.
-  std::optional<Vec3> start;
-  bool closed = false;
-  bool connect = true;          // false: guards only, no roadmap or tour
-  double tour_time_limit_s = 30.0;
-  // The run's seed: every stage's randomness derives from it (guards, roadmap, tour, bound,
-  // audit), so a plan is the same for a seed whatever the thread count.
-  std::uint64_t seed = 1;
-  // The run's stop: stop.time_limit_s bounds the whole run (every stage takes a share of what
-  // is left); stop.cancel ends guard selection with status stopped.
-  StopOptions stop;
-  // Called as each stage starts ("free space", "guards", "roadmap", "tour"), for progress
-  // reports; may be empty.
-  std::function<void(const char* stage)> on_stage;
-  bool guard_bound = false;     // compute Plan::guard_bound (witness and pool LP bounds; the CLI does)
-  // The fractional witness bound's budget is counted work, not time, so it is the same on
-  // every machine: kBoundWorkPerRay work units (core/guards/fractional_witness.hpp) per
-  // occlusion ray of the guard loop, clamped to [kMinBoundWork, kMaxBoundWork] (about 0.05 to
-  // 2 s on one core). guard_bound_time_s >= 0
-  // adds a wall-clock cap in seconds (it stops there, still valid, but then depends on the
-  // machine); < 0 = no cap beyond the whole run's time limit.
-  double guard_bound_time_s = -1.0;
-  static constexpr double kBoundWorkPerRay = 100.0;
-  static constexpr std::uint64_t kMinBoundWork = 4'000'000;
-  static constexpr std::uint64_t kMaxBoundWork = 150'000'000;
-  // Audit the plan's coverage on independent surface samples (Plan::audit); 0 = no audit. The
-  // CLI asks for kDefaultAuditSamples.
-  std::size_t audit_samples = 0;
-  static constexpr std::size_t kDefaultAuditSamples = 20'000;
-
-  void validate() const;  // throws ParameterError naming the setting
-};
 
 // Default workspace margin: 20% of the bounding-box diagonal, but no more than the sensor
 // range (a viewpoint further than the range from every surface sees nothing).
@@ -121,7 +58,7 @@ struct Plan {
   PatchSet patches;
   SensorConstraints sensor;           // the constraints it was planned with
   std::optional<CameraModel> camera;  // the guards' camera (nullopt: omnidirectional)
-  Aabb workspace;                     // after PlanOptions::min_altitude raised its floor
+  Aabb workspace;                     // after FreeSpaceOptions::min_altitude raised its floor
   double margin = 0.0;
   double clearance = 0.0;        // the clearance used (metres)
   ReachableStats free_space;     // the reachable voxels
@@ -137,7 +74,7 @@ struct Plan {
   double path_length = 0.0;
   TourStats tour_stats;
   GuardBound guard_bound;        // lower bounds on the guard count (core/guards/guard_bound.hpp)
-  PlanAudit audit;               // with PlanOptions::audit_samples
+  PlanAudit audit;               // with ReportOptions::audit_samples
   RoadmapStats roadmap;
   PlanTimings timings;
   // e.g. the default patch size grown to fit the budget, objects flipped to face the robot

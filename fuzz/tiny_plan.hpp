@@ -9,11 +9,11 @@ namespace sightline::fuzz {
 inline PlanOptions tiny_plan_options(const Mesh& mesh) {
   PlanOptions o;
   o.sensor.max_incidence_deg = 75.0;
-  o.patch_size = mesh.bbox.diagonal() / 4.0;
+  o.patches.patch_size = mesh.bbox.diagonal() / 4.0;
   o.guards.candidates = 4;
   o.guards.max_guards = 4;
   o.stop.time_limit_s = 0.05;
-  o.tour_time_limit_s = 0.05;
+  o.route.tour_time_limit_s = 0.05;
   o.threads = 1;
   return o;
 }

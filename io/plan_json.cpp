@@ -64,7 +64,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                       {"two_sided", options.sensor.two_sided},
                       {"clearance", plan.clearance}};
   // Only when given, so plans without it keep their bytes.
-  if (options.min_altitude) j["constraints"]["min_altitude"] = *options.min_altitude;
+  if (options.free_space.min_altitude)
+    j["constraints"]["min_altitude"] = *options.free_space.min_altitude;
   const MultiViewRule& rule = options.guards.views;
   if (rule.multiview()) {  // as min_altitude: single-view plans keep their bytes
     j["constraints"]["views_per_point"] = rule.views;
@@ -80,8 +81,9 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
     c["gsd_mm_per_px"] = cam->gsd_mm_per_px ? json(*cam->gsd_mm_per_px) : json(nullptr);
     c["camera"] = cam->name.empty() ? json(nullptr) : json(cam->name);
   }
-  j["workspace"] = {{"min", vec(plan.workspace.min)}, {"max", vec(plan.workspace.max)},
-                    {"margin", options.workspace ? json(nullptr) : json(plan.margin)}};
+  j["workspace"] = {{"min", vec(plan.workspace.min)},
+                    {"max", vec(plan.workspace.max)},
+                    {"margin", options.free_space.workspace ? json(nullptr) : json(plan.margin)}};
   const ReachableStats& fs = plan.free_space;
   j["free_space"] = {{"voxel_size", fs.voxel_size},
                      {"reachable_volume", fs.reachable_volume},
@@ -97,7 +99,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
                      {"timed_out", fs.timed_out}};
   j["warnings"] = plan.warnings;
   j["patches"] = {{"count", plan.patches.count()}, {"size", plan.patches.patch_size}};
-  j["method"] = options.method == GuardMethod::Greedy ? "greedy" : "randomized";
+  j["method"] = options.selector.method == GuardMethod::Greedy ? "greedy" : "randomized";
   json guards = json::array();
   std::vector<Vec3> centres;
   std::vector<double> areas;

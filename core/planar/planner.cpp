@@ -71,14 +71,14 @@ std::vector<PlanarGuard> drop_planar_guards(const PlanarVisibility& kernel,
 // one of them (chosen once their components are known).
 void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& kernel,
                            const PlanarPlanOptions& options, PlanarPlan& plan) {
-  plan.closed = options.closed;
+  plan.closed = options.route.closed;
   const std::size_t guard_count = plan.guards.guards.size();
-  if (guard_count == 0 && !options.start) {
+  if (guard_count == 0 && !options.route.start) {
     // Nothing to travel to, and no point the robot must start from: no path.
     plan.start = inspected_bounds(scene.workspace()).min;
     return;
   }
-  if (options.start && !scene.is_free(*options.start, options.guards.clearance)) {
+  if (options.route.start && !scene.is_free(*options.route.start, options.guards.clearance)) {
     throw ParameterError("start",
                          "the start is not in the free region (outside the floor "
                          "plan, inside a wall or closer than {clearance} to one)");
@@ -86,7 +86,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
 
   auto t = std::chrono::steady_clock::now();
   std::vector<Vec2> terminals;
-  if (options.start) terminals.push_back(*options.start);
+  if (options.route.start) terminals.push_back(*options.route.start);
   const std::size_t first_guard = terminals.size();  // terminal of guard g = first_guard + g
   for (const auto& g : plan.guards.guards) terminals.push_back(g.position);
   PlanarRoadmapOptions ro;
@@ -99,7 +99,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
 
   t = std::chrono::steady_clock::now();
   const std::size_t start_terminal =
-      options.start ? 0 : default_start_guard(scene.workspace(), plan.guards, dist);
+      options.route.start ? 0 : default_start_guard(scene.workspace(), plan.guards, dist);
   plan.start = terminals[start_terminal];
   // Matrix index -> terminal: the start, then the guards it reaches in guard order (the start
   // guard itself included, at distance 0, so the path records its visit). The tour runs over
@@ -122,10 +122,10 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
         // symmetric whatever the round-off along the two directions.
         m[i * n + j] = i == j ? 0.0 : std::min(dist.at(term[i], term[j]), dist.at(term[j], term[i]));
     TourOptions to;
-    to.closed = options.closed;
+    to.closed = options.route.closed;
     to.start = 0;
     to.seed = options.seed;
-    to.stop = StopCondition::within(options.tour_time_limit_s);
+    to.stop = StopCondition::within(options.route.tour_time_limit_s);
     const TourResult tour = solve_tour(DistanceMatrix(n, std::move(m)), to);
     plan.mst_preorder_length = tour.mst_preorder_length;
     plan.improved_length = tour.improved_length;
@@ -152,7 +152,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
     leg(order[k - 1], order[k], static_cast<std::int64_t>(order[k] - 1));
     plan.tour.push_back(order[k] - 1);
   }
-  if (options.closed && order.size() > 1) leg(order.back(), 0, -1);
+  if (options.route.closed && order.size() > 1) leg(order.back(), 0, -1);
   plan.path_length = 0.0;
   for (std::size_t i = 1; i < plan.path.size(); ++i)
     plan.path_length += (plan.path[i] - plan.path[i - 1]).norm();
@@ -164,17 +164,18 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
 
 }  // namespace
 
+void PieceOptions::validate() const {
+  if (!std::isfinite(piece_length) || piece_length < 0.0) {
+    throw ParameterError("patch_size", "must be a positive number of metres");
+  }
+}
+
 void PlanarPlanOptions::validate() const {
   sensor.validate();
   guards.validate();
   stop.validate();
-  if (!std::isfinite(piece_length) || piece_length < 0.0) {
-    throw ParameterError("patch_size", "must be a positive number of metres");
-  }
-  if (start && !start->allFinite()) throw ParameterError("start", "must be finite");
-  if (std::isnan(tour_time_limit_s) || !(tour_time_limit_s > 0.0)) {
-    throw ParameterError("tour_time_limit", "must be a positive number of seconds");
-  }
+  pieces.validate();
+  route.validate();
 }
 
 Box2 inspected_bounds(const PlanarWorkspace& ws) {
@@ -196,8 +197,8 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
   plan.sector = options.guards.sector;
 
   auto t = std::chrono::steady_clock::now();
-  const double len = options.piece_length > 0
-                         ? options.piece_length
+  const double len = options.pieces.piece_length > 0
+                         ? options.pieces.piece_length
                          : default_piece_length(scene.workspace(), options.sensor.max_range);
   plan.pieces = make_pieces(scene.workspace(), len);
   plan.timings.pieces_ms = ms_since(t);
@@ -210,7 +211,7 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
   plan.guards = select_planar_guards(kernel, guards, progress);
   plan.timings.guards_ms = ms_since(t);
   // A stopped run (StopOptions::cancel) ends here, as in 3D.
-  if (options.connect && plan.guards.status != CoverageStatus::Stopped)
+  if (options.route.connect && plan.guards.status != CoverageStatus::Stopped)
     connect_planar_guards(scene, kernel, options, plan);
   plan.timings.total_ms = ms_since(t0);
   return plan;

@@ -19,27 +19,36 @@
 #include "core/planar/guards.hpp"
 #include "core/planar/pieces.hpp"
 #include "core/planar/scene.hpp"
+#include "core/route/route_options.hpp"
 #include "core/stop_condition.hpp"
 
 namespace sightline {
 
+// The wall pieces the coverage is counted on (the planar PatchOptions).
+struct PieceOptions {
+  // Piece length in metres, > 0; 0 = default_piece_length() (core/planar/pieces.hpp).
+  double piece_length = 0.0;
+
+  void validate() const;  // patch_size (the setting is shared with meshes)
+};
+
+// The planar planner's options, one type per stage as PlanOptions (core/plan_options.hpp):
+// sensor -> pieces -> guards -> route, and the run's seed, stop and threads. Each stage's
+// validate() throws ParameterError naming the setting.
 struct PlanarPlanOptions {
   SensorConstraints sensor;
-  PlanarGuardOptions guards;     // coverage target, k, limits, clearance, pruning (its seed
-                                 // and stop are the run's, set by the planner)
-  double piece_length = 0.0;     // metres; 0 = default_piece_length()
-  // Path: an open path from `start` (default: the guard nearest the minimum corner of the
-  // inspected walls' bounding box) or a closed tour back to it.
-  std::optional<Vec2> start;
-  bool closed = false;
-  bool connect = true;           // false: guards only, no roadmap or tour
-  double tour_time_limit_s = 30.0;
-  std::size_t threads = 0;       // 0 = all hardware threads
-  std::uint64_t seed = 1;        // the run's seed (guards and tour)
+  PieceOptions pieces;
+  PlanarGuardOptions guards;  // coverage target, k, limits, clearance, pruning (its seed
+                              // and stop are the run's, set by the planner)
+  // The path (start default: the guard nearest the minimum corner of the inspected walls'
+  // bounding box); the tour has route.tour_time_limit_s alone.
+  RouteOptions<Vec2> route;
+  std::uint64_t seed = 1;  // the run's seed (guards and tour)
   // The run's stop: stop.time_limit_s bounds guard selection, counted from its start (pieces
-  // and roadmap are quick in 2D; the tour has tour_time_limit_s); stop.cancel ends it with
-  // status stopped.
+  // and roadmap are quick in 2D; the tour has route.tour_time_limit_s); stop.cancel ends it
+  // with status stopped.
   StopOptions stop;
+  std::size_t threads = 0;  // the run's worker threads; 0 = all hardware threads
 
   void validate() const;  // throws ParameterError naming the setting
 };

@@ -96,8 +96,8 @@ Plan far_plan(Mesh& mesh, PlanOptions& o) {
   mesh = build_mesh(raw);
   o.sensor.max_incidence_deg = 75;
   o.sensor.max_range = 8;
-  o.patch_size = 1.0;
-  o.margin = 3.0;
+  o.patches.patch_size = 1.0;
+  o.free_space.margin = 3.0;
   o.threads = 1;
   o.guards.candidates = 20;
   return plan_inspection(mesh, o);
@@ -758,8 +758,8 @@ Mesh write_near_plan(PlanFile& f) {
   PlanOptions o;
   o.sensor.max_incidence_deg = 75;
   o.sensor.max_range = 4;
-  o.patch_size = 1.0;
-  o.margin = 3.0;
+  o.patches.patch_size = 1.0;
+  o.free_space.margin = 3.0;
   o.threads = 1;
   o.guards.candidates = 20;
   const Plan plan = plan_inspection(mesh, o);

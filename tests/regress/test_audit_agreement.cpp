@@ -30,9 +30,9 @@ TEST_CASE("audit: of the planner's own plan agrees with the planner within 1%", 
     PlanOptions po;
     po.sensor.max_range = c.range >= 1e9 ? kInf : c.range;
     po.sensor.max_incidence_deg = c.incidence;
-    po.margin = c.margin;
-    po.connect = false;
-    po.audit_samples = 50'000;  // the planner's own audit (camera plans: posed viewpoints)
+    po.free_space.margin = c.margin;
+    po.route.connect = false;
+    po.report.audit_samples = 50'000;  // the planner's own audit (camera plans: posed viewpoints)
     const Plan plan = plan_inspection(mesh, po);
     REQUIRE(plan.audit.samples == 50'000);
     CHECK(std::abs(plan.audit.coverage - plan.guards.fraction()) <= 0.01);

@@ -326,8 +326,8 @@ TEST_CASE("plan.json carries the camera only when there is one", "[camera][io]")
   const Mesh mesh = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
   PlanOptions o;
   o.sensor.max_range = 3.0;
-  o.patch_size = 0.1;
-  o.margin = 1.5;
+  o.patches.patch_size = 0.1;
+  o.free_space.margin = 1.5;
   const Plan omni = plan_inspection(mesh, o);
   const auto j = io::plan_to_json(mesh, omni, o, {"cube", 1.0, 0.0});
   CHECK_FALSE(j["constraints"].contains("fov_h_deg"));

@@ -90,7 +90,7 @@ TEST_CASE("a cube wound inwards plans like the cube wound outwards, with a warni
           "[planner][facing]") {
   PlanOptions o;
   o.sensor.max_range = 3.0;
-  o.patch_size = 0.25;
+  o.patches.patch_size = 0.25;
   o.seed = 5;
   const Plan out = plan_inspection(cube(true), o);
   REQUIRE(out.guards.status == CoverageStatus::Complete);

@@ -102,11 +102,11 @@ TEST_CASE("a hollow box entered through a door just wider than the robot is insp
   // grid coarsened its voxels to 0.42 m and sealed the door (0.66 of the box seen).
   const Mesh mesh = build_mesh(hollow_box_with_door(10.0, 0.2, 0.6));
   PlanOptions o;
-  o.clearance = 0.2;
-  o.patch_size = 1.0;
-  o.enter_enclosed = true;
-  o.workspace = Aabb{Vec3::Constant(-40.0), Vec3::Constant(50.0)};
-  o.audit_samples = 0;
+  o.free_space.clearance = 0.2;
+  o.patches.patch_size = 1.0;
+  o.free_space.enter_enclosed = true;
+  o.free_space.workspace = Aabb{Vec3::Constant(-40.0), Vec3::Constant(50.0)};
+  o.report.audit_samples = 0;
   const Plan plan = plan_inspection(mesh, o);
   CHECK(plan.free_space.voxel_size == Approx(0.1).epsilon(1e-3));
   for (const auto& w : plan.warnings) CHECK(w.find("free space") == std::string::npos);
@@ -136,16 +136,16 @@ TEST_CASE("every guard, roadmap node and path point keeps the clearance (brute f
   const Mesh mesh = build_mesh(raw);
   PlanOptions o;
   o.sensor.max_range = 2.0;
-  o.patch_size = 0.2;
-  o.clearance = 0.08;
-  o.enter_enclosed = true;
-  o.audit_samples = 0;
+  o.patches.patch_size = 0.2;
+  o.free_space.clearance = 0.08;
+  o.free_space.enter_enclosed = true;
+  o.report.audit_samples = 0;
   // Segments are checked exactly up to the ray caster's float round-off.
   const double tol = 1e-5 * mesh.bbox.diagonal();
   auto check_plan = [&](const Plan& plan) {
     REQUIRE_FALSE(plan.guards.guards.empty());
     for (const auto& g : plan.guards.guards)
-      REQUIRE(distance_to_mesh(mesh, g.position) >= o.clearance - tol);
+      REQUIRE(distance_to_mesh(mesh, g.position) >= o.free_space.clearance - tol);
     REQUIRE(plan.path.size() >= 2);
     for (std::size_t i = 0; i + 1 < plan.path.size(); ++i) {
       const Vec3 a = plan.path[i], b = plan.path[i + 1];
@@ -153,7 +153,7 @@ TEST_CASE("every guard, roadmap node and path point keeps the clearance (brute f
       for (int k = 0; k <= steps; ++k) {
         const Vec3 p = a + (b - a) * (static_cast<double>(k) / steps);
         INFO("path segment " << i << " at " << p.transpose());
-        REQUIRE(distance_to_mesh(mesh, p) >= o.clearance - tol);
+        REQUIRE(distance_to_mesh(mesh, p) >= o.free_space.clearance - tol);
       }
     }
   };
@@ -167,8 +167,8 @@ TEST_CASE("every guard, roadmap node and path point keeps the clearance (brute f
     const RayCaster caster(mesh);
     ReachableOptions ro;
     ro.block_enclosed = false;
-    const ReachableSpace reach(mesh, one.workspace, o.clearance, ro);
-    const FreeSpace space(caster, mesh, one.workspace, o.clearance, &reach);
+    const ReachableSpace reach(mesh, one.workspace, o.free_space.clearance, ro);
+    const FreeSpace space(caster, mesh, one.workspace, o.free_space.clearance, &reach);
     std::vector<Vec3> guards;
     for (const auto& g : one.guards.guards) guards.push_back(g.position);
     RoadmapOptions rm;
@@ -177,13 +177,14 @@ TEST_CASE("every guard, roadmap node and path point keeps the clearance (brute f
     rm.batch = 10;
     const Roadmap map = build_roadmap(space, guards, *reach.start(), rm);
     CHECK(map.unreachable_guards.empty());
-    for (const Vec3& p : map.nodes) REQUIRE(distance_to_mesh(mesh, p) >= o.clearance - tol);
+    for (const Vec3& p : map.nodes)
+      REQUIRE(distance_to_mesh(mesh, p) >= o.free_space.clearance - tol);
     for (const auto& e : map.edges) {
       const Vec3 a = map.nodes[e.a], b = map.nodes[e.b];
       const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.005));
       for (int k = 0; k <= steps; ++k)
         REQUIRE(distance_to_mesh(mesh, a + (b - a) * (static_cast<double>(k) / steps)) >=
-                o.clearance - tol);
+                o.free_space.clearance - tol);
     }
   }
   SECTION("the same plan on two threads") {

@@ -192,10 +192,10 @@ TEST_CASE("shared patches: the audit of a plan on fine meshes agrees with the pl
   PlanOptions po;
   po.sensor.max_range = 3.0;
   po.sensor.max_incidence_deg = 60.0;
-  po.margin = 1.0;
-  po.patch_size = 0.1;
-  po.connect = false;
-  po.audit_samples = 40'000;
+  po.free_space.margin = 1.0;
+  po.patches.patch_size = 0.1;
+  po.route.connect = false;
+  po.report.audit_samples = 40'000;
   const Plan plan = plan_inspection(mesh, po);
   std::size_t shared = 0;
   for (std::size_t i = 0; i < plan.patches.count(); ++i) shared += plan.patches.shared(i);

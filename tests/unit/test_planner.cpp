@@ -50,15 +50,15 @@ TEST_CASE("a plan's path is collision-free, keeps clearance and visits every gua
   PlanOptions o;
   o.sensor.max_incidence_deg = 60;
   o.sensor.max_range = 3.0;
-  o.clearance = 0.2;
-  o.margin = 1.5;
-  o.patch_size = 0.1;
+  o.free_space.clearance = 0.2;
+  o.free_space.margin = 1.5;
+  o.patches.patch_size = 0.1;
   for (bool closed : {false, true}) {
-    o.closed = closed;
+    o.route.closed = closed;
     const Plan plan = plan_inspection(mesh, o);
     REQUIRE(plan.guards.guards.size() >= 4);
     CHECK(plan.unreachable_guards.empty());
-    check_path_is_valid(mesh, plan, o.clearance);
+    check_path_is_valid(mesh, plan, o.free_space.clearance);
     CHECK(plan.path_length == Approx(polyline_sum(plan.path)));
     // The path passes exactly through every guard, each marked once, in tour order.
     std::vector<std::size_t> visits;
@@ -94,10 +94,10 @@ TEST_CASE("a sealed cavity gets no guard and its surface is unreachable, classif
   REQUIRE(mesh.closed);
   PlanOptions o;
   o.sensor.max_incidence_deg = 70;
-  o.margin = 1.0;
-  o.patch_size = 0.25;
+  o.free_space.margin = 1.0;
+  o.patches.patch_size = 0.25;
   o.guards.coverage_target = 1.0;
-  o.start = Vec3(4.0, -0.5, 0.5);
+  o.route.start = Vec3(4.0, -0.5, 0.5);
   const Plan plan = plan_inspection(mesh, o);
   // The cavity walls (area 6 * 4 = 24) are seen only from inside, which the start cannot
   // reach: no guard is placed there (none to drop) and the cavity is unreachable surface.
@@ -126,22 +126,22 @@ TEST_CASE("a maze where straight lines are blocked still gets a valid path", "[p
   PlanOptions o;
   o.sensor.max_incidence_deg = 60;
   o.sensor.max_range = 2.5;
-  o.clearance = 0.15;
-  o.workspace = Aabb{{-1.5, -3, 0.2}, {5.5, 3, 1.8}};
-  o.patch_size = 0.2;
+  o.free_space.clearance = 0.15;
+  o.free_space.workspace = Aabb{{-1.5, -3, 0.2}, {5.5, 3, 1.8}};
+  o.patches.patch_size = 0.2;
   o.guards.coverage_target = 0.9;
   const Plan plan = plan_inspection(mesh, o);
   REQUIRE(plan.guards.guards.size() >= 4);
   CHECK(plan.unreachable_guards.empty());
-  check_path_is_valid(mesh, plan, o.clearance);
+  check_path_is_valid(mesh, plan, o.free_space.clearance);
 }
 
 TEST_CASE("a start in blocked space is rejected with the flag's name", "[planner]") {
   const Mesh mesh = build_mesh(test::box_raw({0, 0, 0}, {1, 1, 1}));
   PlanOptions o;
-  o.start = Vec3(0.5, 0.5, 1.0 + 1e-4);  // closer to the top face than the clearance
+  o.route.start = Vec3(0.5, 0.5, 1.0 + 1e-4);  // closer to the top face than the clearance
   CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("invalid start:"));
-  o.start = Vec3(0.5, 0.5, 50.0);  // outside the workspace
+  o.route.start = Vec3(0.5, 0.5, 50.0);  // outside the workspace
   CHECK_THROWS_WITH(plan_inspection(mesh, o), Catch::Contains("invalid start:"));
 }
 
@@ -151,14 +151,14 @@ TEST_CASE("stop.cancel ends guard selection with status stopped: guards so far, 
   PlanOptions o;
   o.sensor.max_incidence_deg = 60;
   o.sensor.max_range = 3.0;
-  o.margin = 1.5;
-  o.patch_size = 0.1;
+  o.free_space.margin = 1.5;
+  o.patches.patch_size = 0.1;
   o.guards.prune = false;  // so the count is exactly the rounds run before the stop
-  o.guard_bound = true;    // asked for, skipped: the caller wants to be done
-  o.audit_samples = 1000;
+  o.report.guard_bound = true;  // asked for, skipped: the caller wants to be done
+  o.report.audit_samples = 1000;
   for (GuardMethod method : {GuardMethod::Randomized, GuardMethod::Greedy}) {
-    o.method = method;
-    o.greedy_pool = 500;
+    o.selector.method = method;
+    o.selector.greedy_pool = 500;
     int asked = 0;
     o.stop.cancel = [&asked] { return ++asked == 3; };  // two rounds, then stop
     const Plan plan = plan_inspection(mesh, o);

@@ -334,7 +334,7 @@ TEST_CASE("a strip-encoded scan plans like its face-list twin", "[io][ply]") {
   REQUIRE(a.mesh.triangle_count() == 2 * 24 * 12);
   REQUIRE(b.mesh.triangle_count() == a.mesh.triangle_count());
   PlanOptions o;
-  o.patch_size = 0.5;
+  o.patches.patch_size = 0.5;
   o.guards.candidates = 20;
   o.threads = 1;
   const Plan pa = plan_inspection(a.mesh, o);

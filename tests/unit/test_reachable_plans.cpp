@@ -86,9 +86,9 @@ TEST_CASE("winding number helper: 1 inside a closed box, 0 outside, 2 in an over
 PlanOptions room_options(double clearance) {
   PlanOptions o;
   o.sensor.max_range = 1.0;
-  o.patch_size = 0.1;
-  o.clearance = clearance;
-  o.workspace = Aabb{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
+  o.patches.patch_size = 0.1;
+  o.free_space.clearance = clearance;
+  o.free_space.workspace = Aabb{Vec3(-0.2, -0.2, -0.2), Vec3(1.8, 1.2, 1.2)};
   return o;
 }
 
@@ -96,7 +96,7 @@ TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its insi
           "[reachable][planner]") {
   const Mesh mesh = room_scene(0.001);
   PlanOptions o = room_options(0.005);
-  o.voxel_size = 0.005;
+  o.free_space.voxel_size = 0.005;
   const Plan plan = plan_inspection(mesh, o);
   CHECK(plan.free_space.voxel_size == Approx(0.005));
   for (const auto& g : plan.guards.guards) {
@@ -118,14 +118,14 @@ TEST_CASE("a doorway wider than twice the clearance and a start inside: the insi
           "[reachable][planner]") {
   const Mesh mesh = room_scene(0.2);
   PlanOptions o = room_options(0.02);
-  o.start = Vec3(0.2, 0.5, 0.5);
+  o.route.start = Vec3(0.2, 0.5, 0.5);
   // All of the reachable surface: with 0.99 the 1% left over may all fall on the small inner
   // cube (the merge step spends that slack where it saves a guard).
   o.guards.coverage_target = 1.0;
   const Plan plan = plan_inspection(mesh, o);
   CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * area_of(mesh, 0));  // the room's walls
   CHECK(covered_area_of(mesh, plan, 1) >= 0.9 * area_of(mesh, 1));  // the inner cube
-  CHECK(plan.start == *o.start);
+  CHECK(plan.start == *o.route.start);
   check_plan(mesh, plan);
 }
 
@@ -144,7 +144,7 @@ TEST_CASE("a body with a gap wider than the robot: from outside no guard enters,
   }
   CHECK(covered_area_of(mesh, plan, 1) < 0.5 * area_of(mesh, 1));  // seen only through the gap
   check_plan(mesh, plan);
-  o.enter_enclosed = true;
+  o.free_space.enter_enclosed = true;
   o.guards.coverage_target = 0.99;
   const Plan in = plan_inspection(mesh, o);
   CHECK(in.free_space.enclosed_voxels == 0);
@@ -156,7 +156,7 @@ TEST_CASE("interpenetrating closed shells and an open box: no guard inside a sol
           "[reachable][planner]") {
   PlanOptions o;
   o.sensor.max_range = 1.5;
-  o.patch_size = 0.1;
+  o.patches.patch_size = 0.1;
   SECTION("two interpenetrating boxes (the faces of each inside the other are unreachable)") {
     RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Ones());
     test::append(raw, test::box_raw({0.5, 0.3, 0.3}, {1.5, 0.7, 0.7}));
@@ -200,8 +200,8 @@ TEST_CASE("a flight band 3-6 m above a tilted panel field covers it", "[reachabl
   PlanOptions o;
   o.sensor.max_range = 8.0;
   o.sensor.max_incidence_deg = 60;
-  o.patch_size = 0.25;
-  o.workspace = Aabb{Vec3(-2, -2, 3), Vec3(13, 9, 6)};  // the field lies below the box
+  o.patches.patch_size = 0.25;
+  o.free_space.workspace = Aabb{Vec3(-2, -2, 3), Vec3(13, 9, 6)};  // the field lies below the box
   const Plan plan = plan_inspection(mesh, o);
   CHECK(plan.guards.fraction() >= 0.95);
   for (const auto& g : plan.guards.guards) {
@@ -304,7 +304,7 @@ TEST_CASE("a time limit that has run out before the free space is built: status 
   const Mesh mesh = build_mesh(test::box_raw(Vec3::Zero(), Vec3::Ones()));
   PlanOptions o;
   o.sensor.max_range = 3.0;
-  o.patch_size = 0.25;
+  o.patches.patch_size = 0.25;
   // Below a clock tick: the deadline is the run's start, so the free-space stage stops at its
   // first check on any machine.
   o.stop.time_limit_s = 1e-12;
@@ -342,8 +342,8 @@ TEST_CASE("a wall across the workspace: guards behind it are dropped, handed bac
   const Mesh mesh = build_mesh(raw);
   PlanOptions o;
   o.sensor.max_range = 3.0;
-  o.patch_size = 0.25;
-  o.workspace = Aabb{Vec3(-1.2, -1, -1), Vec3(1.2, 1, 1)};
+  o.patches.patch_size = 0.25;
+  o.free_space.workspace = Aabb{Vec3(-1.2, -1, -1), Vec3(1.2, 1, 1)};
   const Plan plan = plan_inspection(mesh, o);
   REQUIRE(plan.start.x() < 0.0);
   REQUIRE_FALSE(plan.unreachable_guards.empty());

@@ -250,9 +250,10 @@ TEST_CASE("settings: the free-space memory budget is MB, --max-voxels an error n
           "[settings]") {
   CHECK(refusal({"--free-space-memory", "0.5"}) ==
         "invalid --free-space-memory: must be a number >= 1 (got '0.5')");
-  CHECK(to_plan_options(parse_plan({"--free-space-memory", "250"}), false).free_space_memory ==
-        std::size_t{250'000'000});
-  CHECK(to_plan_options(PlanFlags{}, false).free_space_memory ==
+  CHECK(
+      to_plan_options(parse_plan({"--free-space-memory", "250"}), false).free_space.memory_budget ==
+      std::size_t{250'000'000});
+  CHECK(to_plan_options(PlanFlags{}, false).free_space.memory_budget ==
         ReachableOptions::kDefaultMemoryBudget);
   try {
     to_plan_options(parse_plan({"--max-voxels", "50000000"}), false);

@@ -262,8 +262,8 @@ TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[
   const Mesh mesh = build_mesh(std::move(raw));
   PlanOptions o;
   o.sensor.max_range = 4.0;
-  o.patch_size = 0.5;
-  o.margin = 1.5;
+  o.patches.patch_size = 0.5;
+  o.free_space.margin = 1.5;
   o.seed = 3;
   o.threads = 1;
   const Plan free_plan = plan_inspection(mesh, o);
@@ -275,7 +275,7 @@ TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[
   CHECK(below);
 
   const double h = 0.4;
-  o.min_altitude = h;
+  o.free_space.min_altitude = h;
   const Plan plan = plan_inspection(mesh, o);
   CHECK(plan.workspace.min.z() == h);
   REQUIRE(!plan.guards.guards.empty());
@@ -302,7 +302,7 @@ TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[
   CHECK(plan.guards.fraction() > 0.6);
 
   // A floor below the workspace changes nothing.
-  o.min_altitude = -100.0;
+  o.free_space.min_altitude = -100.0;
   const Plan same = plan_inspection(mesh, o);
   REQUIRE(same.guards.guards.size() == free_plan.guards.guards.size());
   for (std::size_t i = 0; i < same.guards.guards.size(); ++i) {
@@ -311,12 +311,12 @@ TEST_CASE("min altitude: every guard, roadmap node and path point at z >= H", "[
   CHECK(same.path == free_plan.path);
 
   // Bad floors name the flag.
-  o.min_altitude = 100.0;
+  o.free_space.min_altitude = 100.0;
   CHECK_THROWS_MATCHES(plan_inspection(mesh, o), ParameterError,
                        Catch::Matchers::Predicate<ParameterError>(
                            [](const ParameterError& e) { return e.key() == "min_altitude"; }));
-  o.min_altitude = 1.0;
-  o.start = Vec3(-1, -1, 0.5);
+  o.free_space.min_altitude = 1.0;
+  o.route.start = Vec3(-1, -1, 0.5);
   CHECK_THROWS_MATCHES(plan_inspection(mesh, o), ParameterError,
                        Catch::Matchers::Predicate<ParameterError>(
                            [](const ParameterError& e) { return e.key() == "start"; }));

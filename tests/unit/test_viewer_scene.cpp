@@ -116,8 +116,8 @@ TEST_CASE("the 3D scene's counts match the plan, and each guard's runs are what 
   PlanOptions o;
   o.sensor.max_range = 2.5;
   o.sensor.max_incidence_deg = 75;
-  o.patch_size = 1.5;
-  o.margin = 1.5;
+  o.patches.patch_size = 1.5;
+  o.free_space.margin = 1.5;
   o.guards.coverage_target = 1.0;
   o.guards.camera = camera(70, 55);
   const Plan plan = plan_inspection(mesh, o);
