@@ -7,6 +7,7 @@
 #include <queue>
 #include <unordered_set>
 
+#include "core/guards/maximal_rows.hpp"
 #include "core/guards/view_region.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
@@ -110,32 +111,39 @@ RootResult search_root(std::span<const ViewEnclosure> enc, std::span<const doubl
 
 // The packing LP: weights maximising their sum with every row (a set of enclosure indices)
 // seeing <= 1. Rows only grow from round to round (cutting planes), so one CLP model is kept
-// and re-solved warm: the first solve is primal simplex from y = 0; after new rows are added the
-// old optimum stays dual feasible, so dual simplex restarts from it in a few iterations instead
-// of solving the whole LP again. Validity never rests on the LP (the certificate checks and
-// scales the weights), so a solve cut short by `seconds` (kInf: none; CLP is then
-// deterministic) still gives usable weights.
+// and re-solved warm: the first solve is primal simplex from y = 0; after rows change the old
+// basis is the start and dual simplex repairs it in a few iterations instead of solving the
+// whole LP again. Validity never rests on the LP (the certificate checks and scales the
+// weights), so a solve cut short by `seconds` (kInf: none; CLP is then deterministic) still
+// gives usable weights.
+//
+// Only the maximal rows enter the model: a row whose set lies inside another row's is implied
+// by it (y >= 0), so dropping it leaves the feasible set, and so the optimum, exactly the same.
+// Most sample rows are such subsets (two cubes: 4,025 distinct rows, 343 maximal; 110,795
+// nonzeros down to 10,044), and a simplex iteration's cost grows with the rows and nonzeros.
 class PackingLp {
  public:
-  explicit PackingLp(std::size_t columns) : columns_(columns) { model_.setLogLevel(0); }
+  explicit PackingLp(std::size_t columns) : columns_(columns), maximal_(columns) {
+    model_.setLogLevel(0);
+  }
 
   // Solves over rows[0 .. rows.size()); rows before the last call's size must be unchanged.
   // Returns false only when CLP reports the problem infeasible or unbounded.
   // `work` caps the solve (in the work units of FractionalWitnessOptions::work: a simplex
-  // iteration costs about nonzeros / kNonzerosPerWork of them); work() is what it used.
+  // iteration costs about nonzeros / kNonzerosPerWork of them, a subset test of two rows one);
+  // work() is what it used.
   bool solve(const std::vector<std::vector<Index>>& rows, double seconds, std::uint64_t work,
              std::vector<double>& y, double& value) {
     if (std::isfinite(seconds))
       model_.setMaximumSeconds(std::max(0.01, seconds));
     else
       model_.setMaximumSeconds(-1.0);
-    if (!loaded_)
-      load(rows);
-    else
-      add(rows);
+    work_ = 0;
+    sync(rows);
     const double per_iteration =
         std::max(1.0, static_cast<double>(model_.getNumElements()) / kNonzerosPerWork);
-    const double iterations = static_cast<double>(work) / per_iteration;
+    const std::uint64_t left = work > work_ ? work - work_ : 0;
+    const double iterations = static_cast<double>(left) / per_iteration;
     model_.setMaximumIterations(
         static_cast<int>(std::clamp(iterations, static_cast<double>(kMinIterations), 1e9)));
     if (first_)
@@ -143,7 +151,7 @@ class PackingLp {
     else
       model_.dual();
     first_ = false;
-    work_ = static_cast<std::uint64_t>(per_iteration * model_.numberIterations());
+    work_ += static_cast<std::uint64_t>(per_iteration * model_.numberIterations());
     if (model_.status() == 1 || model_.status() == 2) return false;
     const double* x = model_.primalColumnSolution();
     y.assign(x, x + columns_);
@@ -163,42 +171,63 @@ class PackingLp {
   static constexpr double kNonzerosPerWork = 8.0;
   static constexpr int kMinIterations = 50;
 
-  void load(const std::vector<std::vector<Index>>& rows) {
-    std::vector<std::vector<int>> col_rows(columns_);
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      for (Index c : rows[r]) col_rows[c].push_back(static_cast<int>(r));
-    std::vector<CoinBigIndex> start(columns_ + 1, 0);
-    std::vector<int> index;
-    for (std::size_t c = 0; c < columns_; ++c) {
-      index.insert(index.end(), col_rows[c].begin(), col_rows[c].end());
-      start[c + 1] = static_cast<CoinBigIndex>(index.size());
-    }
-    const std::vector<double> ones(index.size(), 1.0), col_lo(columns_, 0.0), col_hi(columns_, 1.0),
-        obj(columns_, -1.0), row_lo(rows.size(), -COIN_DBL_MAX), row_hi(rows.size(), 1.0);
-    model_.loadProblem(static_cast<int>(columns_), static_cast<int>(rows.size()), start.data(),
-                       index.data(), ones.data(), col_lo.data(), col_hi.data(), obj.data(),
-                       row_lo.data(), row_hi.data());
-    loaded_ = true;
-    rows_ = rows.size();
-  }
-
-  void add(const std::vector<std::vector<Index>>& rows) {
-    if (rows.size() <= rows_) return;
+  // Brings the model to the maximal rows of rows[0 .. rows.size()), in the order they came.
+  void sync(const std::vector<std::vector<Index>>& rows) {
+    const std::size_t in_model = maximal_.entries().size();  // all kept, after compact()
+    for (std::size_t r = seen_; r < rows.size(); ++r) work_ += maximal_.offer(r, rows[r]);
+    seen_ = rows.size();
+    // Rows of the model now implied by a new one leave it; new maximal rows join at the end.
+    std::vector<int> drop;
     std::vector<CoinBigIndex> start{0};
     std::vector<int> index;
-    for (std::size_t r = rows_; r < rows.size(); ++r) {
-      for (Index c : rows[r]) index.push_back(static_cast<int>(c));
-      start.push_back(static_cast<CoinBigIndex>(index.size()));
+    const auto& entries = maximal_.entries();
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      if (k < in_model) {
+        if (entries[k].dropped) drop.push_back(static_cast<int>(k));
+      } else if (!entries[k].dropped) {
+        for (Index c : rows[entries[k].id]) index.push_back(static_cast<int>(c));
+        start.push_back(static_cast<CoinBigIndex>(index.size()));
+      }
     }
-    const std::size_t n = rows.size() - rows_;
-    const std::vector<double> ones(index.size(), 1.0), lo(n, -COIN_DBL_MAX), hi(n, 1.0);
-    model_.addRows(static_cast<int>(n), lo.data(), hi.data(), start.data(), index.data(),
-                   ones.data());
-    rows_ = rows.size();
+    maximal_.compact();
+    const std::size_t n = start.size() - 1;
+    if (!loaded_) {
+      load(index, start);
+      return;
+    }
+    if (!drop.empty()) model_.deleteRows(static_cast<int>(drop.size()), drop.data());
+    if (n > 0) {
+      const std::vector<double> ones(index.size(), 1.0), lo(n, -COIN_DBL_MAX), hi(n, 1.0);
+      model_.addRows(static_cast<int>(n), lo.data(), hi.data(), start.data(), index.data(),
+                     ones.data());
+    }
+  }
+
+  // The first model: the given rows (row-major), transposed to the columns CLP loads.
+  void load(const std::vector<int>& index, const std::vector<CoinBigIndex>& start) {
+    const std::size_t n = start.size() - 1;
+    std::vector<std::vector<int>> col_rows(columns_);
+    for (std::size_t r = 0; r < n; ++r)
+      for (CoinBigIndex e = start[r]; e < start[r + 1]; ++e)
+        col_rows[static_cast<std::size_t>(index[static_cast<std::size_t>(e)])].push_back(
+            static_cast<int>(r));
+    std::vector<CoinBigIndex> col_start(columns_ + 1, 0);
+    std::vector<int> col_index;
+    for (std::size_t c = 0; c < columns_; ++c) {
+      col_index.insert(col_index.end(), col_rows[c].begin(), col_rows[c].end());
+      col_start[c + 1] = static_cast<CoinBigIndex>(col_index.size());
+    }
+    const std::vector<double> ones(col_index.size(), 1.0), col_lo(columns_, 0.0),
+        col_hi(columns_, 1.0), obj(columns_, -1.0), row_lo(n, -COIN_DBL_MAX), row_hi(n, 1.0);
+    model_.loadProblem(static_cast<int>(columns_), static_cast<int>(n), col_start.data(),
+                       col_index.data(), ones.data(), col_lo.data(), col_hi.data(), obj.data(),
+                       row_lo.data(), row_hi.data());
+    loaded_ = true;
   }
 
   std::size_t columns_;
-  std::size_t rows_ = 0;
+  std::size_t seen_ = 0;  // rows[0 .. seen_) were offered
+  MaximalRows maximal_;   // the model's rows, in its order
   bool loaded_ = false, first_ = true;
   std::uint64_t work_ = 0;
   ClpSimplex model_;

@@ -5,6 +5,7 @@
 #include "core/guards/cover_lp.hpp"
 #include "core/guards/fractional_witness.hpp"
 #include "core/guards/guard_bound.hpp"
+#include "core/guards/maximal_rows.hpp"
 #include "core/guards/witness_bound.hpp"
 #include "core/random.hpp"
 #include "tests/scenes.hpp"
@@ -338,4 +339,54 @@ TEST_CASE("fractional witness bound: a work budget stops it, still valid, the sa
   CHECK(a.work == b.work);
   CHECK(a.boxes == b.boxes);
   CHECK(a.weights == b.weights);
+}
+
+TEST_CASE("maximal rows: the packing LP's feasible set and integer optimum are unchanged",
+          "[bound]") {
+  // Random rows over 10 columns, with many nested ones. Every 0/1 weight vector must be
+  // feasible under the kept rows exactly when it is under all rows (exhaustive over 2^10), so
+  // the brute-force optimum is the same; no kept row lies inside another, each dropped one
+  // inside a kept one.
+  constexpr std::uint32_t kColumns = 10;
+  Rng rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<std::uint32_t> masks;
+    for (int r = 0; r < 40; ++r) {
+      const auto mask = static_cast<std::uint32_t>(rng.below(1u << kColumns)) &
+                        static_cast<std::uint32_t>(rng.below(1u << kColumns));
+      if (__builtin_popcount(mask) >= 2 &&
+          std::find(masks.begin(), masks.end(), mask) == masks.end())
+        masks.push_back(mask);
+    }
+    MaximalRows maximal(kColumns);
+    const std::size_t half = masks.size() / 2;  // in two batches, as the LP's rounds add rows
+    for (std::size_t r = 0; r < masks.size(); ++r) {
+      std::vector<std::uint32_t> row;
+      for (std::uint32_t c = 0; c < kColumns; ++c)
+        if (masks[r] >> c & 1) row.push_back(c);
+      maximal.offer(r, row);
+      if (r + 1 == half) maximal.compact();
+    }
+    maximal.compact();
+    std::vector<std::uint32_t> kept;
+    for (const auto& e : maximal.entries()) kept.push_back(masks[e.id]);
+    for (std::uint32_t a : kept)
+      for (std::uint32_t b : kept) CHECK((a == b || (a & ~b) != 0));
+    for (std::uint32_t a : masks)
+      CHECK(std::any_of(kept.begin(), kept.end(), [&](std::uint32_t b) { return (a & ~b) == 0; }));
+    auto feasible = [](const std::vector<std::uint32_t>& rows, std::uint32_t y) {
+      return std::all_of(rows.begin(), rows.end(),
+                         [&](std::uint32_t r) { return __builtin_popcount(r & y) <= 1; });
+    };
+    int differ = 0, best_all = 0, best_kept = 0;
+    for (std::uint32_t y = 0; y < (1u << kColumns); ++y) {
+      const bool a = feasible(masks, y), k = feasible(kept, y);
+      differ += a != k;
+      if (a) best_all = std::max(best_all, __builtin_popcount(y));
+      if (k) best_kept = std::max(best_kept, __builtin_popcount(y));
+    }
+    CHECK(differ == 0);
+    CHECK(best_kept == best_all);
+    CHECK(kept.size() < masks.size());  // the instance has nested rows
+  }
 }
