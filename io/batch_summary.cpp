@@ -89,7 +89,8 @@ ojson row_to_json(const BatchRow& r) {
           {"unreachable_guards", r.unreachable_guards},
           {"path_length", r.path_length},
           {"seconds", r.seconds},
-          {"skipped", r.skipped}};
+          {"skipped", r.skipped},
+          {"retried", r.retried}};
 }
 
 BatchRow row_from_json(const nlohmann::json& j, const std::string& origin) {
@@ -110,6 +111,7 @@ BatchRow row_from_json(const nlohmann::json& j, const std::string& origin) {
     r.path_length = j.value("path_length", 0.0);
     r.seconds = j.value("seconds", 0.0);
     r.skipped = j.value("skipped", false);
+    r.retried = j.value("retried", "");
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(origin, std::string("malformed batch row: ") + e.what());
@@ -119,13 +121,14 @@ BatchRow row_from_json(const nlohmann::json& j, const std::string& origin) {
 std::string summary_to_csv(const std::vector<BatchRow>& rows) {
   std::string out =
       "input,name,status,error,triangles,area,coverage,coverage_of_reachable,guards,"
-      "unreachable_guards,path_length,seconds,skipped\n";
+      "unreachable_guards,path_length,seconds,skipped,retried\n";
   for (const auto& r : rows) {
     out += csv_cell(r.input) + "," + csv_cell(r.name) + "," + r.status + "," + csv_cell(r.error) +
            "," + std::to_string(r.triangles) + "," + number(r.area) + "," + number(r.coverage) +
            "," + number(r.coverage_of_reachable) + "," + std::to_string(r.guards) + "," +
            std::to_string(r.unreachable_guards) + "," + number(r.path_length) + "," +
-           number(r.seconds) + "," + (r.skipped ? "true" : "false") + "\n";
+           number(r.seconds) + "," + (r.skipped ? "true" : "false") + "," + csv_cell(r.retried) +
+           "\n";
   }
   return out;
 }
@@ -195,7 +198,8 @@ std::string summary_to_html(const std::vector<HtmlRow>& rows, const std::string&
     const std::string target = h.report ? "/report.html" : done ? "/plan.json" : "/plan.log";
     s << "<a href=\"" << folder << html_escape(target) << "\">" << html_text(r.input) << "</a>";
     s << "</td><td>" << html_text(r.status) << (r.skipped ? " (reused)" : "")
-      << "</td><td class=\"err\">" << html_text(r.error) << "</td>";
+      << (r.retried.empty() ? "" : " (retried alone)") << "</td><td class=\"err\">"
+      << html_text(r.error) << "</td>";
     auto num = [&](double v, int digits) {
       char text[40];
       std::snprintf(text, sizeof text, "%.*f", digits, v);

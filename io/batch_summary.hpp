@@ -27,6 +27,9 @@ struct BatchRow {
   double path_length = 0.0;
   double seconds = 0.0;      // wall time of the job (of the run that made it, when skipped)
   bool skipped = false;      // outputs reused from an earlier run
+  // Why the job was planned again alone, in a process of its own, after the reused batch worker
+  // that had it was lost (crashed, exited, hung past the time limit); empty otherwise.
+  std::string retried;
 };
 
 nlohmann::ordered_json row_to_json(const BatchRow& row);

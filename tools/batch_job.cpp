@@ -185,7 +185,13 @@ io::BatchRow run_batch_job(const BatchInput& input, const BatchJobSettings& s, B
   args.push_back("--");
   args.push_back(input.path.string());
   const fs::path log = dir / "plan.log";
-  const ChildOutcome child = run_self(args, log, s.time_limit_s, s.grace_s);
+  std::optional<ChildOutcome> reused;
+  if (s.worker) {
+    reused = s.worker->run(args, log, s.time_limit_s, s.grace_s, row.retried);
+    // A lost worker may have left half-written outputs: this input starts again, alone.
+    if (!reused) remove_old_outputs(dir);
+  }
+  const ChildOutcome child = reused ? *reused : run_self(args, log, s.time_limit_s, s.grace_s);
   row.seconds = child.seconds;
   if (cost) *cost = {child.cpu_seconds, child.peak_rss_bytes};
 

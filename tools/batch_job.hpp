@@ -1,6 +1,7 @@
 #pragma once
 // One input of `sightline batch`: reuse its earlier outputs when nothing changed, otherwise run
-// `sightline plan` on it in a child process and turn the outcome into a summary row.
+// `sightline plan` on it in a child process (or a reused worker, tools/plan_worker.hpp) and turn
+// the outcome into a summary row.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "io/batch_summary.hpp"
 #include "tools/batch_inputs.hpp"
+#include "tools/plan_worker.hpp"
 
 namespace sightline::cli {
 
@@ -22,6 +24,9 @@ struct BatchJobSettings {
   double time_limit_s = 0.0;   // SIGTERM after this (<= 0: none)
   double grace_s = 2.0;        // then SIGKILL
   bool force = false;          // ignore earlier outputs
+  // Plan in this reused worker process instead of a child of its own; if the worker is lost
+  // mid-job the input is planned again alone (row.retried says why). nullptr: a child per input.
+  PlanWorker* worker = nullptr;
 };
 
 // What the job's child process cost (all zero when an earlier result was reused).

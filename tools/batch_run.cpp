@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 #include "io/did_you_mean.hpp"
 #include "io/planar_file.hpp"
 #include "tools/folder_lock.hpp"
+#include "tools/plan_worker.hpp"
 
 namespace sightline::cli {
 namespace fs = std::filesystem;
@@ -144,6 +146,14 @@ void add_batch_flags(CLI::App& sub, BatchFlags& f) {
                               "half of it, and a job still running at the limit is killed "
                               "(status timeout)"),
                "time_limit", false, above(0.0));
+  check_option(
+      sub.add_option("--files-per-worker", f.files_per_worker,
+                     "Inputs one worker process plans before a fresh one replaces it, so small "
+                     "files do not each pay the process start-up; a worker that crashes or "
+                     "passes the time limit costs only its current input, which is planned "
+                     "again alone. 0: every input in a process of its own")
+          ->capture_default_str(),
+      "files_per_worker", true, between(0, 1000000));
 }
 
 BatchRun run_batch_plans(BatchFlags& f, const BatchPlanSettings& settings,
@@ -203,19 +213,36 @@ BatchRun run_batch_plans(BatchFlags& f, const BatchPlanSettings& settings,
 
   std::mutex mutex;
   std::size_t done = 0, bad = 0;
+  // One worker per job slot: at most `jobs` inputs run at once, so a free one always exists.
+  std::vector<std::unique_ptr<PlanWorker>> workers;
+  std::vector<PlanWorker*> idle;
+  if (f.files_per_worker > 0) {
+    for (std::size_t k = 0; k < std::min(jobs, mine.size()); ++k) {
+      workers.push_back(std::make_unique<PlanWorker>(f.files_per_worker));
+      idle.push_back(workers.back().get());
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   run_concurrently(mine.size(), jobs, [&](std::size_t i) {
     BatchJobSettings s = base;
     s.parameters = parameters[i];
+    if (!workers.empty()) {
+      std::lock_guard lock(mutex);
+      s.worker = idle.back();
+      idle.pop_back();
+    }
     BatchJobCost cost;
     io::BatchRow row = run_batch_job(mine[i], s, &cost);
     std::lock_guard lock(mutex);
+    if (s.worker) idle.push_back(s.worker);
     run.rows[i] = std::move(row);
     run.costs[i] = cost;
     ++done;
+    run.retried += !run.rows[i].retried.empty();
     if (run.rows[i].status == "failed" || run.rows[i].status == "timeout") ++bad;
     finished(run.rows, done, bad);
   });
+  workers.clear();  // ends and reaps the workers (their exit is part of the run)
   run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;
 }

@@ -24,9 +24,11 @@ struct BatchFlags {
   app::PlanFlagOptions plan_options;
   std::size_t jobs = 0;
   std::optional<double> time_limit;
+  // Inputs one reused worker process plans before it is replaced; 0: a process per input.
+  std::size_t files_per_worker = 32;
 };
 
-// Registers INPUT..., the plan flags, --jobs and --time-limit on `sub`.
+// Registers INPUT..., the plan flags, --jobs, --time-limit and --files-per-worker on `sub`.
 void add_batch_flags(CLI::App& sub, BatchFlags& f);
 
 struct BatchPlanSettings {
@@ -40,13 +42,16 @@ struct BatchRun {
   std::vector<BatchInput> inputs;   // this shard's, in order
   std::vector<io::BatchRow> rows;   // one per input
   std::vector<BatchJobCost> costs;  // one per input (zero for a reused row)
+  std::size_t retried = 0;          // inputs planned again alone after their worker was lost
   double wall_seconds = 0.0;        // the jobs' phase, start to end
 };
 
 // Checks the flags (usage errors throw ParameterError before any child runs), collects the
-// inputs and plans them in child processes, `jobs` at once. `started(rows)` is called once before
-// the first job with every row pending; `finished(rows, done, bad)` after each job, serialised
-// (rows holds every result so far; bad counts failed and timed-out rows).
+// inputs and plans them in child processes, `jobs` at once: reused workers
+// (tools/plan_worker.hpp) unless files_per_worker is 0, else a `sightline plan` child per input.
+// `started(rows)` is called once before the first job with every row pending; `finished(rows, done,
+// bad)` after each job, serialised (rows holds every result so far; bad counts failed and timed-out
+// rows).
 BatchRun run_batch_plans(BatchFlags& f, const BatchPlanSettings& settings,
                          const std::function<void(const std::vector<io::BatchRow>&)>& started,
                          const std::function<void(const std::vector<io::BatchRow>&, std::size_t,

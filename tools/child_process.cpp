@@ -63,10 +63,7 @@ std::string signal_name(int sig) {
   }
 }
 
-ChildOutcome run_self(const std::vector<std::string>& args, const std::filesystem::path& log,
-                      double time_limit_s, double grace_s) {
-  using clock = std::chrono::steady_clock;
-  ChildOutcome out;
+int spawn_self(const std::vector<std::string>& args, int in, int out, int err, std::string& error) {
   // Everything the child needs is built before fork: between fork and exec a child of a
   // multi-threaded process may only make async-signal-safe calls (no allocation).
   static const char kSelf[] = "/proc/self/exe";
@@ -79,27 +76,55 @@ ChildOutcome run_self(const std::vector<std::string>& args, const std::filesyste
   std::vector<char*> envp;
   for (auto& e : env_text) envp.push_back(e.data());
   envp.push_back(nullptr);
-  const std::string log_path = log.string();
   const pid_t parent = ::getpid();
 
-  const auto t0 = clock::now();
   const pid_t pid = ::fork();
   if (pid < 0) {
-    out.error = std::string("cannot start a child process: ") + std::strerror(errno);
-    return out;
+    error = std::string("cannot start a child process: ") + std::strerror(errno);
+    return -1;
   }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (in < 0 || fd < 0 || ::dup2(in, 0) < 0 || ::dup2(fd, 1) < 0 || ::dup2(fd, 2) < 0) {
-      ::_exit(127);
+    // dup2 clears close-on-exec on the copies; a descriptor already in place keeps its flag.
+    const int fds[3] = {in, out, err};
+    for (int target = 0; target < 3; ++target) {
+      if (fds[target] == target) {
+        if (::fcntl(target, F_SETFD, 0) < 0) ::_exit(127);
+      } else if (::dup2(fds[target], target) < 0) {
+        ::_exit(127);
+      }
     }
     ::execve(kSelf, argv.data(), envp.data());
     ::_exit(127);
   }
+  return pid;
+}
 
+ChildOutcome run_self(const std::vector<std::string>& args, const std::filesystem::path& log,
+                      double time_limit_s, double grace_s) {
+  ChildOutcome out;
+  const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (in < 0 || fd < 0) {
+    out.error = "cannot open " + (in < 0 ? std::string("/dev/null") : log.string()) + ": " +
+                std::strerror(errno);
+    if (in >= 0) ::close(in);
+    if (fd >= 0) ::close(fd);
+    return out;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const int pid = spawn_self(args, in, fd, fd, out.error);
+  ::close(in);
+  ::close(fd);
+  if (pid < 0) return out;
+  return wait_for_child(pid, t0, time_limit_s, grace_s);
+}
+
+ChildOutcome wait_for_child(int pid, std::chrono::steady_clock::time_point t0, double time_limit_s,
+                            double grace_s) {
+  using clock = std::chrono::steady_clock;
+  ChildOutcome out;
   const bool limited = time_limit_s > 0;
   const auto term_at = t0 + std::chrono::duration_cast<clock::duration>(
                                 std::chrono::duration<double>(std::max(time_limit_s, 0.0)));

@@ -1,7 +1,9 @@
 // `sightline bench plan INPUT...`: the throughput of planning a corpus, measured the way
-// `sightline batch` plans it (tools/batch_run.hpp: a `sightline plan` child per input, `--jobs`
-// at once, the same flags and isolation), so the figure is what a user's batch sees.
+// `sightline batch` plans it (tools/batch_run.hpp: reused workers or a `sightline plan` child
+// per input, `--jobs` at once, the same flags and isolation), so the figure is what a user's
+// batch sees.
 #include <stdlib.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -81,6 +83,17 @@ std::string reason_of(const io::BatchRow& row) {
   return e.empty() ? "failed" : e;
 }
 
+// User + system time of every child process reaped so far (their own children included): the
+// workers' start-up and idle time count too, not only the jobs' share.
+double children_cpu_seconds() {
+  struct rusage u {};
+  ::getrusage(RUSAGE_CHILDREN, &u);
+  const auto secs = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return secs(u.ru_utime) + secs(u.ru_stime);
+}
+
 // The process start-up alone: `sightline --version` as a child, the median of `runs`.
 struct Startup {
   double wall_s = 0.0;
@@ -126,11 +139,12 @@ int run_bench_plan(BenchPlanFlags& f) {
   settings.outdir = f.outdir ? fs::path(*f.outdir) : scratch->path();
   settings.force = true;  // a benchmark plans every input, never reuses an earlier result
 
-  const double cpu0 = process_cpu_seconds();
+  const double cpu0 = process_cpu_seconds(), children0 = children_cpu_seconds();
   const BatchRun run = run_batch_plans(
       f.batch, settings, [](const std::vector<io::BatchRow>&) {},
       [](const std::vector<io::BatchRow>&, std::size_t, std::size_t) {});
   const double own_cpu_s = process_cpu_seconds() - cpu0;
+  const double children_cpu_s = children_cpu_seconds() - children0;
   const Startup startup = measure_startup(f.startup_runs);
 
   std::size_t planned = 0, failed = 0;
@@ -140,6 +154,7 @@ int run_bench_plan(BenchPlanFlags& f) {
   std::map<std::string, double> stage_ms;
   std::map<std::string, std::size_t> reasons;
   nlohmann::ordered_json failures = nlohmann::ordered_json::array();
+  nlohmann::ordered_json retries = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < run.rows.size(); ++i) {
     const io::BatchRow& row = run.rows[i];
     const BatchJobCost& cost = run.costs[i];
@@ -148,6 +163,7 @@ int run_bench_plan(BenchPlanFlags& f) {
     child_wall_s += row.seconds;
     all_cpu_s += cost.cpu_seconds;
     peak_rss = std::max(peak_rss, cost.peak_rss_bytes);
+    if (!row.retried.empty()) retries.push_back({{"input", row.input}, {"reason", row.retried}});
     if (row.status == "ok" || row.status == "partial") {
       ++planned;
       planned_cpu_s += cost.cpu_seconds;
@@ -183,7 +199,11 @@ int run_bench_plan(BenchPlanFlags& f) {
                            {"max", seconds.back()}};
   j["cpu_seconds_per_file"] = {{"median", percentile(cpu_seconds, 0.5)},
                                {"p90", percentile(cpu_seconds, 0.9)}};
-  j["cpu_seconds"] = all_cpu_s + own_cpu_s;
+  // Everything the run cost: this process and every child (per-file jobs or reused workers).
+  j["cpu_seconds"] = std::max(all_cpu_s, children_cpu_s) + own_cpu_s;
+  j["files_per_worker"] = f.batch.files_per_worker;
+  j["retried"] = run.retried;
+  j["retries"] = retries;
   j["rays"] = rays;
   j["rays_per_cpu_second"] = planned_cpu_s > 0 ? rays / planned_cpu_s : 0.0;
   // Each stage's share of the children's summed wall time; "other" is the rest: process
@@ -213,8 +233,15 @@ int run_bench_plan(BenchPlanFlags& f) {
   }
   std::printf("files: %zu (%zu planned, %zu failed), %zu at once\n", n, planned, failed,
               j["jobs"].get<std::size_t>());
-  std::printf("files per minute: %.1f (%.2f s wall)\n", j["files_per_minute"].get<double>(),
-              run.wall_seconds);
+  std::printf("files per minute: %.1f (%.2f s wall, %.2f s cpu)\n",
+              j["files_per_minute"].get<double>(), run.wall_seconds,
+              j["cpu_seconds"].get<double>());
+  if (f.batch.files_per_worker > 0) {
+    std::printf("reused workers: up to %zu files each; %zu retried alone after a lost worker\n",
+                f.batch.files_per_worker, run.retried);
+  } else {
+    std::printf("a process per file\n");
+  }
   std::printf("seconds per file: median %.3f, p90 %.3f, max %.3f (cpu median %.3f)\n",
               percentile(seconds, 0.5), percentile(seconds, 0.9), seconds.back(),
               percentile(cpu_seconds, 0.5));

@@ -33,5 +33,6 @@ void register_batch(CLI::App& app, CommandRunner& runner);       // tools/cmd_ba
 void register_batch_merge(CLI::App& app, CommandRunner& runner); // tools/cmd_batch_merge.cpp
 void register_export(CLI::App& app, CommandRunner& runner);      // tools/cmd_export.cpp
 void register_audit(CLI::App& app, CommandRunner& runner);       // tools/cmd_audit.cpp
+void register_batch_worker(CLI::App& app, CommandRunner& runner);  // tools/cmd_batch_worker.cpp
 
 }  // namespace sightline::cli

@@ -301,6 +301,8 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   const fs::path out = t.path() / "out";
   // The heavy job is frozen (SIGSTOP) as soon as it runs, so it cannot finish however fast the
   // machine is: only the batch's kill can end it. Its slow load gives the test time to find it.
+  // A process per file (--files-per-worker 0): the job is found by its command line (a reused
+  // worker's jobs come over its stdin; tests/cli/test_batch_worker.cpp hangs one).
   // The limit leaves the cubes (about 3 s each under sanitizers, two at once) room on a loaded
   // machine; the frozen job costs wall time only. Patches of 0.25 m keep the cubes' plans small
   // (about 50k active voxels of free space, 6 guards) whatever the defaults cost, so
@@ -308,9 +310,9 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   const double limit = 12;
   CliResult r;
   std::thread batch_thread([&] {
-    r = run_cli(
-        batch(out, shell_quote((t.path() / "in").string())) + " --patch-size 0.25 --time-limit 12",
-        false);
+    r = run_cli(batch(out, shell_quote((t.path() / "in").string())) +
+                    " --patch-size 0.25 --time-limit 12 --files-per-worker 0",
+                false);
   });
   const std::string needle = (out / "heavy").string();
   pid_t heavy = 0;
