@@ -121,14 +121,13 @@ BatchRow row_from_json(const nlohmann::json& j, const std::string& origin) {
 std::string summary_to_csv(const std::vector<BatchRow>& rows) {
   std::string out =
       "input,name,status,error,triangles,area,coverage,coverage_of_reachable,guards,"
-      "unreachable_guards,path_length,seconds,skipped,retried\n";
+      "unreachable_guards,path_length,seconds,skipped\n";
   for (const auto& r : rows) {
     out += csv_cell(r.input) + "," + csv_cell(r.name) + "," + r.status + "," + csv_cell(r.error) +
            "," + std::to_string(r.triangles) + "," + number(r.area) + "," + number(r.coverage) +
            "," + number(r.coverage_of_reachable) + "," + std::to_string(r.guards) + "," +
            std::to_string(r.unreachable_guards) + "," + number(r.path_length) + "," +
-           number(r.seconds) + "," + (r.skipped ? "true" : "false") + "," + csv_cell(r.retried) +
-           "\n";
+           number(r.seconds) + "," + (r.skipped ? "true" : "false") + "\n";
   }
   return out;
 }

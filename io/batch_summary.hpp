@@ -28,7 +28,8 @@ struct BatchRow {
   double seconds = 0.0;      // wall time of the job (of the run that made it, when skipped)
   bool skipped = false;      // outputs reused from an earlier run
   // Why the job was planned again alone, in a process of its own, after the reused batch worker
-  // that had it was lost (crashed, exited, hung past the time limit); empty otherwise.
+  // that had it was lost (crashed, exited, hung past the time limit); empty otherwise. In the
+  // JSON files and index.html; summary.csv keeps its columns (scripts read `skipped` as last).
   std::string retried;
 };
 

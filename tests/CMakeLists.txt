@@ -38,9 +38,14 @@ function(sightline_test_layer layer)
     pugixml::pugixml PkgConfig::GEOGRAPHICLIB)
   target_compile_definitions(${target} PRIVATE
     SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SIGHTLINE_CLI="$<TARGET_FILE:sightline>"
-    SIGHTLINE_CLI_TEST_HOOKS="$<TARGET_FILE:sightline_test_hooks>")
-  add_dependencies(${target} sightline sightline_test_hooks)
+    SIGHTLINE_CLI="$<TARGET_FILE:sightline>")
+  add_dependencies(${target} sightline)
+  if(layer STREQUAL "cli")
+    # The executable with the batch worker's fault hook (tools/CMakeLists.txt).
+    target_compile_definitions(${target} PRIVATE
+      SIGHTLINE_CLI_TEST_HOOKS="$<TARGET_FILE:sightline_test_hooks>")
+    add_dependencies(${target} sightline_test_hooks)
+  endif()
   sightline_target_warnings(${target})
   if(layer STREQUAL "regress")
     catch_discover_tests(${target} PROPERTIES TIMEOUT 300 LABELS regress)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 
 #include <nlohmann/json.hpp>
@@ -45,7 +46,7 @@ PlanWorker::PlanWorker(std::size_t files_per_worker)
     : files_per_worker_(std::max<std::size_t>(files_per_worker, 1)) {}
 
 PlanWorker::~PlanWorker() {
-  (void)stop(/*polite=*/true, 2.0);
+  (void)stop(/*polite=*/true, 2.0, /*warn=*/true);
 }
 
 bool PlanWorker::start(std::string& error) {
@@ -69,12 +70,17 @@ bool PlanWorker::start(std::string& error) {
   return true;
 }
 
-ChildOutcome PlanWorker::stop(bool polite, double grace_s) {
+ChildOutcome PlanWorker::stop(bool polite, double grace_s, bool warn) {
   ChildOutcome out;
   if (pid_ < 0) return out;
   if (polite) {
     ::shutdown(socket_, SHUT_WR);  // end of jobs: the worker's loop ends and it exits
     out = wait_for_child(pid_, Clock::now(), grace_s, grace_s);
+    // Its jobs are answered; an unclean end after them (a leak report under sanitizers, a
+    // crash in exit) is still worth a word.
+    if (warn && (out.kind != ChildOutcome::Kind::Exited || out.code != 0)) {
+      std::fprintf(stderr, "warning: %s after its last job\n", loss_reason(out).c_str());
+    }
   } else {
     out = wait_for_child(pid_, Clock::now(), 1e-9, grace_s);  // SIGTERM now
   }
@@ -94,7 +100,7 @@ std::optional<ChildOutcome> PlanWorker::run(const std::vector<std::string>& args
   const nlohmann::json job = {{"args", args}, {"log", log.string()}};
   if (!send_all(socket_,
                 job.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")) {
-    lost = loss_reason(stop(/*polite=*/false, grace_s));
+    lost = loss_reason(stop(/*polite=*/false, grace_s, /*warn=*/false));
     return std::nullopt;
   }
   const bool limited = time_limit_s > 0;
@@ -106,7 +112,7 @@ std::optional<ChildOutcome> PlanWorker::run(const std::vector<std::string>& args
     if (limited) {
       const auto left = deadline - Clock::now();
       if (left <= Clock::duration::zero()) {
-        (void)stop(/*polite=*/false, grace_s);
+        (void)stop(/*polite=*/false, grace_s, /*warn=*/false);
         char text[120];
         std::snprintf(text, sizeof text,
                       "the reused worker gave no answer within the time limit (%g s) and was "
@@ -121,7 +127,7 @@ std::optional<ChildOutcome> PlanWorker::run(const std::vector<std::string>& args
     const int ready = ::poll(&p, 1, wait_ms);
     if (ready < 0 && errno != EINTR) {
       lost = std::string("lost the reused worker: ") + std::strerror(errno);
-      (void)stop(/*polite=*/false, grace_s);
+      (void)stop(/*polite=*/false, grace_s, /*warn=*/false);
       return std::nullopt;
     }
     if (ready <= 0) continue;
@@ -130,7 +136,7 @@ std::optional<ChildOutcome> PlanWorker::run(const std::vector<std::string>& args
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       // End of the channel before an answer: the worker died (or is dying) mid-job.
-      lost = loss_reason(stop(/*polite=*/true, grace_s));
+      lost = loss_reason(stop(/*polite=*/true, grace_s, /*warn=*/false));
       return std::nullopt;
     }
     buffer_.append(chunk, static_cast<std::size_t>(n));
@@ -146,11 +152,11 @@ std::optional<ChildOutcome> PlanWorker::run(const std::vector<std::string>& args
     out.cpu_seconds = answer.at("cpu_seconds").get<double>();
     out.peak_rss_bytes = answer.at("peak_rss_bytes").get<std::size_t>();
   } catch (const nlohmann::json::exception&) {
-    (void)stop(/*polite=*/false, grace_s);
+    (void)stop(/*polite=*/false, grace_s, /*warn=*/false);
     lost = "the reused worker gave a malformed answer";
     return std::nullopt;
   }
-  if (++files_ >= files_per_worker_) (void)stop(/*polite=*/true, grace_s);
+  if (++files_ >= files_per_worker_) (void)stop(/*polite=*/true, grace_s, /*warn=*/true);
   return out;
 }
 

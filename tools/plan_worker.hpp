@@ -41,8 +41,9 @@ class PlanWorker {
  private:
   bool start(std::string& error);
   // Kills (SIGTERM, then SIGKILL after `grace_s`) or, with `polite`, first closes the job
-  // channel and waits `grace_s` for the worker to exit; reaps it.
-  ChildOutcome stop(bool polite, double grace_s);
+  // channel and waits `grace_s` for the worker to exit; reaps it. `warn`: a polite stop that
+  // does not end in exit status 0 is a warning on stderr.
+  ChildOutcome stop(bool polite, double grace_s, bool warn);
 
   std::size_t files_per_worker_;
   std::size_t files_ = 0;  // jobs the current worker has answered

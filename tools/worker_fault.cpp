@@ -19,7 +19,10 @@ void inject_worker_fault(const std::string& input) {
   if (colon == std::string::npos) return;
   if (std::filesystem::path(input).filename().string() != text.substr(colon + 1)) return;
   const std::string kind = text.substr(0, colon);
-  if (kind == "crash") std::raise(SIGSEGV);
+  if (kind == "crash") {
+    std::signal(SIGSEGV, SIG_DFL);  // past a sanitizer's handler: die of the signal itself
+    std::raise(SIGSEGV);
+  }
   if (kind == "hang") {
     for (;;) ::pause();
   }

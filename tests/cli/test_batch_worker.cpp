@@ -107,7 +107,7 @@ std::string outcome(const nlohmann::json& row) {
 
 }  // namespace
 
-TEST_CASE("batch: reused workers give the plans of a process per file; a crash costs one file",
+TEST_CASE("batch: reused workers give the plans of a process per file, and a crash costs one file",
           "[batch][cli][worker]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
@@ -148,9 +148,8 @@ TEST_CASE("batch: reused workers give the plans of a process per file; a crash c
       }
     }
   }
-  // The retry is in summary.csv too (its last column).
-  CHECK(read_text(faulty / "summary.csv").find(",the reused worker crashed (SIGSEGV)\n") !=
-        std::string::npos);
+  // index.html shows it too.
+  CHECK(read_text(faulty / "index.html").find("ok (retried alone)") != std::string::npos);
 }
 
 TEST_CASE("batch: a reused worker that hangs is killed at the time limit and costs one file",
