@@ -294,11 +294,11 @@ PlanOptions to_plan_options(const PlanFlags& f, bool planar) {
   o.guards.sampling =
       f.sampling == "rejection" ? CandidateSampling::Rejection : CandidateSampling::RayShooting;
   o.guards.scoring = f.scoring == "exact" ? CandidateScoring::Exact : CandidateScoring::Estimate;
-  o.guards.prune = !f.no_prune;
-  o.guards.resolve = f.resolve;
-  o.guards.resolve_per_round = f.resolve_per_round;
-  o.guards.resolve_pool = f.resolve_pool;
-  o.guards.merge = !f.no_merge;
+  o.improve.prune = !f.no_prune;
+  o.improve.resolve = f.resolve;
+  o.improve.resolve_per_round = f.resolve_per_round;
+  o.improve.resolve_pool = f.resolve_pool;
+  o.improve.merge = !f.no_merge;
   o.report.guard_bound = !f.no_guard_bound;
   if (f.guard_bound_time) o.report.guard_bound_time_s = *f.guard_bound_time;
   o.report.audit_samples = f.audit_points;

@@ -56,7 +56,7 @@ PlanarPlanOptions planar_plan_options(const PlanJob& job) {
   p.guards.candidates = o.guards.candidates;
   p.guards.draws_per_candidate = o.guards.draws_per_candidate;
   p.guards.max_guards = o.guards.max_guards;
-  p.guards.prune = o.guards.prune;
+  p.improve.prune = o.improve.prune;
   p.seed = o.seed;
   p.stop = o.stop;
   p.guards.clearance = std::max(0.0, o.free_space.clearance);  // < 0 (automatic) is 0 in 2D
@@ -97,7 +97,7 @@ std::string planar_effective_config(const PlanJob& job, const PlanarPlan& plan,
       used.camera.yaw = "fixed:" + numbers_text({*job.sector->fixed_heading_deg});
     }
   }
-  used.no_prune = !o.guards.prune;
+  used.no_prune = !o.improve.prune;
   used.no_render = !job.render;
   return "# Effective configuration of this plan; `sightline plan FILE --config THIS` repeats "
          "it.\n" +

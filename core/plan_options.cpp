@@ -53,6 +53,7 @@ void ReportOptions::validate() const {
 void PlanOptions::validate() const {
   sensor.validate();
   guards.validate();
+  improve.validate();
   stop.validate();
   patches.validate();
   free_space.validate();

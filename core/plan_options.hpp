@@ -1,6 +1,7 @@
 #pragma once
 // The 3D planner's options, one type per stage, composed into PlanOptions:
-//   sensor -> patches -> free_space -> guards (selector + the loop's options) -> route ->
+//   sensor -> patches -> free_space -> guards (selector + the loop's options) -> improve ->
+//   route ->
 //   report (bound, audit), and the run's seed, stop and threads.
 // Each stage's validate() throws ParameterError naming the setting by its key (`patch_size`);
 // the front ends spell the keys their way (--patch-size, patch_size=). Lengths are metres in
@@ -13,6 +14,7 @@
 #include "core/free_space/reachable_space.hpp"
 #include "core/geometry/sensor.hpp"
 #include "core/guards/guard_selection.hpp"
+#include "core/guards/improve_options.hpp"
 #include "core/math.hpp"
 #include "core/route/route_options.hpp"
 #include "core/stop_condition.hpp"
@@ -59,7 +61,8 @@ struct FreeSpaceOptions {
 enum class GuardMethod { Randomized, Greedy };
 
 // Which selector runs the guard stage: the randomized loop with PlanOptions::guards, or greedy
-// set cover over a grid pool (which reads the guards' coverage target, max_guards and prune).
+// set cover over a grid pool (which reads the guards' coverage target and max_guards, and
+// PlanOptions::improve's prune).
 struct SelectorOptions {
   GuardMethod method = GuardMethod::Randomized;
   std::size_t greedy_pool = 20'000;  // greedy: approximate number of grid points, >= 1
@@ -95,8 +98,9 @@ struct PlanOptions {
   PatchOptions patches;
   FreeSpaceOptions free_space;
   SelectorOptions selector;
-  GuardOptions guards;  // coverage target, k, limits, sampling, pruning, the re-solve and
-                        // merge (its seed and stop are the run's, set by the planner)
+  GuardOptions guards;     // coverage target, k, limits, sampling (its seed and stop are the
+                           // run's, set by the planner)
+  ImproveOptions improve;  // after the loop: pruning, the re-solve, the merges
   RouteOptions<Vec3> route;
   ReportOptions report;
   // The run's seed: every stage's randomness derives from it (guards, roadmap, tour, bound,

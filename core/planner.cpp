@@ -50,7 +50,8 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
     go.seed = options.seed;
     go.stop = run.share(0.5, 1e-3);
     const auto joins = [&](const Vec3& p) { return joins_start(space, roadmap, p); };
-    hand_back_surface(kernel, space, go, roadmap.unreachable_guards, joins, plan.guards, dropped);
+    hand_back_surface(kernel, space, go, options.improve, roadmap.unreachable_guards, joins,
+                      plan.guards, dropped);
     positions.clear();
     for (const auto& g : plan.guards.guards) positions.push_back(g.position);
     roadmap = build_roadmap(space, positions, plan.start, ro);
@@ -252,10 +253,10 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     g.pool_size = options.selector.greedy_pool;
     g.max_guards = options.guards.max_guards;
     g.stop = guard_stop;
-    g.prune = options.guards.prune;
+    g.prune = options.improve.prune;
     plan.guards = select_guards_greedy(kernel, space, g);
   } else {
-    plan.guards = select_guards(kernel, space, guard_options, progress);
+    plan.guards = select_guards(kernel, space, guard_options, options.improve, progress);
   }
   plan.timings.guards_ms = ms_since(t);
   if (plan.guards.guards.empty() && plan.guards.status == CoverageStatus::Partial &&

@@ -68,7 +68,6 @@ struct CoveringOptions {
   std::size_t draws_per_candidate = 8;  // bound on draws: k * this before p is unreachable
   std::size_t max_guards = std::numeric_limits<std::size_t>::max();
   std::uint64_t seed = 1;  // the stage's seed (the planner passes the run's, PlanOptions::seed)
-  bool prune = true;  // drop guards whose elements are all seen by other guards
   // Elements known to be unreachable before the loop starts (empty = none; e.g. no reachable
   // viewpoint in their sensor cone): never picked as round targets and left out of choose()'s
   // scores and visible sets (as if guarded), so they stay unreachable in the outcome; a final

@@ -100,7 +100,8 @@ GuardResult result_of(const VisibilityKernel& kernel, CoveringOutcome<Pose>& loo
 // loop's share of the time limit.
 GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSpace& space,
                                     const SurfaceWorkspace& ws, const GuardOptions& options,
-                                    const GuardOptions& o, const std::vector<Pose>& pool,
+                                    const ImproveOptions& improve, const GuardOptions& o,
+                                    const std::vector<Pose>& pool,
                                     const GuardProgressCallback& progress) {
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   const auto& patches = kernel.patches().patches;
@@ -124,9 +125,9 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSp
   const double keep =
       std::min(result.views.met_area,
                target_measure(options.coverage_target, result.total_measure - excluded));
-  const bool slack = options.merge && stop == CoverageStatus::Complete && o.prior_views.empty();
+  const bool slack = improve.merge && stop == CoverageStatus::Complete && o.prior_views.empty();
   result.view_prune = prune_view_guards(kernel.patches(), options.views, result.guards, keep,
-                                        options.prune && o.prior_views.empty(), slack);
+                                        improve.prune && o.prior_views.empty(), slack);
   result.pruned = result.view_prune.pruned;
   if (slack && !pool.empty()) {
     // Greedy multicover over every candidate the loop drew (the loop's guards among them).
@@ -153,7 +154,7 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSp
       alt.push_back(std::move(g));
     }
     const ViewPruneStats alt_prune =
-        prune_view_guards(kernel.patches(), options.views, alt, keep, options.prune, true);
+        prune_view_guards(kernel.patches(), options.views, alt, keep, improve.prune, true);
     ms.greedy_guards = alt.size();
     if (choice.met_area >= keep && alt.size() < result.guards.size()) {
       result.guards = std::move(alt);
@@ -187,7 +188,8 @@ GuardResult select_multiview_guards(const VisibilityKernel& kernel, const FreeSp
 }  // namespace
 
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
-                          const GuardOptions& options, const GuardProgressCallback& progress) {
+                          const GuardOptions& options, const ImproveOptions& improve,
+                          const GuardProgressCallback& progress) {
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   SurfaceWorkspace ws(kernel, space, options.sampling, options.scoring, options.seed, camera);
   GuardOptions o = options;
@@ -200,33 +202,33 @@ GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space
   }
   if (options.views.multiview()) {
     std::vector<Pose> pool;
-    if (options.merge && o.prior_views.empty()) ws.record_pool(&pool);
-    return select_multiview_guards(kernel, space, ws, options, o, pool, progress);
+    if (improve.merge && o.prior_views.empty()) ws.record_pool(&pool);
+    return select_multiview_guards(kernel, space, ws, options, improve, o, pool, progress);
   }
   std::vector<ScoredCandidate> scored;
-  const bool resolve = (options.resolve || options.resolve_pool > 0) && !camera;
+  const bool resolve = (improve.resolve || improve.resolve_pool > 0) && !camera;
   if (resolve) ws.record_scores(&scored);
   if (options.accept) ws.accept_only(options.accept);
   auto loop = run_covering_loop(ws, o, progress);
   GuardResult result = result_of(kernel, loop, camera);
   const CoverageStatus stop = result.status;
-  finish_guards(kernel, options.prune, result, camera);
+  finish_guards(kernel, improve.prune, result, camera);
   if (resolve && stop != CoverageStatus::Stopped) {
     ResolveOptions ro;
-    ro.per_round = options.resolve_per_round;
+    ro.per_round = improve.resolve_per_round;
     ro.coverage_target = options.coverage_target;
-    if (options.resolve_pool > 0 && !options.accept) {
+    if (improve.resolve_pool > 0 && !options.accept) {
       // Rounds after the loop's, so each sampled viewpoint is its own "round" of one.
       const std::uint32_t first = scored.empty() ? 0 : scored.back().round + 1;
       auto pool =
-          draw_pool(kernel, space, result.unreachable, options.resolve_pool, options.seed, first);
+          draw_pool(kernel, space, result.unreachable, improve.resolve_pool, options.seed, first);
       scored.insert(scored.end(), pool.begin(), pool.end());
     }
     result.resolve = resolve_cover(kernel, scored, ro, result);
   }
   // Local search after the loop (not after a time limit: the user's clock has run out; not for
   // a restricted re-run such as the hand-back's, whose draws must pass `accept`).
-  if (options.merge && !camera && !options.accept && stop == CoverageStatus::Complete &&
+  if (improve.merge && !camera && !options.accept && stop == CoverageStatus::Complete &&
       result.guards.size() > 1) {
     MergeOptions mo;
     mo.coverage_target = options.coverage_target;

@@ -19,6 +19,7 @@
 #include "core/guards/covering_loop.hpp"
 #include "core/guards/greedy_multicover.hpp"
 #include "core/guards/guard_merge.hpp"
+#include "core/guards/improve_options.hpp"
 #include "core/guards/multiview_demand.hpp"
 #include "core/guards/surface_workspace.hpp"
 #include "core/guards/view_demand.hpp"
@@ -28,8 +29,9 @@
 
 namespace sightline {
 
-// The loop's options (coverage target of the reachable area, k, limits, seed, pruning) and how
-// candidates are drawn.
+// The loop's options (coverage target of the reachable area, k, limits, seed) and how
+// candidates are drawn. What runs after the loop is ImproveOptions
+// (core/guards/improve_options.hpp).
 struct GuardOptions : CoveringOptions {
   CandidateSampling sampling = CandidateSampling::RayShooting;
   CandidateScoring scoring = CandidateScoring::Estimate;
@@ -38,21 +40,8 @@ struct GuardOptions : CoveringOptions {
   // With reachable free space: classify the patches no reachable viewpoint sees before the
   // loop (core/guards/unreachable_patches.hpp) instead of one per round after failed draws.
   bool classify_unreachable = true;
-  // Re-solve the cover over the runners-up the loop scored (core/guards/cover_resolve.hpp);
-  // omnidirectional only. The loop's guards stay when it finds no fewer.
-  bool resolve = false;
-  std::size_t resolve_per_round = ResolveOptions{}.per_round;
   // Candidates must also pass this (thread-safe; empty: none), e.g. "a path reaches it".
   std::function<bool(const Vec3&)> accept;
-  // Viewpoints drawn after the loop (as its candidates are, around patches chosen by area)
-  // added to the re-solve's pool; > 0 turns the re-solve on (not with `accept`).
-  std::size_t resolve_pool = 0;
-  // Replace pairs of guards by one viewpoint and drop guards into the slack above the target
-  // (core/guards/guard_merge.hpp); omnidirectional only, not with `accept`. With K >= 2 views
-  // per point: drop guards into the slack above the target (core/guards/view_prune.hpp) and
-  // re-solve by greedy multicover over the loop's candidates (core/guards/greedy_multicover.hpp),
-  // then the multi-view pair merge and relocation (core/guards/view_merge.hpp).
-  bool merge = true;
   // Photogrammetry coverage (core/guards/view_demand.hpp): K views per point and, K >= 2, a
   // pair within the triangulation angles. K = 1 is the single-view loop, unchanged; K >= 2
   // runs the covering loop with core/guards/multiview_demand.hpp (no re-solve, no pair merge).
@@ -100,9 +89,11 @@ struct GuardResult : CoverageResult<Guard> {
 
 using GuardProgressCallback = CoverProgressCallback;
 
-// The randomized loop. The kernel and free space must share one caster.
+// The randomized loop, then the improvement steps `improve` asks for (pruning, the re-solve,
+// the merges). The kernel and free space must share one caster.
 GuardResult select_guards(const VisibilityKernel& kernel, const FreeSpace& space,
-                          const GuardOptions& options, const GuardProgressCallback& progress = {});
+                          const GuardOptions& options, const ImproveOptions& improve = {},
+                          const GuardProgressCallback& progress = {});
 
 // Completes a result from its guards' positions (poses, with a camera): full visible sets, seen
 // areas, coverage, redundancy pruning (if asked) and new areas in guard order. Shared by both

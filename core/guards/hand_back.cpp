@@ -3,9 +3,10 @@
 namespace sightline {
 
 std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& space,
-                              GuardOptions options, std::span<const std::uint32_t> dropped,
-                              const std::function<bool(const Vec3&)>& accept,
-                              GuardResult& result, std::vector<Guard>& removed) {
+                              GuardOptions options, ImproveOptions improve,
+                              std::span<const std::uint32_t> dropped,
+                              const std::function<bool(const Vec3&)>& accept, GuardResult& result,
+                              std::vector<Guard>& removed) {
   if (dropped.empty()) return 0;
   const std::size_t n = kernel.patches().count();
   const std::vector<std::uint8_t> given_up = result.unreachable;  // before the drop marks more
@@ -36,8 +37,8 @@ std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& s
   if (!any) return 0;
   options.accept = accept;
   options.classify_unreachable = false;
-  options.resolve = false;
-  GuardResult extra = select_guards(kernel, space, options);
+  improve.resolve = false;
+  GuardResult extra = select_guards(kernel, space, options, improve);
   if (extra.guards.empty()) return 0;
   const std::size_t added = extra.guards.size();
   options.prior_views.clear();  // they point into result.guards, which grows now
@@ -45,7 +46,7 @@ std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& s
   const CameraModel* camera = options.camera ? &*options.camera : nullptr;
   if (multiview) {
     finish_guards(kernel, false, result, camera);
-    if (options.prune) {
+    if (improve.prune) {
       result.pruned +=
           prune_view_guards(kernel.patches(), options.views, result.guards, 0.0, true, false)
               .pruned;
@@ -53,7 +54,7 @@ std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& s
     }
     tally_guard_views(kernel.patches(), options.views, result);
   } else {
-    finish_guards(kernel, options.prune, result, camera);
+    finish_guards(kernel, improve.prune, result, camera);
   }
   result.rounds += extra.rounds;
   result.draws += extra.draws;

@@ -175,6 +175,7 @@ class WallWorkspace {
 
 PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
                                        const PlanarGuardOptions& options,
+                                       const ImproveOptions& improve,
                                        const PlanarGuardProgressCallback& progress) {
   options.validate();
   const PlanarSector* sector = options.sector ? &*options.sector : nullptr;
@@ -195,7 +196,7 @@ PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
     guard.new_length = loop.new_measure[g];
     result.guards.push_back(std::move(guard));
   }
-  finish_planar_guards(kernel, options.prune, result, sector);
+  finish_planar_guards(kernel, improve.prune, result, sector);
   result.finish(options.coverage_target);
   return result;
 }

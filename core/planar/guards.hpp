@@ -16,14 +16,15 @@
 
 #include "core/guards/coverage_result.hpp"
 #include "core/guards/covering_loop.hpp"
+#include "core/guards/improve_options.hpp"
 #include "core/planar/sector.hpp"
 #include "core/planar/visibility.hpp"
 #include "core/random.hpp"
 
 namespace sightline {
 
-// The loop's options (coverage target of the reachable length, k, limits, seed, pruning) and
-// the clearance guards keep.
+// The loop's options (coverage target of the reachable length, k, limits, seed) and the
+// clearance guards keep.
 struct PlanarGuardOptions : CoveringOptions {
   double clearance = 0.0;  // metres; guards keep at least this distance from every wall
   std::optional<PlanarSector> sector;  // nullopt: omnidirectional guards
@@ -54,9 +55,11 @@ struct PlanarGuardResult : CoverageResult<PlanarGuard> {
 using PlanarGuardProgress = CoverProgress;  // covered and reachable are lengths, m
 using PlanarGuardProgressCallback = CoverProgressCallback;
 
-// The randomized loop.
+// The randomized loop, then redundancy pruning if improve.prune (the planar loop has no
+// re-solve or merge).
 PlanarGuardResult select_planar_guards(const PlanarVisibility& kernel,
                                        const PlanarGuardOptions& options,
+                                       const ImproveOptions& improve = {},
                                        const PlanarGuardProgressCallback& progress = {});
 
 // Draws one candidate for piece `id` by ray shooting; false when the draw fails.

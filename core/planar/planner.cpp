@@ -173,6 +173,7 @@ void PieceOptions::validate() const {
 void PlanarPlanOptions::validate() const {
   sensor.validate();
   guards.validate();
+  improve.validate();
   stop.validate();
   pieces.validate();
   route.validate();
@@ -208,7 +209,7 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
   PlanarGuardOptions guards = options.guards;
   guards.seed = options.seed;
   guards.stop = options.stop.start(t);  // counted from here: pieces are quick, the tour has its own
-  plan.guards = select_planar_guards(kernel, guards, progress);
+  plan.guards = select_planar_guards(kernel, guards, options.improve, progress);
   plan.timings.guards_ms = ms_since(t);
   // A stopped run (StopOptions::cancel) ends here, as in 3D.
   if (options.route.connect && plan.guards.status != CoverageStatus::Stopped)

@@ -33,13 +33,14 @@ struct PieceOptions {
 };
 
 // The planar planner's options, one type per stage as PlanOptions (core/plan_options.hpp):
-// sensor -> pieces -> guards -> route, and the run's seed, stop and threads. Each stage's
-// validate() throws ParameterError naming the setting.
+// sensor -> pieces -> guards -> improve -> route, and the run's seed, stop and threads. Each
+// stage's validate() throws ParameterError naming the setting.
 struct PlanarPlanOptions {
   SensorConstraints sensor;
   PieceOptions pieces;
-  PlanarGuardOptions guards;  // coverage target, k, limits, clearance, pruning (its seed
-                              // and stop are the run's, set by the planner)
+  PlanarGuardOptions guards;  // coverage target, k, limits, clearance (its seed and stop
+                              // are the run's, set by the planner)
+  ImproveOptions improve;     // after the loop: pruning only (the re-solve and merges are 3D's)
   // The path (start default: the guard nearest the minimum corner of the inspected walls'
   // bounding box); the tour has route.tour_time_limit_s alone.
   RouteOptions<Vec2> route;

@@ -56,12 +56,13 @@ TEST_CASE("cover re-solve: no more guards, the target kept, exact sets, same on 
   test::Setup st(test::three_boxes_raw(), s, 0.05, 3.0);
   GuardOptions o;
   o.seed = 5;
-  o.merge = false;  // the re-solve alone (the merge after it is tested in test_guard_merge)
-  const GuardResult plain = select_guards(st.kernel, st.space, o);
-  o.resolve = true;
+  ImproveOptions im;
+  im.merge = false;  // the re-solve alone (the merge after it is tested in test_guard_merge)
+  const GuardResult plain = select_guards(st.kernel, st.space, o, im);
+  im.resolve = true;
   auto run = [&](std::size_t threads) {
     ThreadLimit limit(threads);
-    return select_guards(st.kernel, st.space, o);
+    return select_guards(st.kernel, st.space, o, im);
   };
   const GuardResult a = run(1), b = run(2);
   REQUIRE(a.resolve.pool > a.resolve.before);  // runners-up were kept
@@ -88,8 +89,9 @@ TEST_CASE("cover re-solve: never below the optimum (six faces at 45 degrees need
   GuardOptions o;
   o.coverage_target = 1.0;
   const GuardResult plain = select_guards(st.kernel, st.space, o);
-  o.resolve = true;
-  const GuardResult r = select_guards(st.kernel, st.space, o);
+  ImproveOptions im;
+  im.resolve = true;
+  const GuardResult r = select_guards(st.kernel, st.space, o, im);
   CHECK(r.fraction() == Approx(1.0));
   CHECK(r.guards.size() >= 6);
   CHECK(r.guards.size() <= plain.guards.size());

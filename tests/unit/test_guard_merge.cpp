@@ -151,14 +151,14 @@ TEST_CASE("merge and sampled re-solve pool: no more guards, target kept, same on
   test::Setup st(test::three_boxes_raw(), s, 0.05, 3.0);
   GuardOptions o;
   o.seed = 3;
-  o.merge = false;
-  const GuardResult plain = select_guards(st.kernel, st.space, o);
-  o.merge = true;
+  ImproveOptions no_merge;
+  no_merge.merge = false;
+  const GuardResult plain = select_guards(st.kernel, st.space, o, no_merge);
   auto run = [&](std::size_t threads, std::size_t pool) {
     ThreadLimit limit(threads);
-    GuardOptions p = o;
+    ImproveOptions p;
     p.resolve_pool = pool;
-    return select_guards(st.kernel, st.space, p);
+    return select_guards(st.kernel, st.space, o, p);
   };
   for (std::size_t pool : {std::size_t{0}, std::size_t{300}}) {
     const GuardResult a = run(1, pool), b = run(2, pool);

@@ -214,9 +214,10 @@ TEST_CASE("multi-view pruning keeps every patch meeting the rule", "[multiview]"
   GuardOptions o;
   o.coverage_target = 0.95;
   o.views.views = 2;
-  o.prune = false;
-  o.merge = false;
-  GuardResult r = select_guards(st.kernel, st.space, o);
+  ImproveOptions none;
+  none.prune = false;
+  none.merge = false;
+  GuardResult r = select_guards(st.kernel, st.space, o, none);
   // Duplicate every guard: each copy is redundant, and pruning must drop one of each pair
   // without losing a patch.
   const std::size_t n = r.guards.size();

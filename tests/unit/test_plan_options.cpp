@@ -71,6 +71,11 @@ TEST_CASE("each stage's options name the setting they refuse, and the defaults p
   route.tour_time_limit_s = 0.0;
   CHECK(refused_key([&] { route.validate(); }) == "tour_time_limit");
 
+  ImproveOptions improve;
+  CHECK(refused_key([&] { improve.validate(); }).empty());
+  improve.resolve_per_round = 0;
+  CHECK(refused_key([&] { improve.validate(); }) == "resolve_per_round");
+
   ReportOptions report;
   CHECK(refused_key([&] { report.validate(); }).empty());
   report.guard_bound_time_s = kInfinity;
@@ -83,6 +88,9 @@ TEST_CASE("a plan's options check every stage, and the start against the altitud
   PlanOptions o;
   o.report.guard_bound_time_s = kNan;
   CHECK(refused_key([&] { o.validate(); }) == "guard_bound_time");
+  o = PlanOptions{};
+  o.improve.resolve_per_round = 0;
+  CHECK(refused_key([&] { o.validate(); }) == "resolve_per_round");
   o = PlanOptions{};
   o.free_space.voxel_size = -1.0;
   CHECK(refused_key([&] { o.validate(); }) == "voxel_size");
@@ -97,6 +105,9 @@ TEST_CASE("a plan's options check every stage, and the start against the altitud
   PlanarPlanOptions p;
   p.pieces.piece_length = -1.0;
   CHECK(refused_key([&] { p.validate(); }) == "patch_size");
+  p = PlanarPlanOptions{};
+  p.improve.resolve_per_round = 0;
+  CHECK(refused_key([&] { p.validate(); }) == "resolve_per_round");
   p = PlanarPlanOptions{};
   p.route.start = Vec2(kInfinity, 0);
   CHECK(refused_key([&] { p.validate(); }) == "start");

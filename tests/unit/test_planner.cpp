@@ -153,7 +153,7 @@ TEST_CASE("stop.cancel ends guard selection with status stopped: guards so far, 
   o.sensor.max_range = 3.0;
   o.free_space.margin = 1.5;
   o.patches.patch_size = 0.1;
-  o.guards.prune = false;  // so the count is exactly the rounds run before the stop
+  o.improve.prune = false;      // so the count is exactly the rounds run before the stop
   o.report.guard_bound = true;  // asked for, skipped: the caller wants to be done
   o.report.audit_samples = 1000;
   for (GuardMethod method : {GuardMethod::Randomized, GuardMethod::Greedy}) {

@@ -268,7 +268,8 @@ TEST_CASE("a dropped guard gives its surface back: other candidates cover it whe
   SECTION("reachable candidates see it (x > -0.5): coverage comes back") {
     std::vector<Guard> removed;
     const auto accept = [](const Vec3& p) { return p.x() > -0.5; };
-    const std::size_t added = hand_back_surface(t.kernel, t.space, go, dropped, accept, r, removed);
+    const std::size_t added =
+        hand_back_surface(t.kernel, t.space, go, {}, dropped, accept, r, removed);
     CHECK(added > 0);
     CHECK(removed.size() == dropped.size());
     CHECK(r.covered_measure >= 0.98 * full);
@@ -278,7 +279,7 @@ TEST_CASE("a dropped guard gives its surface back: other candidates cover it whe
   SECTION("no allowed candidate sees the -x face (x >= 0.01): exactly it becomes unreachable") {
     std::vector<Guard> removed;
     const auto accept = [](const Vec3& p) { return p.x() >= 0.01; };
-    hand_back_surface(t.kernel, t.space, go, dropped, accept, r, removed);
+    hand_back_surface(t.kernel, t.space, go, {}, dropped, accept, r, removed);
     CHECK(x_face_covered(r) == 0.0);
     CHECK(r.unreachable_measure == Approx(1.0).margin(1e-9));
     CHECK(r.covered_measure >= 0.98 * (full - 1.0));

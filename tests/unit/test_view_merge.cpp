@@ -100,9 +100,10 @@ GuardResult loop_guards(const Setup& st, std::size_t k, const CameraModel* camer
   o.coverage_target = 0.95;
   o.seed = 3;
   o.views.views = k;
-  o.merge = false;
   if (camera) o.camera = *camera;
-  return select_guards(st.kernel, st.space, o);
+  ImproveOptions no_merge;
+  no_merge.merge = false;
+  return select_guards(st.kernel, st.space, o, no_merge);
 }
 
 }  // namespace
