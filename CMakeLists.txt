@@ -50,7 +50,6 @@ find_package(assimp REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -72,7 +71,7 @@ sightline_precompile(sightline_core core)
 sightline_precompile(sightline_io files)
 sightline_precompile(sightline_render files)
 sightline_precompile(sightline_app front)
-sightline_precompile(sightline front)
+sightline_precompile(sightline_tool_objects front)
 if(SIGHTLINE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
@@ -98,4 +97,20 @@ endif()
 if(SIGHTLINE_PYTHON AND NOT SIGHTLINE_SANITIZE AND NOT SIGHTLINE_FUZZ AND NOT SIGHTLINE_TSAN)
   add_subdirectory(python)
   sightline_precompile(sightline_python python)
+endif()
+
+# Unity build (option SIGHTLINE_UNITY; scripts/setup.sh turns it on for a fresh build folder):
+# each target compiles its files in batches of 16, so a batch parses the third-party headers and
+# emits their inline code (CLI11's validators, json's parser, Catch2's) once instead of once per
+# file: about a third of the compiler time of a clean file-by-file build. An edit then
+# recompiles its whole batch, so turn it off for incremental work. Files must therefore not
+# clash at namespace scope, anonymous namespaces included.
+option(SIGHTLINE_UNITY "Compile each target in batches of files" OFF)
+if(SIGHTLINE_UNITY)
+  foreach(target sightline_core sightline_io sightline_render sightline_app sightline_tool_objects
+                 sightline_unit_tests sightline_cli_tests sightline_regress_tests sightline_python)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+    endif()
+  endforeach()
 endif()

@@ -6,6 +6,7 @@
 
 #include "app/plan_folder.hpp"
 #include "app/planar_views.hpp"
+#include "core/elapsed.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/path_export.hpp"
@@ -16,10 +17,6 @@
 
 namespace sightline::app {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 // Polygons in metres: the file's coordinates times --scale / --units.
 std::vector<PlanarPolygon> load_polygons(const PlanJob& job) {
@@ -128,10 +125,10 @@ PlanarJobResult plan_planar_job(const PlanJob& job, const PlanarGuardProgressCal
       throw InputError(job.mesh, e.what());
     }
   }();
-  r.source.load_ms = ms_since(t);
+  r.source.load_ms = elapsed_ms(t);
   t = std::chrono::steady_clock::now();
   r.scene = std::make_unique<const PlanarScene>(std::move(ws));
-  r.source.grid_ms = ms_since(t);
+  r.source.grid_ms = elapsed_ms(t);
   r.plan = plan_planar_inspection(*r.scene, r.options, progress);
   r.lifted = io::lift_planar_plan(r.scene->workspace(), r.plan, r.source);
   r.json = io::planar_plan_to_json(r.scene->workspace(), r.plan, r.lifted, job.options, r.source);

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "core/audit/coverage_audit.hpp"
+#include "core/elapsed.hpp"
 #include "core/error.hpp"
 #include "core/free_space/free_space.hpp"
 #include "core/free_space/prepare.hpp"
@@ -19,10 +20,6 @@
 
 namespace sightline {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 // Roadmap, shortest-paths graph, tour and the final polyline. Guards the roadmap cannot reach
 // leave the plan; the surface only they saw goes back to the loop (up to kHandBackRounds times)
@@ -59,7 +56,7 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   plan.roadmap = roadmap.stats;
   // Shortest paths use the roadmap's guard numbering; keep it until the tour is built.
   const ShortestPaths paths = compute_shortest_paths(roadmap);
-  plan.timings.roadmap_ms = ms_since(t);
+  plan.timings.roadmap_ms = elapsed_ms(t);
 
   t = std::chrono::steady_clock::now();
   std::vector<std::size_t> order;
@@ -80,7 +77,7 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   }
   const InspectionPath path =
       build_inspection_path(space, roadmap, paths, order, options.route.closed);
-  plan.timings.tour_ms = ms_since(t);
+  plan.timings.tour_ms = elapsed_ms(t);
 
   // Renumber: guard ids in the plan are positions in the reachable list.
   std::vector<std::int64_t> new_id(positions.size(), -1);
@@ -133,8 +130,8 @@ PlanAudit audit_plan(const Mesh& mesh, const RayCaster& caster, const FreeSpace&
   for (const auto& g : plan.guards.guards)
     views.push_back({g.position, plan.camera.has_value(), g.view.yaw_deg, g.view.pitch_deg});
   const AuditResult r = audit_coverage(mesh, caster, space, views, ao);
-  return {r.coverage,  r.standard_error, r.samples,        r.rays,
-          ms_since(t), r.views_counted,  r.views_coverage, r.views_standard_error};
+  return {r.coverage,    r.standard_error, r.samples,        r.rays,
+          elapsed_ms(t), r.views_counted,  r.views_coverage, r.views_standard_error};
 }
 
 }  // namespace
@@ -173,14 +170,14 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
 
   auto t = std::chrono::steady_clock::now();
   RayCaster caster(mesh);
-  plan.timings.bvh_ms = ms_since(t);
+  plan.timings.bvh_ms = elapsed_ms(t);
 
   t = std::chrono::steady_clock::now();
   std::string patch_warning;
   plan.patches = make_patches_within_budget(mesh, options.patches.patch_size,
                                             options.sensor.max_range, patch_warning);
   if (!patch_warning.empty()) plan.warnings.push_back(patch_warning);
-  plan.timings.patches_ms = ms_since(t);
+  plan.timings.patches_ms = elapsed_ms(t);
 
   const FreeSpaceOptions& fs = options.free_space;
   const std::optional<Vec3>& start = options.route.start;
@@ -215,7 +212,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   }
   const Mesh& surface = turned ? *turned : mesh;
   const FreeSpace space(caster, mesh, plan.workspace, plan.clearance, &reachable);
-  plan.timings.free_space_ms = ms_since(t);
+  plan.timings.free_space_ms = elapsed_ms(t);
   const VisibilityKernel kernel(caster, plan.patches, options.sensor);
   if (plan.free_space.timed_out) {
     // Out of time before the free space was known: no guard (none could be verified), the
@@ -227,7 +224,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     plan.guards.unreachable.assign(plan.patches.count(), 0);
     finish_guards(kernel, false, plan.guards);
     plan.guards.status = CoverageStatus::TimeLimit;
-    plan.timings.total_ms = ms_since(t0);
+    plan.timings.total_ms = elapsed_ms(t0);
     return plan;
   }
 
@@ -258,7 +255,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   } else {
     plan.guards = select_guards(kernel, space, guard_options, options.improve, progress);
   }
-  plan.timings.guards_ms = ms_since(t);
+  plan.timings.guards_ms = elapsed_ms(t);
   if (plan.guards.guards.empty() && plan.guards.status == CoverageStatus::Partial &&
       plan.guards.unreachable_measure >= plan.guards.total_measure) {
     plan.guards.status = CoverageStatus::NoFreeSpace;
@@ -292,7 +289,7 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
   }
   if (options.report.audit_samples > 0 && !stopped)
     plan.audit = audit_plan(surface, caster, space, options, plan);
-  plan.timings.total_ms = ms_since(t0);
+  plan.timings.total_ms = elapsed_ms(t0);
   return plan;
 }
 

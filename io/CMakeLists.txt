@@ -8,6 +8,6 @@ pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET GLOBAL minizip)  # fuzz/ uses
 add_library(sightline_io STATIC ${SIGHTLINE_IO_SOURCES})
 target_link_libraries(sightline_io
   PUBLIC sightline_core nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp tomlplusplus::tomlplusplus spdlog::spdlog PkgConfig::GEOGRAPHICLIB
+  PRIVATE assimp::assimp tomlplusplus::tomlplusplus PkgConfig::GEOGRAPHICLIB
           PkgConfig::MINIZIP ZLIB::ZLIB pugixml::pugixml)
 sightline_target_warnings(sightline_io)

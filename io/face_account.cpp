@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/ascii_lower.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_strips.hpp"
 
@@ -15,12 +16,6 @@ namespace sightline::io {
 namespace {
 
 constexpr const char* kFanRule = "n-2 per n-gon, from the face lists";
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 void count_ply(const std::filesystem::path& path, FaceAccount& a) {
   std::optional<PlyHeader> header;
@@ -190,7 +185,7 @@ std::string declared_text(const FaceAccount& a) {
 
 FaceAccount declared_faces(const std::filesystem::path& path) {
   FaceAccount a;
-  const std::string ext = lower(path.extension().string());
+  const std::string ext = ascii_lower(path.extension().string());
   std::ifstream f(path, std::ios::binary);
   std::string head(64, '\0');
   f.read(head.data(), static_cast<std::streamsize>(head.size()));
@@ -200,7 +195,7 @@ FaceAccount declared_faces(const std::filesystem::path& path) {
   const auto off = first.find("OFF");
   const bool off_keyword = off != std::string::npos && off + 3 == first.size() &&
                            first.substr(0, off).find_first_not_of("STCN4n") == std::string::npos;
-  if (lower(first.substr(0, 3)) == "ply") {
+  if (ascii_lower(first.substr(0, 3)) == "ply") {
     count_ply(path, a);
   } else if (ext == ".off" || off_keyword) {
     count_off(path, a);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/ascii_lower.hpp"
 #include "io/collada_precheck.hpp"
 #include "io/fbx_precheck.hpp"
 #include "io/gltf_precheck.hpp"
@@ -18,13 +19,7 @@ namespace sightline::io {
 namespace {
 
 // Headers are small; 64 KiB covers any sane OFF or PLY header (long PLY comments included).
-constexpr std::size_t kHeaderBytes = 64 * 1024;
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
+constexpr std::size_t kPrecheckHeaderBytes = 64 * 1024;
 
 // Parses a non-negative decimal count; false if `tok` is not one. Saturates instead of wrapping.
 bool parse_count(const std::string& tok, double& out) {
@@ -192,11 +187,11 @@ void check_ply(const std::filesystem::path& path, const std::string& head, std::
   // assimp's PLY reader never returns on a header without an end_header line (found by
   // fuzzing: tests/data/crashers/ply_no_end_header*.ply), so that is refused first.
   if (!has_end_header_line(head)) {
-    throw InputError(path.string(),
-                     head.size() < kHeaderBytes
-                         ? "the PLY header has no end_header line (truncated file?)"
-                         : "no PLY end_header in the first " + std::to_string(kHeaderBytes / 1024) +
-                               " KiB (header too long or file corrupt)");
+    throw InputError(path.string(), head.size() < kPrecheckHeaderBytes
+                                        ? "the PLY header has no end_header line (truncated file?)"
+                                        : "no PLY end_header in the first " +
+                                              std::to_string(kPrecheckHeaderBytes / 1024) +
+                                              " KiB (header too long or file corrupt)");
   }
   std::istringstream in(head);
   std::string line;
@@ -284,10 +279,10 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
                      std::size_t max_triangles) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return;
-  std::string head(kHeaderBytes, '\0');
+  std::string head(kPrecheckHeaderBytes, '\0');
   f.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(f.gcount()));
-  const std::string ext = lower(path.extension().string());
+  const std::string ext = ascii_lower(path.extension().string());
   if (ZipCheck zip; zip_check_for(path, zip)) precheck_zip(path, zip);
   if (fbx_check_for(path, head)) precheck_fbx(path);
   if (ext == ".obj") {
@@ -300,7 +295,8 @@ void precheck_format(const std::filesystem::path& path, std::uintmax_t file_size
     precheck_gltf(path, head, file_size, ext == ".glb");
   } else if (ext == ".dae") {
     precheck_collada(path);
-  } else if (lower(head.substr(0, 3)) == "ply") {  // assimp takes "Ply" too (fuzzing found it)
+  } else if (ascii_lower(head.substr(0, 3)) ==
+             "ply") {  // assimp takes "Ply" too (fuzzing found it)
     check_ply(path, head, file_size, max_triangles);
   }
 }

@@ -10,7 +10,7 @@
 namespace sightline::io {
 namespace {
 
-std::string trim(const std::string& s) {
+std::string trim_blanks(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return "";
   return s.substr(b, s.find_last_not_of(" \t") - b + 1);
@@ -30,7 +30,7 @@ std::vector<CsvRecord> parse_csv(const std::string& text, const std::string& fil
   std::size_t line = 1;
   rec.line = 1;
   auto end_record = [&] {
-    rec.cells.push_back(cell_was_quoted ? cell : trim(cell));
+    rec.cells.push_back(cell_was_quoted ? cell : trim_blanks(cell));
     const bool blank = rec.cells.size() == 1 && rec.cells[0].empty() && !cell_was_quoted;
     const bool comment = !rec.cells.empty() && !cell_was_quoted && !rec.cells[0].empty() &&
                          rec.cells[0][0] == '#';
@@ -52,12 +52,12 @@ std::vector<CsvRecord> parse_csv(const std::string& text, const std::string& fil
         if (c == '\n') ++line;
         cell += c;
       }
-    } else if (c == '"' && trim(cell).empty()) {
+    } else if (c == '"' && trim_blanks(cell).empty()) {
       quoted = true;
       cell_was_quoted = true;
       cell.clear();
     } else if (c == ',') {
-      rec.cells.push_back(cell_was_quoted ? cell : trim(cell));
+      rec.cells.push_back(cell_was_quoted ? cell : trim_blanks(cell));
       cell.clear();
       cell_was_quoted = false;
     } else if (c == '\n' || c == '\r') {

@@ -1,4 +1,5 @@
 #include "io/mesh_formats.hpp"
+#include "io/ascii_lower.hpp"
 
 #include <assimp/Importer.hpp>
 #include <assimp/importerdesc.h>
@@ -11,11 +12,6 @@
 
 namespace sightline::io {
 namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -34,7 +30,7 @@ const std::vector<std::vector<std::string>>& importer_extension_lists() {
       std::istringstream words(desc != nullptr && desc->mFileExtensions != nullptr
                                    ? desc->mFileExtensions
                                    : "");
-      for (std::string w; words >> w;) exts.push_back(lower(w));  // "3mf", "mesh.xml", ...
+      for (std::string w; words >> w;) exts.push_back(ascii_lower(w));  // "3mf", "mesh.xml", ...
       out.push_back(std::move(exts));
     }
     return out;
@@ -43,7 +39,7 @@ const std::vector<std::vector<std::string>>& importer_extension_lists() {
 }
 
 std::vector<std::size_t> importers_claiming(const std::filesystem::path& path) {
-  const std::string name = lower(path.filename().string());
+  const std::string name = ascii_lower(path.filename().string());
   const auto& lists = importer_extension_lists();
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < lists.size(); ++i) {
@@ -69,7 +65,7 @@ std::vector<std::string> mesh_file_extensions() {
 bool is_mesh_file_name(const std::filesystem::path& path) {
   static constexpr std::array<std::string_view, 9> kSkipped = {
       "bvh", "md5anim", "md5camera", "mot", "vta", "pk3", "zip", "xml", "raw"};
-  const std::string name = lower(path.filename().string());
+  const std::string name = ascii_lower(path.filename().string());
   // "x.mesh.xml" matches both "xml" (skipped) and "mesh.xml" (kept); any kept match wins.
   // A bare ".obj" is a hidden file, not a mesh named "".
   for (const auto& ext : mesh_file_extensions()) {

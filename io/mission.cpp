@@ -13,10 +13,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-// Path vertices closer than this are one waypoint (the planner repeats a vertex where two
-// shortest paths meet); far below any GPS accuracy.
-constexpr double kMergeDistance = 1e-6;
-
 double wrap180(double deg) {
   double d = std::fmod(deg, 360.0);
   if (d > 180.0) d -= 360.0;
@@ -112,7 +108,9 @@ Mission build_mission(const StoredPlan& plan, const std::string& plan_file,
 
   // Waypoints: the path's vertices, consecutive duplicates merged.
   for (std::size_t i = 0; i < plan.path.size(); ++i) {
-    if (!m.waypoints.empty() && (plan.path[i] - m.waypoints.back().local).norm() <= kMergeDistance) continue;
+    if (!m.waypoints.empty() &&
+        (plan.path[i] - m.waypoints.back().local).norm() <= kWaypointMergeDistance)
+      continue;
     MissionWaypoint w;
     w.local = plan.path[i];
     w.path_index = i;
@@ -125,7 +123,8 @@ Mission build_mission(const StoredPlan& plan, const std::string& plan_file,
     for (std::size_t i = 0; i < plan.path.size() && t < plan.tour.size(); ++i) {
       while (wp + 1 < m.waypoints.size() && m.waypoints[wp + 1].path_index <= i) ++wp;
       const std::size_t g = plan.tour[t];
-      if ((plan.path[i] - plan.guards[g]).norm() <= kMergeDistance && m.waypoints[wp].guard < 0) {
+      if ((plan.path[i] - plan.guards[g]).norm() <= kWaypointMergeDistance &&
+          m.waypoints[wp].guard < 0) {
         m.waypoints[wp].guard = static_cast<std::int64_t>(g);
         ++t;
       }

@@ -15,6 +15,10 @@
 
 namespace sightline::io {
 
+// Path vertices closer than this (metres) are one waypoint (the planner repeats a vertex where
+// two shortest paths meet); far below any GPS accuracy.
+inline constexpr double kWaypointMergeDistance = 1e-6;
+
 enum class HeadingMode { Guard, Path };  // guards face their view, or every waypoint the path
 enum class MissionEnd { ReturnToLaunch, Land };
 enum class Firmware { Px4, ArduPilot };

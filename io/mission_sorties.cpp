@@ -10,8 +10,6 @@
 namespace sightline::io {
 namespace {
 
-// Same tolerance as the mission's waypoint merging (io/mission.cpp).
-constexpr double kMergeDistance = 1e-6;
 // Straight legs are tried from every guard to this many of its nearest guards (and from the
 // start to every guard): longer hops are composed on the graph, and all pairs would cost
 // n^2 segment checks on plans with hundreds of guards.
@@ -86,7 +84,7 @@ SortieMissions build_sortie_missions(const StoredPlan& plan, const std::string& 
   out.split = true;
 
   // The path as a graph; sources: the start, then every guard in tour order.
-  PathGraph graph(plan.path, kMergeDistance);
+  PathGraph graph(plan.path, kWaypointMergeDistance);
   const std::size_t n = plan.tour.size();
   std::vector<std::size_t> stop_node(n);
   {

@@ -9,7 +9,9 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+json json_of(const Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -17,7 +19,7 @@ json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 void add_view(json& g, const Orientation& view) {
   g["yaw_deg"] = view.yaw_deg;
   g["pitch_deg"] = view.pitch_deg;
-  g["direction"] = vec(camera_frame(view).forward);
+  g["direction"] = json_of(camera_frame(view).forward);
 }
 
 }  // namespace
@@ -36,7 +38,7 @@ std::vector<nlohmann::ordered_json> first_covered_centroids(const std::vector<Gu
       sum += measures[id] * centres[id];
       total += measures[id];
     }
-    out.push_back(total > 0.0 ? vec(sum / total) : json(nullptr));
+    out.push_back(total > 0.0 ? json_of(sum / total) : json(nullptr));
   }
   return out;
 }
@@ -81,8 +83,8 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
     c["gsd_mm_per_px"] = cam->gsd_mm_per_px ? json(*cam->gsd_mm_per_px) : json(nullptr);
     c["camera"] = cam->name.empty() ? json(nullptr) : json(cam->name);
   }
-  j["workspace"] = {{"min", vec(plan.workspace.min)},
-                    {"max", vec(plan.workspace.max)},
+  j["workspace"] = {{"min", json_of(plan.workspace.min)},
+                    {"max", json_of(plan.workspace.max)},
                     {"margin", options.free_space.workspace ? json(nullptr) : json(plan.margin)}};
   const ReachableStats& fs = plan.free_space;
   j["free_space"] = {{"voxel_size", fs.voxel_size},
@@ -110,7 +112,7 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   const std::vector<json> centroids = first_covered_centroids(g.guards, centres, areas);
   for (std::size_t i = 0; i < g.guards.size(); ++i) {
     json guard = {{"id", i},
-                  {"position", vec(g.guards[i].position)},
+                  {"position", json_of(g.guards[i].position)},
                   {"new_area", g.guards[i].new_area},
                   {"seen_area", g.guards[i].seen_area},
                   {"new_area_centroid", centroids[i]}};
@@ -158,14 +160,14 @@ nlohmann::ordered_json plan_to_json(const Mesh& mesh, const Plan& plan, const Pl
   j["status"] = to_string(g.status);
   j["tour"] = plan.tour;
   json path = json::array();
-  for (const auto& p : plan.path) path.push_back(vec(p));
+  for (const auto& p : plan.path) path.push_back(json_of(p));
   j["path"] = std::move(path);
   j["path_length"] = plan.path_length;
-  j["start"] = vec(plan.start);
+  j["start"] = json_of(plan.start);
   j["closed"] = plan.closed;
   json unreachable = json::array();
   for (const auto& u : plan.unreachable_guards) {
-    json guard = {{"position", vec(u.position)}, {"seen_area", u.seen_area}};
+    json guard = {{"position", json_of(u.position)}, {"seen_area", u.seen_area}};
     if (plan.camera) add_view(guard, u.view);
     unreachable.push_back(std::move(guard));
   }

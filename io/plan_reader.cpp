@@ -12,7 +12,7 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-Vec3 vec(const json& j) {
+Vec3 vec3_of(const json& j) {
   if (!j.is_array() || j.size() != 3) throw std::invalid_argument("expected [x, y, z]");
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
@@ -96,12 +96,12 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     p.patch_count = j.at("patches").at("count").get<std::size_t>();
     field = "guards";
     for (const auto& g : array_at(j, "guards")) {
-      p.guards.push_back(vec(g.at("position")));
+      p.guards.push_back(vec3_of(g.at("position")));
       if (p.camera) p.views.push_back(view_of(g));
     }
     field = "unreachable_guards";
     for (const auto& g : array_at(j, "unreachable_guards")) {
-      p.unreachable_guards.push_back(vec(g.at("position")));
+      p.unreachable_guards.push_back(vec3_of(g.at("position")));
       if (p.camera) p.unreachable_views.push_back(view_of(g));
     }
     field = "coverage.unreachable_patch_runs";
@@ -114,14 +114,14 @@ StoredPlan read_plan(const std::filesystem::path& path) {
     field = "tour";
     p.tour = j.at("tour").get<std::vector<std::size_t>>();
     field = "path";
-    for (const auto& q : array_at(j, "path")) p.path.push_back(vec(q));
+    for (const auto& q : array_at(j, "path")) p.path.push_back(vec3_of(q));
     field = "path_length";
     p.path_length = j.at("path_length").get<double>();
     field = "start";
-    p.start = vec(j.at("start"));
+    p.start = vec3_of(j.at("start"));
     field = "closed";
     p.closed = j.at("closed").get<bool>();
-  } catch (const std::exception& e) {  // json::exception, or a malformed point from vec()
+  } catch (const std::exception& e) {  // json::exception, or a malformed point from vec3_of()
     throw InputError(path.string(), "field '" + field + "': " + e.what());
   }
   // Every point before any reaches the ray caster (Embree aborts on huge coordinates).

@@ -10,9 +10,10 @@ namespace sightline::io {
 
 namespace {
 
-using nlohmann::json;
+// GeoJSON in and out with nlohmann's plain json (the ordered json of plan.json is not needed).
+using geojson = nlohmann::json;
 
-std::vector<Vec2> ring_of(const json& j, const std::string& name) {
+std::vector<Vec2> ring_of(const geojson& j, const std::string& name) {
   if (!j.is_array()) throw InputError(name, "a ring must be an array of positions");
   std::vector<Vec2> out;
   for (const auto& p : j) {
@@ -23,7 +24,7 @@ std::vector<Vec2> ring_of(const json& j, const std::string& name) {
   return out;
 }
 
-PlanarPolygon polygon_of(const json& rings, const std::string& name) {
+PlanarPolygon polygon_of(const geojson& rings, const std::string& name) {
   if (!rings.is_array() || rings.empty())
     throw InputError(name, "a Polygon needs at least one ring");
   PlanarPolygon poly;
@@ -32,7 +33,7 @@ PlanarPolygon polygon_of(const json& rings, const std::string& name) {
   return poly;
 }
 
-void collect(const json& j, const std::string& name, std::vector<PlanarPolygon>& out) {
+void collect(const geojson& j, const std::string& name, std::vector<PlanarPolygon>& out) {
   if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
     throw InputError(name, "expected a GeoJSON object with a \"type\"");
   const std::string type = j["type"];
@@ -60,10 +61,10 @@ void collect(const json& j, const std::string& name, std::vector<PlanarPolygon>&
 }  // namespace
 
 std::vector<PlanarPolygon> parse_planar_geojson(std::string_view text, const std::string& name) {
-  json j;
+  geojson j;
   try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::exception& e) {
+    j = geojson::parse(text.begin(), text.end());
+  } catch (const geojson::exception& e) {
     throw InputError(name, std::string("invalid JSON: ") + e.what());
   }
   std::vector<PlanarPolygon> out;
@@ -82,22 +83,22 @@ std::vector<PlanarPolygon> read_planar_geojson(const std::filesystem::path& path
 
 std::string planar_geojson(std::span<const PlanarPolygon> polygons, const std::string& properties) {
   auto ring = [](const std::vector<Vec2>& pts) {
-    json r = json::array();
+    geojson r = geojson::array();
     for (const auto& p : pts) r.push_back({p.x(), p.y()});
     if (!pts.empty()) r.push_back({pts.front().x(), pts.front().y()});
     return r;
   };
-  json coords = json::array();
+  geojson coords = geojson::array();
   for (const auto& poly : polygons) {
-    json rings = json::array();
+    geojson rings = geojson::array();
     rings.push_back(ring(poly.outer));
     for (const auto& h : poly.holes) rings.push_back(ring(h));
     coords.push_back(rings);
   }
-  json feature = {{"type", "Feature"},
-                  {"properties", json::parse(properties)},
-                  {"geometry", {{"type", "MultiPolygon"}, {"coordinates", coords}}}};
-  json fc = {{"type", "FeatureCollection"}, {"features", json::array({feature})}};
+  geojson feature = {{"type", "Feature"},
+                     {"properties", geojson::parse(properties)},
+                     {"geometry", {{"type", "MultiPolygon"}, {"coordinates", coords}}}};
+  geojson fc = {{"type", "FeatureCollection"}, {"features", geojson::array({feature})}};
   return fc.dump() + "\n";
 }
 

@@ -14,7 +14,7 @@ namespace sightline::io {
 namespace {
 
 // A header longer than this is not one we read (format_precheck refuses those already).
-constexpr std::size_t kHeaderBytes = 64 * 1024;
+constexpr std::size_t kPlyHeaderBytes = 64 * 1024;
 constexpr std::size_t kChunk = 1 << 20;
 
 std::optional<PlyType> parse_type(const std::string& t) {
@@ -81,7 +81,7 @@ const PlyElement* PlyHeader::find(const std::string& wanted) const {
 std::optional<PlyHeader> read_ply_header(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return std::nullopt;
-  std::string head(kHeaderBytes, '\0');
+  std::string head(kPlyHeaderBytes, '\0');
   f.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(f.gcount()));
   if (head.size() < 3 || std::tolower(static_cast<unsigned char>(head[0])) != 'p' ||

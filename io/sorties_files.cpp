@@ -16,11 +16,11 @@ json point(const Vec3& p) {
   return json::array({p.x(), p.y(), p.z()});
 }
 
-std::string coordinate(const GeoPoint& g) {
+std::string kml_coordinate(const GeoPoint& g) {
   return exact_number(g.lon) + "," + exact_number(g.lat) + "," + exact_number(g.alt);
 }
 
-std::string one_decimal(double v) {
+std::string kml_one_decimal(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", v);
   return buf;
@@ -94,7 +94,7 @@ std::string sorties_to_kml(const SortieMissions& s) {
   out +=
       "    <Placemark>\n      <name>Home</name>\n      <Point>\n"
       "        <altitudeMode>absolute</altitudeMode>\n        <coordinates>" +
-      coordinate(first.home) + "</coordinates>\n      </Point>\n    </Placemark>\n";
+      kml_coordinate(first.home) + "</coordinates>\n      </Point>\n    </Placemark>\n";
   for (std::size_t k = 0; k < s.sorties.size(); ++k) {
     const SortieMission& r = s.sorties[k];
     const std::string style = "#sortie" + std::to_string(k % kColours);
@@ -102,13 +102,14 @@ std::string sorties_to_kml(const SortieMissions& s) {
            "</name>\n      <description>" +
            html_escape(std::to_string(r.guards.size()) + " photos, " +
                        std::to_string(r.waypoints.size()) + " waypoints, " +
-                       one_decimal(r.length_m) + " m, " + one_decimal(r.flight_time_s) + " s") +
+                       kml_one_decimal(r.length_m) + " m, " + kml_one_decimal(r.flight_time_s) +
+                       " s") +
            "</description>\n      <Placemark>\n        <name>Sortie " + std::to_string(k + 1) +
            " path</name>\n        <styleUrl>" + style +
            "</styleUrl>\n        <LineString>\n          <altitudeMode>absolute</altitudeMode>\n"
            "          <coordinates>\n";
     for (const MissionWaypoint& w : r.mission.waypoints)
-      out += "            " + coordinate(w.geo) + "\n";
+      out += "            " + kml_coordinate(w.geo) + "\n";
     out += "          </coordinates>\n        </LineString>\n      </Placemark>\n";
     for (std::size_t i = 0; i < r.mission.waypoints.size(); ++i) {
       const MissionWaypoint& w = r.mission.waypoints[i];
@@ -116,13 +117,13 @@ std::string sorties_to_kml(const SortieMissions& s) {
       out += "      <Placemark>\n        <name>" + html_escape("Guard " + std::to_string(w.guard)) +
              "</name>\n        <description>" +
              html_escape("sortie " + std::to_string(k + 1) + ", waypoint " + std::to_string(i) +
-                         ", camera heading " + one_decimal(w.camera_heading_deg) +
-                         " deg, gimbal pitch " + one_decimal(w.gimbal_pitch_deg) + " deg, " +
-                         one_decimal(w.rel_alt) + " m above home") +
+                         ", camera heading " + kml_one_decimal(w.camera_heading_deg) +
+                         " deg, gimbal pitch " + kml_one_decimal(w.gimbal_pitch_deg) + " deg, " +
+                         kml_one_decimal(w.rel_alt) + " m above home") +
              "</description>\n        <styleUrl>" + style +
              "</styleUrl>\n        <Point>\n          <altitudeMode>absolute</altitudeMode>\n"
              "          <coordinates>" +
-             coordinate(w.geo) + "</coordinates>\n        </Point>\n      </Placemark>\n";
+             kml_coordinate(w.geo) + "</coordinates>\n        </Point>\n      </Placemark>\n";
     }
     out += "    </Folder>\n";
   }

@@ -13,7 +13,7 @@
 namespace sightline::io {
 namespace {
 
-std::string trim(const std::string& s) {
+std::string trim_field(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return {};
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
@@ -31,7 +31,7 @@ bool parse_row(const std::string& line, std::vector<double>& out, std::string& w
   std::stringstream ss(line);
   std::string field;
   while (std::getline(ss, field, ',')) {
-    const std::string f = trim(field);
+    const std::string f = trim_field(field);
     double v = 0;
     if (!read_number(f, v)) {
       why = "field " + std::to_string(out.size() + 1) + " ('" + f + "') is not a number";
@@ -51,7 +51,7 @@ bool is_header(const std::string& line) {
   std::stringstream ss(line);
   std::string field;
   while (std::getline(ss, field, ',')) {
-    const std::string f = trim(field);
+    const std::string f = trim_field(field);
     double v = 0;
     if (read_number(f, v)) return false;
   }
@@ -68,7 +68,7 @@ std::vector<AuditViewpoint> read_viewpoints_csv(const std::filesystem::path& pat
   std::vector<double> v;
   bool first = true;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
-    const std::string t = trim(line);
+    const std::string t = trim_field(line);
     if (t.empty() || t[0] == '#') continue;
     const bool ok = parse_row(t, v, why);
     // A header names columns: no field of it is a number. A first row with a number in it is

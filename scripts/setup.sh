@@ -1,38 +1,54 @@
 #!/usr/bin/env bash
-# Installs the Debian packages Sightline needs (only the missing ones: those of the tests, the
-# Python module and the benchmarks too), configures ./build (Release) and builds the `sightline`
-# CLI, all the README's first command needs. scripts/test.sh builds the rest.
+# Installs the Debian packages Sightline needs (only the missing ones), configures ./build
+# (Release) and builds the `sightline` CLI: all the README's first command needs, and only its
+# packages. With SIGHTLINE_TARGETS=all (scripts/test.sh) it installs the packages of the tests,
+# the Python module, the benchmarks and CI too, and builds every target.
+# A build folder that does not exist yet is configured as a unity build (CMakeLists.txt,
+# SIGHTLINE_UNITY: about a third of the compiler time of a file-by-file build) and, for the CLI
+# alone, without the tests, the Python module and the benchmarks; an existing folder keeps its
+# settings.
 # Usage: scripts/setup.sh [extra cmake -D options]
 # Environment: BUILD_DIR (default build), SIGHTLINE_SKIP_APT=1 to skip package installation,
-# SIGHTLINE_TARGETS (default sightline; "all" builds every target).
+# SIGHTLINE_TARGETS (default sightline; "all" builds every target), SIGHTLINE_UNITY (ON/OFF:
+# overrides the unity setting, also of an existing folder; OFF for incremental work).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# What the CLI needs to build and run.
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libembree-dev libassimp-dev libtbb-dev libeigen3-dev libosmesa6-dev
-  libnanoflann-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libtomlplusplus-dev
-  libpng-dev libstb-dev catch2 assimp-testmodels chromium
+  libnanoflann-dev nlohmann-json3-dev libcli11-dev libtomlplusplus-dev
+  libpng-dev libstb-dev
   # The LP relaxation of set cover (guard lower bound).
   coinor-libclp-dev
+  # Missions (sightline export): WGS84 geodesy.
+  libgeographiclib-dev
+  # The zip (3MF) precheck: minizip (the zip reader assimp uses), zlib's CRC-32 and pugixml for
+  # the 3MF relationships.
+  libminizip-dev zlib1g-dev libpugixml-dev
+  # report.html's 3D view: three.js r111 (inlined into the page) and meshoptimizer (display
+  # simplification of large meshes).
+  libjs-three libmeshoptimizer-dev
+)
+# What the tests, the Python module and CI add (SIGHTLINE_TARGETS=all).
+TEST_PACKAGES=(
+  catch2 assimp-testmodels chromium
   # Hardening: libFuzzer and the sanitizer runtimes for scripts/fuzz.sh (clang), GNU time for
   # benchmarks/memory.sh (peak RSS).
   clang libclang-rt-14-dev time
   # scripts/check-format.sh (CI): clang-format on the lines a change touches.
   clang-format
-  # Missions (sightline export): WGS84 geodesy; the tests' XML parser and GDAL's ogrinfo.
-  libgeographiclib-dev libpugixml-dev gdal-bin
+  # Mission tests: GDAL's ogrinfo reads the exported files.
+  gdal-bin
   # Batch recipes run for real (tests/recipes/): a one-node Slurm (scripts/slurm-local.sh) and
   # GNU parallel.
   slurm-wlm munge parallel
-  # The zip (3MF) precheck: minizip (the zip reader assimp uses) and zlib's CRC-32.
-  libminizip-dev zlib1g-dev
   # The Python module (python/) and its tests, for Debian's python3.
   pybind11-dev python3-dev python3-numpy python3-pytest
-  # report.html's 3D view: three.js r111 (inlined into the page) and meshoptimizer (display
-  # simplification of large meshes).
-  libjs-three libmeshoptimizer-dev
 )
+targets=${SIGHTLINE_TARGETS:-sightline}
+[[ "$targets" == sightline ]] || PACKAGES+=("${TEST_PACKAGES[@]}")
 
 if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then
   missing=()
@@ -49,7 +65,14 @@ if [[ "${SIGHTLINE_SKIP_APT:-0}" != 1 ]]; then
 fi
 
 BUILD_DIR=${BUILD_DIR:-build}
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
-targets=${SIGHTLINE_TARGETS:-sightline}
+configure=()
+if [[ ! -f "$BUILD_DIR/CMakeCache.txt" ]]; then
+  configure+=(-DSIGHTLINE_UNITY=ON)
+  if [[ "$targets" == sightline ]]; then
+    configure+=(-DSIGHTLINE_BUILD_TESTS=OFF -DSIGHTLINE_PYTHON=OFF -DSIGHTLINE_BUILD_BENCHMARKS=OFF)
+  fi
+fi
+[[ -n "${SIGHTLINE_UNITY:-}" ]] && configure+=("-DSIGHTLINE_UNITY=$SIGHTLINE_UNITY")
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${configure[@]}" "$@"
 # shellcheck disable=SC2086  # several targets may be named, space-separated
 cmake --build "$BUILD_DIR" --parallel "$(nproc)" --target $targets

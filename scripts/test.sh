@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # Checks the formatting of the lines changed since the last commit (scripts/check-format.sh),
 # sets up (packages + a Release build of every target in ./build: CLI, tests, Python module,
-# benchmarks), runs the whole test suite with CTest, then builds the suite again under
-# AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan and runs it there too. The CLI
-# the tests spawn is the instrumented one in that tree.
+# benchmarks; a unity build, see scripts/setup.sh), runs the whole test suite with CTest, then
+# builds the suite again under AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan and
+# runs it there too. The CLI the tests spawn is the instrumented one in that tree.
 # Environment: BUILD_DIR (default build), ASAN_BUILD_DIR (default build-asan),
 # SIGHTLINE_SKIP_ASAN=1 for a quick local run (Release only), SIGHTLINE_FORMAT_BASE (see
 # scripts/check-format.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/check-format.sh
-SIGHTLINE_TARGETS=all scripts/setup.sh
-ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)"
+# The layers scripts/setup.sh leaves out of a CLI-only build, switched on in case it made one.
+SIGHTLINE_TARGETS=all scripts/setup.sh -DSIGHTLINE_BUILD_TESTS=ON -DSIGHTLINE_PYTHON=ON \
+  -DSIGHTLINE_BUILD_BENCHMARKS=ON
+ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)" --no-tests=error
 
 if [[ "${SIGHTLINE_SKIP_ASAN:-0}" == 1 ]]; then
   echo "test: SIGHTLINE_SKIP_ASAN=1, sanitizer run skipped" >&2
@@ -34,4 +36,5 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 # (tests/recipes/) only drive the CLI, whose batch code test_batch.cpp already runs under ASan
 # here; the browser tests drive headless Chromium over report.html, whose writer the report
 # tests run under ASan here.
-ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -LE "recipe|browser"
+ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -LE "recipe|browser" \
+  --no-tests=error

@@ -13,6 +13,7 @@
 
 #include "core/geometry/up_axis.hpp"
 #include "core/math.hpp"
+#include "tests/file_text.hpp"
 
 namespace sightline::test {
 
@@ -231,11 +232,6 @@ inline Shape box123() {
 inline bool same_box(const Aabb& a, const Aabb& b, double tol) {
   return (a.min - b.min).cwiseAbs().maxCoeff() <= tol &&
          (a.max - b.max).cwiseAbs().maxCoeff() <= tol;
-}
-
-inline nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 inline Mat3 matrix_of(const nlohmann::json& rows9) {

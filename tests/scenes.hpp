@@ -117,4 +117,10 @@ inline RawMesh box_with_hole_raw(const Vec3& lo, const Vec3& hi, double w) {
   return raw;
 }
 
+// The mesh with every triangle wound the other way (normals inward).
+inline RawMesh inward(RawMesh raw) {
+  for (auto& t : raw.triangles) std::swap(t[1], t[2]);
+  return raw;
+}
+
 }  // namespace sightline::test

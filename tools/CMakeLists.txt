@@ -8,7 +8,7 @@ add_library(sightline_tool_objects OBJECT ${SIGHTLINE_TOOL_SOURCES})
 target_compile_definitions(sightline_tool_objects PUBLIC
   SIGHTLINE_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(sightline_tool_objects PUBLIC sightline_app sightline_core sightline_io
-  sightline_render CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json embree TBB::tbb)
+  sightline_render CLI11::CLI11 nlohmann_json::nlohmann_json embree TBB::tbb)
 sightline_target_warnings(sightline_tool_objects)
 
 add_executable(sightline worker_fault.cpp)

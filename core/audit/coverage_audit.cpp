@@ -70,9 +70,9 @@ Frustum frustum_of(const AuditViewpoint& v, const AuditOptions& o) {
                  std::tan(deg_to_rad(o.fov_v_deg / 2)));
 }
 
-struct DisjointSets {
+struct GapClusters {
   std::vector<std::uint32_t> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  explicit GapClusters(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
   std::uint32_t find(std::uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
@@ -99,7 +99,7 @@ std::vector<AuditGap> cluster_gaps(const AuditResult& r, std::span<const AuditVi
   };
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
   for (std::uint32_t k = 0; k < open.size(); ++k) grid[key(cell_of(r.points[open[k]].position))].push_back(k);
-  DisjointSets sets(open.size());
+  GapClusters sets(open.size());
   const double link2 = link * link;
   for (std::uint32_t k = 0; k < open.size(); ++k) {
     const Vec3& p = r.points[open[k]].position;

@@ -8,7 +8,7 @@
 
 namespace sightline {
 namespace {
-constexpr std::uint64_t kSamplePurpose = 0xa0d17;
+constexpr std::uint64_t kAuditSamplePurpose = 0xa0d17;
 }
 
 std::vector<SurfaceSample> sample_surface(const Mesh& mesh, std::size_t count, std::uint64_t seed) {
@@ -17,18 +17,22 @@ std::vector<SurfaceSample> sample_surface(const Mesh& mesh, std::size_t count, s
     cumulative[t + 1] = cumulative[t] + mesh.areas[t];
   const double total = cumulative.back();
   std::vector<SurfaceSample> out(count);
-  parallel_for(count, [&](std::size_t i) {
-    Rng rng = Rng::for_item(seed, kSamplePurpose, i);
-    const double s = (static_cast<double>(i) + rng.uniform()) / static_cast<double>(count) * total;
-    std::size_t t = static_cast<std::size_t>(
-        std::upper_bound(cumulative.begin(), cumulative.end(), s) - cumulative.begin());
-    t = std::clamp<std::size_t>(t, 1, mesh.triangle_count()) - 1;
-    // Uniform point in the triangle (square-root warp of two uniforms).
-    const double r1 = std::sqrt(rng.uniform()), r2 = rng.uniform();
-    const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
-    out[i] = {(1 - r1) * a + r1 * (1 - r2) * b + r1 * r2 * c, mesh.normals[t],
-              static_cast<std::uint32_t>(t)};
-  }, 1024);
+  parallel_for(
+      count,
+      [&](std::size_t i) {
+        Rng rng = Rng::for_item(seed, kAuditSamplePurpose, i);
+        const double s =
+            (static_cast<double>(i) + rng.uniform()) / static_cast<double>(count) * total;
+        std::size_t t = static_cast<std::size_t>(
+            std::upper_bound(cumulative.begin(), cumulative.end(), s) - cumulative.begin());
+        t = std::clamp<std::size_t>(t, 1, mesh.triangle_count()) - 1;
+        // Uniform point in the triangle (square-root warp of two uniforms).
+        const double r1 = std::sqrt(rng.uniform()), r2 = rng.uniform();
+        const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
+        out[i] = {(1 - r1) * a + r1 * (1 - r2) * b + r1 * r2 * c, mesh.normals[t],
+                  static_cast<std::uint32_t>(t)};
+      },
+      1024);
   return out;
 }
 

@@ -6,15 +6,10 @@
 #include "core/error.hpp"
 #include "core/free_space/enclosed_space.hpp"
 #include "core/geometry/ray_box.hpp"
+#include "core/metres_text.hpp"
 
 namespace sightline {
 namespace {
-
-std::string metres(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g m", v);
-  return buf;
-}
 
 }  // namespace
 
@@ -76,9 +71,9 @@ ReachableSpace::ReachableSpace(const Mesh& mesh, const Aabb& workspace, double c
       throw ParameterError("start",
                            "the start is in blocked space: its voxel centre is within "
                            "{clearance} (" +
-                               metres(clearance) + ") plus " + metres(dip) +
+                               metres_text(clearance) + ") plus " + metres_text(dip) +
                                " of a surface at a voxel size of " +
-                               metres(grid_.cell().maxCoeff()));
+                               metres_text(grid_.cell().maxCoeff()));
     }
     start_ = *options.start;
     grid_.flood({s}, &deadline);

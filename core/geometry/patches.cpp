@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <iomanip>
-#include <sstream>
 #include <string>
 
 #include "core/error.hpp"
 #include "core/geometry/patch_groups.hpp"
+#include "core/metres_text.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
@@ -78,12 +77,6 @@ void check_size(double patch_size) {
   }
 }
 
-std::string metres(double v) {
-  std::ostringstream s;
-  s << std::setprecision(4) << v << " m";
-  return s.str();
-}
-
 }  // namespace
 
 double default_patch_size(const Mesh& mesh, double max_range) {
@@ -95,7 +88,7 @@ PatchSet make_patches(const Mesh& mesh, double patch_size, std::size_t max_patch
   check_size(patch_size);
   std::vector<std::size_t> first;
   if (!count_patches(mesh, patch_size, max_patches, first)) {
-    throw ParameterError("patch_size", "a patch size of " + metres(patch_size) +
+    throw ParameterError("patch_size", "a patch size of " + metres_text(patch_size) +
                                            " would create more than " +
                                            std::to_string(max_patches) + " patches");
   }
@@ -229,8 +222,8 @@ PatchSet make_patches_within_budget(const Mesh& mesh, double patch_size, double 
     first.clear();
   }
   if (size != preferred) {
-    warning = "the default patch size of " + metres(preferred) + " would create more than " +
-              std::to_string(max_patches) + " patches; using " + metres(size);
+    warning = "the default patch size of " + metres_text(preferred) + " would create more than " +
+              std::to_string(max_patches) + " patches; using " + metres_text(size);
   }
   return make_patches(mesh, size, max_patches);
 }

@@ -17,13 +17,20 @@
 #include "core/parallel.hpp"
 
 namespace sightline {
-namespace {
+namespace ray_caster_detail {
 
 // Embree reports errors through a callback; we keep the first one and throw it after the call.
+// (A named namespace: RayCaster::Impl holds one, and a member of internal linkage would make
+// the class differ between translation units in a unity build.)
 struct ErrorSink {
   std::mutex mutex;
   std::string message;
 };
+
+}  // namespace ray_caster_detail
+namespace {
+
+using ray_caster_detail::ErrorSink;
 
 void on_embree_error(void* user, RTCError code, const char* text) {
   auto* sink = static_cast<ErrorSink*>(user);

@@ -7,14 +7,11 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/planar/roadmap.hpp"
+#include "core/elapsed.hpp"
 #include "core/route/tour.hpp"
 
 namespace sightline {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 // As in 3D (planner.cpp): the guard nearest the bounding box's minimum corner, a deterministic
 // choice on the plan's edge - but only among the guards of the component of the free region
@@ -95,7 +92,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
   const PlanarDistances dist = planar_shortest_paths(roadmap);
   plan.roadmap_nodes = roadmap.nodes.size();
   plan.roadmap_edges = roadmap.edge_count;
-  plan.timings.roadmap_ms = ms_since(t);
+  plan.timings.roadmap_ms = elapsed_ms(t);
 
   t = std::chrono::steady_clock::now();
   const std::size_t start_terminal =
@@ -156,7 +153,7 @@ void connect_planar_guards(const PlanarScene& scene, const PlanarVisibility& ker
   plan.path_length = 0.0;
   for (std::size_t i = 1; i < plan.path.size(); ++i)
     plan.path_length += (plan.path[i] - plan.path[i - 1]).norm();
-  plan.timings.tour_ms = ms_since(t);
+  plan.timings.tour_ms = elapsed_ms(t);
 
   plan.unreachable_guards = drop_planar_guards(kernel, keep, options.guards, plan.guards);
   plan.guards.finish(options.guards.coverage_target);
@@ -202,7 +199,7 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
                          ? options.pieces.piece_length
                          : default_piece_length(scene.workspace(), options.sensor.max_range);
   plan.pieces = make_pieces(scene.workspace(), len);
-  plan.timings.pieces_ms = ms_since(t);
+  plan.timings.pieces_ms = elapsed_ms(t);
 
   const PlanarVisibility kernel(scene, plan.pieces, options.sensor);
   t = std::chrono::steady_clock::now();
@@ -210,11 +207,11 @@ PlanarPlan plan_planar_inspection(const PlanarScene& scene, const PlanarPlanOpti
   guards.seed = options.seed;
   guards.stop = options.stop.start(t);  // counted from here: pieces are quick, the tour has its own
   plan.guards = select_planar_guards(kernel, guards, options.improve, progress);
-  plan.timings.guards_ms = ms_since(t);
+  plan.timings.guards_ms = elapsed_ms(t);
   // A stopped run (StopOptions::cancel) ends here, as in 3D.
   if (options.route.connect && plan.guards.status != CoverageStatus::Stopped)
     connect_planar_guards(scene, kernel, options, plan);
-  plan.timings.total_ms = ms_since(t0);
+  plan.timings.total_ms = elapsed_ms(t0);
   return plan;
 }
 

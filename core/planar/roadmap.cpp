@@ -13,7 +13,7 @@ namespace sightline {
 
 namespace {
 
-constexpr std::uint32_t kNone = UINT32_MAX;
+constexpr std::uint32_t kNoVertex = UINT32_MAX;
 
 // Where the corner node of reflex vertex v goes for clearance c (c > 0).
 Vec2 pushed_corner(const PlanarWorkspace& ws, std::uint32_t v, double c) {
@@ -94,7 +94,7 @@ PlanarDistances planar_shortest_paths(const PlanarRoadmap& rm) {
   parallel_for(t, [&](std::size_t s) {
     std::vector<double> dist(n, kInf);
     std::vector<std::uint32_t>& pred = out.pred[s];
-    pred.assign(n, kNone);
+    pred.assign(n, kNoVertex);
     using Item = std::pair<double, std::uint32_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
     dist[s] = 0.0;

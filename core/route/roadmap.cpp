@@ -35,7 +35,7 @@ using NodeTree =
 // Union-find whose root is always the smallest id of its set, so component labels do not
 // depend on the order unions happen in (they already happen in a fixed order; this also makes
 // the label meaningful: the start's component is the one labelled 0).
-class DisjointSets {
+class RoadmapComponents {
  public:
   void grow(std::size_t n) {
     const std::size_t old = parent_.size();
@@ -66,14 +66,14 @@ class DisjointSets {
 constexpr std::size_t kMaxUnitsPerLink = 4'000'000;
 
 // Purposes for Rng::for_item: one stream per (round, sample).
-constexpr std::uint64_t kSamplePurpose = 0x524f41444d4150ull;  // "ROADMAP"
+constexpr std::uint64_t kRoadmapSamplePurpose = 0x524f41444d4150ull;  // "ROADMAP"
 
 struct Builder {
   const FreeSpace& space;
   const RoadmapOptions& options;
   Roadmap& map;
   std::vector<std::uint8_t> valid;  // per node: a free point that may carry edges
-  DisjointSets sets;
+  RoadmapComponents sets;
   double diagonal = 0.0;
   double r_min = 0.0;
 
@@ -96,27 +96,31 @@ struct Builder {
     std::vector<Vec3> drawn(count);
     std::vector<std::uint8_t> ok(count, 0);
     std::vector<std::uint32_t> checks(count, 0);
-    parallel_for(count, [&](std::size_t i) {
-      Rng rng = Rng::for_item(options.seed, hash_combine(kSamplePurpose, round), i);
-      for (std::size_t attempt = 0; attempt < options.draws_per_sample; ++attempt) {
-        Vec3 p;
-        if (!targets.empty() && rng.uniform() < options.near_fraction) {
-          const Vec3& centre = map.nodes[targets[rng.below(targets.size())]];
-          const double r = r_min < r_max ? r_min * std::pow(r_max / r_min, rng.uniform()) : r_min;
-          p = centre + r * rng.unit_vector();
-        } else {
-          p = Vec3(rng.uniform(box.min.x(), box.max.x()), rng.uniform(box.min.y(), box.max.y()),
-                   rng.uniform(box.min.z(), box.max.z()));
-        }
-        if (!box.contains(p)) continue;  // near samples can fall outside; not worth a query
-        ++checks[i];
-        if (space.is_free(p)) {
-          drawn[i] = p;
-          ok[i] = 1;
-          return;
-        }
-      }
-    }, 8);
+    parallel_for(
+        count,
+        [&](std::size_t i) {
+          Rng rng = Rng::for_item(options.seed, hash_combine(kRoadmapSamplePurpose, round), i);
+          for (std::size_t attempt = 0; attempt < options.draws_per_sample; ++attempt) {
+            Vec3 p;
+            if (!targets.empty() && rng.uniform() < options.near_fraction) {
+              const Vec3& centre = map.nodes[targets[rng.below(targets.size())]];
+              const double r =
+                  r_min < r_max ? r_min * std::pow(r_max / r_min, rng.uniform()) : r_min;
+              p = centre + r * rng.unit_vector();
+            } else {
+              p = Vec3(rng.uniform(box.min.x(), box.max.x()), rng.uniform(box.min.y(), box.max.y()),
+                       rng.uniform(box.min.z(), box.max.z()));
+            }
+            if (!box.contains(p)) continue;  // near samples can fall outside; not worth a query
+            ++checks[i];
+            if (space.is_free(p)) {
+              drawn[i] = p;
+              ok[i] = 1;
+              return;
+            }
+          }
+        },
+        8);
     std::size_t added = 0;
     for (std::size_t i = 0; i < count; ++i) {
       map.stats.point_checks += checks[i];

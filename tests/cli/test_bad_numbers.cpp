@@ -8,20 +8,20 @@
 #include <vector>
 
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace sightline;
 
 namespace {
 
-const std::string kCubes = std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/two_cubes.obj";
-
 // A quick plan of the two-cube scene with `flags` appended; stderr captured.
 test::CliResult plan(const test::TempDir& dir, const std::string& flags) {
-  return test::run_cli("plan " + test::shell_quote(kCubes) + " -o " +
+  return test::run_cli("plan " + test::shell_quote(test::kTwoCubesObj) + " -o " +
                            test::shell_quote((dir.path() / "out").string()) +
                            " --no-render --max-range 3 --max-incidence 60 --patch-size 0.25 "
-                           "--time-limit 20 " + flags,
+                           "--time-limit 20 " +
+                           flags,
                        true, 120);
 }
 

@@ -24,6 +24,7 @@
 #include "io/manifest.hpp"
 #include "io/mesh_formats.hpp"
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using sightline::test::CliResult;
@@ -33,16 +34,6 @@ using sightline::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-// A unit cube as OBJ, offset by `x` so files differ in content.
-std::string cube_obj(double x = 0.0) {
-  std::ostringstream s;
-  for (int i = 0; i < 8; ++i) {
-    s << "v " << x + (i & 1) << " " << ((i >> 1) & 1) << " " << ((i >> 2) & 1) << "\n";
-  }
-  s << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-  return s.str();
-}
 
 // The same cube as ASCII STL (12 outward triangles).
 std::string cube_stl() {
@@ -61,18 +52,6 @@ std::string cube_stl() {
   return s + "endsolid cube\n";
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // status by input file name
 std::map<std::string, std::string> statuses(const nlohmann::json& summary) {
   std::map<std::string, std::string> out;
@@ -84,7 +63,7 @@ std::map<std::string, std::string> statuses(const nlohmann::json& summary) {
 
 std::vector<bool> skipped_flags(const fs::path& out) {
   std::vector<bool> flags;
-  const auto summary = read_json(out / "summary.json");
+  const auto summary = sightline::test::read_json(out / "summary.json");
   for (const auto& r : summary["rows"]) flags.push_back(r["skipped"].get<bool>());
   return flags;
 }
@@ -98,19 +77,19 @@ std::string batch(const fs::path& out, const std::string& inputs) {
 TEST_CASE("batch: one row per input with failures isolated and exit 3", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in" / "sub");
-  t.write("in/cube.obj", cube_obj());
+  t.write("in/cube.obj", sightline::test::cube_obj());
   t.write("in/cube.stl", cube_stl());
-  t.write("in/sub/cube2.obj", cube_obj(3.0));
+  t.write("in/sub/cube2.obj", sightline::test::cube_obj(3.0));
   t.write("in/empty.obj", "");
   t.write("in/garbage.obj", "this is not a mesh\n\x01\x02\x03 f 9 9 9\n");
   fs::copy_file("/usr/share/assimp/models/invalid/malformed.obj", t.path() / "in" / "malformed.obj");
   t.write("in/readme.txt", "not a mesh");        // not a mesh extension: skipped
-  t.write("in/.hidden.obj", cube_obj());          // hidden: skipped
+  t.write("in/.hidden.obj", sightline::test::cube_obj());  // hidden: skipped
   const fs::path out = t.path() / "out";
 
   const auto r = run_cli(batch(out, shell_quote((t.path() / "in").string())), false);
   CHECK(r.exit_code == 3);
-  const auto summary = read_json(out / "summary.json");
+  const auto summary = sightline::test::read_json(out / "summary.json");
   REQUIRE(summary["rows"].size() == 6);
   const auto s = statuses(summary);
   CHECK(s.at("cube.obj") == "ok");
@@ -133,22 +112,23 @@ TEST_CASE("batch: one row per input with failures isolated and exit 3", "[batch]
   }
   CHECK(fs::exists(out / "sub__cube2.obj" / "plan.json"));
   // summary.csv: header + one line per input
-  const std::string csv = read_text(out / "summary.csv");
+  const std::string csv = sightline::test::read_text(out / "summary.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 7);
   CHECK(csv.rfind("input,name,status,error,triangles,area,coverage,", 0) == 0);
-  CHECK(read_text(out / "index.html").find("class=\"failed\"") != std::string::npos);
+  CHECK(sightline::test::read_text(out / "index.html").find("class=\"failed\"") !=
+        std::string::npos);
 }
 
 TEST_CASE("batch: all good exits 0 and a rerun reuses unchanged inputs", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
-  t.write("in/a.obj", cube_obj());
+  t.write("in/a.obj", sightline::test::cube_obj());
   t.write("in/b.stl", cube_stl());
   const fs::path out = t.path() / "out";
   const std::string cmd = batch(out, shell_quote((t.path() / "in").string()));
   REQUIRE(run_cli(cmd, false).exit_code == 0);
   const auto mtime = fs::last_write_time(out / "a.obj" / "plan.json");
-  const auto job = read_json(out / "a.obj" / "batch.json");
+  const auto job = sightline::test::read_json(out / "a.obj" / "batch.json");
   CHECK(job["hash"].get<std::string>().size() == 16);
   CHECK_FALSE(job["parameters"].empty());
 
@@ -158,7 +138,7 @@ TEST_CASE("batch: all good exits 0 and a rerun reuses unchanged inputs", "[batch
   CHECK(fs::last_write_time(out / "a.obj" / "plan.json") == mtime);
 
   // An edited file is planned again, the other still reused.
-  t.write("in/a.obj", cube_obj(1.0));
+  t.write("in/a.obj", sightline::test::cube_obj(1.0));
   REQUIRE(run_cli(cmd, false).exit_code == 0);
   CHECK(skipped_flags(out) == std::vector<bool>{false, true});
 
@@ -167,20 +147,22 @@ TEST_CASE("batch: all good exits 0 and a rerun reuses unchanged inputs", "[batch
   CHECK(skipped_flags(out) == std::vector<bool>{false, false});
   REQUIRE(run_cli(cmd + " --max-range 5 --force", false).exit_code == 0);
   CHECK(skipped_flags(out) == std::vector<bool>{false, false});
-  CHECK(read_json(out / "b.stl" / "plan.json")["constraints"]["max_range"] == Approx(5.0));
+  CHECK(sightline::test::read_json(out / "b.stl" / "plan.json")["constraints"]["max_range"] ==
+        Approx(5.0));
 }
 
 TEST_CASE("batch: shards 1/2 and 2/2 cover every input once and batch-merge joins them", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
-  for (int i = 0; i < 5; ++i) t.write("in/c" + std::to_string(i) + ".obj", cube_obj(i));
+  for (int i = 0; i < 5; ++i)
+    t.write("in/c" + std::to_string(i) + ".obj", sightline::test::cube_obj(i));
   const std::string in = shell_quote((t.path() / "in").string());
   REQUIRE(run_cli(batch(t.path() / "s1", in) + " --shard 1/2", false).exit_code == 0);
   REQUIRE(run_cli(batch(t.path() / "s2", in) + " --shard 2/2", false).exit_code == 0);
   std::multiset<std::string> seen;
   std::set<std::size_t> indices;
   for (const char* s : {"s1", "s2"}) {
-    const auto shard = read_json(t.path() / s / "summary.json");
+    const auto shard = sightline::test::read_json(t.path() / s / "summary.json");
     for (const auto& row : shard["rows"]) {
       seen.insert(row["input"].get<std::string>());
       indices.insert(row["index"].get<std::size_t>());
@@ -195,11 +177,12 @@ TEST_CASE("batch: shards 1/2 and 2/2 cover every input once and batch-merge join
                              shell_quote((t.path() / "all").string()),
                          false);
   CHECK(m.exit_code == 0);
-  const auto merged = read_json(t.path() / "all" / "summary.json");
+  const auto merged = sightline::test::read_json(t.path() / "all" / "summary.json");
   REQUIRE(merged["rows"].size() == 5);
   for (std::size_t i = 0; i < 5; ++i) CHECK(merged["rows"][i]["index"] == i);
   // The merged index links into the shard folders.
-  CHECK(read_text(t.path() / "all" / "index.html").find("../s2/") != std::string::npos);
+  CHECK(sightline::test::read_text(t.path() / "all" / "index.html").find("../s2/") !=
+        std::string::npos);
 
   CHECK(run_cli(batch(t.path() / "s3", in) + " --shard 3/2", true).exit_code == 2);
   CHECK(run_cli(batch(t.path() / "s3", in) + " --shard x", true).exit_code == 2);
@@ -208,9 +191,10 @@ TEST_CASE("batch: shards 1/2 and 2/2 cover every input once and batch-merge join
 TEST_CASE("batch: hostile names stay inside OUTDIR and are escaped in index.html", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "data" / "m" / "n");
-  const fs::path evil = t.write("data/..__evil<img src=x onerror=alert(1)>.obj", cube_obj());
-  t.write("x.obj", cube_obj(2.0));  // reached from the manifest as ../../../x.obj
-  t.write("data/-rf.obj", cube_obj(4.0));
+  const fs::path evil =
+      t.write("data/..__evil<img src=x onerror=alert(1)>.obj", sightline::test::cube_obj());
+  t.write("x.obj", sightline::test::cube_obj(2.0));  // reached from the manifest as ../../../x.obj
+  t.write("data/-rf.obj", sightline::test::cube_obj(4.0));
   t.write("data/m/n/list.csv",
           "path,max_range\n../../../x.obj,7\n\"../../-rf.obj\",\n");
   const fs::path out = t.path() / "data" / "out";
@@ -218,7 +202,7 @@ TEST_CASE("batch: hostile names stay inside OUTDIR and are escaped in index.html
                                         shell_quote((t.path() / "data/m/n/list.csv").string())),
                          false);
   CHECK(r.exit_code == 0);
-  const auto summary = read_json(out / "summary.json");
+  const auto summary = sightline::test::read_json(out / "summary.json");
   REQUIRE(summary["rows"].size() == 3);
   for (const auto& row : summary["rows"]) {
     const std::string name = row["name"];
@@ -241,19 +225,19 @@ TEST_CASE("batch: hostile names stay inside OUTDIR and are escaped in index.html
   for (const auto& row : summary["rows"]) {
     if (fs::path(row["input"].get<std::string>()).filename() == "x.obj") {
       found = true;
-      CHECK(read_json(out / row["name"].get<std::string>() / "plan.json")["constraints"]["max_range"] ==
-            Approx(7.0));
+      CHECK(sightline::test::read_json(out / row["name"].get<std::string>() /
+                                       "plan.json")["constraints"]["max_range"] == Approx(7.0));
     }
   }
   CHECK(found);
-  const std::string html = read_text(out / "index.html");
+  const std::string html = sightline::test::read_text(out / "index.html");
   CHECK(html.find("<img src=x") == std::string::npos);
   CHECK(html.find("&lt;img src=x onerror=alert(1)&gt;") != std::string::npos);
 }
 
 TEST_CASE("batch: manifests with unknown columns and missing inputs are usage errors", "[batch][cli]") {
   TempDir t;
-  t.write("a.obj", cube_obj());
+  t.write("a.obj", sightline::test::cube_obj());
   const auto bad = t.write("bad.csv", "path,colour\na.obj,red\n");
   CHECK(run_cli(batch(t.path() / "o1", shell_quote(bad.string())), true).exit_code == 2);
   const auto nopath = t.write("nopath.csv", "file\na.obj\n");
@@ -295,8 +279,8 @@ pid_t find_process_with_argument(const std::string& needle) {
 TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[batch][cli]") {
   TempDir t;
   fs::create_directories(t.path() / "in");
-  t.write("in/a.obj", cube_obj());
-  t.write("in/b.obj", cube_obj(1.0));
+  t.write("in/a.obj", sightline::test::cube_obj());
+  t.write("in/b.obj", sightline::test::cube_obj(1.0));
   t.write("in/heavy.obj", many_cornered_face_obj(30000));
   const fs::path out = t.path() / "out";
   // The heavy job is frozen (SIGSTOP) as soon as it runs, so it cannot finish however fast the
@@ -324,7 +308,7 @@ TEST_CASE("batch: a job past --time-limit is killed and the others finish", "[ba
   batch_thread.join();
   REQUIRE(heavy != 0);
   CHECK(r.exit_code == 3);
-  const auto summary = read_json(out / "summary.json");
+  const auto summary = sightline::test::read_json(out / "summary.json");
   const auto s = statuses(summary);
   CHECK(s.at("a.obj") == "ok");
   CHECK(s.at("b.obj") == "ok");

@@ -41,8 +41,8 @@ std::string read_text(const fs::path& p) {
 }
 
 // Runs `[env] EXE batch IN -o OUT --no-render --patch-size 0.5 EXTRA`; returns the exit code.
-int batch(const std::string& exe, const std::string& env, const fs::path& in, const fs::path& out,
-          const std::string& extra) {
+int run_worker_batch(const std::string& exe, const std::string& env, const fs::path& in,
+                     const fs::path& out, const std::string& extra) {
   const std::string cmd = "timeout 120 env " + env + " " + shell_quote(exe) + " batch " +
                           shell_quote(in.string()) + " -o " + shell_quote(out.string()) +
                           " --no-render --patch-size 0.5 " + extra + " >/dev/null 2>&1";
@@ -120,12 +120,13 @@ TEST_CASE("batch: reused workers give the plans of a process per file, and a cra
                  faulty = t.path() / "faulty";
 
   // A process per file, the reference.
-  REQUIRE(batch(SIGHTLINE_CLI, "", t.path() / "in", alone, "--jobs 2 --files-per-worker 0") == 3);
+  REQUIRE(run_worker_batch(SIGHTLINE_CLI, "", t.path() / "in", alone,
+                           "--jobs 2 --files-per-worker 0") == 3);
   // One reused worker plans all five in turn (the failed input among them).
-  REQUIRE(batch(SIGHTLINE_CLI, "", t.path() / "in", reused, "--jobs 1") == 3);
+  REQUIRE(run_worker_batch(SIGHTLINE_CLI, "", t.path() / "in", reused, "--jobs 1") == 3);
   // Two workers; the one handed b.obj dies of SIGSEGV mid-job.
-  REQUIRE(batch(SIGHTLINE_CLI_TEST_HOOKS, "SIGHTLINE_TEST_WORKER_FAULT=crash:b.obj",
-                t.path() / "in", faulty, "--jobs 2 --files-per-worker 3") == 3);
+  REQUIRE(run_worker_batch(SIGHTLINE_CLI_TEST_HOOKS, "SIGHTLINE_TEST_WORKER_FAULT=crash:b.obj",
+                           t.path() / "in", faulty, "--jobs 2 --files-per-worker 3") == 3);
 
   const auto ref = rows_by_file(alone);
   REQUIRE(ref.size() == 5);
@@ -162,8 +163,8 @@ TEST_CASE("batch: a reused worker that hangs is killed at the time limit and cos
   const fs::path out = t.path() / "out";
   // The hang ends only by the kill at 4 s; planned again alone, the cube takes well under its
   // own 2 s guard budget (and would end partial, not killed, past it).
-  REQUIRE(batch(SIGHTLINE_CLI_TEST_HOOKS, "SIGHTLINE_TEST_WORKER_FAULT=hang:b.obj", t.path() / "in",
-                out, "--jobs 2 --time-limit 4") == 0);
+  REQUIRE(run_worker_batch(SIGHTLINE_CLI_TEST_HOOKS, "SIGHTLINE_TEST_WORKER_FAULT=hang:b.obj",
+                           t.path() / "in", out, "--jobs 2 --time-limit 4") == 0);
   const auto rows = rows_by_file(out);
   REQUIRE(rows.size() == 3);
   for (const auto& [file, row] : rows) {

@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 extern char** environ;
@@ -27,8 +28,6 @@ using namespace sightline;
 namespace fs = std::filesystem;
 
 namespace {
-
-const std::string kCubes = std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/two_cubes.obj";
 
 // Starts `sightline ARGS` (no shell, so the signal reaches the CLI itself); stdio discarded.
 pid_t spawn_cli(std::vector<std::string> args) {
@@ -65,7 +64,7 @@ TEST_CASE("SIGINT or SIGTERM during a plan leaves no partial file", "[cli][fault
       INFO("signal " << sig << " after " << delay_ms << " ms");
       test::TempDir dir;
       const fs::path out = dir.path() / "out";
-      const pid_t pid = spawn_cli({"plan", kCubes, "-o", out.string(), "--no-render",
+      const pid_t pid = spawn_cli({"plan", test::kTwoCubesObj, "-o", out.string(), "--no-render",
                                    "--patch-size", "0.004", "--coverage", "1"});
       REQUIRE(pid > 0);
       std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
@@ -98,7 +97,7 @@ TEST_CASE("a full disk is an InputError naming the file, exit 1", "[cli][faults]
     const fs::path out = dir.path() / "out";
     fs::create_directories(out);
     fs::create_symlink("/dev/full", out / "guards.csv");
-    const auto r = test::run_cli("plan " + test::shell_quote(kCubes) + " -o " +
+    const auto r = test::run_cli("plan " + test::shell_quote(test::kTwoCubesObj) + " -o " +
                                      test::shell_quote(out.string()) +
                                      " --no-render --max-range 3 --patch-size 0.25",
                                  true, 120);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace sightline;
@@ -165,8 +166,8 @@ TEST_CASE("a camera file's unknown key and a fractional pixel count are refused 
 
 namespace {
 
-test::CliResult batch(const test::TempDir& dir, const std::string& inputs,
-                      const std::string& flags) {
+test::CliResult run_batch(const test::TempDir& dir, const std::string& inputs,
+                          const std::string& flags) {
   return test::run_cli("batch " + inputs + " -o " + q(dir.path() / "out") +
                            " --no-render --quiet --jobs 1 --patch-size 0.5 " + flags,
                        true, 120);
@@ -189,7 +190,7 @@ TEST_CASE("a manifest's unknown column and bad cell are refused by file, line an
                {"path,guards\ncube.obj,greedyy\n", "m.csv: line 2, column 'guards': --guards"}};
   for (const auto& c : cases) {
     const auto m = dir.write("m.csv", c.csv);
-    const auto r = batch(dir, q(m), "");
+    const auto r = run_batch(dir, q(m), "");
     CAPTURE(c.csv, r.output);
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Catch::Contains(c.message));
@@ -208,31 +209,26 @@ TEST_CASE("a second batch on a locked output folder refuses, and resume compares
     const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     REQUIRE(fd >= 0);
     REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
-    const auto r = batch(dir, q(mesh), "--max-range 3");
+    const auto r = run_batch(dir, q(mesh), "--max-range 3");
     ::close(fd);
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.output, Catch::Contains("the folder is in use by another `sightline batch`"));
     CHECK_FALSE(std::filesystem::exists(dir.path() / "out" / "summary.csv"));
   }
-  REQUIRE(batch(dir, q(mesh), "--max-range 3").exit_code == 0);
+  REQUIRE(run_batch(dir, q(mesh), "--max-range 3").exit_code == 0);
   const auto skipped = [&] {
     std::ifstream in(dir.path() / "out" / "summary.json");
     return nlohmann::json::parse(in)["rows"][0]["skipped"].get<bool>();
   };
   CHECK_FALSE(skipped());
   // The lock of the finished run is gone with its process; 3.0 is the same value as 3.
-  REQUIRE(batch(dir, q(mesh), "--max-range 3.0").exit_code == 0);
+  REQUIRE(run_batch(dir, q(mesh), "--max-range 3.0").exit_code == 0);
   CHECK(skipped());
-  REQUIRE(batch(dir, q(mesh), "--max-range 3.5").exit_code == 0);
+  REQUIRE(run_batch(dir, q(mesh), "--max-range 3.5").exit_code == 0);
   CHECK_FALSE(skipped());
 }
 
 namespace {
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 std::vector<std::string> names_in(const std::filesystem::path& dir) {
   std::vector<std::string> out;
@@ -280,7 +276,7 @@ TEST_CASE("export with a format that cannot be written leaves the folder as it w
   const auto out = dir.path() / "m";
   const std::string cmd = "export " + q(plan / "plan.json") + " -o " + q(out);
   REQUIRE(test::run_cli(cmd + " --origin 47,8,400", true).exit_code == 0);
-  const std::string before = read_text(out / "mission.plan");
+  const std::string before = test::read_text(out / "mission.plan");
   REQUIRE(!before.empty());
   // mission.kml becomes a folder: the second export (another origin) fails on it.
   std::filesystem::remove(out / "mission.kml");
@@ -289,7 +285,7 @@ TEST_CASE("export with a format that cannot be written leaves the folder as it w
   CAPTURE(r.output);
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("mission.kml: is a folder"));
-  CHECK(read_text(out / "mission.plan") == before);  // the earlier mission stands, unchanged
+  CHECK(test::read_text(out / "mission.plan") == before);  // the earlier mission stands, unchanged
   CHECK(names_in(out) == std::vector<std::string>{"mission.csv", "mission.kml", "mission.plan",
                                                   "mission.waypoints"});
   CHECK(names_in(dir.path()) == std::vector<std::string>{"cube.obj", "m", "p"});

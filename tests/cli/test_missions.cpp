@@ -22,6 +22,7 @@
 #include "io/geodesy.hpp"
 #include "io/plan_json.hpp"
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/scenes.hpp"
 #include "tests/temp_dir.hpp"
 
@@ -80,13 +81,6 @@ std::string exact(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
-}
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Two boxes about 860 m from the origin, where a flat-earth conversion is off by ~6 cm in height.
@@ -355,7 +349,7 @@ TEST_CASE("export round trip: .plan, .waypoints, .kml and .csv put every waypoin
   REQUIRE(r.exit_code == 0);
 
   SECTION("QGroundControl .plan") {
-    const json plan = json::parse(read_text(out / "mission.plan"));
+    const json plan = json::parse(test::read_text(out / "mission.plan"));
     check_qgc_keys(plan);
     const auto& home = plan["mission"]["plannedHomePosition"];
     CHECK(home[0] == kOrigin.lat);
@@ -369,7 +363,7 @@ TEST_CASE("export round trip: .plan, .waypoints, .kml and .csv put every waypoin
     check_guards(items, e, f.doc);
   }
   SECTION("MAVLink .waypoints (QGC WPL 110)") {
-    const auto lines = split(read_text(out / "mission.waypoints"), '\n');
+    const auto lines = split(test::read_text(out / "mission.waypoints"), '\n');
     REQUIRE(lines.size() >= 2);
     CHECK(lines[0] == "QGC WPL 110");
     std::vector<Item> items;
@@ -389,7 +383,7 @@ TEST_CASE("export round trip: .plan, .waypoints, .kml and .csv put every waypoin
       items.push_back(x);
     }
     // The same items as the .plan.
-    const auto plan_items = qgc_items(json::parse(read_text(out / "mission.plan")));
+    const auto plan_items = qgc_items(json::parse(test::read_text(out / "mission.plan")));
     REQUIRE(items.size() == plan_items.size());
     for (std::size_t i = 0; i < items.size(); ++i) CHECK(items[i].command == plan_items[i].command);
     check_positions(items, e, kOrigin.alt);
@@ -425,7 +419,7 @@ TEST_CASE("export round trip: .plan, .waypoints, .kml and .csv put every waypoin
     CHECK(guards == f.doc["tour"].size());
   }
   SECTION("CSV") {
-    const auto lines = split(read_text(out / "mission.csv"), '\n');
+    const auto lines = split(test::read_text(out / "mission.csv"), '\n');
     REQUIRE(lines.size() == e.vertices.size() + 1);
     CHECK(lines[0] == "index,lat,lon,alt_m,heading_deg,gimbal_pitch_deg,photo");
     std::size_t photos = 0;
@@ -489,7 +483,7 @@ TEST_CASE("export: camera view directions and gimbal limits from the plan are us
   const Expected e = expected_waypoints(f.doc);
   const auto out = f.dir.path() / "out";
   REQUIRE(run_export(f.path, out, "--format qgc").exit_code == 0);
-  const auto items = qgc_items(json::parse(read_text(out / "mission.plan")));
+  const auto items = qgc_items(json::parse(test::read_text(out / "mission.plan")));
   std::size_t k = 0, seen = 0;
   double mount_pitch = NAN;
   for (const Item& it : items) {
@@ -518,7 +512,7 @@ TEST_CASE("export --heading-mode path: the vehicle faces along the path, the gim
   const Expected e = expected_waypoints(f.doc);
   const auto out = f.dir.path() / "out";
   REQUIRE(run_export(f.path, out, "--format qgc --heading-mode path --end land").exit_code == 0);
-  const auto items = qgc_items(json::parse(read_text(out / "mission.plan")));
+  const auto items = qgc_items(json::parse(test::read_text(out / "mission.plan")));
   CHECK(items.back().command == 21);  // land
   std::vector<const Item*> wps;
   for (const Item& it : items) {
@@ -596,7 +590,7 @@ TEST_CASE("export: bad input is refused with the flag or the reason", "[missions
     REQUIRE(test::run_cli(base + " " + kOriginFlag + " --allow-below-origin", true).exit_code == 0);
     REQUIRE(::stat(target.c_str(), &after) == 0);
     CHECK(before.st_ino != after.st_ino);
-    CHECK(read_text(target).rfind("{", 0) == 0);
+    CHECK(test::read_text(target).rfind("{", 0) == 0);
     for (const auto& entry : std::filesystem::directory_iterator(out)) {
       CHECK(entry.path().filename().string().find(".tmp") == std::string::npos);
     }
@@ -630,7 +624,7 @@ TEST_CASE("plan --export writes the chosen mission files beside plan.json", "[mi
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK(std::filesystem::exists(out / "plan.json"));
-    check_qgc_keys(json::parse(read_text(out / "mission.plan")));
+    check_qgc_keys(json::parse(test::read_text(out / "mission.plan")));
     pugi::xml_document doc;
     CHECK(doc.load_file((out / "mission.kml").c_str()));
     CHECK(!std::filesystem::exists(out / "mission.waypoints"));
@@ -644,7 +638,7 @@ TEST_CASE("planar plans aim guards at the wall pieces they covered first", "[mis
   REQUIRE(test::run_cli("plan " + test::shell_quote(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/hilbert2.geojson") +
                             " -o " + test::shell_quote(out.string()) + " --no-render --export csv " + kOriginFlag,
                         true).exit_code == 0);
-  const json plan = json::parse(read_text(out / "plan.json"));
+  const json plan = json::parse(test::read_text(out / "plan.json"));
   REQUIRE(plan["guards"].size() >= 2);
   double length = 0.0;
   for (const auto& g : plan["guards"]) {
@@ -655,7 +649,7 @@ TEST_CASE("planar plans aim guards at the wall pieces they covered first", "[mis
   }
   CHECK(length == Approx(plan["coverage"]["covered_area"].get<double>()));
   // Level view: every photo row has a gimbal pitch of ~0 (the walls are at the guards' height).
-  const auto lines = split(read_text(out / "mission.csv"), '\n');
+  const auto lines = split(test::read_text(out / "mission.csv"), '\n');
   std::size_t photos = 0;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const auto c = split(lines[i], ',');
@@ -674,9 +668,9 @@ TEST_CASE("floor-plan sector guards look along their heading", "[missions]") {
                             " -o " + test::shell_quote(out.string()) +
                             " --no-render --fov 120 --yaw fixed:30 --export csv " + kOriginFlag,
                         true).exit_code == 0);
-  const json plan = json::parse(read_text(out / "plan.json"));
+  const json plan = json::parse(test::read_text(out / "plan.json"));
   REQUIRE(!plan["guards"].empty());
-  const auto lines = split(read_text(out / "mission.csv"), '\n');
+  const auto lines = split(test::read_text(out / "mission.csv"), '\n');
   std::size_t photos = 0;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const auto c = split(lines[i], ',');
@@ -792,7 +786,7 @@ struct SortieFile {
 // time recomputed from the items alone (climb to the takeoff altitude, straight to the first
 // waypoint, legs, a hold per photo, straight back home).
 SortieFile read_sortie(const std::filesystem::path& file) {
-  const json plan = json::parse(read_text(file));
+  const json plan = json::parse(test::read_text(file));
   check_qgc_keys(plan);
   const auto items = qgc_items(plan);
   REQUIRE(items.size() >= 4);
@@ -886,7 +880,7 @@ TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on
   }
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  const json sorties = json::parse(read_text(out / "sorties.json"));
+  const json sorties = json::parse(test::read_text(out / "sorties.json"));
   REQUIRE(sorties["split"] == true);
   const std::size_t n = sorties["sorties"].size();
   REQUIRE(n >= 2);
@@ -930,7 +924,7 @@ TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on
     CHECK(fo.child("Placemark").child("LineString"));
   }
   CHECK(folders == n);
-  const auto lines = split(read_text(out / "mission.csv"), '\n');
+  const auto lines = split(test::read_text(out / "mission.csv"), '\n');
   CHECK(lines[0] == "sortie,index,lat,lon,alt_m,heading_deg,gimbal_pitch_deg,photo");
   CHECK(lines.size() == total_waypoints + 1);
   CHECK(lines.back().rfind(std::to_string(n) + ",", 0) == 0);
@@ -940,7 +934,7 @@ TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on
     const auto rcap = run_export(f.path, capped, "--format qgc --max-waypoints 12");
     INFO(rcap.output);
     REQUIRE(rcap.exit_code == 0);
-    const json sc = json::parse(read_text(capped / "sorties.json"));
+    const json sc = json::parse(test::read_text(capped / "sorties.json"));
     std::size_t photos = 0;
     for (std::size_t k = 0; k < sc["sorties"].size(); ++k) {
       char name[64];
@@ -958,7 +952,7 @@ TEST_CASE("export --max-flight-time: sorties that each fit, every photo once, on
     REQUIRE(r1.exit_code == 0);
     CHECK(std::filesystem::exists(one / "mission.plan"));
     CHECK(!std::filesystem::exists(one / "mission_01.plan"));
-    const json s1 = json::parse(read_text(one / "sorties.json"));
+    const json s1 = json::parse(test::read_text(one / "sorties.json"));
     CHECK(s1["split"] == false);
     CHECK(s1["sorties"].size() == 1);
     // The same folder split again: the single mission's files are removed, not left to fly.

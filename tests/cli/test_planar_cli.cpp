@@ -9,6 +9,7 @@
 
 #include "io/planar_file.hpp"
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using sightline::test::run_cli;
@@ -22,17 +23,13 @@ std::string scene(const std::string& name) {
   return std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/" + name;
 }
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+json read_plan(const std::filesystem::path& dir) {
+  return json::parse(sightline::test::read_text(dir / "plan.json"));
 }
 
-json read_plan(const std::filesystem::path& dir) { return json::parse(read_text(dir / "plan.json")); }
-
 // Runs `plan FILE -o OUT ARGS`, requires success and returns plan.json.
-json plan(const std::string& file, const std::filesystem::path& out, const std::string& args) {
+json plan_floor(const std::string& file, const std::filesystem::path& out,
+                const std::string& args) {
   const auto r = run_cli("plan " + shell_quote(file) + " -o " + shell_quote(out.string()) + " " + args,
                          true, 120);
   INFO(r.output);
@@ -88,7 +85,7 @@ const char* kSquareWithHole =
 TEST_CASE("plan on hilbert2 at 60 degrees: a 3D-schema plan.json at z = 0", "[cli][planar]") {
   TempDir dir;
   const auto out = dir.path() / "h2";
-  const json j = plan(scene("hilbert2.geojson"), out, "--max-incidence 60");
+  const json j = plan_floor(scene("hilbert2.geojson"), out, "--max-incidence 60");
   CHECK(j["schema"] == "sightline.plan/1");
   CHECK(j["planar"] == true);
   CHECK(j["mode"] == "interior");
@@ -128,16 +125,17 @@ TEST_CASE("plan on hilbert2 at 60 degrees: a 3D-schema plan.json at z = 0", "[cl
                         "view_top.png", "view_iso.png"}) {
     CHECK(std::filesystem::exists(out / f));
   }
-  CHECK(read_text(out / "view_top.png").substr(1, 3) == "PNG");
-  CHECK(read_text(out / "view_top.png") == read_text(out / "view_iso.png"));
-  const std::string csv = read_text(out / "guards.csv");
+  CHECK(sightline::test::read_text(out / "view_top.png").substr(1, 3) == "PNG");
+  CHECK(sightline::test::read_text(out / "view_top.png") ==
+        sightline::test::read_text(out / "view_iso.png"));
+  const std::string csv = sightline::test::read_text(out / "guards.csv");
   CHECK(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) == n + 1);
 
   // The effective configuration reproduces the plan. Only the roadmap differs: the start,
   // now given, is a terminal of its own instead of being the first guard's.
   const auto again = dir.path() / "again";
-  json k = plan(scene("hilbert2.geojson"), again,
-                "--no-render --config " + shell_quote((out / "config.toml").string()));
+  json k = plan_floor(scene("hilbert2.geojson"), again,
+                      "--no-render --config " + shell_quote((out / "config.toml").string()));
   json j2 = j;
   k.erase("roadmap");
   j2.erase("roadmap");
@@ -148,7 +146,7 @@ TEST_CASE("plan on a convex room with no incidence limit needs exactly one guard
           "[cli][planar]") {
   TempDir dir;
   const auto file = dir.write("room.geojson", kSquareRoom);
-  const json j = plan(file.string(), dir.path() / "out", "--max-incidence 90 --no-render");
+  const json j = plan_floor(file.string(), dir.path() / "out", "--max-incidence 90 --no-render");
   CHECK(j["guards"].size() == 1);
   CHECK(j["coverage"]["fraction"].get<double>() == Approx(1.0));
   CHECK(j["path_length"].get<double>() == 0.0);
@@ -159,7 +157,8 @@ TEST_CASE("plan reads WKT floor plans, and a start outside them is a --start err
           "[cli][planar]") {
   TempDir dir;
   const auto file = dir.write("l.wkt", "POLYGON ((0 0, 10 0, 10 10, 8 10, 8 2, 0 2, 0 0))");
-  const json j = plan(file.string(), dir.path() / "out", "--no-render --closed --start 1,1,5");
+  const json j =
+      plan_floor(file.string(), dir.path() / "out", "--no-render --closed --start 1,1,5");
   CHECK(j["planar"] == true);
   CHECK(j["input"]["edges"] == 6);
   CHECK(!j["guards"].empty());
@@ -184,7 +183,7 @@ TEST_CASE("exterior plan of a square with a courtyard: no reachable guard inside
           "[cli][planar]") {
   TempDir dir;
   const auto file = dir.write("block.geojson", kSquareWithHole);
-  const json j = plan(file.string(), dir.path() / "out", "--exterior --no-render");
+  const json j = plan_floor(file.string(), dir.path() / "out", "--exterior --no-render");
   CHECK(j["mode"] == "exterior");
   CHECK(j["input"]["edges"] == 12);  // the enclosing rectangle's 4 included
   CHECK(j["input"]["surface_area"].get<double>() == Approx(48.0));
@@ -227,17 +226,18 @@ TEST_CASE("a malformed floor plan fails with exit 1 naming the file", "[cli][pla
 TEST_CASE("planar plans are the same on 1 and 2 threads", "[cli][planar][determinism]") {
   TempDir dir;
   for (const char* name : {"hilbert2.geojson", "office.geojson"}) {
-    const json one = plan(scene(name), dir.path() / "t1", "--no-render --threads 1 --seed 7");
-    const json two = plan(scene(name), dir.path() / "t2", "--no-render --threads 2 --seed 7");
+    const json one = plan_floor(scene(name), dir.path() / "t1", "--no-render --threads 1 --seed 7");
+    const json two = plan_floor(scene(name), dir.path() / "t2", "--no-render --threads 2 --seed 7");
     CHECK(without_times(one) == without_times(two));
-    CHECK(read_text(dir.path() / "t1" / "path.csv") == read_text(dir.path() / "t2" / "path.csv"));
+    CHECK(sightline::test::read_text(dir.path() / "t1" / "path.csv") ==
+          sightline::test::read_text(dir.path() / "t2" / "path.csv"));
   }
 }
 
 TEST_CASE("plan on a floor plan with --fov: headings in plan.json, CSV and config", "[cli][planar][sector]") {
   TempDir dir;
   const auto out = dir.path() / "fov";
-  const json j = plan(scene("hilbert2.geojson"), out, "--no-render --fov 90");
+  const json j = plan_floor(scene("hilbert2.geojson"), out, "--no-render --fov 90");
   CHECK(j["constraints"]["fov_h_deg"] == 90.0);
   CHECK(j["constraints"]["heading"] == "free");
   CHECK(j["coverage"]["fraction_of_reachable"].get<double>() >= 0.99 - 1e-12);
@@ -249,7 +249,7 @@ TEST_CASE("plan on a floor plan with --fov: headings in plan.json, CSV and confi
     CHECK(h <= 180.0);
   }
   // The CSV files carry the heading last, guard rows only in path.csv.
-  const std::string guards = read_text(out / "guards.csv");
+  const std::string guards = sightline::test::read_text(out / "guards.csv");
   CHECK(guards.rfind("id,x,y,z,new_area,seen_area,heading_deg\n", 0) == 0);
   std::istringstream rows(guards);
   std::string row;
@@ -258,26 +258,28 @@ TEST_CASE("plan on a floor plan with --fov: headings in plan.json, CSV and confi
     const double h = std::stod(row.substr(row.rfind(',') + 1));
     CHECK(h == Approx(j["guards"][g]["heading_deg"].get<double>()).margin(1e-6));
   }
-  CHECK(read_text(out / "path.csv").rfind("x,y,z,is_guard,guard_id,heading_deg\n", 0) == 0);
+  CHECK(sightline::test::read_text(out / "path.csv")
+            .rfind("x,y,z,is_guard,guard_id,heading_deg\n", 0) == 0);
   // The effective configuration repeats it (the start, now given, changes only the roadmap).
-  json again = plan(scene("hilbert2.geojson"), dir.path() / "again",
-                    "--no-render --config " + shell_quote((out / "config.toml").string()));
+  json again = plan_floor(scene("hilbert2.geojson"), dir.path() / "again",
+                          "--no-render --config " + shell_quote((out / "config.toml").string()));
   json first = j;
   again.erase("roadmap");
   first.erase("roadmap");
   CHECK(without_times(again) == without_times(first));
 
   // A fixed heading is every guard's.
-  const json fixed = plan(scene("hilbert2.geojson"), dir.path() / "fixed",
-                          "--no-render --fov 120 --yaw fixed:30 --coverage 0.5");
+  const json fixed = plan_floor(scene("hilbert2.geojson"), dir.path() / "fixed",
+                                "--no-render --fov 120 --yaw fixed:30 --coverage 0.5");
   CHECK(fixed["constraints"]["heading"] == 30.0);
   for (const auto& g : fixed["guards"]) CHECK(g["heading_deg"] == 30.0);
 
   // Without --fov nothing of it is written.
-  const json omni = plan(scene("hilbert2.geojson"), dir.path() / "omni", "--no-render");
+  const json omni = plan_floor(scene("hilbert2.geojson"), dir.path() / "omni", "--no-render");
   CHECK_FALSE(omni["constraints"].contains("fov_h_deg"));
   CHECK_FALSE(omni["guards"][0].contains("heading_deg"));
-  CHECK(read_text(dir.path() / "omni" / "guards.csv").find("heading") == std::string::npos);
+  CHECK(sightline::test::read_text(dir.path() / "omni" / "guards.csv").find("heading") ==
+        std::string::npos);
 }
 
 TEST_CASE("floor-plan sector flags: errors name the flag", "[cli][planar][sector]") {

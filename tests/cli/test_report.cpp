@@ -17,24 +17,13 @@
 
 #include "render/palette.hpp"
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace sightline;
 namespace fs = std::filesystem;
 
 namespace {
-
-const char* kCubeObj =
-    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
-    "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\n"
-    "f 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Width and height from a PNG's IHDR chunk (bytes 16..23, big-endian).
 std::pair<unsigned, unsigned> png_size(const std::string& png) {
@@ -82,7 +71,7 @@ test::CliResult cli_in(const fs::path& dir, const std::string& args) {
 
 TEST_CASE("plan draws its views and report, render redraws the same bytes", "[report][cli]") {
   test::TempDir tmp;
-  tmp.write("cube.obj", kCubeObj);
+  tmp.write("cube.obj", test::kCubeTrianglesObj);
   auto r = cli_in(tmp.path(), "plan cube.obj -o out --coverage 1 --max-incidence 90 --size 320x240");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
@@ -90,11 +79,11 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
   for (const char* v : {"iso", "top", "front", "side"}) {
     const fs::path png = out / (std::string("view_") + v + ".png");
     REQUIRE(fs::exists(png));
-    CHECK(png_size(slurp(png)) == std::pair<unsigned, unsigned>{320, 240});
+    CHECK(png_size(test::read_text(png)) == std::pair<unsigned, unsigned>{320, 240});
     // Fully covered cube: nothing drawn in the "not seen" colour.
     CHECK(count_not_seen(png) == 0);
   }
-  const std::string html = slurp(out / "report.html");
+  const std::string html = test::read_text(out / "report.html");
   for (const char* f : {"view_iso.png", "plan.json", "guards.csv", "path.csv", "path.ply",
                         "path.gltf", "config.toml"}) {
     CHECK(html.find(std::string("\"") + f + "\"") != std::string::npos);
@@ -103,7 +92,7 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
   // The gap is taken against the any-placement bound only; the pool LP is named apart, with
   // what it means, and is never called a gap.
   {
-    const auto pj = nlohmann::json::parse(slurp(out / "plan.json"));
+    const auto pj = nlohmann::json::parse(test::read_text(out / "plan.json"));
     const auto& gb = pj["guard_bound"];
     CHECK_FALSE(gb.contains("lp_pool"));
     CHECK(gb["pool_lp"].contains("bound"));
@@ -122,7 +111,7 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
            html.find("pool LP (this plan's candidates only)") != std::string::npos));
     CHECK(html.find("not a bound on other placements") != std::string::npos);
   }
-  CHECK(slurp(out / "plan.json").find("\"render\"") != std::string::npos);
+  CHECK(test::read_text(out / "plan.json").find("\"render\"") != std::string::npos);
 
   // Re-render from the plan alone: identical PNG bytes.
   r = cli_in(tmp.path(), "render out/plan.json -o again --size 320x240");
@@ -130,10 +119,10 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
   REQUIRE(r.exit_code == 0);
   for (const char* v : {"iso", "top", "front", "side"}) {
     const std::string name = std::string("view_") + v + ".png";
-    CHECK(slurp(out / name) == slurp(tmp.path() / "again" / name));
+    CHECK(test::read_text(out / name) == test::read_text(tmp.path() / "again" / name));
   }
   // The report beside the re-rendered pictures links the plan's files in their folder.
-  CHECK(slurp(tmp.path() / "again" / "report.html").find("href=\"../out/plan.json\"") !=
+  CHECK(test::read_text(tmp.path() / "again" / "report.html").find("href=\"../out/plan.json\"") !=
         std::string::npos);
 
   // Flags: chosen views only, heat colouring, bad values refused before any work.
@@ -141,7 +130,7 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
   REQUIRE(r.exit_code == 0);
   CHECK(fs::exists(tmp.path() / "heat" / "view_top.png"));
   CHECK_FALSE(fs::exists(tmp.path() / "heat" / "view_iso.png"));
-  CHECK(png_size(slurp(tmp.path() / "heat" / "view_top.png")) ==
+  CHECK(png_size(test::read_text(tmp.path() / "heat" / "view_top.png")) ==
         std::pair<unsigned, unsigned>{200, 100});
   CHECK(cli_in(tmp.path(), "plan cube.obj -o bad --views iso,diagonal").exit_code == 2);
   CHECK(cli_in(tmp.path(), "plan cube.obj -o bad --size 320").exit_code == 2);
@@ -155,7 +144,7 @@ TEST_CASE("plan draws its views and report, render redraws the same bytes", "[re
 
 TEST_CASE("a partly seen cube shows the not-seen colour", "[report][cli]") {
   test::TempDir tmp;
-  tmp.write("cube.obj", kCubeObj);
+  tmp.write("cube.obj", test::kCubeTrianglesObj);
   const auto r = cli_in(tmp.path(), "plan cube.obj -o out --coverage 0.6 --max-incidence 50 "
                                     "--max-range 1.5 --views iso --size 320x240");
   INFO(r.output);
@@ -184,7 +173,7 @@ TEST_CASE("a hostile mesh name injects nothing into report.html", "[report][cli]
                                     "--size 320x240");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  const std::string html = slurp(tmp.path() / "out" / "report.html");
+  const std::string html = test::read_text(tmp.path() / "out" / "report.html");
   // The only scripts are the 3D view's: its scene data block and four inline scripts.
   std::size_t scripts = 0;
   for (auto at = html.find("<script"); at != std::string::npos; at = html.find("<script", at + 1))

@@ -19,6 +19,7 @@
 #include "io/glb.hpp"
 #include "render/palette.hpp"
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace sightline;
@@ -26,21 +27,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kCubeObj =
-    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
-    "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\n"
-    "f 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Plans the cube with a camera into DIR/out (report with its 3D view unless `extra` says).
 fs::path plan_cube(const test::TempDir& tmp, const std::string& extra = "") {
-  tmp.write("cube.obj", kCubeObj);
+  tmp.write("cube.obj", test::kCubeTrianglesObj);
   const auto r =
       test::run_cli("plan " + test::shell_quote((tmp.path() / "cube.obj").string()) + " -o " +
                         test::shell_quote((tmp.path() / "out").string()) +
@@ -83,7 +72,7 @@ int chromium(const fs::path& dir, const std::string& url, const std::string& arg
 // The page's console lines, less the GPU driver's performance notes (not the page's).
 std::vector<std::string> console_lines(const fs::path& log) {
   std::vector<std::string> out;
-  std::istringstream in(slurp(log));
+  std::istringstream in(test::read_text(log));
   for (std::string line; std::getline(in, line);) {
     if (line.find("CONSOLE") == std::string::npos) continue;
     if (line.find("GL Driver Message") != std::string::npos) continue;
@@ -114,8 +103,8 @@ TEST_CASE("report.html embeds the plan's 3D scene, counts as in plan.json, withi
           "[report][viewer][cli]") {
   test::TempDir tmp;
   const fs::path out = plan_cube(tmp);
-  const std::string html = slurp(out / "report.html");
-  const auto plan = nlohmann::json::parse(slurp(out / "plan.json"));
+  const std::string html = test::read_text(out / "report.html");
+  const auto plan = nlohmann::json::parse(test::read_text(out / "plan.json"));
   CHECK(fs::file_size(out / "report.html") <= 4u * 1024 * 1024);
   // Nothing may be fetched: the policy forbids it, and no element names an address.
   CHECK(html.find("content=\"default-src 'none';") != std::string::npos);
@@ -158,21 +147,22 @@ TEST_CASE("report-viewer off leaves the 3D view out, and config.toml repeats it"
           "[report][viewer][cli]") {
   test::TempDir tmp;
   const fs::path out = plan_cube(tmp, "--report-viewer off");
-  const std::string html = slurp(out / "report.html");
+  const std::string html = test::read_text(out / "report.html");
   CHECK(html.find("<script") == std::string::npos);
   CHECK(html.find("sl-view") == std::string::npos);       // nor its styles
   CHECK(html.find("view_iso.png") != std::string::npos);  // the pictures stay
   CHECK(fs::file_size(out / "report.html") < 100'000);
-  CHECK(slurp(out / "config.toml").find("report_viewer = \"off\"") != std::string::npos);
-  CHECK_FALSE(
-      nlohmann::json::parse(slurp(out / "plan.json"))["timings_ms"].contains("report_viewer"));
+  CHECK(test::read_text(out / "config.toml").find("report_viewer = \"off\"") != std::string::npos);
+  CHECK_FALSE(nlohmann::json::parse(test::read_text(out / "plan.json"))["timings_ms"].contains(
+      "report_viewer"));
   // `render` takes the flag too; the default draws the view again.
   auto r = test::run_cli("render " + test::shell_quote((out / "plan.json").string()) + " -o " +
                              test::shell_quote((tmp.path() / "again").string()) +
                              " --size 320x240 --views iso",
                          true, 120);
   REQUIRE(r.exit_code == 0);
-  CHECK(slurp(tmp.path() / "again" / "report.html").find("id=\"sl-scene\"") != std::string::npos);
+  CHECK(test::read_text(tmp.path() / "again" / "report.html").find("id=\"sl-scene\"") !=
+        std::string::npos);
   r = test::run_cli("plan " + test::shell_quote((tmp.path() / "cube.obj").string()) + " -o " +
                         test::shell_quote((tmp.path() / "bad").string()) + " --report-viewer maybe",
                     true);
@@ -185,20 +175,20 @@ TEST_CASE("the batch index links each report in plain rows that need no script",
           "[report][viewer][cli][batch]") {
   test::TempDir tmp;
   fs::create_directories(tmp.path() / "in");
-  tmp.write("in/cube.obj", kCubeObj);
+  tmp.write("in/cube.obj", test::kCubeTrianglesObj);
   const auto r = test::run_cli("batch " + test::shell_quote((tmp.path() / "in").string()) + " -o " +
                                    test::shell_quote((tmp.path() / "out").string()) +
                                    " --jobs 1 --views iso --size 320x240 --fov 70,55",
                                true, 180);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  const std::string index = slurp(tmp.path() / "out" / "index.html");
+  const std::string index = test::read_text(tmp.path() / "out" / "index.html");
   const auto link = index.find("<a href=\"cube.obj/report.html\">");
   REQUIRE(link != std::string::npos);
   // The row is static HTML: the link comes before the (sorting) script, and the report it
   // opens carries the 3D view.
   CHECK(link < index.find("<script"));
-  CHECK(slurp(tmp.path() / "out" / "cube.obj" / "report.html").find("id=\"sl-scene\"") !=
+  CHECK(test::read_text(tmp.path() / "out" / "cube.obj" / "report.html").find("id=\"sl-scene\"") !=
         std::string::npos);
 }
 
@@ -210,14 +200,14 @@ TEST_CASE("browser: the 3D view loads offline with no console message and select
   }
   test::TempDir tmp;
   const fs::path out = plan_cube(tmp);
-  const auto plan = nlohmann::json::parse(slurp(out / "plan.json"));
+  const auto plan = nlohmann::json::parse(test::read_text(out / "plan.json"));
   // #guard=1 selects guard 1 as a click would: its number, plan.json id and view are shown.
   const std::string url = "file://" + (out / "report.html").string() + "#guard=1";
   const int rc =
       chromium(tmp.path(), url, "--dump-dom", tmp.path() / "dom.html", tmp.path() / "log.txt");
-  INFO("chromium log: " << slurp(tmp.path() / "log.txt"));
+  INFO("chromium log: " << test::read_text(tmp.path() / "log.txt"));
   REQUIRE(rc == 0);
-  const std::string dom = slurp(tmp.path() / "dom.html");
+  const std::string dom = test::read_text(tmp.path() / "dom.html");
   CHECK(dom.find("data-viewer=\"ready\"") != std::string::npos);
   CHECK(dom.find("Guard 1 (plan.json guards[" + std::to_string(plan["tour"][0].get<int>()) +
                  "]) at") != std::string::npos);
@@ -243,7 +233,7 @@ TEST_CASE("browser: with scripts the 3D view draws the model, without it shows i
   // Scripts off: the same page with its policy's script permission taken out, so the browser
   // runs none (headless Chromium takes no screenshot with scripts disabled in its settings).
   {
-    std::string html = slurp(out / "report.html");
+    std::string html = test::read_text(out / "report.html");
     const std::string allow = "; script-src 'unsafe-inline'";
     const auto at = html.find(allow);
     REQUIRE(at != std::string::npos);

@@ -23,8 +23,8 @@ std::string read(const std::filesystem::path& p) {
   return s.str();
 }
 
-test::CliResult plan(const std::string& input, const std::filesystem::path& out,
-                     const std::string& flags) {
+test::CliResult plan_quiet(const std::string& input, const std::filesystem::path& out,
+                           const std::string& flags) {
   return test::run_cli("plan " + test::shell_quote(input) + " -o " +
                            test::shell_quote(out.string()) + " --no-render --quiet " + flags,
                        true, 120);
@@ -52,7 +52,7 @@ TEST_CASE("settings cli: a count out of range exits 2 naming the flag and its ra
             "error: invalid --audit-points: must be an integer in [0, 100000000] (got '2.5')"},
        }) {
     INFO(c.flags);
-    const auto r = plan(kScenes + "two_cubes.obj", out, "--max-range 3 " + c.flags);
+    const auto r = plan_quiet(kScenes + "two_cubes.obj", out, "--max-range 3 " + c.flags);
     CHECK(r.exit_code == 2);
     CHECK(r.output == c.message + "\n");
     CHECK_FALSE(std::filesystem::exists(out / "plan.json"));
@@ -74,8 +74,8 @@ TEST_CASE("settings cli: a config file's unknown key exits 2 naming the file and
           "[cli][settings]") {
   test::TempDir dir;
   const auto config = dir.write("typo.toml", "max_range = 3\nmax_rnage = 4\n");
-  const auto r = plan(kScenes + "two_cubes.obj", dir.path() / "out",
-                      "--config " + test::shell_quote(config.string()));
+  const auto r = plan_quiet(kScenes + "two_cubes.obj", dir.path() / "out",
+                            "--config " + test::shell_quote(config.string()));
   CHECK(r.exit_code == 2);
   CHECK(r.output == "error: " + config.string() +
                         ": line 2: unknown key 'max_rnage' (did you mean 'max_range'?)\n");
@@ -96,11 +96,11 @@ TEST_CASE("settings cli: config.toml replans to the same plan", "[cli][settings]
     const auto first = dir.path() / "first", again = dir.path() / "again";
     std::filesystem::remove_all(first);
     std::filesystem::remove_all(again);
-    REQUIRE(plan(run.input, first, run.flags).exit_code == 0);
+    REQUIRE(plan_quiet(run.input, first, run.flags).exit_code == 0);
     const auto config = dir.path() / "config.toml";
     std::filesystem::copy_file(first / "config.toml", config,
                                std::filesystem::copy_options::overwrite_existing);
-    const auto r = plan(run.input, again, "--config " + test::shell_quote(config.string()));
+    const auto r = plan_quiet(run.input, again, "--config " + test::shell_quote(config.string()));
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK(read(first / "guards.csv") == read(again / "guards.csv"));

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using sightline::test::run_cli;
@@ -20,16 +21,6 @@ using sightline::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-// A unit cube as OBJ, offset by `x` so files differ.
-std::string cube_obj(double x) {
-  std::ostringstream s;
-  for (int i = 0; i < 8; ++i) {
-    s << "v " << x + (i & 1) << " " << ((i >> 1) & 1) << " " << ((i >> 2) & 1) << "\n";
-  }
-  s << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-  return s.str();
-}
 
 // Runs `env sightline ARGS` through the shell; stdout and stderr are discarded.
 int run_with_env(const std::string& env, const std::string& args) {
@@ -58,8 +49,8 @@ TEST_CASE("bench plan: counts, a failure row with its reason and every documente
           "[cli][bench]") {
   TempDir t;
   fs::create_directories(t.path() / "corpus");
-  t.write("corpus/a.obj", cube_obj(0.0));
-  t.write("corpus/b.obj", cube_obj(3.0));
+  t.write("corpus/a.obj", sightline::test::cube_obj(0.0));
+  t.write("corpus/b.obj", sightline::test::cube_obj(3.0));
   t.write("corpus/broken.obj", "this is not a mesh\n\x01\x02 f 9 9 9\n");
   const auto r = run_cli("bench plan " + shell_quote((t.path() / "corpus").string()) +
                              " --no-render --jobs 2 --startup-runs 1 --json",
@@ -106,7 +97,7 @@ TEST_CASE("bench plan: counts, a failure row with its reason and every documente
 TEST_CASE("renderer module: loaded by a run that draws, never by one that does not",
           "[cli][render]") {
   TempDir t;
-  const fs::path mesh = t.write("cube.obj", cube_obj(0.0));
+  const fs::path mesh = t.write("cube.obj", sightline::test::cube_obj(0.0));
   const std::string log =
       "LD_DEBUG=files LD_DEBUG_OUTPUT=" + shell_quote((t.path() / "ld").string());
   REQUIRE(run_with_env(log + "-plan", "plan " + shell_quote(mesh.string()) + " -o " +

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "tests/cli_run.hpp"
+#include "tests/file_text.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace sightline;
@@ -16,11 +17,6 @@ using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
 namespace {
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
 }  // namespace
 
@@ -37,7 +33,7 @@ TEST_CASE("views CLI: K = 3 plans record the rule, histogram and an audit that a
                         " --no-render --no-guard-bound --audit-points 0 -o " + d + "/one",
                     true);
   REQUIRE(one.exit_code == 0);
-  const auto single = read_json(dir.path() / "one/plan.json");
+  const auto single = test::read_json(dir.path() / "one/plan.json");
   CHECK_FALSE(single["constraints"].contains("views_per_point"));
   CHECK_FALSE(single["coverage"].contains("views_histogram"));
 
@@ -47,7 +43,7 @@ TEST_CASE("views CLI: K = 3 plans record the rule, histogram and an audit that a
           "/three",
       true);
   REQUIRE(three.exit_code == 0);
-  const auto j = read_json(dir.path() / "three/plan.json");
+  const auto j = test::read_json(dir.path() / "three/plan.json");
   CHECK(j["constraints"]["views_per_point"] == 3);
   CHECK(j["constraints"]["triangulation_angle_deg"][0] == 10.0);
   CHECK(j["constraints"]["triangulation_angle_deg"][1] == 40.0);

@@ -14,17 +14,12 @@ using namespace sightline;
 
 namespace {
 
-RawMesh inward(RawMesh raw) {
-  for (auto& t : raw.triangles) std::swap(t[1], t[2]);
-  return raw;
-}
-
 // A closed cube wound either way (build_mesh left as it is).
 Mesh cube(bool outward) {
   MeshBuildOptions b;
   b.orient_closed_outwards = false;
   RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Ones());
-  return build_mesh(outward ? raw : inward(raw), b);
+  return build_mesh(outward ? raw : test::inward(raw), b);
 }
 
 FacingVotes votes(const Mesh& mesh, const ReachableOptions& o = {}) {
@@ -48,7 +43,7 @@ TEST_CASE("facing: a cube faces the robot outside when wound outwards, away when
   CHECK(in.back[0] == Approx(6.0));
   // An open cube (a 0.1 m hole, sealed for this robot), wound inwards: the same answer.
   const FacingVotes holed =
-      votes(build_mesh(inward(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.1))));
+      votes(build_mesh(test::inward(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.1))));
   CHECK(holed.away[0] == 1);
   CHECK(holed.back[0] > 5.9);
 }
@@ -98,7 +93,7 @@ TEST_CASE("a cube wound inwards plans like the cube wound outwards, with a warni
   for (const bool holed : {false, true}) {
     INFO((holed ? "open" : "closed") << " cube wound inwards");
     const Mesh mesh =
-        holed ? build_mesh(inward(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.05)))
+        holed ? build_mesh(test::inward(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.05)))
               : cube(false);
     const Plan in = plan_inspection(mesh, o);
     CHECK(in.guards.status == CoverageStatus::Complete);

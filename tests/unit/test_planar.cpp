@@ -13,6 +13,7 @@
 #include "io/planar_file.hpp"
 #include "io/planar_geojson.hpp"
 #include "io/planar_wkt.hpp"
+#include "tests/file_text.hpp"
 #include "tests/planar_brute_force.hpp"
 
 using namespace sightline;
@@ -55,8 +56,6 @@ PlanarGuardResult plan(const PlanarScene& scene, const SensorConstraints& sc, Pl
   return select_planar_guards(kernel, opt);
 }
 
-std::string source(const char* rel) { return std::string(SIGHTLINE_SOURCE_DIR) + "/" + rel; }
-
 }  // namespace
 
 TEST_CASE("planar polygons normalise orientation, normals point into the free region", "[planar]") {
@@ -90,7 +89,8 @@ TEST_CASE("planar polygons normalise orientation, normals point into the free re
 TEST_CASE("the Hilbert polygon has 4^(n+1) + 2 unit edges", "[planar]") {
   CHECK(PlanarWorkspace::interior(std::vector{hilbert_polygon(2)}).edges().size() == 66);
   CHECK(PlanarWorkspace::interior(std::vector{hilbert_polygon(3)}).edges().size() == 258);
-  const PlanarScene h4 = io::load_planar_scene(source("scenes/hilbert4.geojson"), io::PlanarMode::Interior);
+  const PlanarScene h4 =
+      io::load_planar_scene(test::source_path("scenes/hilbert4.geojson"), io::PlanarMode::Interior);
   CHECK(h4.workspace().edges().size() == 1026);
   for (const auto& e : h4.workspace().edges()) CHECK(e.length == 1.0);
 }
@@ -235,7 +235,8 @@ TEST_CASE("planar guards and distances are deterministic on 1 and 2 threads", "[
 }
 
 TEST_CASE("claimed planar coverage matches a brute-force boundary check within 1%", "[planar]") {
-  const PlanarScene office = io::load_planar_scene(source("scenes/office.geojson"), io::PlanarMode::Interior);
+  const PlanarScene office =
+      io::load_planar_scene(test::source_path("scenes/office.geojson"), io::PlanarMode::Interior);
   std::vector<std::pair<const PlanarScene*, SensorConstraints>> cases;
   const PlanarScene h2 = interior(hilbert_polygon(2));
   SensorConstraints a;
@@ -290,7 +291,7 @@ TEST_CASE("planar files: GeoJSON and WKT load, errors name the file", "[planar][
   CHECK(io::is_planar_file(json_file));
   CHECK(io::is_planar_file(wkt_file));
   CHECK_FALSE(io::is_planar_file(other));
-  CHECK(io::is_planar_file(source("scenes/corridors.geojson")));
+  CHECK(io::is_planar_file(test::source_path("scenes/corridors.geojson")));
   CHECK(io::load_planar_polygons(wkt_file).size() == 1);
   try {
     io::load_planar_scene(bad, io::PlanarMode::Interior);

@@ -10,6 +10,7 @@
 #include "core/planar/heading_choice.hpp"
 #include "core/random.hpp"
 #include "io/planar_file.hpp"
+#include "tests/file_text.hpp"
 #include "tests/planar_brute_force.hpp"
 
 using namespace sightline;
@@ -56,8 +57,6 @@ double length_of(const PlanarPieceSet& pieces, const std::vector<std::uint32_t>&
   for (auto id : ids) len += pieces.pieces[id].length;
   return len;
 }
-
-std::string source(const char* rel) { return std::string(SIGHTLINE_SOURCE_DIR) + "/" + rel; }
 
 }  // namespace
 
@@ -170,8 +169,9 @@ TEST_CASE("the chosen heading keeps the target in view and sees the most weight"
 TEST_CASE("plans with a sector reach their target and match a brute-force count within 1%",
           "[planar][sector]") {
   const PlanarScene office =
-      io::load_planar_scene(source("scenes/office.geojson"), io::PlanarMode::Interior);
-  const PlanarScene h2 = io::load_planar_scene(source("scenes/hilbert2.geojson"), io::PlanarMode::Interior);
+      io::load_planar_scene(test::source_path("scenes/office.geojson"), io::PlanarMode::Interior);
+  const PlanarScene h2 =
+      io::load_planar_scene(test::source_path("scenes/hilbert2.geojson"), io::PlanarMode::Interior);
   SensorConstraints a;
   a.max_incidence_deg = 60;
   SensorConstraints b;
@@ -207,7 +207,8 @@ TEST_CASE("plans with a sector reach their target and match a brute-force count 
 }
 
 TEST_CASE("sector plans are the same on 1 and 2 threads", "[planar][sector][determinism]") {
-  const PlanarScene s = io::load_planar_scene(source("scenes/office.geojson"), io::PlanarMode::Interior);
+  const PlanarScene s =
+      io::load_planar_scene(test::source_path("scenes/office.geojson"), io::PlanarMode::Interior);
   SensorConstraints sc;
   sc.max_incidence_deg = 60;
   const PlanarPieceSet pieces = make_pieces(s.workspace(), default_piece_length(s.workspace(), kInf));

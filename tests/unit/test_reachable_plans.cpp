@@ -18,7 +18,7 @@ namespace {
 // Every plan: no path segment crosses a triangle or leaves the workspace, the clearance holds
 // at samples every clearance / 4 along it, every guard is on the path (reached), and no guard
 // sits inside a solid (winding number <= 0.5).
-void check_plan(const Mesh& mesh, const Plan& plan) {
+void check_reachable_plan(const Mesh& mesh, const Plan& plan) {
   const RayCaster rc(mesh);
   for (std::size_t i = 0; i + 1 < plan.path.size(); ++i) {
     const Vec3 a = plan.path[i], b = plan.path[i + 1];
@@ -43,7 +43,7 @@ void check_plan(const Mesh& mesh, const Plan& plan) {
   CHECK(plan.unreachable_guards.empty());
 }
 
-double area_of(const Mesh& mesh, std::uint32_t object) {
+double object_area(const Mesh& mesh, std::uint32_t object) {
   double a = 0;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
     if (mesh.object_ids[t] == object) a += mesh.areas[t];
@@ -108,10 +108,10 @@ TEST_CASE("a room with a 1 mm hole and clearance 5 mm: no guard inside, its insi
   // robot cannot; each patch is at most 0.1 x 0.1); the outside cube is seen.
   REQUIRE(plan.warnings.size() == 1);
   CHECK(plan.warnings[0].find("1 object") != std::string::npos);
-  CHECK(plan.guards.unreachable_measure >= area_of(mesh, 1) - 0.05);
-  CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * area_of(mesh, 0));
-  CHECK(covered_area_of(mesh, plan, 2) >= 0.95 * area_of(mesh, 2));
-  check_plan(mesh, plan);
+  CHECK(plan.guards.unreachable_measure >= object_area(mesh, 1) - 0.05);
+  CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * object_area(mesh, 0));
+  CHECK(covered_area_of(mesh, plan, 2) >= 0.95 * object_area(mesh, 2));
+  check_reachable_plan(mesh, plan);
 }
 
 TEST_CASE("a doorway wider than twice the clearance and a start inside: the inside is inspected",
@@ -123,10 +123,10 @@ TEST_CASE("a doorway wider than twice the clearance and a start inside: the insi
   // cube (the merge step spends that slack where it saves a guard).
   o.guards.coverage_target = 1.0;
   const Plan plan = plan_inspection(mesh, o);
-  CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * area_of(mesh, 0));  // the room's walls
-  CHECK(covered_area_of(mesh, plan, 1) >= 0.9 * area_of(mesh, 1));  // the inner cube
+  CHECK(covered_area_of(mesh, plan, 0) >= 0.9 * object_area(mesh, 0));  // the room's walls
+  CHECK(covered_area_of(mesh, plan, 1) >= 0.9 * object_area(mesh, 1));  // the inner cube
   CHECK(plan.start == *o.route.start);
-  check_plan(mesh, plan);
+  check_reachable_plan(mesh, plan);
 }
 
 TEST_CASE("a body with a gap wider than the robot: from outside no guard enters, with "
@@ -142,13 +142,13 @@ TEST_CASE("a body with a gap wider than the robot: from outside no guard enters,
   for (const auto& g : plan.guards.guards) {
     CHECK_FALSE(((g.position.array() > 0.0).all() && (g.position.array() < 1.0).all()));
   }
-  CHECK(covered_area_of(mesh, plan, 1) < 0.5 * area_of(mesh, 1));  // seen only through the gap
-  check_plan(mesh, plan);
+  CHECK(covered_area_of(mesh, plan, 1) < 0.5 * object_area(mesh, 1));  // seen only through the gap
+  check_reachable_plan(mesh, plan);
   o.free_space.enter_enclosed = true;
   o.guards.coverage_target = 0.99;
   const Plan in = plan_inspection(mesh, o);
   CHECK(in.free_space.enclosed_voxels == 0);
-  CHECK(covered_area_of(mesh, in, 1) >= 0.9 * area_of(mesh, 1));
+  CHECK(covered_area_of(mesh, in, 1) >= 0.9 * object_area(mesh, 1));
   CHECK(in.unreachable_guards.empty());
 }
 
@@ -166,7 +166,7 @@ TEST_CASE("interpenetrating closed shells and an open box: no guard inside a sol
     // Inside faces: box 2's faces at x in (0.5, 1) and box 1's +x face inside box 2.
     CHECK(plan.guards.unreachable_measure > 0.4 * 0.4 * 2 + 4 * 0.5 * 0.4 - 0.05);
     CHECK(plan.guards.fraction_of_reachable() >= 0.99);
-    check_plan(mesh, plan);
+    check_reachable_plan(mesh, plan);
   }
   SECTION("a box with its top face missing") {
     RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Ones());
@@ -176,7 +176,7 @@ TEST_CASE("interpenetrating closed shells and an open box: no guard inside a sol
     REQUIRE_FALSE(mesh.closed);
     const Plan plan = plan_inspection(mesh, o);
     REQUIRE(plan.guards.guards.size() > 3);
-    check_plan(mesh, plan);
+    check_reachable_plan(mesh, plan);
   }
 }
 
@@ -208,7 +208,7 @@ TEST_CASE("a flight band 3-6 m above a tilted panel field covers it", "[reachabl
     CHECK(g.position.z() >= 3.0);
     CHECK(g.position.z() <= 6.0);
   }
-  check_plan(mesh, plan);
+  check_reachable_plan(mesh, plan);
 }
 
 TEST_CASE("a guard the sampled roadmap misses is joined through the voxel graph",
@@ -354,8 +354,8 @@ TEST_CASE("a wall across the workspace: guards behind it are dropped, handed bac
   // The +x cube was handed back, found no candidate a path reaches, and is unreachable: none
   // of it covered, all of it in the unreachable area. The -x cube is inspected.
   CHECK(covered_area_of(mesh, plan, 2) == 0.0);
-  CHECK(plan.guards.unreachable_measure >= area_of(mesh, 2) * (1 - 1e-9));
-  CHECK(covered_area_of(mesh, plan, 1) >= 0.95 * area_of(mesh, 1));
+  CHECK(plan.guards.unreachable_measure >= object_area(mesh, 2) * (1 - 1e-9));
+  CHECK(covered_area_of(mesh, plan, 1) >= 0.95 * object_area(mesh, 1));
   CHECK(plan.guards.status == CoverageStatus::Partial);
   CHECK(plan.guards.guards.size() + plan.unreachable_guards.size() >= 2);
 }

@@ -90,7 +90,7 @@ std::vector<Vec3> free_points(const FreeSpace& space, std::size_t count, std::ui
   return out;
 }
 
-Aabb cube(double h) {
+Aabb cube_box(double h) {
   Aabb b;
   b.add(Vec3::Constant(-h));
   b.add(Vec3::Constant(h));
@@ -104,7 +104,7 @@ TEST_CASE("roadmap around a wall: valid edges, detour close to the analytic leng
   const Mesh mesh = build_mesh(wall_scene());
   const RayCaster rc(mesh);
   const double c = 0.2;
-  const FreeSpace space(rc, mesh, cube(5), c);
+  const FreeSpace space(rc, mesh, cube_box(5), c);
   const std::vector<Vec3> guards = {{-2, 0, 0}, {2, 0, 0}, {-3, 2, 2}, {3, -3, -2}};
   REQUIRE(rc.occluded(guards[0], guards[1]));
 
@@ -149,7 +149,7 @@ TEST_CASE("a guard sealed in a hollow box is unreachable, the others connect", "
   const Mesh mesh = build_mesh(raw);
   const RayCaster rc(mesh);
   const double c = 0.15;
-  const FreeSpace space(rc, mesh, cube(5), c);
+  const FreeSpace space(rc, mesh, cube_box(5), c);
   const std::vector<Vec3> guards = {{-3, -3, -3}, {2, 2, 2}, {3, -3, 0},
                                     {2.9, 2, 2} /* in the shell */, {-3, 3, 1}};
   REQUIRE(space.is_free(guards[1]));
@@ -183,7 +183,7 @@ TEST_CASE("a guard sealed in a hollow box is unreachable, the others connect", "
 TEST_CASE("a start that is not free reaches nothing", "[roadmap]") {
   const Mesh mesh = build_mesh(test::box_raw({-1, -1, -1}, {1, 1, 1}));
   const RayCaster rc(mesh);
-  const FreeSpace space(rc, mesh, cube(5), 0.1);
+  const FreeSpace space(rc, mesh, cube_box(5), 0.1);
   const std::vector<Vec3> guards = {{3, 3, 3}, {-3, 3, 3}};
   const Roadmap map = build_roadmap(space, guards, {0, 0, 0});
   CHECK_FALSE(map.start_free);
@@ -201,7 +201,7 @@ TEST_CASE("cluttered scene: triangle inequality, path length, determinism over t
   const Mesh mesh = build_mesh(clutter_scene(25, 5));
   const RayCaster rc(mesh);
   const double c = 0.25;
-  const FreeSpace space(rc, mesh, cube(10), c);
+  const FreeSpace space(rc, mesh, cube_box(10), c);
   const std::vector<Vec3> guards = free_points(space, 40, 9);
   const Vec3 start = free_points(space, 1, 21).front();
 
@@ -283,7 +283,7 @@ TEST_CASE("cluttered scene: triangle inequality, path length, determinism over t
 TEST_CASE("shortcutting keeps the chosen vertices and never lengthens", "[roadmap]") {
   const Mesh mesh = build_mesh(wall_scene());
   const RayCaster rc(mesh);
-  const FreeSpace space(rc, mesh, cube(5), 0.2);
+  const FreeSpace space(rc, mesh, cube_box(5), 0.2);
   // A zig-zag on one side of the wall; vertex 3 must stay.
   const std::vector<Vec3> pts = {{-3, -3, 0}, {-1, -2, 1}, {-3, -1, 0}, {-1, 0, -1},
                                  {-3, 1, 0},  {-1, 2, 0},  {-3, 3, 0}};

@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kSource = SIGHTLINE_SOURCE_DIR;
+const fs::path kSourceDir = SIGHTLINE_SOURCE_DIR;
 
 // Signed volume of each object, about the object's own first vertex.
 std::map<std::string, double> object_volumes(const Mesh& m) {
@@ -34,7 +34,7 @@ void check_paper_settings(const fs::path& toml_path) {
 }  // namespace
 
 TEST_CASE("two_cubes scene: two closed outward unit cubes, 12 m^2", "[io][scenes]") {
-  const auto loaded = io::load_mesh(kSource / "scenes/two_cubes.obj");
+  const auto loaded = io::load_mesh(kSourceDir / "scenes/two_cubes.obj");
   const Mesh& m = loaded.mesh;
   CHECK(m.triangle_count() == 24);
   CHECK(m.closed);
@@ -45,11 +45,11 @@ TEST_CASE("two_cubes scene: two closed outward unit cubes, 12 m^2", "[io][scenes
     INFO(name);
     CHECK(v == Approx(1.0));  // positive: faces point outwards
   }
-  check_paper_settings(kSource / "scenes/two_cubes.toml");
+  check_paper_settings(kSourceDir / "scenes/two_cubes.toml");
 }
 
 TEST_CASE("cubes_and_tetrahedra scene: 4 cubes + 3 tetrahedra, closed, outward", "[io][scenes]") {
-  const auto loaded = io::load_mesh(kSource / "scenes/cubes_and_tetrahedra.obj");
+  const auto loaded = io::load_mesh(kSourceDir / "scenes/cubes_and_tetrahedra.obj");
   const Mesh& m = loaded.mesh;
   CHECK(m.triangle_count() == 4 * 12 + 3 * 4);
   CHECK(m.closed);
@@ -65,14 +65,14 @@ TEST_CASE("cubes_and_tetrahedra scene: 4 cubes + 3 tetrahedra, closed, outward",
   }
   CHECK(m.bbox.min.isApprox(Vec3(0, 0, 0)));
   CHECK(m.bbox.max.isApprox(Vec3(6, 6, 3)));
-  check_paper_settings(kSource / "scenes/cubes_and_tetrahedra.toml");
+  check_paper_settings(kSourceDir / "scenes/cubes_and_tetrahedra.toml");
 }
 
 TEST_CASE("a glTF mesh referenced by three nodes becomes three placed objects", "[io][gltf]") {
   // tests/data/instanced_triangle.gltf: triangle (0,0,0) (1,0,0) (0,1,0) used by instance_a
   // (no transform), instance_b (+3 x) and instance_c (+10 x under a parent "group" at +5 z).
   // glTF is +y up: the plan frame has (x, y, z)_file -> (x, -z, y).
-  const auto loaded = io::load_mesh(kSource / "tests/data/instanced_triangle.gltf");
+  const auto loaded = io::load_mesh(kSourceDir / "tests/data/instanced_triangle.gltf");
   const Mesh& m = loaded.mesh;
   CHECK(to_string(loaded.up) == "+y");
   CHECK(m.triangle_count() == 3);  // 3 x the single unique triangle

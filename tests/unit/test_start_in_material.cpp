@@ -12,11 +12,6 @@ using namespace sightline;
 
 namespace {
 
-RawMesh inward(RawMesh raw) {
-  for (auto& t : raw.triangles) std::swap(t[1], t[2]);
-  return raw;
-}
-
 bool refused(const Mesh& mesh, const Vec3& start) {
   try {
     refuse_start_in_material(mesh, start);
@@ -34,7 +29,7 @@ TEST_CASE("a start in the wall of a thick box is refused, in its cavity accepted
           "[start-in-material]") {
   // Outer shell outwards, inner shell inwards: the wall between them is the solid.
   RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Constant(3));
-  test::append(raw, inward(test::box_raw(Vec3::Ones(), Vec3::Constant(2))));
+  test::append(raw, test::inward(test::box_raw(Vec3::Ones(), Vec3::Constant(2))));
   const Mesh thick = build_mesh(raw);
   CHECK_FALSE(thick.orientation_flipped);
   CHECK(file_winding_number(thick, Vec3(0.5, 1.5, 1.5)) == Approx(1.0).margin(1e-6));
@@ -48,7 +43,7 @@ TEST_CASE("an inward-wound room is a valid start, an outward-wound solid is not"
           "[start-in-material]") {
   const Vec3 centre = Vec3::Constant(0.5);
   // Closed: build_mesh turns the room outwards, the file's winding still says room.
-  const Mesh room = build_mesh(inward(test::box_raw(Vec3::Zero(), Vec3::Ones())));
+  const Mesh room = build_mesh(test::inward(test::box_raw(Vec3::Zero(), Vec3::Ones())));
   CHECK(room.orientation_flipped);
   CHECK_FALSE(refused(room, centre));
   CHECK(refused(build_mesh(test::box_raw(Vec3::Zero(), Vec3::Ones())), centre));
@@ -57,7 +52,7 @@ TEST_CASE("an inward-wound room is a valid start, an outward-wound solid is not"
   CHECK_FALSE(open_solid.closed);
   CHECK(refused(open_solid, centre));
   const Mesh open_room =
-      build_mesh(inward(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.2)));
+      build_mesh(test::inward(test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.2)));
   CHECK_FALSE(refused(open_room, centre));
   CHECK_FALSE(refused(open_solid, Vec3(2, 0.5, 0.5)));
 }

@@ -24,7 +24,7 @@ namespace {
 
 using test::Setup;
 
-RawMesh small_scene() {
+RawMesh merge_scene() {
   RawMesh raw = test::box_raw({0, 0, 0}, {1, 1, 1});
   test::append(raw, test::box_raw({2, 0.5, 0}, {3, 1.5, 1}));
   test::append(raw, test::box_raw({0.5, 2.5, 0}, {1.5, 3.5, 2}));
@@ -110,7 +110,7 @@ GuardResult loop_guards(const Setup& st, std::size_t k, const CameraModel* camer
 
 TEST_CASE("the multi-view search keeps the rule (or the floor) and never adds guards",
           "[multiview][view_merge]") {
-  Setup st(small_scene(), sensor(), 0.1, 3.0);
+  Setup st(merge_scene(), sensor(), 0.1, 3.0);
   const CameraModel camera;
   for (bool with_camera : {false, true}) {
     const CameraModel* cam = with_camera ? &camera : nullptr;
@@ -155,7 +155,7 @@ TEST_CASE("the multi-view search keeps the rule (or the floor) and never adds gu
 
 TEST_CASE("the multi-view search drops duplicated guards and is the same on 1 and 2 threads",
           "[multiview][view_merge]") {
-  Setup st(small_scene(), sensor(), 0.1, 3.0);
+  Setup st(merge_scene(), sensor(), 0.1, 3.0);
   const CameraModel camera;
   const auto pool = draw_pool(st, 200, &camera);
   const GuardResult loop = loop_guards(st, 3, &camera);
@@ -194,7 +194,7 @@ TEST_CASE("multi-view plans: the search after greedy multicover keeps the target
           "[multiview][view_merge]") {
   // Through select_guards: the plan's guards are the search's, no more than greedy's, and the
   // rule still meets the target on what the loop did not give up on.
-  Setup st(small_scene(), sensor(), 0.1, 3.0);
+  Setup st(merge_scene(), sensor(), 0.1, 3.0);
   GuardOptions o;
   o.coverage_target = 0.95;
   o.seed = 3;

@@ -61,7 +61,7 @@ const nlohmann::json& primitive_of(const io::GlbContent& g, const nlohmann::json
   return g.json["meshes"][node["mesh"].get<std::size_t>()]["primitives"][0];
 }
 
-CameraModel camera(double h, double v) {
+CameraModel viewer_camera(double h, double v) {
   CameraModel c;
   c.fov_h_deg = h;
   c.fov_v_deg = v;
@@ -119,7 +119,7 @@ TEST_CASE("the 3D scene's counts match the plan, and each guard's runs are what 
   o.patches.patch_size = 1.5;
   o.free_space.margin = 1.5;
   o.guards.coverage_target = 1.0;
-  o.guards.camera = camera(70, 55);
+  o.guards.camera = viewer_camera(70, 55);
   const Plan plan = plan_inspection(mesh, o);
   REQUIRE(plan.guards.guards.size() >= 2);
   REQUIRE(plan.path.size() >= 2);

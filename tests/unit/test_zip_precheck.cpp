@@ -35,7 +35,7 @@ const std::string kModel =
 
 std::vector<ZipEntry> package() { return fuzz::package_3mf_entries(kModel); }
 
-std::string refusal(const fs::path& file) {
+std::string zip_refusal(const fs::path& file) {
   try {
     (void)io::load_mesh(file, io::LoadOptions{});
   } catch (const InputError& e) {
@@ -72,62 +72,63 @@ TEST_CASE("zip entries with a wrong CRC, size or method are refused", "[io][zip]
     return std::string(b);
   };
   const std::uint32_t data_crc = reference_crc32(kModel);
-  CHECK(refusal(t.write("crc.3mf", zip(bad_crc))) ==
-        "zip entry '3D/3dmodel.model': CRC-32 mismatch (stored " + hex(data_crc ^ 1u) +
-            ", data " + hex(data_crc) + ")");
+  CHECK(zip_refusal(t.write("crc.3mf", zip(bad_crc))) ==
+        "zip entry '3D/3dmodel.model': CRC-32 mismatch (stored " + hex(data_crc ^ 1u) + ", data " +
+            hex(data_crc) + ")");
   // A wrong CRC in an entry assimp's 3MF reader never opens is still a corrupt file.
   auto bad_types = package();
   bad_types[0].crc_xor = 0x80000000u;
-  CHECK(contains(refusal(t.write("types.3mf", zip(bad_types))),
+  CHECK(contains(zip_refusal(t.write("types.3mf", zip(bad_types))),
                  "zip entry '[Content_Types].xml': CRC-32 mismatch"));
 
   auto local = package();
   local[2].local_crc_xor = 1;  // local header disagrees with the central directory
-  CHECK(contains(refusal(t.write("local.3mf", zip(local))),
+  CHECK(contains(zip_refusal(t.write("local.3mf", zip(local))),
                  "zip entry '3D/3dmodel.model' cannot be opened"));
 
   auto longer = package();
   longer[2].extra_size = 1000;  // assimp would allocate the declared size, then fail
-  CHECK(refusal(t.write("size.3mf", zip(longer))) ==
+  CHECK(zip_refusal(t.write("size.3mf", zip(longer))) ==
         "zip entry '3D/3dmodel.model' inflates to " + std::to_string(kModel.size()) +
             " bytes, its directory entry says " + std::to_string(kModel.size() + 1000));
 
   auto method = package();
   method[2].method = 99;  // no such compression method
-  CHECK(contains(refusal(t.write("method.3mf", zip(method))),
+  CHECK(contains(zip_refusal(t.write("method.3mf", zip(method))),
                  "zip entry '3D/3dmodel.model' cannot be opened (compression method 99"));
 
   auto dots = package();
   dots.push_back({"3D/../../evil.model", "x"});
-  CHECK(contains(refusal(t.write("dots.3mf", zip(dots))), "has a '..' folder in its name"));
+  CHECK(contains(zip_refusal(t.write("dots.3mf", zip(dots))), "has a '..' folder in its name"));
 }
 
 TEST_CASE("a 3MF package must name an existing root model part", "[io][zip]") {
   test::TempDir t;
   auto missing = package();
   missing[1].data = rels("/3D/missing.model");  // assimp: ai_assert in D3MFOpcPackage.cpp, abort
-  CHECK(refusal(t.write("missing.3mf", zip(missing))) ==
+  CHECK(zip_refusal(t.write("missing.3mf", zip(missing))) ==
         "the 3MF root model part '/3D/missing.model' named by '_rels/.rels' is not in the "
         "package (or is empty)");
   auto empty = package();
   empty[2].data.clear();  // assimp lists only non-empty entries
-  CHECK(contains(refusal(t.write("empty.3mf", zip(empty))), "is not in the package"));
+  CHECK(contains(zip_refusal(t.write("empty.3mf", zip(empty))), "is not in the package"));
 
   auto not_xml = package();
   not_xml[1].data = "<Relationships><Relationship";  // assimp then opens "" and aborts
-  CHECK(refusal(t.write("notxml.3mf", zip(not_xml))) ==
+  CHECK(zip_refusal(t.write("notxml.3mf", zip(not_xml))) ==
         "zip entry '_rels/.rels' (the 3MF package relationships) is not well-formed XML");
 
   auto no_rels = package();
   no_rels.erase(no_rels.begin() + 1);
-  CHECK(contains(refusal(t.write("norels.3mf", zip(no_rels))), "3MF package without '_rels/.rels'"));
+  CHECK(contains(zip_refusal(t.write("norels.3mf", zip(no_rels))),
+                 "3MF package without '_rels/.rels'"));
 
   auto other_type = package();
   other_type[1].data = rels("/3D/3dmodel.model", "http://example.com/thumbnail");
-  CHECK(contains(refusal(t.write("type.3mf", zip(other_type))),
+  CHECK(contains(zip_refusal(t.write("type.3mf", zip(other_type))),
                  "'_rels/.rels' has no 3MF start-part relationship"));
 
-  CHECK(refusal(t.write("text.3mf", "solid x\nendsolid x\n")) ==
+  CHECK(zip_refusal(t.write("text.3mf", "solid x\nendsolid x\n")) ==
         "not a zip archive (a 3MF file is a zip package), or its end of central directory record "
         "is corrupt");
 }
@@ -147,5 +148,5 @@ TEST_CASE("zips reach the precheck whenever a zip-reading importer may open them
   test::TempDir t;
   auto missing = package();
   missing[1].data = rels("/3D/missing.model");
-  CHECK(contains(refusal(t.write("model.bin", zip(missing))), "is not in the package"));
+  CHECK(contains(zip_refusal(t.write("model.bin", zip(missing))), "is not in the package"));
 }
