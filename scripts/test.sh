@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Checks the formatting of the lines changed since the last commit (scripts/check-format.sh),
+# Checks the formatting of the lines changed since the last commit (scripts/check-format.sh) and
+# the names the unity build's batches would see twice (scripts/check-unity-names.py),
 # sets up (packages + a Release build of every target in ./build: CLI, tests, Python module,
 # benchmarks; a unity build, see scripts/setup.sh), runs the whole test suite with CTest, then
 # builds the suite again under AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan and
@@ -10,6 +11,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/check-format.sh
+# Names two files of one target define alike would clash in the unity build's batches.
+scripts/check-unity-names.py
 # The layers scripts/setup.sh leaves out of a CLI-only build, switched on in case it made one.
 SIGHTLINE_TARGETS=all scripts/setup.sh -DSIGHTLINE_BUILD_TESTS=ON -DSIGHTLINE_PYTHON=ON \
   -DSIGHTLINE_BUILD_BENCHMARKS=ON
