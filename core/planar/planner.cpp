@@ -3,11 +3,11 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/route/distance_matrix.hpp"
+#include "core/elapsed.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/planar/roadmap.hpp"
-#include "core/elapsed.hpp"
+#include "core/route/distance_matrix.hpp"
 #include "core/route/tour.hpp"
 
 namespace sightline {
