@@ -41,6 +41,32 @@ class GeometryError : public Error {
   std::size_t triangle_;
 };
 
+// `text` with each `{key}` (a snake_case setting name) written as spell(key); other braces are
+// kept as they are, so that a quoted value with braces stays as given. Core's messages and
+// warnings name settings this way ("check {scale} or {units}") and never spell a front end's
+// syntax; each front end spells them its way (the CLI: `--scale`, Python: `scale`).
+inline std::string spell_keys(const std::string& text,
+                              const std::function<std::string(const std::string&)>& spell) {
+  const auto is_key = [](const std::string& k) {
+    if (k.empty()) return false;
+    for (const char c : k) {
+      if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == ' ')) return false;
+    }
+    return true;
+  };
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const std::size_t close = text[i] == '{' ? text.find('}', i) : std::string::npos;
+    if (close == std::string::npos || !is_key(text.substr(i + 1, close - i - 1))) {
+      out += text[i];
+      continue;
+    }
+    out += spell(text.substr(i + 1, close - i - 1));
+    i = close;
+  }
+  return out;
+}
+
 // A setting (or a library call's argument) out of its valid range. `key` is the setting's name
 // as core and the settings table write it (`patch_size`); the reason may name other settings
 // as `{key}` ("must be smaller than {max_range}"). Core never spells a front end's syntax:
@@ -64,25 +90,7 @@ class ParameterError : public Error {
  private:
   static std::string compose(const std::string& key, const std::string& reason,
                              const std::function<std::string(const std::string&)>& spell) {
-    std::string out = "invalid " + spell(key) + ": ";
-    for (std::size_t i = 0; i < reason.size(); ++i) {
-      const std::size_t close = reason[i] == '{' ? reason.find('}', i) : std::string::npos;
-      if (close == std::string::npos || !is_key(reason.substr(i + 1, close - i - 1))) {
-        out += reason[i];
-        continue;
-      }
-      out += spell(reason.substr(i + 1, close - i - 1));
-      i = close;
-    }
-    return out;
-  }
-  // Only `{snake_case}` is a reference, so that a quoted value with braces stays as given.
-  static bool is_key(const std::string& s) {
-    if (s.empty()) return false;
-    for (const char c : s) {
-      if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == ' ')) return false;
-    }
-    return true;
+    return "invalid " + spell(key) + ": " + spell_keys(reason, spell);
   }
 
   std::string key_;

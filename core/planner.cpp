@@ -144,10 +144,10 @@ std::string nothing_reachable_warning(const Plan& plan) {
   std::string why =
       fs.reachable_voxels == 0
           ? "no free space: the robot can reach no position in the workspace (it lies inside "
-            "the model or within --clearance of it, or the openings to it are narrower than the "
-            "free space resolves; check --workspace, --start, --clearance and --voxel-size)"
-          : "no free space sees the surface: every reachable position is out of --max-range of "
-            "it or outside its view (check --workspace and --max-range)";
+            "the model or within {clearance} of it, or the openings to it are narrower than the "
+            "free space resolves; check {workspace}, {start}, {clearance} and {voxel_size})"
+          : "no free space sees the surface: every reachable position is out of {max_range} of "
+            "it or outside its view (check {workspace} and {max_range})";
   return why + "; status no_free_space";
 }
 
@@ -218,8 +218,8 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     // Out of time before the free space was known: no guard (none could be verified), the
     // surface neither covered nor unreachable, status time_limit.
     plan.warnings.push_back(
-        "free space: not finished within --time-limit; no guard was placed (raise --time-limit, "
-        "or raise --voxel-size for a coarser, faster grid)");
+        "free space: not finished within {time_limit}; no guard was placed (raise {time_limit}, "
+        "or raise {voxel_size} for a coarser, faster grid)");
     plan.guards.covered.assign(plan.patches.count(), 0);
     plan.guards.unreachable.assign(plan.patches.count(), 0);
     finish_guards(kernel, false, plan.guards);

@@ -77,7 +77,8 @@ struct Plan {
   PlanAudit audit;               // with ReportOptions::audit_samples
   RoadmapStats roadmap;
   PlanTimings timings;
-  // e.g. the default patch size grown to fit the budget, objects flipped to face the robot
+  // e.g. the default patch size grown to fit the budget, objects flipped to face the robot;
+  // settings are named as {key} (spell_keys in core/error.hpp spells them for a front end)
   std::vector<std::string> warnings;
 };
 

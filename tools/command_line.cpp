@@ -70,7 +70,9 @@ int run_command_line(std::vector<std::string> argv_text) {
   try {
     args = with_config_flags(argv_text, app);
   } catch (const sightline::Error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    // Core names settings as {key} (core/error.hpp); the command line spells them as flags.
+    std::cerr << "error: " << sightline::spell_keys(e.what(), sightline::app::cli_spelling(app))
+              << "\n";
     return kExitUsage;
   }
   std::vector<char*> argv_expanded;
@@ -92,7 +94,9 @@ int run_command_line(std::vector<std::string> argv_text) {
     std::cerr << "error: " << e.message(sightline::app::cli_spelling(app)) << "\n";
     return kExitUsage;
   } catch (const sightline::Error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    // Core names settings as {key} (core/error.hpp); the command line spells them as flags.
+    std::cerr << "error: " << sightline::spell_keys(e.what(), sightline::app::cli_spelling(app))
+              << "\n";
     return kExitInputFailure;
   } catch (const std::bad_alloc&) {
     std::cerr << "error: out of memory\n";

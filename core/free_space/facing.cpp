@@ -66,7 +66,7 @@ std::string describe_flips(const Mesh& mesh, const FacingVotes& votes) {
   std::snprintf(buf, sizeof buf, "%zu object%s (%.4g m^2: ", count, count == 1 ? "" : "s", total);
   return std::string("orientation: ") + buf + names +
          ") faced away from the space the robot can reach and were flipped to face it (one-sided "
-         "inspection sees a surface from its front only; --two-sided sees both sides)";
+         "inspection sees a surface from its front only; {two_sided} sees both sides)";
 }
 
 void flip_objects(std::span<const std::uint8_t> objects, Mesh& mesh, PatchSet& patches) {

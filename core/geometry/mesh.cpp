@@ -167,7 +167,7 @@ Mesh build_mesh(RawMesh raw, const MeshBuildOptions& options) {
     char text[200];
     std::snprintf(text, sizeof text,
                   "the model is %g m across, below the smallest size Sightline can plan on (%g m: "
-                  "the ray caster's single precision); check --scale or --units",
+                  "the ray caster's single precision); check {scale} or {units}",
                   diag, kMinModelSize);
     throw GeometryError(text);
   }

@@ -63,7 +63,9 @@ void register_errors(py::module_& m) {
     } catch (const InputError& e) {
       set_error(mesh_error, with_keywords(e.what()), "filename", py::str(e.file()));
     } catch (const GeometryError& e) {
-      set_error(geometry_error, e.what(), "triangle",
+      // Core names settings as {key}; a keyword is the key itself.
+      set_error(geometry_error, spell_keys(e.what(), [](const std::string& key) { return key; }),
+                "triangle",
                 e.triangle() == GeometryError::npos ? py::object(py::none())
                                                     : py::object(py::int_(e.triangle())));
     } catch (const render::RenderError& e) {

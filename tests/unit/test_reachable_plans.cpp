@@ -321,7 +321,8 @@ TEST_CASE("a time limit that has run out before the free space is built: status 
   CHECK(plan.guards.covered.size() == plan.patches.count());
   CHECK(plan.free_space.reachable_voxels == 0);
   REQUIRE_FALSE(plan.warnings.empty());
-  CHECK(plan.warnings.back().find("--time-limit") != std::string::npos);
+  // Core names the setting by its key; the command line spells it (--time-limit).
+  CHECK(plan.warnings.back().find("{time_limit}") != std::string::npos);
   // The same plan without the limit covers the cube.
   o.stop.time_limit_s = std::numeric_limits<double>::infinity();
   const Plan full = plan_inspection(mesh, o);

@@ -99,6 +99,11 @@ TEST_CASE("settings: ParameterError carries the key, and each front end spells i
         "invalid --min-range: must be smaller than --max-range (see piece_length)");
   CHECK(ParameterError("camera focal_length_mm", "must be positive").message(cli_spelling(cli)) ==
         "invalid --camera focal_length_mm: must be positive");
+  // Warnings and other errors name settings the same way; each front end spells them.
+  CHECK(spell_keys("check {scale} or {units}; {Not a key} {}", cli_spelling(cli)) ==
+        "check --scale or --units; {Not a key} {}");
+  CHECK(spell_keys("raise {time_limit}", [](const std::string& k) { return k; }) ==
+        "raise time_limit");
   // A real check in core: SensorConstraints names both settings by key.
   SensorConstraints s;
   s.max_range = 1.0;
