@@ -1,5 +1,6 @@
 #include "app/plan_flags.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -357,6 +358,16 @@ std::string numbers_text(std::initializer_list<double> values) {
     sep = ",";
   }
   return s.str();
+}
+
+std::string spell_plan_settings(const std::string& text,
+                                const std::function<std::string(const std::string&)>& spell) {
+  const auto& rows = PlanFlags::settings();
+  return spell_keys(text, [&](const std::string& key) {
+    const bool setting = std::any_of(rows.begin(), rows.end(),
+                                     [&](const Setting<PlanFlags>& r) { return r.key == key; });
+    return setting ? spell(key) : "{" + key + "}";
+  });
 }
 
 }  // namespace sightline::app

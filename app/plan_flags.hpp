@@ -5,6 +5,7 @@
 // the sensor, camera or mesh rows) plus the line of to_plan_options (or the stage) that reads it.
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,6 +83,13 @@ struct PlanFlagOptions {
   // The registered option with long name `name` (without dashes), or nullptr.
   CLI::Option* find(const std::string& name) const;
 };
+
+// A core text (a warning, an error) with each `{key}` that names a plan setting (a row of
+// PlanFlags::settings(), the sensor, camera and mesh rows included) written as spell(key). Any
+// other `{...}` stays as written: core puts file and object names into its texts, and those may
+// hold braces.
+std::string spell_plan_settings(const std::string& text,
+                                const std::function<std::string(const std::string&)>& spell);
 
 // Registers the plan flags on `sub` (with the last-value-wins policy --config relies on).
 PlanFlagOptions add_plan_flags(CLI::App& sub, PlanFlags& f, PlanFlagSet set = {});

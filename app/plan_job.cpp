@@ -65,7 +65,7 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   Plan plan = plan_inspection(loaded.mesh, options, progress);
   printer->finish();
   // Core names settings as {key}; this job is the command line's, which spells them as flags.
-  for (auto& w : plan.warnings) w = spell_keys(w, flag_of);
+  for (auto& w : plan.warnings) w = spell_plan_settings(w, flag_of);
   for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s: %s\n", job.mesh.c_str(), w.c_str());
   // A file that lost faces in reading says so in plan.json too, not only on stderr (above).
   const auto loss = io::face_loss_warnings(loaded.faces);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/plan_flags.hpp"
 #include "app/setting.hpp"
 #include "core/error.hpp"
 #include "io/config_file.hpp"
@@ -71,7 +72,8 @@ int run_command_line(std::vector<std::string> argv_text) {
     args = with_config_flags(argv_text, app);
   } catch (const sightline::Error& e) {
     // Core names settings as {key} (core/error.hpp); the command line spells them as flags.
-    std::cerr << "error: " << sightline::spell_keys(e.what(), sightline::app::cli_spelling(app))
+    std::cerr << "error: "
+              << sightline::app::spell_plan_settings(e.what(), sightline::app::cli_spelling(app))
               << "\n";
     return kExitUsage;
   }
@@ -95,7 +97,8 @@ int run_command_line(std::vector<std::string> argv_text) {
     return kExitUsage;
   } catch (const sightline::Error& e) {
     // Core names settings as {key} (core/error.hpp); the command line spells them as flags.
-    std::cerr << "error: " << sightline::spell_keys(e.what(), sightline::app::cli_spelling(app))
+    std::cerr << "error: "
+              << sightline::app::spell_plan_settings(e.what(), sightline::app::cli_spelling(app))
               << "\n";
     return kExitInputFailure;
   } catch (const std::bad_alloc&) {

@@ -2,6 +2,7 @@
 
 #include <pybind11/eval.h>
 
+#include "app/plan_flags.hpp"
 #include "core/error.hpp"
 #include "keywords.hpp"
 #include "render/render_error.hpp"
@@ -64,7 +65,8 @@ void register_errors(py::module_& m) {
       set_error(mesh_error, with_keywords(e.what()), "filename", py::str(e.file()));
     } catch (const GeometryError& e) {
       // Core names settings as {key}; a keyword is the key itself.
-      set_error(geometry_error, spell_keys(e.what(), [](const std::string& key) { return key; }),
+      set_error(geometry_error,
+                app::spell_plan_settings(e.what(), [](const std::string& key) { return key; }),
                 "triangle",
                 e.triangle() == GeometryError::npos ? py::object(py::none())
                                                     : py::object(py::int_(e.triangle())));

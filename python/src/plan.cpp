@@ -77,7 +77,8 @@ py::object run_plan(const py::object& mesh_or_path, const py::object& progress,
   // A Ctrl-C during the stages after guard selection (roadmap, tour) is raised now.
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   // Core names settings as {key}; a keyword is the key itself.
-  for (auto& w : h.plan.warnings) w = spell_keys(w, [](const std::string& key) { return key; });
+  for (auto& w : h.plan.warnings)
+    w = app::spell_plan_settings(w, [](const std::string& key) { return key; });
   for (const auto& w : h.plan.warnings) {
     if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
   }

@@ -104,6 +104,9 @@ TEST_CASE("settings: ParameterError carries the key, and each front end spells i
         "check --scale or --units; {Not a key} {}");
   CHECK(spell_keys("raise {time_limit}", [](const std::string& k) { return k; }) ==
         "raise time_limit");
+  // In core's free text only plan settings are spelled: an object name's braces stay.
+  CHECK(spell_plan_settings("check {scale}; objects {lid} faced away", cli_spelling(cli)) ==
+        "check --scale; objects {lid} faced away");
   // A real check in core: SensorConstraints names both settings by key.
   SensorConstraints s;
   s.max_range = 1.0;
