@@ -5,10 +5,101 @@
 #include <bit>
 #include <cmath>
 
+#include "core/geometry/winding_gradient.hpp"
 #include "core/geometry/winding_number.hpp"
 #include "core/parallel.hpp"
 
 namespace sightline {
+
+namespace {
+
+// The open part's net boundary may have at most this many edges for readings to be carried
+// along the gradient: beyond it a gradient costs about as much as a reading.
+constexpr std::size_t kMaxCarriedEdges = 64;
+// Carried values within this of the threshold are read again exactly. The carried value's own
+// error (the midpoint rule over at most 21 steps, kept 4 steps from any boundary edge) is far
+// smaller; the reading it started from is as accurate as any reading (its far field counts
+// clusters by their dipole), so a carried decision is as good as a reading's.
+constexpr double kExactBand = 0.002;
+
+// Up to 8^3 voxel centres origin + stride * (x, y, z), bit z * 64 + y * 8 + x of `members`.
+struct Lattice {
+  VoxelIndex origin{0, 0, 0};
+  std::int64_t stride = 1;
+  std::array<std::uint64_t, 8> members{};
+};
+
+// Reads u = closed part + winding at every member of `lattice` and calls decide(bit, u) on each
+// until it returns true. The first member is read exactly; the others are reached through face
+// neighbours (whose connecting segment crosses no surface: both are free centres of a leaf, or
+// points of one free convex unit) and take the neighbour's value plus the gradient at the
+// segment's midpoint along it. A reading is exact instead when no gradient is given, when the
+// midpoint is within `near` metres of a boundary edge (where the gradient changes fast), or
+// when the carried value is within kExactBand of 0.5.
+template <class Reading, class Decide>
+void read_lattice(const Lattice& lattice, const SparseFreeGrid& grid, const Reading& reading,
+                  const WindingGradient* gradient, double near, const Decide& decide) {
+  const auto has = [&](int bit) {
+    return (lattice.members[static_cast<std::size_t>(bit / 64)] >> (bit % 64)) & 1u;
+  };
+  const auto centre = [&](int bit) {
+    return grid.centre({lattice.origin[0] + (bit % 8) * lattice.stride,
+                        lattice.origin[1] + (bit / 8 % 8) * lattice.stride,
+                        lattice.origin[2] + (bit / 64) * lattice.stride});
+  };
+  if (!gradient) {
+    for (int bit = 0; bit < 512; ++bit)
+      if (has(bit) && decide(bit, reading(centre(bit)))) return;
+    return;
+  }
+  std::array<double, 512> value{};
+  std::array<std::uint64_t, 8> seen{};
+  std::array<std::int16_t, 512> queue{};
+  int head = 0, tail = 0;
+  for (int bit = 0; bit < 512 && tail == 0; ++bit) {
+    if (!has(bit)) continue;
+    value[static_cast<std::size_t>(bit)] = reading(centre(bit));
+    seen[static_cast<std::size_t>(bit / 64)] |= std::uint64_t{1} << (bit % 64);
+    queue[static_cast<std::size_t>(tail++)] = static_cast<std::int16_t>(bit);
+    if (decide(bit, value[static_cast<std::size_t>(bit)])) return;
+  }
+  const double near2 = near * near;
+  // Members not connected to the first through the lattice are started afresh.
+  for (int next_start = 0;;) {
+    while (head < tail) {
+      const int from = queue[static_cast<std::size_t>(head++)];
+      const Vec3 c_from = centre(from);
+      const int x = from % 8, y = from / 8 % 8, z = from / 64;
+      const int neighbours[6][2] = {{x > 0, from - 1}, {x < 7, from + 1},  {y > 0, from - 8},
+                                    {y < 7, from + 8}, {z > 0, from - 64}, {z < 7, from + 64}};
+      for (const auto& [ok, to] : neighbours) {
+        if (!ok || !has(to) || ((seen[static_cast<std::size_t>(to / 64)] >> (to % 64)) & 1u))
+          continue;
+        seen[static_cast<std::size_t>(to / 64)] |= std::uint64_t{1} << (to % 64);
+        const Vec3 c_to = centre(to);
+        double edge2 = 0.0;
+        const Vec3 g = gradient->at(0.5 * (c_from + c_to), &edge2);
+        double u = value[static_cast<std::size_t>(from)] + g.dot(c_to - c_from);
+        if (edge2 < near2 || std::abs(std::abs(u) - 0.5) < kExactBand) u = reading(c_to);
+        value[static_cast<std::size_t>(to)] = u;
+        queue[static_cast<std::size_t>(tail++)] = static_cast<std::int16_t>(to);
+        if (decide(to, u)) return;
+      }
+    }
+    while (next_start < 512 &&
+           (!has(next_start) ||
+            ((seen[static_cast<std::size_t>(next_start / 64)] >> (next_start % 64)) & 1u)))
+      ++next_start;
+    if (next_start == 512) return;
+    const int bit = next_start;
+    value[static_cast<std::size_t>(bit)] = reading(centre(bit));
+    seen[static_cast<std::size_t>(bit / 64)] |= std::uint64_t{1} << (bit % 64);
+    queue[static_cast<std::size_t>(tail++)] = static_cast<std::int16_t>(bit);
+    if (decide(bit, value[static_cast<std::size_t>(bit)])) return;
+  }
+}
+
+}  // namespace
 
 std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, SparseFreeGrid& grid,
                            StopLatch* deadline) {
@@ -101,9 +192,13 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, S
   VoxelIndex start_voxel{-1, -1, -1};
   if (start) grid.locate(*start, start_voxel);
   std::vector<std::uint8_t> enclosed(points.size(), 0);
-  // A leaf group whose reading is near the threshold is read voxel by voxel (the winding
-  // changes fastest near gaps, where the decision matters); `mask` then keeps only the voxels
-  // that read above it.
+  // Near-threshold parts are read voxel by voxel. Where the open part's net boundary has few
+  // edges (a skin closed but for some holes, or one flat sheet), most of those readings are
+  // carried from a neighbour along the winding number's gradient instead (see
+  // read_lattice); with many edges the gradient costs as much as a reading.
+  const WindingGradient gradient(mesh, open);
+  const bool carry = gradient.edge_count() <= kMaxCarriedEdges;
+  const double voxel = grid.cell().maxCoeff();
   constexpr double kNearThreshold = 0.2;
   parallel_for(
       points.size(),
@@ -117,30 +212,40 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, S
           enclosed[i] = w > 0.5;
           return;
         }
-        if (!p.leaf) {
-          // A homogeneous unit is blocked whole when any of its voxel centres (every one of a
-          // tile, every 8th of a block) reads above the threshold: it seals a little more, never
-          // less.
-          const std::int64_t step = p.unit.kind == GridUnit::Tile ? 1 : 8;
-          VoxelIndex v;
-          for (v[2] = p.unit.lo[2]; v[2] < p.unit.hi[2] && !enclosed[i]; v[2] += step)
-            for (v[1] = p.unit.lo[1]; v[1] < p.unit.hi[1] && !enclosed[i]; v[1] += step)
-              for (v[0] = p.unit.lo[0]; v[0] < p.unit.hi[0] && !enclosed[i]; v[0] += step)
-                enclosed[i] = std::abs(closed_part + winding.at(grid.centre(v))) > 0.5;
-          return;
+        // The lattice of voxel centres to read: a leaf part's voxels; every voxel of a tile;
+        // every 8th voxel of a block (a homogeneous unit is blocked whole when any of them reads
+        // above the threshold: it seals a little more, never less).
+        Lattice lattice;
+        if (p.leaf) {
+          lattice.origin = {p.unit.lo[0] - p.unit.lo[0] % SparseFreeGrid::kTile,
+                            p.unit.lo[1] - p.unit.lo[1] % SparseFreeGrid::kTile,
+                            p.unit.lo[2] - p.unit.lo[2] % SparseFreeGrid::kTile};
+          lattice.members = p.mask;
+        } else {
+          lattice.origin = p.unit.lo;
+          lattice.stride = p.unit.kind == GridUnit::Tile ? 1 : 8;
+          lattice.members.fill(0);
+          for (int z = 0; z < 8; ++z)
+            for (int y = 0; y < 8; ++y)
+              for (int x = 0; x < 8; ++x) {
+                const VoxelIndex v{lattice.origin[0] + x * lattice.stride,
+                                   lattice.origin[1] + y * lattice.stride,
+                                   lattice.origin[2] + z * lattice.stride};
+                if (v[0] < p.unit.hi[0] && v[1] < p.unit.hi[1] && v[2] < p.unit.hi[2])
+                  lattice.members[static_cast<std::size_t>(z)] |= std::uint64_t{1} << (y * 8 + x);
+              }
         }
-        const VoxelIndex base{p.unit.lo[0] - p.unit.lo[0] % SparseFreeGrid::kTile,
-                              p.unit.lo[1] - p.unit.lo[1] % SparseFreeGrid::kTile,
-                              p.unit.lo[2] - p.unit.lo[2] % SparseFreeGrid::kTile};
+        const auto reading = [&](const Vec3& at) { return closed_part + winding.at(at); };
+        std::array<std::uint64_t, 8> above{};
+        read_lattice(lattice, grid, reading, carry ? &gradient : nullptr,
+                     4.0 * voxel * static_cast<double>(lattice.stride), [&](int bit, double u) {
+                       if (std::abs(u) <= 0.5) return false;
+                       above[static_cast<std::size_t>(bit / 64)] |= std::uint64_t{1} << (bit % 64);
+                       return !p.leaf;  // a unit is decided by its first voxel above
+                     });
         for (std::size_t z = 0; z < 8; ++z) {
-          for (std::uint64_t bits = p.mask[z]; bits; bits &= bits - 1) {
-            const int b = std::countr_zero(bits);
-            const VoxelIndex v{base[0] + b % 8, base[1] + b / 8,
-                               base[2] + static_cast<std::int64_t>(z)};
-            if (std::abs(closed_part + winding.at(grid.centre(v))) <= 0.5)
-              p.mask[z] &= ~(std::uint64_t{1} << b);
-          }
-          enclosed[i] = enclosed[i] || p.mask[z] != 0;
+          if (p.leaf) p.mask[z] = above[z];
+          enclosed[i] = enclosed[i] || above[z] != 0;
         }
       },
       64);

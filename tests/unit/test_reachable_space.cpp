@@ -12,6 +12,7 @@
 #include "core/free_space/reachable_space.hpp"
 #include "core/free_space/sparse_grid.hpp"
 #include "core/free_space/triangle_box.hpp"
+#include "core/geometry/winding_gradient.hpp"
 #include "core/geometry/winding_number.hpp"
 #include "core/random.hpp"
 #include "tests/scenes.hpp"
@@ -319,6 +320,80 @@ TEST_CASE("fast winding number agrees with the exact sum on open and closed mesh
   CHECK(solid.at({0.4, 0.4, 0.4}) == Approx(1.0));
   CHECK(std::abs(solid.at({0.8, 0.4, 0.4})) < 1e-6);
   CHECK(std::abs(solid.at({9.0, -4.0, 3.0})) < 1e-9);
+}
+
+TEST_CASE(
+    "the winding number's gradient comes from the net boundary alone and matches the exact "
+    "sum's central differences",
+    "[free_space]") {
+  // An open box (a 0.4 m hole in one wall) and a closed cube inside it.
+  RawMesh raw = test::box_with_hole_raw(Vec3::Zero(), Vec3::Ones(), 0.4);
+  test::append(raw, test::box_raw({0.3, 0.3, 0.3}, {0.5, 0.5, 0.5}));
+  const Mesh mesh = build_mesh(raw);
+  const WindingGradient gradient(mesh);
+  // The closed cube's edges all cancel; the hole's rim is what is left.
+  std::vector<std::uint8_t> cube(mesh.triangle_count(), 0);
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) cube[t] = mesh.object_ids[t] == 1;
+  CHECK(WindingGradient(mesh, cube).edge_count() == 0);
+  CHECK(WindingGradient(mesh, cube).at({0.4, 0.4, 0.45}).norm() == 0.0);
+  REQUIRE(gradient.edge_count() > 0);
+  Rng rng = Rng::for_item(5, 12, 0);
+  double worst = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 p(rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5));
+    const double h = 1e-5;
+    Vec3 difference;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 e = h * Vec3::Unit(k);
+      difference[k] =
+          (test::winding_number(mesh, p + e) - test::winding_number(mesh, p - e)) / (2 * h);
+    }
+    worst =
+        std::max(worst, (gradient.at(p) - difference).norm() / std::max(1.0, difference.norm()));
+  }
+  CHECK(worst < 1e-4);
+  // The nearest rim edge: the hole's rim lies in the wall x = 1, 0.4 m square about its centre.
+  double near2 = 0.0;
+  gradient.at({1.0, 0.5, 0.5}, &near2);
+  CHECK(std::sqrt(near2) == Approx(0.2).margin(1e-9));
+}
+
+TEST_CASE("two open sheets in an L: the rule blocks exactly where the exact winding passes 0.5",
+          "[free_space]") {
+  // A 1 m floor (normal +z) and a 0.5 m wall along x = 1 facing it (normal -x), both open: over
+  // the floor |winding| is just under 0.5 and passes it in the corner between them. The rule
+  // reads voxel by voxel there, carrying readings along the gradient of the six rim edges (the
+  // shared edge cancels).
+  RawMesh raw;
+  raw.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 0, 0.5}, {1, 1, 0.5}};
+  raw.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  const Mesh mesh = build_mesh(raw);
+  REQUIRE(WindingGradient(mesh).edge_count() == 6);
+  ReachableOptions o;
+  o.voxel_size = 0.01;
+  const double clearance = 0.02;
+  const ReachableSpace space(mesh, Aabb{{-0.2, -0.2, -0.2}, {1.2, 1.2, 0.7}}, clearance, o);
+  REQUIRE(space.stats().enclosed_voxels > 0);
+  const SparseFreeGrid& grid = space.grid();
+  std::size_t above = 0, below = 0;
+  for (std::int64_t z = 0; z < grid.dims()[2]; z += 3)
+    for (std::int64_t y = 0; y < grid.dims()[1]; y += 5)
+      for (std::int64_t x = 0; x < grid.dims()[0]; x += 3) {
+        const Vec3 c = grid.centre({x, y, z});
+        if (c.z() < 0.05 || c.x() > 0.95 || c.y() < 0.1 || c.y() > 0.9)
+          continue;  // near the sheets
+        const double w = std::abs(test::winding_number(mesh, c));
+        if (w > 0.55) {
+          ++above;
+          REQUIRE_FALSE(grid.voxel_reached({x, y, z}));
+        } else if (w < 0.3) {
+          ++below;
+          INFO(c.transpose() << " w " << w << " free " << grid.voxel_free({x, y, z}));
+          REQUIRE(grid.voxel_reached({x, y, z}));
+        }
+      }
+  CHECK(above > 20);
+  CHECK(below > 20);
 }
 
 TEST_CASE("a box with a slit: the clearance seals it for a wide robot, the winding rule for any "
