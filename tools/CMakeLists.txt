@@ -5,6 +5,10 @@ file(GLOB SIGHTLINE_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 # empty in `sightline`, live only in the test build below.
 list(REMOVE_ITEM SIGHTLINE_TOOL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/worker_fault.cpp)
 add_library(sightline_tool_objects OBJECT ${SIGHTLINE_TOOL_SOURCES})
+# The global operator new (huge pages for large blocks) stands alone: no unity batch, no
+# precompiled header.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/huge_page_allocation.cpp PROPERTIES
+  SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
 target_compile_definitions(sightline_tool_objects PUBLIC
   SIGHTLINE_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(sightline_tool_objects PUBLIC sightline_app sightline_core sightline_io
