@@ -19,6 +19,7 @@ PlanarSegmentGrid::PlanarSegmentGrid(const PlanarWorkspace& ws) {
                    0.5 * mean);
   // Keep the grid at most ~4M cells whatever the input.
   cell_ = std::max(cell_, span / 2048.0);
+  inv_cell_ = 1.0 / cell_;
   const double pad = 1e-6 * span;
   origin_ = b.min - Vec2(pad, pad);
   nx_ = std::max(1, static_cast<int>(std::ceil((ext.x() + 2 * pad) / cell_)));
@@ -42,11 +43,16 @@ PlanarSegmentGrid::PlanarSegmentGrid(const PlanarWorkspace& ws) {
     for_cells(E[i], [&](std::size_t c) { ids_[count[c]++] = i; });
 }
 
+// Cells by multiplication with the inverse side (a division per coordinate was a sixth of a
+// floor plan's guard loop). Round-off at a border only moves a point to the neighbouring cell,
+// and walls touching a border are bucketed on both sides.
 int PlanarSegmentGrid::cx(double x) const {
-  return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / cell_)), 0, nx_ - 1);
+  const double f = (x - origin_.x()) * inv_cell_;
+  return f <= 0.0 ? 0 : (f >= nx_ - 1 ? nx_ - 1 : static_cast<int>(f));
 }
 int PlanarSegmentGrid::cy(double y) const {
-  return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_)), 0, ny_ - 1);
+  const double f = (y - origin_.y()) * inv_cell_;
+  return f <= 0.0 ? 0 : (f >= ny_ - 1 ? ny_ - 1 : static_cast<int>(f));
 }
 
 template <class F>

@@ -62,6 +62,7 @@ class PlanarSegmentGrid {
 
   Vec2 origin_{0, 0};
   double cell_ = 1.0;
+  double inv_cell_ = 1.0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> start_;  // CSR: cell c holds ids_[start_[c] .. start_[c+1])
   std::vector<std::uint32_t> ids_;
