@@ -37,7 +37,10 @@ std::size_t hand_back_surface(const VisibilityKernel& kernel, const FreeSpace& s
   if (!any) return 0;
   options.accept = accept;
   options.classify_unreachable = false;
+  // The hand-back only tops up: no re-solve of its few guards, whether asked for by
+  // `resolve` or by a runners-up pool.
   improve.resolve = false;
+  improve.resolve_pool = 0;
   GuardResult extra = select_guards(kernel, space, options, improve);
   if (extra.guards.empty()) return 0;
   const std::size_t added = extra.guards.size();
