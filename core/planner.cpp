@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <optional>
 
 #include "core/audit/coverage_audit.hpp"
 #include "core/elapsed.hpp"
@@ -62,7 +63,11 @@ void connect_guards(const FreeSpace& space, const VisibilityKernel& kernel,
   std::vector<std::size_t> order;
   if (paths.n > 1) {
     const DistanceMatrix d(paths.n, paths.distance);
+    // Pairs without an exact leg hold upper bounds: the bound runs on the lower matrix.
+    std::optional<DistanceMatrix> lower;
+    if (!paths.exact) lower.emplace(paths.n, paths.lower);
     TourOptions to;
+    to.bound_distances = lower ? &*lower : nullptr;
     to.closed = options.route.closed;
     to.start = 0;
     to.seed = options.seed;

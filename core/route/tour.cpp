@@ -21,18 +21,29 @@ TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
   }
   TourResult result;
   if (n == 0) return result;
+  if (options.bound_distances && options.bound_distances->size() != n) {
+    throw ParameterError("bound_distances", "has " + std::to_string(options.bound_distances->size()) +
+                                                " nodes, the tour " + std::to_string(n));
+  }
 
   result.order = mst_preorder(d, options.start);
   result.mst_preorder_length = tour_length(d, result.order, options.closed);
+  std::vector<std::size_t> other;
   if (n == 3 && !options.closed) {
     // Two candidate paths; take the shorter (the first on a tie, as the walk ordered them).
-    std::vector<std::size_t> other{result.order[0], result.order[2], result.order[1]};
-    if (tour_length(d, other, false) < result.mst_preorder_length) result.order = other;
+    other = {result.order[0], result.order[2], result.order[1]};
+    if (tour_length(d, other, false) < result.mst_preorder_length) std::swap(result.order, other);
   }
   if (n <= 3) {
-    // Every closed tour of <= 3 nodes has the same length: nothing to improve, bound exact.
+    // Every closed tour of <= 3 nodes has the same length: nothing to improve, bound exact
+    // (on the bound's matrix: the shortest of the same candidates there).
     result.improved_length = tour_length(d, result.order, options.closed);
     result.lower_bound = result.improved_length;
+    if (const DistanceMatrix* b = options.bound_distances) {
+      double best = tour_length(*b, result.order, options.closed);
+      if (!other.empty()) best = std::min(best, tour_length(*b, other, false));
+      result.lower_bound = std::min(best, result.improved_length);
+    }
     return result;
   }
 
@@ -58,7 +69,7 @@ TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
       b.start = options.start;
       b.upper_bound = std::min(local_length, result.mst_preorder_length);
       b.stop = options.stop;
-      bound = held_karp_bound(d, b);
+      bound = held_karp_bound(options.bound_distances ? *options.bound_distances : d, b);
     }
   });
   const double improved_length = tour_length(d, improved, options.closed);

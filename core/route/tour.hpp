@@ -24,6 +24,10 @@ struct TourOptions {
   // descent always complete; deadline only). Results are deterministic unless it cuts a phase
   // short.
   StopCondition stop;
+  // When set, the Held-Karp bound is computed on this matrix instead: one entrywise at most the
+  // true travel costs, where `d` holds upper bounds for some pairs (ShortestPaths::lower), so
+  // the bound holds for every tour in the true metric. Same size as `d`.
+  const DistanceMatrix* bound_distances = nullptr;
 };
 
 struct TourResult {

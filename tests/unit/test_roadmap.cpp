@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <queue>
 
 #include "core/error.hpp"
 #include "core/free_space/free_space.hpp"
@@ -13,6 +14,7 @@
 #include "core/geometry/ray_caster.hpp"
 #include "core/route/roadmap.hpp"
 #include "core/route/shortest_paths.hpp"
+#include "core/route/tour.hpp"
 #include "tests/scenes.hpp"
 
 using namespace sightline;
@@ -297,4 +299,162 @@ TEST_CASE("shortcutting keeps the chosen vertices and never lengthens", "[roadma
   CHECK(polyline_length(cut.points) <= polyline_length(pts));
   const std::size_t unsorted[] = {4, 2};
   CHECK_THROWS_AS(shortcut_path(space, pts, unsorted), ParameterError);
+}
+
+namespace {
+
+// Plain Dijkstra over the roadmap's CSR from one node: the reference for exact distances.
+std::vector<double> reference_distances(const Roadmap& map, std::uint32_t source) {
+  std::vector<double> dist(map.node_count(), kInf);
+  using Entry = std::pair<double, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  dist[source] = 0.0;
+  open.emplace(0.0, source);
+  while (!open.empty()) {
+    const auto [d, v] = open.top();
+    open.pop();
+    if (d > dist[v]) continue;
+    for (std::uint32_t e = map.offsets[v]; e < map.offsets[v + 1]; ++e) {
+      const std::uint32_t u = map.adjacency[e];
+      if (d + map.weights[e] < dist[u]) open.emplace(dist[u] = d + map.weights[e], u);
+    }
+  }
+  return dist;
+}
+
+// Consecutive path nodes are roadmap edges (so the path keeps the roadmap's clearance).
+bool along_edges(const Roadmap& map, const std::vector<std::uint32_t>& path) {
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const std::uint32_t v = path[k - 1], u = path[k];
+    const auto first = map.adjacency.begin() + map.offsets[v];
+    const auto last = map.adjacency.begin() + map.offsets[v + 1];
+    if (std::find(first, last, u) == last) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("nearest-terminal legs: exact where a leg exists, upper bounds elsewhere, valid paths",
+          "[roadmap][shortest_paths]") {
+  const Mesh mesh = build_mesh(clutter_scene(25, 5));
+  const RayCaster rc(mesh);
+  const double c = 0.25;
+  const FreeSpace space(rc, mesh, cube_box(10), c);
+  // Two clusters of guards far apart: with one nearest leg each, the nearest-terminal legs
+  // alone leave groups unjoined, which the Voronoi legs must join.
+  std::vector<Vec3> guards;
+  for (const Vec3& p : free_points(space, 400, 9)) {
+    if (guards.size() < 36 && (p.x() < -6 || p.x() > 6)) guards.push_back(p);
+  }
+  REQUIRE(guards.size() == 36);
+  const Vec3 start = free_points(space, 1, 21).front();
+  RoadmapOptions ro;
+  ro.seed = 17;
+  const Roadmap map = build_roadmap(space, guards, start, ro);
+  REQUIRE(map.unreachable_guards.empty());
+
+  // 37 terminals: every pair a leg by default.
+  const ShortestPaths exact = compute_shortest_paths(map);
+  const std::size_t n = exact.n;
+  REQUIRE(n == guards.size() + 1);
+  CHECK(exact.exact);
+  CHECK(exact.voronoi_legs == 0);
+  CHECK(exact.nearest_legs == n * (n - 1) / 2);
+  CHECK(exact.lower == exact.distance);
+  // Exact mode against a plain Dijkstra from each terminal.
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<double> ref = reference_distances(map, exact.terminal_node[i]);
+    for (std::size_t j = 0; j < n; ++j)
+      if (std::abs(exact.at(i, j) - ref[exact.terminal_node[j]]) > 1e-9) ++wrong;
+  }
+  CHECK(wrong == 0);
+
+  const std::size_t nearest = GENERATE(1, 3, 8);
+  ShortestPathOptions few;
+  few.nearest = nearest;
+  few.all_pairs_up_to = 0;
+  auto run = [&](std::size_t threads) {
+    ThreadLimit limit(threads);
+    return compute_shortest_paths(map, few);
+  };
+  const ShortestPaths sp = run(1);
+  INFO("nearest " << nearest << ": " << sp.nearest_legs << " nearest legs, " << sp.voronoi_legs
+                  << " Voronoi legs");
+  CHECK_FALSE(sp.exact);
+  CHECK(sp.nearest_legs >= n * nearest / 2);
+  CHECK(sp.nearest_legs <= n * nearest);
+  if (nearest == 1) CHECK(sp.voronoi_legs > 0);
+
+  // Every pair is joined; legs' pairs are exact, the rest no shorter than exact; the lower
+  // matrix is below exact; symmetry and the triangle inequality hold.
+  std::size_t infinite = 0, below_exact = 0, leg_inexact = 0, lower_above = 0, violations = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double d = sp.at(i, j), e = exact.at(i, j);
+      if (!std::isfinite(d)) ++infinite;
+      if (d < e - 1e-9) ++below_exact;
+      if (sp.lower[i * n + j] > e + 1e-9) ++lower_above;
+      if (d != sp.at(j, i)) ++violations;
+      for (std::size_t k = 0; k < n; ++k)
+        if (sp.at(i, k) > d + sp.at(j, k) + 1e-9) ++violations;
+    }
+  for (std::size_t k = 0; k < sp.nearest_legs; ++k)
+    if (std::abs(sp.at(sp.leg_from[k], sp.leg_to[k]) - exact.at(sp.leg_from[k], sp.leg_to[k])) >
+        1e-9)
+      ++leg_inexact;
+  CHECK(infinite == 0);
+  CHECK(below_exact == 0);
+  CHECK(leg_inexact == 0);
+  CHECK(lower_above == 0);
+  CHECK(violations == 0);
+  // Each terminal's nearest other terminal is a leg: its entry is exact.
+  for (std::size_t i = 0; i < n; ++i) {
+    double e = kInf, d = kInf;
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i && exact.at(i, j) < e) e = exact.at(i, j), d = sp.at(i, j);
+    CHECK(d == Approx(e).epsilon(1e-12));
+  }
+
+  // Paths: along roadmap edges, between the right terminals, as long as their entries.
+  std::size_t bad_paths = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto nodes = sp.node_path(i, j);
+      const auto line = sp.polyline(map, i, j);
+      if (nodes.empty() || nodes.front() != sp.terminal_node[i] ||
+          nodes.back() != sp.terminal_node[j] || !along_edges(map, nodes) ||
+          std::abs(polyline_length(line) - sp.at(i, j)) > 1e-9 * (1.0 + sp.at(i, j)))
+        ++bad_paths;
+    }
+  CHECK(bad_paths == 0);
+
+  // Same on two threads.
+  const ShortestPaths sp2 = run(2);
+  CHECK(sp2.distance == sp.distance);
+  CHECK(sp2.lower == sp.lower);
+  CHECK(sp2.leg_nodes == sp.leg_nodes);
+  CHECK(sp2.via == sp.via);
+
+  // The tour on the legs: a valid closed path through every guard; its bound (on the lower
+  // matrix) is below the exact matrix's best tour found and below its own length.
+  TourOptions to;
+  to.closed = true;
+  const DistanceMatrix d(n, sp.distance), lower(n, sp.lower), e(n, exact.distance);
+  to.bound_distances = &lower;
+  const TourResult tour = solve_tour(d, to);
+  to.bound_distances = nullptr;
+  const TourResult exact_tour = solve_tour(e, to);
+  CHECK(tour.lower_bound <= tour.improved_length);
+  CHECK(tour.lower_bound <= exact_tour.improved_length + 1e-9);
+  CHECK(tour_length(e, tour.order, true) <= tour.improved_length + 1e-9);
+  const InspectionPath path = build_inspection_path(space, map, sp, tour.order, true);
+  CHECK(path.points.front() == start);
+  CHECK(path.points.back() == start);
+  std::size_t visits = 0;
+  for (auto g : path.guard) visits += g >= 0 ? 1 : 0;
+  CHECK(visits == guards.size());
+  CHECK(bad_segments(rc, path.points, c) == 0);
+  CHECK_THROWS_AS(compute_shortest_paths(map, ShortestPathOptions{0, 0}), ParameterError);
 }
