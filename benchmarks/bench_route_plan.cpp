@@ -1,7 +1,7 @@
 // The route stages alone on a stored plan's guards: roadmap, shortest paths, tour and
 // shortened path over the plan's own free space (same workspace, clearance and seed), so their
 // settings can be compared without planning the guards again.
-//   bench_route_plan MESH PLAN.json [nearest=16] [smoothing_passes=30] [min_gain=1e-4] [threads=0]
+//   bench_route_plan MESH PLAN.json [nearest=16] [smoothing_passes=30] [min_gain=1e-3] [threads=0]
 // Prints each stage's wall time in ms and the lengths (tour on the shortest-paths matrix, its
 // lower bound, the final path).
 #include <chrono>

@@ -29,7 +29,10 @@ namespace sightline {
 
 struct ShortcutOptions {
   std::size_t smoothing_passes = 30;  // at most this many smoothing rounds per interval
-  double min_gain = 1e-4;  // stop once a round shortens the interval by less than this fraction
+  // Stop once a round shortens the interval by less than this fraction. Every round adds
+  // corner points, so late rounds cost most and gain least: on a 1,787-guard CAD plan 1e-4
+  // took 5x the shortcut time of 1e-3 for 0.03% of the path length.
+  double min_gain = 1e-3;
 };
 
 struct ShortcutResult {
