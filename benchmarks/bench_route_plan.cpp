@@ -36,7 +36,8 @@ Vec3 vec(const nlohmann::ordered_json& j) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_route_plan MESH PLAN.json [nearest] [passes] [min_gain] [threads]\n");
+    std::fprintf(
+        stderr, "usage: bench_route_plan MESH PLAN.json [nearest] [passes] [min_gain] [threads]\n");
     return 2;
   }
   const io::StoredPlan plan = io::read_plan(argv[2]);
@@ -85,9 +86,8 @@ int main(int argc, char** argv) {
       "guards %zu nodes %zu nearest %zu (legs %zu + %zu%s) passes %zu gain %g | roadmap %.0f ms, "
       "shortest paths %.0f ms, tour %.0f ms, path %.0f ms | tour %.1f m (bound %.1f), path "
       "%.1f m, %zu points\n",
-      plan.guards.size(), roadmap.node_count(), spo.nearest, paths.nearest_legs,
-      paths.voronoi_legs, paths.exact ? ", exact" : "", so.smoothing_passes, so.min_gain, roadmap_ms, paths_ms,
-      tour_ms, path_ms, tour.improved_length, tour.lower_bound, path.path_length,
-      path.points.size());
+      plan.guards.size(), roadmap.node_count(), spo.nearest, paths.nearest_legs, paths.voronoi_legs,
+      paths.exact ? ", exact" : "", so.smoothing_passes, so.min_gain, roadmap_ms, paths_ms, tour_ms,
+      path_ms, tour.improved_length, tour.lower_bound, path.path_length, path.points.size());
   return 0;
 }

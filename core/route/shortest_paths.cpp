@@ -207,7 +207,8 @@ class Builder {
         std::vector<std::uint32_t> back;
         for (const std::uint32_t t : run.terminal) {
           back.clear();
-          for (std::uint32_t v = sp_.terminal_node[t]; v != kNoNode; v = s.pred[v]) back.push_back(v);
+          for (std::uint32_t v = sp_.terminal_node[t]; v != kNoNode; v = s.pred[v])
+            back.push_back(v);
           run.nodes.insert(run.nodes.end(), back.rbegin(), back.rend());
           run.offset.push_back(run.nodes.size());
         }
@@ -221,9 +222,11 @@ class Builder {
     sp_.leg_from.push_back(a);
     sp_.leg_to.push_back(b);
     leg_length_.push_back(length);
-    if (forward) sp_.leg_nodes.insert(sp_.leg_nodes.end(), first, last);
-    else sp_.leg_nodes.insert(sp_.leg_nodes.end(), std::reverse_iterator(last),
-                              std::reverse_iterator(first));
+    if (forward)
+      sp_.leg_nodes.insert(sp_.leg_nodes.end(), first, last);
+    else
+      sp_.leg_nodes.insert(sp_.leg_nodes.end(), std::reverse_iterator(last),
+                           std::reverse_iterator(first));
     sp_.leg_offset.push_back(sp_.leg_nodes.size());
   }
 
@@ -237,8 +240,10 @@ class Builder {
         if (j < i && runs_[j].found(i)) continue;
         const std::uint32_t* first = run.nodes.data() + run.offset[k];
         const std::uint32_t* last = run.nodes.data() + run.offset[k + 1];
-        if (i < j) add_leg(i, j, run.length[k], first, last, true);
-        else add_leg(j, i, run.length[k], first, last, false);
+        if (i < j)
+          add_leg(i, j, run.length[k], first, last, true);
+        else
+          add_leg(j, i, run.length[k], first, last, false);
         exact_pairs_.insert(pair_key(i, j));
       }
     }
@@ -352,8 +357,8 @@ class Builder {
         // Roadmap edges are straight; a pair without a nearest-terminal leg was settled by
         // neither run, so it is at least as far as both runs reached.
         const double straight = (nodes[sp_.terminal_node[i]] - nodes[sp_.terminal_node[j]]).norm();
-        sp_.lower[i * n_ + j] = std::min(
-            sp_.distance[i * n_ + j], std::max({straight, runs_[i].radius, runs_[j].radius}));
+        sp_.lower[i * n_ + j] = std::min(sp_.distance[i * n_ + j],
+                                         std::max({straight, runs_[i].radius, runs_[j].radius}));
       }
     // A nearest-terminal leg is exact, and so is the entry (no chain is shorter).
     for (std::size_t k = 0; k < sp_.nearest_legs; ++k) {

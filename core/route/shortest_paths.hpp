@@ -54,7 +54,7 @@ struct ShortestPaths {
   std::vector<std::int64_t> terminal_guard;  // guard index of each terminal, -1 for the start
   std::vector<double> distance;              // n * n, row-major, metres; diagonal 0
   std::vector<double> lower;                 // n * n, <= the exact roadmap distance (see above)
-  bool exact = true;            // every pair is a leg: distance is the exact roadmap distance
+  bool exact = true;             // every pair is a leg: distance is the exact roadmap distance
   std::size_t nearest_legs = 0;  // legs from the nearest-terminal runs
   std::size_t voronoi_legs = 0;  // further legs between touching Voronoi regions
   double compute_ms = 0.0;

@@ -22,7 +22,8 @@ TourResult solve_tour(const DistanceMatrix& d, const TourOptions& options) {
   TourResult result;
   if (n == 0) return result;
   if (options.bound_distances && options.bound_distances->size() != n) {
-    throw ParameterError("bound_distances", "has " + std::to_string(options.bound_distances->size()) +
+    throw ParameterError("bound_distances", "has " +
+                                                std::to_string(options.bound_distances->size()) +
                                                 " nodes, the tour " + std::to_string(n));
   }
 
