@@ -892,6 +892,12 @@ bool SparseFreeGrid::face_reached(int a, int side) const {
   return false;
 }
 
+// One step per unit: a homogeneous block or tile, a block or a leaf with nothing reached (one
+// step over 64 or 8 voxels), or one voxel of a leaf with something reached. The unit is found
+// with shifts only, and a voxel step leaves the other two indices as they are (no floor);
+// after a larger unit they are read from the exit point. The exit parameters are computed
+// exactly as unit_box() and a division give them, so the walk visits the units of the
+// straightforward walk over unit_at() (tests/unit/test_reachable_space.cpp).
 void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double tb,
                           std::vector<RayInterval>& out, bool first_only) const {
   double t = ta;
@@ -899,22 +905,28 @@ void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double t
   VoxelIndex v;
   for (int i = 0; i < 3; ++i) v[i] = clamp_axis(i, p[i]);
   for (std::size_t guard = 0; guard < (std::size_t{1} << 40); ++guard) {
-    const GridUnit u = walk_unit_at(v);
-    const Aabb ub = unit_box(u);
+    bool reached = false;
+    const std::int64_t side = walk_unit(v, reached);
+    std::int64_t lo[3], hi[3];
     double t_exit = kInf;
     int axis = -1;
     for (int i = 0; i < 3; ++i) {
+      lo[i] = v[i] & ~(side - 1);
+      hi[i] = std::min(lo[i] + side, dims_[i]);
       double te;
-      if (d[i] > 0.0)
-        te = (ub.max[i] - origin[i]) / d[i];
-      else if (d[i] < 0.0)
-        te = (ub.min[i] - origin[i]) / d[i];
-      else
+      if (d[i] > 0.0) {
+        const double plane =
+            hi[i] == dims_[i] ? box_.max[i] : box_.min[i] + static_cast<double>(hi[i]) * cell_[i];
+        te = (plane - origin[i]) / d[i];
+      } else if (d[i] < 0.0) {
+        te = (box_.min[i] + static_cast<double>(lo[i]) * cell_[i] - origin[i]) / d[i];
+      } else {
         continue;
+      }
       if (te < t_exit) t_exit = te, axis = i;
     }
     t_exit = std::min(tb, std::max(t, t_exit));
-    if (u.reached) {
+    if (reached) {
       if (!out.empty() && out.back().second >= t)
         out.back().second = std::max(out.back().second, t_exit);
       else
@@ -923,10 +935,13 @@ void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double t
     }
     if (axis < 0 || t_exit >= tb) return;
     t = t_exit;
-    const Vec3 q = origin + t * d;
-    for (int i = 0; i < 3; ++i) v[i] = std::clamp(clamp_axis(i, q[i]), u.lo[i], u.hi[i] - 1);
-    v[axis] = d[axis] > 0.0 ? u.hi[axis] : u.lo[axis] - 1;
-    if (!inside(v)) return;
+    if (side > 1) {
+      const Vec3 q = origin + t * d;
+      for (int i = 0; i < 3; ++i)
+        if (i != axis) v[i] = std::clamp(clamp_axis(i, q[i]), lo[i], hi[i] - 1);
+    }
+    v[axis] = d[axis] > 0.0 ? hi[axis] : lo[axis] - 1;
+    if (v[axis] < 0 || v[axis] >= dims_[axis]) return;
   }
 }
 
@@ -935,32 +950,35 @@ void SparseFreeGrid::walk(const Vec3& origin, const Vec3& d, double ta, double t
 // clears some, so a clear bit means "nothing reached in this leaf" and a node whose eight words
 // are all zero has nothing reached at all. unit_at and for_each_reached read the word for
 // homogeneous tiles only, so the leaf bits change nothing there.
-GridUnit SparseFreeGrid::walk_unit_at(const VoxelIndex& v) const {
-  const VoxelIndex bc{v[0] / kBlock, v[1] / kBlock, v[2] / kBlock};
-  const std::uint32_t bv = block_[block_id(bc)];
-  if (bv != kFree && bv != kBlocked) {
-    const Node& n = nodes_[bv];
-    GridUnit u;  // not reached
-    if (!(n.reach[0] | n.reach[1] | n.reach[2] | n.reach[3] | n.reach[4] | n.reach[5] | n.reach[6] |
-          n.reach[7])) {
-      // Nothing reached in this block: one step over the whole block (64 voxels).
-      u.kind = GridUnit::Block;
-      for (int i = 0; i < 3; ++i)
-        u.lo[i] = bc[i] * kBlock, u.hi[i] = std::min(u.lo[i] + kBlock, dims_[i]);
-      return u;
-    }
-    const std::size_t slot = static_cast<std::size_t>(
-        (v[0] / kTile) % 8 + 8 * ((v[1] / kTile) % 8) + 64 * ((v[2] / kTile) % 8));
-    const std::uint32_t tv = n.tile[slot];
-    if (tv != kFree && tv != kBlocked && !((n.reach[slot / 64] >> (slot % 64)) & 1u)) {
-      // Nothing reached in this leaf: one step over the whole tile.
-      u.kind = GridUnit::Tile;
-      for (int i = 0; i < 3; ++i)
-        u.lo[i] = v[i] - v[i] % kTile, u.hi[i] = std::min(u.lo[i] + kTile, dims_[i]);
-      return u;
-    }
+std::int64_t SparseFreeGrid::walk_unit(const VoxelIndex& v, bool& reached) const {
+  const auto x = static_cast<std::uint64_t>(v[0]), y = static_cast<std::uint64_t>(v[1]),
+             z = static_cast<std::uint64_t>(v[2]);
+  const std::size_t b =
+      static_cast<std::size_t>(((z >> 6) * static_cast<std::uint64_t>(bdims_[1]) + (y >> 6)) *
+                                   static_cast<std::uint64_t>(bdims_[0]) +
+                               (x >> 6));
+  const std::uint32_t bv = block_[b];
+  if (bv == kFree || bv == kBlocked) {
+    reached = block_reach_[b] != 0;
+    return kBlock;
   }
-  return unit_at(v);
+  const Node& n = nodes_[bv];
+  if (!(n.reach[0] | n.reach[1] | n.reach[2] | n.reach[3] | n.reach[4] | n.reach[5] | n.reach[6] |
+        n.reach[7])) {
+    reached = false;  // nothing reached in this block: one step over all of it
+    return kBlock;
+  }
+  const std::size_t slot =
+      static_cast<std::size_t>(((x >> 3) & 7) + 8 * ((y >> 3) & 7) + 64 * ((z >> 3) & 7));
+  const std::uint32_t tv = n.tile[slot];
+  const bool tile_bit = (n.reach[slot / 64] >> (slot % 64)) & 1u;
+  if (tv == kFree || tv == kBlocked || !tile_bit) {
+    reached = tile_bit;  // a homogeneous tile, or a leaf with nothing reached (bit clear)
+    return kTile;
+  }
+  const Leaf& leaf = leaves_[tv];
+  reached = (leaf.reach[z & 7] >> ((x & 7) + 8 * (y & 7))) & 1u;
+  return 1;
 }
 
 void SparseFreeGrid::neighbours(const GridUnit& u,

@@ -170,8 +170,9 @@ class SparseFreeGrid {
   // Allocates and classifies the leaves; returns the bytes the grid needs (it stops, leaving
   // the grid unusable, once that exceeds the budget).
   double classify(const Mesh& mesh, double budget, StopLatch* deadline);
-  // unit_at for walk(): a leaf with no reached voxel comes as its whole tile (not reached).
-  GridUnit walk_unit_at(const VoxelIndex& v) const;
+  // The unit walk() steps over at v (inside): its side in voxels (64, 8 or 1; aligned to it)
+  // and whether it is reached. A block or leaf with no reached voxel comes whole (not reached).
+  std::int64_t walk_unit(const VoxelIndex& v, bool& reached) const;
   void enter_tile(const VoxelIndex& t, int axis, int side, std::uint64_t face,
                   std::vector<std::uint64_t>& stack);
   void process(std::uint64_t item, std::vector<std::uint64_t>& stack);
