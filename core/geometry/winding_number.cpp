@@ -47,8 +47,16 @@ WindingNumber::WindingNumber(const Mesh& mesh, std::span<const std::uint8_t> inc
     source.push_back({mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)});
     for (const Vec3& v : source.back()) box_.add(v);
   }
-  // Relax the edge bound until the pieces fit the budget.
+  // Relax the edge bound until the pieces fit the budget. A piece with edges at most e has
+  // at most sqrt(3) / 4 e^2 of area, so a bound under which the area needs more pieces than
+  // the budget cannot fit: doubled without building them (the same bound is reached).
   const std::size_t budget = std::max(max_pieces, source.size());
+  double source_area = 0.0;
+  for (const auto& t : source) source_area += 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
+  // (1% and two pieces of slack for rounding and for the last piece, which may exceed it.)
+  while (max_edge > 0.0 && source_area > (1.01 * static_cast<double>(budget) + 2.0) * 0.25 *
+                                             std::sqrt(3.0) * max_edge * max_edge)
+    max_edge *= 2.0;
   for (;;) {
     tris_.clear();
     bool fits = true;
