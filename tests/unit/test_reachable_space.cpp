@@ -9,11 +9,17 @@
 
 #include "core/error.hpp"
 #include "core/free_space/enclosed_space.hpp"
+#include "core/free_space/free_space.hpp"
 #include "core/free_space/reachable_space.hpp"
 #include "core/free_space/sparse_grid.hpp"
 #include "core/free_space/triangle_box.hpp"
+#include "core/geometry/patches.hpp"
+#include "core/geometry/ray_box.hpp"
+#include "core/geometry/ray_caster.hpp"
+#include "core/geometry/visibility.hpp"
 #include "core/geometry/winding_gradient.hpp"
 #include "core/geometry/winding_number.hpp"
+#include "core/guards/unreachable_patches.hpp"
 #include "core/random.hpp"
 #include "tests/scenes.hpp"
 #include "tests/winding_number.hpp"
@@ -41,6 +47,41 @@ bool clip_overlap(const Vec3& c, const Vec3& h, std::vector<Vec3> poly) {
     }
   }
   return true;
+}
+
+// The straightforward walk: one unit_at() unit after another, the exit point read back by
+// clamp_axis, as SparseFreeGrid::walk did before it stepped over whole unreached leaves and
+// blocks.
+std::vector<RayInterval> reference_walk(const SparseFreeGrid& g, const Vec3& o, const Vec3& d,
+                                        double ta, double tb) {
+  std::vector<RayInterval> out;
+  double t = ta;
+  VoxelIndex v;
+  for (int i = 0; i < 3; ++i) v[i] = g.clamp_axis(i, o[i] + t * d[i]);
+  for (;;) {
+    const GridUnit u = g.unit_at(v);
+    const Aabb ub = g.unit_box(u);
+    double t_exit = kInf;
+    int axis = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] == 0.0) continue;
+      const double te = ((d[i] > 0.0 ? ub.max[i] : ub.min[i]) - o[i]) / d[i];
+      if (te < t_exit) t_exit = te, axis = i;
+    }
+    t_exit = std::min(tb, std::max(t, t_exit));
+    if (u.reached) {
+      if (!out.empty() && out.back().second >= t)
+        out.back().second = t_exit;
+      else
+        out.emplace_back(t, t_exit);
+    }
+    if (axis < 0 || t_exit >= tb) return out;
+    t = t_exit;
+    const Vec3 q = o + t * d;
+    for (int i = 0; i < 3; ++i) v[i] = std::clamp(g.clamp_axis(i, q[i]), u.lo[i], u.hi[i] - 1);
+    v[axis] = d[axis] > 0.0 ? u.hi[axis] : u.lo[axis] - 1;
+    if (!g.inside(v)) return out;
+  }
 }
 
 }  // namespace
@@ -255,6 +296,92 @@ TEST_CASE("over the memory budget the grid is an error naming the flag, never co
   CHECK(space.warning().empty());
   CHECK_FALSE(space.contains(Vec3::Constant(0.5)));
   CHECK(space.contains(Vec3::Constant(1.5)));
+}
+
+TEST_CASE("the voxel walk meets the units of the straightforward walk", "[free_space]") {
+  // A closed 3 m box (its inside free but not reached: no enclosed rule) holding a sphere, at
+  // 0.02 m voxels: a homogeneous unreached block inside, leaves with and without reached
+  // voxels at the walls, reached homogeneous tiles and blocks outside.
+  RawMesh raw = test::box_raw(Vec3::Zero(), Vec3::Constant(3.0));
+  test::append(raw, test::sphere_raw(Vec3(1.0, 1.2, 1.4), 0.5, 8, 16));
+  const Mesh mesh = build_mesh(raw);
+  const Aabb ws{Vec3::Constant(-0.5), Vec3::Constant(3.5)};
+  ReachableOptions o;
+  o.voxel_size = 0.02;
+  o.block_enclosed = false;
+  const ReachableSpace space(mesh, ws, 0.04, o);
+  const SparseFreeGrid& g = space.grid();
+  REQUIRE_FALSE(space.all_free_reachable());
+  std::size_t crossing = 0, hits = 0;
+  std::vector<RayInterval> walked, first;
+  for (std::uint64_t r = 0; r < 400; ++r) {
+    Rng rng = Rng::for_item(7, 11, r);
+    const Vec3 origin(rng.uniform(-0.4, 3.4), rng.uniform(-0.4, 3.4), rng.uniform(-0.4, 3.4));
+    Vec3 d = rng.unit_vector();
+    if (r % 8 == 0) d = Vec3(d[0], 0.0, r % 16 == 0 ? 0.0 : d[2]).normalized();  // axis-parallel
+    double ta = 0.0, tb = rng.uniform(0.3, 6.0);
+    REQUIRE(clip_ray_to_box(g.box(), origin, d, ta, tb));
+    const std::vector<RayInterval> want = reference_walk(g, origin, d, ta, tb);
+    walked.clear();
+    g.walk(origin, d, ta, tb, walked, false);
+    REQUIRE(walked.size() == want.size());
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      CHECK(walked[k].first == want[k].first);
+      CHECK(walked[k].second == want[k].second);
+    }
+    first.clear();
+    g.walk(origin, d, ta, tb, first, true);
+    REQUIRE(first.empty() == want.empty());
+    if (!want.empty()) CHECK(first.front().first == want.front().first);
+    hits += !want.empty();
+    crossing += !want.empty() && !space.contains(origin + ta * d);
+  }
+  // Both kinds of ray occur: ones that start outside reach and meet it, and ones that never do.
+  CHECK(crossing > 20);
+  CHECK(hits < 400);
+}
+
+TEST_CASE("unreachable patches: the rest of the rays only on the rim, where they clear marks",
+          "[free_space]") {
+  // A 2 m box facing in, entered by no robot of clearance 0.2 (its hole is 0.3 m), seen from
+  // outside through the hole only: patches facing the hole pass, most others are marked.
+  RawMesh raw = test::box_with_hole_raw(Vec3::Zero(), Vec3::Constant(2.0), 0.3);
+  for (auto& tri : raw.triangles) std::swap(tri[1], tri[2]);
+  const Mesh mesh = build_mesh(raw);
+  const Aabb ws = mesh.bbox.grown(2.0);
+  ReachableOptions o;
+  o.block_enclosed = false;
+  const ReachableSpace reach(mesh, ws, 0.2, o);
+  const RayCaster caster(mesh);
+  const FreeSpace space(caster, mesh, ws, 0.2, &reach);
+  const PatchSet patches = make_patches(mesh, 0.2);
+  const VisibilityKernel kernel(caster, patches, SensorConstraints{});
+  const std::vector<std::uint8_t> first =
+      classify_unreachable_patches(kernel, space, 3, kUnreachableFirstRays);
+  const std::vector<std::uint8_t> all = classify_unreachable_patches(kernel, space, 3, 64);
+  REQUIRE(first.size() == patches.count());
+  REQUIRE(all.size() == patches.count());
+  std::size_t marked = 0, passed = 0, cleared = 0;
+  for (std::size_t i = 0; i < patches.count(); ++i) {
+    marked += all[i];
+    passed += !first[i];
+    // More rays only clear marks, and only next to a patch that passed the first rays.
+    if (!first[i]) CHECK_FALSE(all[i]);
+    if (!first[i] || all[i]) continue;
+    ++cleared;
+    bool rim = false;
+    for (std::size_t j = 0; j < patches.count() && !rim; ++j)
+      rim = !first[j] &&
+            (patches.patches[j].centre - patches.patches[i].centre).norm() <=
+                1.5 * patches.patch_size &&
+            patches.patches[j].normal.dot(patches.patches[i].normal) >= 0.5;
+    CHECK(rim);
+  }
+  CHECK(marked > patches.count() / 2);
+  CHECK(passed > 0);
+  CHECK(cleared > 0);
+  // The same answer from a second run (per-patch streams, any thread count).
+  CHECK(classify_unreachable_patches(kernel, space, 3, 64) == all);
 }
 
 TEST_CASE("reachable intervals along rays agree with point queries", "[free_space]") {
