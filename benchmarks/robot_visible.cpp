@@ -14,7 +14,13 @@
 // of its guards does (same range, incidence, occlusion).
 //
 // Prints: "samples N robot_visible V plan_seen P plan_seen_of_visible F".
-// Usage: robot_visible MESH PLAN.json [--samples N] [--directions K]
+// With --explain it first rebuilds the planner's patches at the plan's patch size, marks those
+// plan.json lists unreachable and those the planner's kernel counts seen from the guards, and
+// sorts the robot-visible samples the guards miss by their patch: counted seen (the patch-level
+// figure overclaims there), unreachable (the planner's reach disagrees with this count) or
+// left open (the part of the surface the coverage target leaves). As the planner's facing
+// step is not rerun, use it on plans without a "flipped" warning.
+// Usage: robot_visible MESH PLAN.json [--samples N] [--directions K] [--explain]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -23,9 +29,12 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "core/geometry/patches.hpp"
 #include "core/geometry/ray_caster.hpp"
+#include "core/geometry/visibility.hpp"
 #include "core/parallel.hpp"
 #include "io/mesh_loader.hpp"
 
@@ -81,14 +90,22 @@ struct Grid {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: robot_visible MESH PLAN.json [--samples N] [--directions K]\n");
+    std::fprintf(
+        stderr, "usage: robot_visible MESH PLAN.json [--samples N] [--directions K] [--explain]\n");
     return 2;
   }
   std::size_t samples = 20000, dirs = 256;
-  for (int i = 3; i + 1 < argc; i += 2) {
+  bool explain = false;
+  for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--explain") {
+      explain = true;
+      continue;
+    }
+    if (i + 1 >= argc) break;
     if (a == "--samples") samples = std::stoul(argv[i + 1]);
     if (a == "--directions") dirs = std::stoul(argv[i + 1]);
+    ++i;
   }
   std::ifstream in(argv[2]);
   const auto plan = nlohmann::json::parse(in);
@@ -175,6 +192,7 @@ int main(int argc, char** argv) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   struct Sample {
     Vec3 p, n;
+    std::size_t t;
   };
   std::vector<Sample> pts;
   for (std::size_t i = 0; i < samples; ++i) {
@@ -185,7 +203,7 @@ int main(int argc, char** argv) {
     double s1 = u01(rng), s2 = u01(rng);
     if (s1 + s2 > 1) s1 = 1 - s1, s2 = 1 - s2;
     const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), cc = mesh.corner(t, 2);
-    pts.push_back({a + s1 * (b - a) + s2 * (cc - a), mesh.normals[t].normalized()});
+    pts.push_back({a + s1 * (b - a) + s2 * (cc - a), mesh.normals[t].normalized(), t});
   }
   std::vector<Vec3> guards;
   for (const auto& q : plan["guards"])
@@ -243,6 +261,79 @@ int main(int argc, char** argv) {
     nv += vis[i];
     ns += seen[i];
     nboth += vis[i] && seen[i];
+  }
+  if (explain) {
+    // Where the plan's misses are, by the planner's own patches: each robot-visible sample the
+    // guards miss is in a patch the planner counts seen (its centre seen), one it counts
+    // unreachable, or one it leaves open.
+    const PatchSet patches = make_patches(mesh, plan["patches"]["size"].get<double>());
+    std::vector<std::uint8_t> unreach(patches.count(), 0);
+    for (const auto& run : plan["coverage"]["unreachable_patch_runs"])
+      for (std::size_t k = 0; k < run[1].get<std::size_t>(); ++k)
+        unreach[run[0].get<std::size_t>() + k] = 1;
+    SensorConstraints sc;
+    sc.max_range = rmax;
+    sc.min_range = rmin;
+    sc.max_incidence_deg = con["max_incidence_deg"].get<double>();
+    const VisibilityKernel kernel(caster, patches, sc);
+    const auto each = kernel.visible_from_each(guards);
+    std::vector<std::uint8_t> pseen(patches.count(), 0);
+    for (const auto& v : each)
+      for (auto id : v) pseen[id] = 1;
+    const auto whole = whole_triangle_patches(patches, mesh.triangle_count());
+    std::unordered_map<std::uint64_t, std::uint32_t> piece_id;
+    for (std::uint32_t i = 0; i < patches.count(); ++i)
+      if (!patches.shared(i))
+        piece_id[(std::uint64_t(patches.patches[i].triangle) << 20) | patches.patches[i].piece] = i;
+    auto patch_of = [&](const Sample& s) -> std::uint32_t {
+      if (whole[s.t] != kSplitTriangle) return whole[s.t];
+      const auto pieces = triangle_pieces(mesh, s.t, patches.patch_size);
+      std::size_t best = 0;
+      double best_w = -kInf;
+      for (std::size_t k = 0; k < pieces.size(); ++k) {
+        const auto& q = pieces[k];
+        const Vec3 n = (q[1] - q[0]).cross(q[2] - q[0]);
+        const double w = std::min({(q[1] - q[0]).cross(s.p - q[0]).dot(n),
+                                   (q[2] - q[1]).cross(s.p - q[1]).dot(n),
+                                   (q[0] - q[2]).cross(s.p - q[2]).dot(n)}) /
+                         n.squaredNorm();
+        if (w > best_w) best_w = w, best = k;
+      }
+      return piece_id.at((std::uint64_t(s.t) << 20) | best);
+    };
+    std::size_t miss_seen = 0, miss_seen_shared = 0, miss_unreach = 0, miss_open = 0;
+    std::size_t seen_pts_in_seen = 0, pts_in_seen = 0, vis_in_unreach = 0, notvis_in_reach = 0;
+    double seen_area = 0, reach_area = 0;
+    for (std::size_t i = 0; i < patches.count(); ++i) {
+      if (pseen[i]) seen_area += patches.patches[i].area;
+      if (!unreach[i]) reach_area += patches.patches[i].area;
+    }
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const std::uint32_t id = patch_of(pts[i]);
+      if (pseen[id]) ++pts_in_seen, seen_pts_in_seen += seen[i];
+      if (unreach[id] && vis[i]) ++vis_in_unreach;
+      if (!unreach[id] && !vis[i]) ++notvis_in_reach;
+      if (!vis[i] || seen[i]) continue;
+      if (pseen[id]) {
+        ++miss_seen;
+        miss_seen_shared += patches.shared(id);
+      } else if (unreach[id]) {
+        ++miss_unreach;
+      } else {
+        ++miss_open;
+      }
+    }
+    std::printf(
+        "patches %zu size %.4g: seen area %.4f reachable area %.4f of surface; samples in "
+        "seen patches %.4f, of them seen by the guards %.4f\n"
+        "robot-visible samples the guards miss: in seen patches %zu (shared %zu), in "
+        "unreachable patches %zu, in open patches %zu\n"
+        "robot-visible samples in unreachable patches %zu; not robot-visible in reachable "
+        "patches %zu\n",
+        patches.count(), patches.patch_size, seen_area / mesh.surface_area,
+        reach_area / mesh.surface_area, double(pts_in_seen) / pts.size(),
+        pts_in_seen ? double(seen_pts_in_seen) / pts_in_seen : 0.0, miss_seen, miss_seen_shared,
+        miss_unreach, miss_open, vis_in_unreach, notvis_in_reach);
   }
   std::printf(
       "samples %zu robot_visible %.4f plan_seen %.4f plan_seen_of_visible %.4f "
