@@ -66,24 +66,29 @@ bool FreeSpace::segment_free(const Vec3& a, const Vec3& b) const {
   if (!in_workspace(a) || !in_workspace(b)) return false;
   if (caster_.occluded(a, b)) return false;
   if (clearance_ <= 0.0) return true;
-  const double da = caster_.distance_to_surface(a);
-  const double db = caster_.distance_to_surface(b);
+  // Distances are only compared with the clearance plus at most the segment's length, so the
+  // point queries search no farther (beyond it they answer infinity, which decides the same
+  // way as the true distance would).
+  const double reach = clearance_ + (b - a).norm();
+  const double da = caster_.distance_to_surface(a, reach);
+  const double db = caster_.distance_to_surface(b, reach);
   if (da < clearance_ || db < clearance_) return false;
-  return segment_clear(a, b, da, db, 0);
+  return segment_clear(a, b, da, db, reach, 0);
 }
 
-bool FreeSpace::segment_clear(const Vec3& a, const Vec3& b, double da, double db,
+bool FreeSpace::segment_clear(const Vec3& a, const Vec3& b, double da, double db, double reach,
                               int depth) const {
   const double half = 0.5 * (b - a).norm();
   // Every point of [a, b] is within `half` of an end... and of the midpoint: use both bounds.
   if (std::min(da, db) - 2.0 * half >= clearance_) return true;
   const Vec3 m = 0.5 * (a + b);
-  const double dm = caster_.distance_to_surface(m);
+  const double dm = caster_.distance_to_surface(m, reach);
   if (dm < clearance_) return false;
   if (dm - half >= clearance_) return true;
   // Below the tolerance the dip between sampled points is at most `half`.
   if (half <= caster_.surface_epsilon() || depth > 40) return dm - half >= clearance_ - half;
-  return segment_clear(a, m, da, dm, depth + 1) && segment_clear(m, b, dm, db, depth + 1);
+  return segment_clear(a, m, da, dm, reach, depth + 1) &&
+         segment_clear(m, b, dm, db, reach, depth + 1);
 }
 
 }  // namespace sightline

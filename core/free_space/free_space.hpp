@@ -46,7 +46,10 @@ class FreeSpace {
   const ReachableSpace* reachable() const { return reachable_; }
 
  private:
-  bool segment_clear(const Vec3& a, const Vec3& b, double da, double db, int depth) const;
+  // da, db: distances of a and b to the surface, or infinity when beyond `reach` (the
+  // clearance plus the whole segment's length, the most any test below compares them with).
+  bool segment_clear(const Vec3& a, const Vec3& b, double da, double db, double reach,
+                     int depth) const;
 
   const RayCaster& caster_;
   const ReachableSpace* reachable_ = nullptr;
