@@ -86,6 +86,10 @@ PlanJobOutcome run_plan_job(const PlanJob& job) {
   out.guards = plan.guards.guards.size();
   out.unreachable_guards = plan.unreachable_guards.size();
   out.path_length = plan.path_length;
+  out.audit_samples = plan.audit.samples;
+  out.audit_coverage = plan.audit.views_counted ? plan.audit.views_coverage : plan.audit.coverage;
+  out.audit_standard_error =
+      plan.audit.views_counted ? plan.audit.views_standard_error : plan.audit.standard_error;
   out.render_ms = render_ms.value_or(0.0);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -40,6 +40,11 @@ struct PlanJobOutcome {
   std::size_t guards = 0;
   std::size_t unreachable_guards = 0;
   double path_length = 0.0;
+  // The plan's audit on independent surface samples (the views rule's fraction with K >= 2
+  // views per point); audit_samples = 0: not audited (floor plans, --audit-points 0).
+  std::size_t audit_samples = 0;
+  double audit_coverage = 0.0;
+  double audit_standard_error = 0.0;
   double seconds = 0.0;
   double render_ms = 0.0;  // pictures and report; 0 when not drawn
 };

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 
+#include "core/audit/claim_check.hpp"
 #include "core/audit/coverage_audit.hpp"
 #include "core/elapsed.hpp"
 #include "core/error.hpp"
@@ -292,8 +293,14 @@ Plan plan_inspection(const Mesh& mesh, const PlanOptions& options,
     bo.time_s = bound_s;
     plan.guard_bound = compute_guard_bound(surface, kernel, space, plan.guards, bo);
   }
-  if (options.report.audit_samples > 0 && !stopped)
+  if (options.report.audit_samples > 0 && !stopped) {
     plan.audit = audit_plan(surface, caster, space, options, plan);
+    const bool views = plan.audit.views_counted;
+    const std::string gap = claim_beyond_audit(
+        plan.guards.rule_fraction(), views ? plan.audit.views_coverage : plan.audit.coverage,
+        views ? plan.audit.views_standard_error : plan.audit.standard_error, plan.audit.samples);
+    if (!gap.empty()) plan.warnings.push_back(gap);
+  }
   plan.timings.total_ms = elapsed_ms(t0);
   return plan;
 }

@@ -1,5 +1,6 @@
 // `sightline plan MESH -o OUTDIR`: the main job. Loads, plans guards, writes plan.json,
 // guards.csv and the effective configuration into OUTDIR (each file atomically).
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -44,9 +45,18 @@ int run_plan(const PlanCommandFlags& c) {
   std::cout << "status: " << r.status << "\n"
             << "guards: " << r.guards << "\n"
             << "coverage: " << r.coverage << " of the surface, " << r.coverage_of_reachable
-            << " of the reachable surface\n"
-            << "path length: " << r.path_length << " m"
-            << (r.unreachable_guards ? ", " + std::to_string(r.unreachable_guards) + " guards unreachable" : "")
+            << " of the reachable surface\n";
+  if (r.audit_samples > 0) {
+    char audit[160];
+    std::snprintf(audit, sizeof audit,
+                  "audit: %.4f +/- %.4f of the surface (%zu independent points)\n",
+                  r.audit_coverage, r.audit_standard_error, r.audit_samples);
+    std::cout << audit;
+  }
+  std::cout << "path length: " << r.path_length << " m"
+            << (r.unreachable_guards
+                    ? ", " + std::to_string(r.unreachable_guards) + " guards unreachable"
+                    : "")
             << "\n"
             << "plan: " << (job.outdir / "plan.json").string() << "\n";
   if (job.render) {
