@@ -133,9 +133,10 @@ std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
-class Builder {
+class ShortestPathsBuilder {
  public:
-  Builder(const Roadmap& roadmap, const ShortestPathOptions& options, ShortestPaths& sp)
+  ShortestPathsBuilder(const Roadmap& roadmap, const ShortestPathOptions& options,
+                       ShortestPaths& sp)
       : roadmap_(roadmap), options_(options), sp_(sp) {}
 
   void run() {
@@ -384,7 +385,7 @@ ShortestPaths compute_shortest_paths(const Roadmap& roadmap, const ShortestPathO
   if (options.nearest < 1) throw ParameterError("nearest", "must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
   ShortestPaths sp;
-  Builder(roadmap, options, sp).run();
+  ShortestPathsBuilder(roadmap, options, sp).run();
   sp.compute_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return sp;
