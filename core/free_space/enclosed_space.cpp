@@ -17,9 +17,13 @@ namespace {
 // along the gradient: beyond it a gradient costs about as much as a reading.
 constexpr std::size_t kMaxCarriedEdges = 64;
 // Carried values within this of the threshold are read again exactly. The carried value's own
-// error (the midpoint rule over at most 21 steps, kept 4 steps from any boundary edge) is far
-// smaller; the reading it started from is as accurate as any reading (its far field counts
-// clusters by their dipole), so a carried decision is as good as a reading's.
+// error is the midpoint rule's: about (h / d)^3 / (48 pi) per step of length h at distance d
+// from a boundary edge of unit weight, so up to 2e-4 at the 4-step cutoff, and steps add up
+// along a path through the lattice (up to 511 steps in a winding leaf part). So this band does
+// not bound it everywhere: next to a rim, a carried decision within about 1e-3 of 0.5 can
+// differ from a reading's. The reading it started from has the larger error (its far field
+// counts clusters by their dipole: up to about 0.1 next to a large sheet), so a carried
+// decision is no worse than a reading's. Simpson's rule on the steps would bound it here.
 constexpr double kExactBand = 0.002;
 
 // Up to 8^3 voxel centres origin + stride * (x, y, z), bit z * 64 + y * 8 + x of `members`.
