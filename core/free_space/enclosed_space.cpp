@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <optional>
 
 #include "core/geometry/winding_gradient.hpp"
 #include "core/geometry/winding_number.hpp"
@@ -196,26 +197,40 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, S
   VoxelIndex start_voxel{-1, -1, -1};
   if (start) grid.locate(*start, start_voxel);
   std::vector<std::uint8_t> enclosed(points.size(), 0);
-  // Near-threshold parts are read voxel by voxel. Where the open part's net boundary has few
-  // edges (a skin closed but for some holes, or one flat sheet), most of those readings are
-  // carried from a neighbour along the winding number's gradient instead (see
-  // read_lattice); with many edges the gradient costs as much as a reading.
-  const WindingGradient gradient(mesh, open);
-  const bool carry = gradient.edge_count() <= kMaxCarriedEdges;
-  const double voxel = grid.cell().maxCoeff();
+  // First each part's readings at its two ends: where they agree, away from 0.5, they decide.
   constexpr double kNearThreshold = 0.2;
+  std::vector<std::uint8_t> near(points.size(), 0);
   parallel_for(
       points.size(),
       [&](std::size_t i) {
         if (deadline && deadline->expired()) return;
-        Point& p = points[i];
+        const Point& p = points[i];
         const double w = std::abs(closed_part + winding.at(p.at));
         const double w_last = p.at_last == p.at ? w : std::abs(closed_part + winding.at(p.at_last));
         if (std::abs(w - 0.5) >= kNearThreshold && std::abs(w_last - 0.5) >= kNearThreshold &&
             (w > 0.5) == (w_last > 0.5)) {
           enclosed[i] = w > 0.5;
-          return;
+        } else {
+          near[i] = 1;
         }
+      },
+      64);
+  if (deadline && deadline->hit()) return 0;
+  // The other parts are read voxel by voxel. Where the open part's net boundary has few edges
+  // (a skin closed but for some holes, or one flat sheet), most of those readings are carried
+  // from a neighbour along the winding number's gradient instead (see read_lattice); with many
+  // edges the gradient costs as much as a reading. Its edges are gathered only when some part
+  // needs them.
+  const bool any_near = std::find(near.begin(), near.end(), 1) != near.end();
+  std::optional<WindingGradient> gradient;
+  if (any_near) gradient.emplace(mesh, open);
+  const bool carry = gradient && gradient->edge_count() <= kMaxCarriedEdges;
+  const double voxel = grid.cell().maxCoeff();
+  parallel_for(
+      any_near ? points.size() : 0,
+      [&](std::size_t i) {
+        if (!near[i] || (deadline && deadline->expired())) return;
+        Point& p = points[i];
         // The lattice of voxel centres to read: a leaf part's voxels; every voxel of a tile;
         // every 8th voxel of a block (a homogeneous unit is blocked whole when any of them reads
         // above the threshold: it seals a little more, never less).
@@ -241,7 +256,7 @@ std::size_t block_enclosed(const Mesh& mesh, const std::optional<Vec3>& start, S
         }
         const auto reading = [&](const Vec3& at) { return closed_part + winding.at(at); };
         std::array<std::uint64_t, 8> above{};
-        read_lattice(lattice, grid, reading, carry ? &gradient : nullptr,
+        read_lattice(lattice, grid, reading, carry ? &*gradient : nullptr,
                      4.0 * voxel * static_cast<double>(lattice.stride), [&](int bit, double u) {
                        if (std::abs(u) <= 0.5) return false;
                        above[static_cast<std::size_t>(bit / 64)] |= std::uint64_t{1} << (bit % 64);
